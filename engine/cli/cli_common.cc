@@ -1,0 +1,30 @@
+#include "engine/cli/cli_common.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "engine/model/invalid_parameter.h"
+#include "engine/study/study_file_error.h"
+
+namespace buckle::cli {
+
+int run_guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const study::StudyFileError& e) {
+    std::cerr << "buckle: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const InvalidParameter& e) {
+    std::cerr << "buckle: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "buckle: internal error: " << e.what() << "\n";
+    return kInternalError;
+  }
+}
+
+void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+
+nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+}  // namespace buckle::cli

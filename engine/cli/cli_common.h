@@ -1,0 +1,27 @@
+#pragma once
+// Shared pieces of the buckle subcommands: exit codes and the error boundary.
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace buckle::cli {
+
+enum ExitCode : int {
+  kSuccess = 0,
+  kSomeSamplesFailed = 1,  // the run finished; the results file says which samples failed
+  kBadInput = 2,           // study file or arguments: the message names file, line:column, key
+  kInternalError = 3,      // a bug or an environment failure (message on stderr)
+};
+
+// Runs a subcommand body; turns StudyFileError / InvalidParameter / CLI errors into a one-line
+// message on stderr and exit code 2, other exceptions into exit code 3.
+int run_guarded(const std::function<int()>& body);
+
+// Prints JSON with 2-space indentation and a newline.
+void print_json(const nlohmann::json& j);
+
+// JSON number or null for non-finite values.
+nlohmann::json number_or_null(double x);
+
+}  // namespace buckle::cli

@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand registers itself on the CLI11 app and returns the handler that runs it.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace buckle::cli {
+
+using Handler = std::function<int()>;
+
+Handler add_model_command(CLI::App& app);
+
+}  // namespace buckle::cli

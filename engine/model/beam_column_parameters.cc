@@ -1,0 +1,81 @@
+#include "engine/model/beam_column_parameters.h"
+
+#include <cmath>
+#include <string>
+
+#include "engine/model/invalid_parameter.h"
+
+namespace buckle::model {
+namespace {
+
+void require_positive(const std::string& field, double value) {
+  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite");
+  if (value <= 0.0) throw InvalidParameter(field, format_value(value), "must be > 0");
+}
+
+void require_non_negative(const std::string& field, double value) {
+  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite");
+  if (value < 0.0) throw InvalidParameter(field, format_value(value), "must be >= 0");
+}
+
+void validate_support(const std::string& prefix, const SupportParameters& s) {
+  // A spring may be switched off (0) but never negative; the assembled K_e is checked for
+  // positive definiteness separately (fe_model), which catches a structure left free.
+  require_non_negative(prefix + ".k_l_y", s.k_l_y);
+  require_non_negative(prefix + ".k_l_z", s.k_l_z);
+  require_non_negative(prefix + ".k_r_y", s.k_r_y);
+  require_non_negative(prefix + ".k_r_z", s.k_r_z);
+  require_non_negative(prefix + ".k_p_y", s.k_p_y);
+  require_non_negative(prefix + ".k_p_z", s.k_p_z);
+}
+
+void require_ratio(const std::string& field, double value) {
+  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite");
+  if (value < 0.0 || value >= 1.0)
+    throw InvalidParameter(field, format_value(value), "must be in [0, 1) (a damping ratio)");
+}
+
+}  // namespace
+
+void BeamColumnParameters::validate() const {
+  if (nodes < kMinNodes || nodes > kMaxNodes)
+    throw InvalidParameter("model.nodes", std::to_string(nodes),
+                           "must be between " + std::to_string(kMinNodes) + " and " +
+                               std::to_string(kMaxNodes));
+  if ((nodes - 3) % 2 != 0)
+    throw InvalidParameter("model.nodes", std::to_string(nodes),
+                           "must be odd so that a node sits at midspan (N - 3 even beam elements)");
+  require_positive("model.beam_length_m", beam_length_m);
+  require_positive("model.beam_radius_m", beam_radius_m);
+  require_positive("model.beam_density_kg_per_m3", beam_density_kg_per_m3);
+  require_positive("model.beam_youngs_modulus_Pa", beam_youngs_modulus_Pa);
+  require_positive("model.extension_length_m", extension_length_m);
+  require_positive("model.extension_radius_m", extension_radius_m);
+  require_positive("model.extension_density_kg_per_m3", extension_density_kg_per_m3);
+  require_positive("model.extension_youngs_modulus_Pa", extension_youngs_modulus_Pa);
+  validate_support("model.support_A", support_A);
+  validate_support("model.support_B", support_B);
+  for (auto [field, x] : {std::pair{"model.gauge_1_position_m", gauge_1_position_m},
+                          std::pair{"model.gauge_2_position_m", gauge_2_position_m}}) {
+    if (!std::isfinite(x)) throw InvalidParameter(field, format_value(x), "must be finite");
+    if (x <= 0.0 || x >= beam_length_m)
+      throw InvalidParameter(field, format_value(x),
+                             "must lie on the beam, strictly between 0 and beam_length_m = " +
+                                 format_value(beam_length_m));
+  }
+  if (gauge_1_position_m == gauge_2_position_m)
+    throw InvalidParameter("model.gauge_2_position_m", format_value(gauge_2_position_m),
+                           "must differ from gauge_1_position_m");
+  require_ratio("model.damping.zeta_1", damping.zeta_1);
+  require_ratio("model.damping.zeta_2", damping.zeta_2);
+  require_ratio("model.damping.zeta_higher", damping.zeta_higher);
+  require_positive("model.admissible_deflection_m", admissible_deflection_m);
+}
+
+void ImperfectionParameters::validate() const {
+  require_non_negative("imperfection.force_N", force_N);
+  if (!std::isfinite(angle_deg))
+    throw InvalidParameter("imperfection.angle_deg", format_value(angle_deg), "must be finite");
+}
+
+}  // namespace buckle::model

@@ -1,0 +1,1 @@
+buckle_library(NAME simulate DEPS buckle_control)

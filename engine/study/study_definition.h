@@ -1,0 +1,70 @@
+#pragma once
+// A study file (TOML) parsed and validated: every table of DESIGN.md §3 with its defaults.
+//
+//   [study]         name, description, seed, output
+//   [model]         BeamColumnParameters (incl. [model.support_A], [model.support_B],
+//                   [model.damping])
+//   [imperfection]  force_N, angle_deg
+//   [load]          start_N, end_N, ramp_rate_N_per_s
+// Later tables ([controller], [simulation], [sweep], [evaluate], [optimize]) extend the same
+// format. Keys absent from the file keep the paper's values.
+
+#include <cstdint>
+#include <string>
+
+#include "engine/model/beam_column_parameters.h"
+#include "engine/simulate/load_ramp.h"
+#include "engine/study/toml_reader.h"
+
+namespace buckle::study {
+
+struct StudyInfo {
+  std::string name = "unnamed";
+  std::string description;
+  int seed = 1;
+  std::string output;  // default results path ("" = derived from the study file name)
+
+  template <class Visitor>
+  void visit(Visitor& v) {
+    v.text("name", name, "study name (used in plot titles and result files)");
+    v.text("description", description, "free text");
+    v.integer("seed", seed, "1", "root seed of every random stream of the study");
+    v.text("output", output, "default results file");
+  }
+};
+
+struct StudyDefinition {
+  std::string file = "(defaults)";  // where it came from, for messages
+  std::string text;                 // the study text as read (stored in results files)
+  PositionMap positions;            // key path -> where the file sets it
+
+  StudyInfo study;
+  model::BeamColumnParameters model;
+  model::ImperfectionParameters imperfection;
+  simulate::LoadRamp load;
+
+  template <class Visitor>
+  void visit(Visitor& v) {
+    v.table("study", [&](auto& s) { study.visit(s); });
+    v.table("model", [&](auto& s) { model.visit(s); });
+    v.table("imperfection", [&](auto& s) { imperfection.visit(s); });
+    v.table("load", [&](auto& s) { load.visit(s); });
+  }
+
+  // Runs every validate(); an InvalidParameter becomes a StudyFileError at the position where
+  // the file sets that key (or the enclosing table).
+  void validate() const;
+
+  // Position of a key path in the file (the key, else its nearest enclosing table, else 0:0).
+  SourcePosition position_of_path(const std::string& path) const;
+};
+
+// Parses and validates. Throws StudyFileError (syntax errors, unknown keys, wrong types,
+// invalid values) and std::runtime_error if the file cannot be read.
+StudyDefinition parse_study_text(const std::string& text, const std::string& file_name);
+StudyDefinition parse_study_file(const std::string& path);
+
+// The paper's defaults, validated (for `buckle model` without a file).
+StudyDefinition default_study();
+
+}  // namespace buckle::study

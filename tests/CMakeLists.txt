@@ -1,0 +1,10 @@
+add_library(buckle_test_support STATIC support/matrix_compare.cc support/paths.cc)
+target_include_directories(buckle_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(buckle_test_support PUBLIC Eigen3::Eigen GTest::gtest buckle_warnings)
+
+buckle_test_folder(NAME model DEPS buckle_model)
+buckle_test_folder(NAME control DEPS buckle_control)
+buckle_test_folder(NAME simulate DEPS buckle_simulate)
+buckle_test_folder(NAME study DEPS buckle_study)
+buckle_test_folder(NAME io DEPS buckle_io)
+buckle_test_folder(NAME cli DEPS buckle_study)

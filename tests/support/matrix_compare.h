@@ -1,0 +1,19 @@
+#pragma once
+// The one matrix-compare helper of the test suite (DESIGN.md §5): prints both matrices on failure.
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <string>
+
+namespace buckle::test {
+
+// max |a - b| <= abs_tol + rel_tol * max|b|, with both matrices printed otherwise.
+::testing::AssertionResult matrices_near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected,
+                                         double rel_tol, double abs_tol = 0.0);
+
+// Relative difference |a - b| / |b| for scalars, for messages.
+double relative_difference(double actual, double expected);
+
+}  // namespace buckle::test
+
+#define EXPECT_MATRIX_NEAR(a, b, rel, abs) EXPECT_TRUE(::buckle::test::matrices_near((a), (b), (rel), (abs)))
