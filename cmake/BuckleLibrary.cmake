@@ -15,10 +15,11 @@ function(buckle_library)
 endfunction()
 
 # buckle_test_folder(NAME <folder> DEPS <targets...>)
-# One GoogleTest executable per tests/ folder, from every *_test.cc in it.
+# One GoogleTest executable per tests/ folder, from every tests/<folder>/*_test.cc (called from
+# tests/CMakeLists.txt, so CMAKE_CURRENT_SOURCE_DIR is tests/).
 function(buckle_test_folder)
   cmake_parse_arguments(BT "" "NAME" "DEPS" ${ARGN})
-  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${BT_NAME}/*_test.cc)
   if(NOT _sources)
     return()
   endif()

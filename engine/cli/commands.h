@@ -9,5 +9,7 @@ namespace buckle::cli {
 using Handler = std::function<int()>;
 
 Handler add_model_command(CLI::App& app);
+Handler add_simulate_command(CLI::App& app);
+Handler add_stability_command(CLI::App& app);
 
 }  // namespace buckle::cli

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     handlers[app.get_subcommands({})[before]] = std::move(h);
   };
   add(&buckle::cli::add_model_command);
+  add(&buckle::cli::add_simulate_command);
+  add(&buckle::cli::add_stability_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -19,14 +19,37 @@ void require_non_negative(const std::string& field, double value) {
 }
 
 void validate_support(const std::string& prefix, const SupportParameters& s) {
-  // A spring may be switched off (0) but never negative; the assembled K_e is checked for
-  // positive definiteness separately (fe_model), which catches a structure left free.
+  // A spring may be switched off (0) but never negative; require_held() below refuses the
+  // combinations that leave the structure free (K_e singular).
   require_non_negative(prefix + ".k_l_y", s.k_l_y);
   require_non_negative(prefix + ".k_l_z", s.k_l_z);
   require_non_negative(prefix + ".k_r_y", s.k_r_y);
   require_non_negative(prefix + ".k_r_z", s.k_r_z);
   require_non_negative(prefix + ".k_p_y", s.k_p_y);
   require_non_negative(prefix + ".k_p_z", s.k_p_z);
+}
+
+// The elements of one bending plane form a connected chain with E I > 0, so K_e of the plane is
+// positive definite exactly when the springs restrain both rigid-body motions u = a + b x: the
+// translation needs one lateral spring (k_p or k_l, at x = -l_ext, 0, l_b, l_b + l_ext, all
+// distinct), the rotation a second lateral spring or a rotational one. Otherwise every
+// eigen solve and static solve of the model would fail, so refuse it here as bad input.
+void require_held(const char* plane, const char* lateral, const char* rotational, double k_p_A,
+                  double k_l_A, double k_l_B, double k_p_B, double k_r_A, double k_r_B) {
+  const int laterals = (k_p_A > 0) + (k_l_A > 0) + (k_l_B > 0) + (k_p_B > 0);
+  const int rotationals = (k_r_A > 0) + (k_r_B > 0);
+  if (laterals == 0)
+    throw InvalidParameter(std::string("model.support_A.k_l_") + lateral, format_value(k_l_A),
+                           std::string("every lateral spring of the ") + plane +
+                               " plane (k_l_" + lateral + ", k_p_" + lateral +
+                               " of support_A and support_B) is 0: the beam-column is free to "
+                               "translate (K_e singular)");
+  if (laterals == 1 && rotationals == 0)
+    throw InvalidParameter(std::string("model.support_A.k_r_") + rotational, format_value(k_r_A),
+                           std::string("the ") + plane +
+                               " plane has a single lateral spring and no rotational spring (k_r_" +
+                               rotational + " of support_A and support_B are 0): the beam-column "
+                               "is free to rotate about it (K_e singular)");
 }
 
 void require_ratio(const std::string& field, double value) {
@@ -55,6 +78,10 @@ void BeamColumnParameters::validate() const {
   require_positive("model.extension_youngs_modulus_Pa", extension_youngs_modulus_Pa);
   validate_support("model.support_A", support_A);
   validate_support("model.support_B", support_B);
+  const SupportParameters& A = support_A;
+  const SupportParameters& B = support_B;
+  require_held("x-y", "y", "z", A.k_p_y, A.k_l_y, B.k_l_y, B.k_p_y, A.k_r_z, B.k_r_z);
+  require_held("x-z", "z", "y", A.k_p_z, A.k_l_z, B.k_l_z, B.k_p_z, A.k_r_y, B.k_r_y);
   for (auto [field, x] : {std::pair{"model.gauge_1_position_m", gauge_1_position_m},
                           std::pair{"model.gauge_2_position_m", gauge_2_position_m}}) {
     if (!std::isfinite(x)) throw InvalidParameter(field, format_value(x), "must be finite");

@@ -142,11 +142,15 @@ PlaneModel extract_plane(const FeModel& m, Plane plane) {
   const Dof lateral = plane == Plane::y ? Dof::v : Dof::w;
   const Dof rotation = plane == Plane::y ? Dof::phi_z : Dof::phi_y;
   const int n = 2 * m.nodes;
+  const double rotation_sign = plane == Plane::y ? 1.0 : -1.0;  // theta = -phi_y in z
   pm.dofs.resize(n);
+  pm.sign.resize(n);
   std::vector<int> local(m.dofs, -1);
   for (int k = 0; k < m.nodes; ++k) {
     pm.dofs[2 * k] = dof_index(k, lateral);
     pm.dofs[2 * k + 1] = dof_index(k, rotation);
+    pm.sign[2 * k] = 1.0;
+    pm.sign[2 * k + 1] = rotation_sign;
   }
   for (int i = 0; i < n; ++i) local[pm.dofs[i]] = i;
   pm.central_lateral = 2 * m.central_node;
@@ -156,7 +160,7 @@ PlaneModel extract_plane(const FeModel& m, Plane plane) {
     for (int col = 0; col < S.outerSize(); ++col)
       for (SparseMatrix::InnerIterator it(S, col); it; ++it) {
         const int r = local[it.row()], c = local[it.col()];
-        if (r >= 0 && c >= 0) t.emplace_back(r, c, it.value());
+        if (r >= 0 && c >= 0) t.emplace_back(r, c, pm.sign[r] * pm.sign[c] * it.value());
       }
     return from_triplets(n, t);
   };
@@ -171,11 +175,12 @@ PlaneModel extract_plane(const FeModel& m, Plane plane) {
   pm.b_imp = Eigen::VectorXd::Zero(n);
   const Eigen::VectorXd& b = plane == Plane::y ? m.b_imp_y : m.b_imp_z;
   for (int i = 0; i < n; ++i) {
-    pm.B(i, 0) = m.B_0(pm.dofs[i], col_A);
-    pm.B(i, 1) = m.B_0(pm.dofs[i], col_A + 2);
-    pm.C(0, i) = m.C_0(row_1, pm.dofs[i]);
-    pm.C(1, i) = m.C_0(row_1 + 2, pm.dofs[i]);
-    pm.b_imp(i) = b(pm.dofs[i]);
+    const double s = pm.sign[i];
+    pm.B(i, 0) = s * m.B_0(pm.dofs[i], col_A);
+    pm.B(i, 1) = s * m.B_0(pm.dofs[i], col_A + 2);
+    pm.C(0, i) = s * m.C_0(row_1, pm.dofs[i]);
+    pm.C(1, i) = s * m.C_0(row_1 + 2, pm.dofs[i]);
+    pm.b_imp(i) = s * b(pm.dofs[i]);
   }
   return pm;
 }

@@ -56,12 +56,16 @@ struct FeModel {
 // Validates the parameters (InvalidParameter) and assembles the sparse matrices.
 FeModel assemble_fe_model(const BeamColumnParameters& parameters);
 
-// One bending plane: the DOFs (v, phi_z) of every node for Plane::y, (w, phi_y) for Plane::z,
-// in node order, lateral first. The planes share no matrix entry (the model has no y-z
-// coupling), so analysing them separately is exact.
+// One bending plane in canonical planar coordinates (u, theta = du/dx) per node, node order:
+//   Plane::y: u = v, theta = +phi_z;   Plane::z: u = w, theta = -phi_y   (sign[] below)
+// so that both planes have the same equations and a symmetric model gives bit-identical plane
+// matrices. The planes share no matrix entry (the model has no y-z coupling), so analysing or
+// simulating them separately is exact. Full-model DOF i of plane-local index k is dofs[k], with
+// r_full(dofs[k]) = sign[k] * r_plane(k).
 struct PlaneModel {
   Plane plane = Plane::y;
   std::vector<int> dofs;      // [2N] indices into the full DOF vector
+  std::vector<double> sign;   // [2N] +1, or -1 for phi_y of the z plane
   int central_lateral = 0;    // plane-local index of the lateral DOF of n_c
   SparseMatrix M, K_e, K_g;   // [2N x 2N]
   Eigen::MatrixXd B;          // [2N x 2] forces at support A (col 0) and B (col 1)

@@ -24,6 +24,8 @@ void StudyDefinition::validate() const {
     model.validate();
     imperfection.validate();
     load.validate();
+    controller.validate();
+    simulation.validate();
   } catch (const InvalidParameter& e) {
     throw StudyFileError(file, position_of_path(e.field()), e.field(), e.value(), e.reason());
   }

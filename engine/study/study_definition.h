@@ -6,14 +6,17 @@
 //                   [model.damping])
 //   [imperfection]  force_N, angle_deg
 //   [load]          start_N, end_N, ramp_rate_N_per_s
-// Later tables ([controller], [simulation], [sweep], [evaluate], [optimize]) extend the same
-// format. Keys absent from the file keep the paper's values.
+//   [controller]    ControllerParameters (incl. q, r, schedule, modal_basis, actuator)
+//   [simulation]    SimulationParameters
+// Later tables ([sweep], [evaluate], [optimize]) extend the same format. Keys absent from the file keep the paper's values.
 
 #include <cstdint>
 #include <string>
 
+#include "engine/control/controller_parameters.h"
 #include "engine/model/beam_column_parameters.h"
 #include "engine/simulate/load_ramp.h"
+#include "engine/simulate/simulation_parameters.h"
 #include "engine/study/toml_reader.h"
 
 namespace buckle::study {
@@ -42,6 +45,8 @@ struct StudyDefinition {
   model::BeamColumnParameters model;
   model::ImperfectionParameters imperfection;
   simulate::LoadRamp load;
+  control::ControllerParameters controller;
+  simulate::SimulationParameters simulation;
 
   template <class Visitor>
   void visit(Visitor& v) {
@@ -49,6 +54,8 @@ struct StudyDefinition {
     v.table("model", [&](auto& s) { model.visit(s); });
     v.table("imperfection", [&](auto& s) { imperfection.visit(s); });
     v.table("load", [&](auto& s) { load.visit(s); });
+    v.table("controller", [&](auto& s) { controller.visit(s); });
+    v.table("simulation", [&](auto& s) { simulation.visit(s); });
   }
 
   // Runs every validate(); an InvalidParameter becomes a StudyFileError at the position where

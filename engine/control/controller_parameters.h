@@ -1,0 +1,158 @@
+#pragma once
+// Every choice of the controller (paper §3, §4.2, Fig. 3) as a study parameter ([controller]
+// table). The paper fixes the structure (integral LQR on the first two modes per plane, gains
+// at 0..3500 N in 500 N steps, switched every 5 N, strain gauges + modal filter + Butterworth
+// high-pass differentiator + integrator) but not the numbers that decide F_max (Q, f_c, sample
+// rate, actuator dynamics); those defaults are buckle's, chosen from evidence (README).
+//
+// Units: loads N, frequencies Hz, forces N. Q weights act on mass-normalised modal
+// coordinates q [sqrt(kg) m], their rates [sqrt(kg) m/s] and integrals [sqrt(kg) m s]; R on
+// the support forces [N]. The cost is J = integral(x^T Q x + u^T R u) dt (eq. 21).
+
+#include <string>
+#include <vector>
+
+#include "engine/model/field_visitor.h"
+
+namespace buckle::control {
+
+enum class ControllerKind {
+  none,          // passive structure, u = 0
+  lqr,           // LQR on the 8 modal states (eq. 14), no integral action
+  integral_lqr,  // integral LQR on the 12 augmented states (eq. 19), the paper's controller
+};
+
+// Diagonal of Q per named state, for both planes (eq. 17 order q1y q1z q2y q2z, rates, integrals).
+struct StateWeights {
+  double q1_y = 1e10, q1_z = 1e10;
+  double q2_y = 1e8, q2_z = 1e8;
+  double q1_dot_y = 1.0, q1_dot_z = 1.0;
+  double q2_dot_y = 1.0, q2_dot_z = 1.0;
+  double integral_q1_y = 1e10, integral_q1_z = 1e10;
+  double integral_q2_y = 1e8, integral_q2_z = 1e8;
+
+  template <class V>
+  void visit(V& v) {
+    const char* u = "1";
+    v.number("q1_y", q1_y, u, "weight on q_1y");
+    v.number("q1_z", q1_z, u, "weight on q_1z");
+    v.number("q2_y", q2_y, u, "weight on q_2y");
+    v.number("q2_z", q2_z, u, "weight on q_2z");
+    v.number("q1_dot_y", q1_dot_y, u, "weight on dq_1y/dt");
+    v.number("q1_dot_z", q1_dot_z, u, "weight on dq_1z/dt");
+    v.number("q2_dot_y", q2_dot_y, u, "weight on dq_2y/dt");
+    v.number("q2_dot_z", q2_dot_z, u, "weight on dq_2z/dt");
+    v.number("integral_q1_y", integral_q1_y, u, "weight on the integral of q_1y");
+    v.number("integral_q1_z", integral_q1_z, u, "weight on the integral of q_1z");
+    v.number("integral_q2_y", integral_q2_y, u, "weight on the integral of q_2y");
+    v.number("integral_q2_z", integral_q2_z, u, "weight on the integral of q_2z");
+  }
+};
+
+// Diagonal of R for u = [F_ay,A, F_az,A, F_ay,B, F_az,B] (eq. 4); the paper: identity.
+struct InputWeights {
+  double r_1 = 1.0, r_2 = 1.0, r_3 = 1.0, r_4 = 1.0;
+
+  template <class V>
+  void visit(V& v) {
+    v.number("r_1", r_1, "1/N^2", "weight on F_ay,A");
+    v.number("r_2", r_2, "1/N^2", "weight on F_az,A");
+    v.number("r_3", r_3, "1/N^2", "weight on F_ay,B");
+    v.number("r_4", r_4, "1/N^2", "weight on F_az,B");
+  }
+};
+
+// Which gain is in force at the measured axial load F during the ramp (gain_schedule.h).
+enum class SwitchingRule {
+  interpolate,  // linear interpolation between the neighbouring design loads (default)
+  nearest,      // the design load nearest to F
+  below,        // the last design load <= F
+  recompute,    // a fresh design at every switch step (CARE at F itself)
+};
+
+struct ScheduleParameters {
+  std::vector<double> design_loads_N = {0, 500, 1000, 1500, 2000, 2500, 3000, 3500};
+  double switch_step_N = 5.0;  // the gain is updated when F_x has moved by this much
+  SwitchingRule rule = SwitchingRule::interpolate;
+
+  template <class V>
+  void visit(V& v) {
+    v.number_list("design_loads_N", design_loads_N, "N", "axial loads the gains are designed at");
+    v.number("switch_step_N", switch_step_N, "N", "load step between gain updates");
+    v.choice("rule", rule,
+             {{"interpolate", SwitchingRule::interpolate}, {"nearest", SwitchingRule::nearest},
+              {"below", SwitchingRule::below}, {"recompute", SwitchingRule::recompute}},
+             "switching rule");
+  }
+};
+
+// The load F_b of the structure whose modes form the reduced model (eq. 10-12).
+enum class BasisMode {
+  unloaded,  // F_b = 0: modes of (K_e, M), the paper
+  fixed,     // F_b = load_N
+  schedule,  // F_b = min(design load, cap_fraction * F_cr of the design model)
+};
+
+struct ModalBasisParameters {
+  BasisMode mode = BasisMode::unloaded;
+  double load_N = 0.0;
+  double cap_fraction = 0.95;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode,
+             {{"unloaded", BasisMode::unloaded}, {"fixed", BasisMode::fixed},
+              {"schedule", BasisMode::schedule}},
+             "modal basis of the reduced model");
+    v.number("load_N", load_N, "N", "basis load F_b for mode = fixed");
+    v.number("cap_fraction", cap_fraction, "1", "mode = schedule: F_b <= cap_fraction F_cr");
+  }
+};
+
+// Piezo stack actuators: three per support at 120 degrees (actuators.h).
+struct ActuatorParameters {
+  double stack_force_limit_N = 0.0;  // 0 = unlimited (the paper: ideal actuators)
+  double bandwidth_Hz = 0.0;         // first-order lag of the stacks; 0 = ideal
+  double first_stack_angle_deg = 0.0;  // direction of stack 1 from +y towards +z
+
+  template <class V>
+  void visit(V& v) {
+    v.number("stack_force_limit_N", stack_force_limit_N, "N", "per-stack force limit, 0 = none");
+    v.number("bandwidth_Hz", bandwidth_Hz, "Hz", "first-order stack bandwidth, 0 = ideal");
+    v.number("first_stack_angle_deg", first_stack_angle_deg, "degree",
+             "direction of stack 1 from +y towards +z");
+  }
+};
+
+struct ControllerParameters {
+  ControllerKind kind = ControllerKind::integral_lqr;
+  double sample_rate_Hz = 10000.0;
+  double highpass_cutoff_Hz = 100.0;   // f_c of the first-order Butterworth differentiator
+  double command_lowpass_Hz = 0.0;     // f_u of a first-order low-pass on the commands, 0 = off
+  StateWeights q;
+  InputWeights r;
+  ScheduleParameters schedule;
+  ModalBasisParameters modal_basis;
+  ActuatorParameters actuator;
+
+  // InvalidParameter naming the controller.* key for any inconsistent value.
+  void validate() const;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("kind", kind,
+             {{"none", ControllerKind::none}, {"lqr", ControllerKind::lqr},
+              {"integral_lqr", ControllerKind::integral_lqr}},
+             "controller");
+    v.number("sample_rate_Hz", sample_rate_Hz, "Hz", "controller sample rate");
+    v.number("highpass_cutoff_Hz", highpass_cutoff_Hz, "Hz", "Butterworth high-pass cutoff f_c");
+    v.number("command_lowpass_Hz", command_lowpass_Hz, "Hz", "command low-pass cutoff f_u, 0 = off");
+    v.table("q", [&](auto& s) { q.visit(s); });
+    v.table("r", [&](auto& s) { r.visit(s); });
+    v.table("schedule", [&](auto& s) { schedule.visit(s); });
+    v.table("modal_basis", [&](auto& s) { modal_basis.visit(s); });
+    v.table("actuator", [&](auto& s) { actuator.visit(s); });
+  }
+};
+
+}  // namespace buckle::control

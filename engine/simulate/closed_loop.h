@@ -1,0 +1,68 @@
+#pragma once
+// Closed-loop ramp simulation of the imperfect beam-column (paper §4.2, Fig. 3 and 4) on the
+// full FE truth model (all 4N DOFs, eq. 8).
+//
+// Per controller sample k (period T = 1 / controller.sample_rate_Hz), t_k = k T:
+//   F_k = F_start + rate t_k                     measured axial load (exact load cell)
+//   y_k = C_0 r_k,  r_c = (v_c, w_c)_k           strains and midspan deflection of the truth
+//   failure if |r_c| > admissible (criterion) or the state is not finite
+//   u_k = controller(y_k, F_k)                   sampled controller (or 0: passive)
+//   x_{k+1} = E(F_seg) x_k + G(F_seg) (u_k, F_imp)   exact ZOH per plane (substeps: the same
+//                                                 with T / substeps, u held)
+// where F_seg is the midpoint load of the load segment containing F_k (segments of
+// simulation.load_segment_N). The beam starts in static equilibrium at F_start under F_imp
+// with u = 0; the controller's differentiator starts at steady state.
+//
+// F_max is the load at the first exceedance, interpolated linearly in |r_c| between the last
+// sample below and the first above; status `held` if the ramp end is reached (F_max is then
+// the end load, a lower bound).
+//
+// Memory: O(1) in the ramp length; traces are streamed to an optional sink, decimated.
+
+#include <Eigen/Dense>
+#include <functional>
+#include <string>
+
+#include "engine/control/sampled_controller.h"
+#include "engine/model/beam_column_parameters.h"
+#include "engine/simulate/load_ramp.h"
+#include "engine/simulate/simulation_parameters.h"
+#include "engine/simulate/truth_plant.h"
+
+namespace buckle::simulate {
+
+enum class RampStatus { held, failed_deflection, failed_nonfinite };
+const char* to_string(RampStatus s);
+
+struct TraceSample {
+  double t_s = 0, F_N = 0;
+  double v_c_m = 0, w_c_m = 0;  // midspan deflection (node n_c)
+  Eigen::Vector4d u_N = Eigen::Vector4d::Zero();     // [F_y,A, F_z,A, F_y,B, F_z,B]
+  Eigen::Vector4d strain = Eigen::Vector4d::Zero();  // [eps_y1, eps_z1, eps_y2, eps_z2]
+};
+using TraceSink = std::function<void(const TraceSample&)>;
+
+struct RampResult {
+  RampStatus status = RampStatus::held;
+  double F_max_N = 0;           // load at first exceedance (or end load if held)
+  double t_end_s = 0;
+  long long steps = 0;          // controller samples simulated
+  double max_deflection_m = 0;  // largest |r_c| seen before failure
+  double wall_time_s = 0;
+  std::string message;
+};
+
+struct RampSetup {
+  LoadRamp ramp;
+  model::ImperfectionParameters imperfection;
+  double admissible_deflection_m = 0.5e-3;
+  double sample_period_s = 1e-4;
+  SimulationParameters simulation;
+};
+
+// Runs the ramp. `controller` null = passive. `trace` may be empty; it receives every
+// `decimation`-th sample and the failure sample.
+RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* controller,
+                         const RampSetup& setup, const TraceSink& trace = {});
+
+}  // namespace buckle::simulate

@@ -1,0 +1,60 @@
+#pragma once
+// Continuous state space of one bending plane of the full FE truth model (eq. 7 and 8
+// restricted to a plane; the planes are uncoupled, fe_model.h), with all 2N DOFs kept.
+//
+//   d/dt [r; dr/dt] = [0 I; -M^-1 (K_e - F_x K_g)  -M^-1 D] [r; dr/dt] + [0; M^-1 b_u] f
+//
+// Scaled coordinates: the velocities are carried as dr/dt / omega_s with omega_s the square root
+// of the largest eigenvalue of M^-1 K_e (the highest natural frequency, MHz range here). Both
+// off-diagonal blocks then have norm ~omega_s, so ||A T|| drops from ~omega_s^2 T (1e12 for
+// Table 1) to ~omega_s T (1e4) and the matrix exponential needs ~13 instead of ~43 squarings;
+// unscaled, scaling-and-squaring loses all accuracy on this model (observed: a discrete
+// spectral radius of 1e145 for a stable plant).
+//
+// Actuator bandwidth (first-order stack lag, hardware): with f_a > 0 two states a = (a_A, a_B)
+// [N] are appended, da/dt = omega_a (u - a), and the structure is driven by a instead of u.
+// The lag is the same for all stacks, so it commutes with the stack mapping (actuators.h) and
+// acts per plane and support.
+//
+// Inputs: columns (u_A, u_B, f_imp) [N]: support forces at the extension ends (or their
+// commands, with lag) and the imperfection force at the central node in this plane's direction.
+// Outputs (rows of C_out): strain at gauge 1, strain at gauge 2, lateral midspan displacement [m].
+
+#include <Eigen/Dense>
+
+#include "engine/model/structural_model.h"
+
+namespace buckle::simulate {
+
+struct PlanarPlant {
+  int dofs = 0;          // 2N
+  int states = 0;        // 4N (+2 with actuator lag)
+  double omega_scale = 1.0;
+  double actuator_bandwidth_Hz = 0.0;
+  Eigen::MatrixXd A0;    // [states x states] A(F) = A0 + F A1
+  Eigen::MatrixXd A1;
+  Eigen::MatrixXd B;     // [states x 3] inputs (u_A, u_B, f_imp)
+  Eigen::MatrixXd C_out; // [3 x states]
+  Eigen::MatrixXd M_inv; // [2N x 2N]
+  model::SparseMatrix K_e, K_g;  // for static equilibria
+  Eigen::VectorXd b_imp;         // [2N] unit imperfection force
+  int central_lateral = 0;
+
+  Eigen::MatrixXd system_matrix(double axial_load_N) const { return A0 + axial_load_N * A1; }
+  // State of static equilibrium at load F under a constant imperfection force f_imp (u = 0).
+  Eigen::VectorXd static_state(double axial_load_N, double imperfection_force_N) const;
+};
+
+PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane plane,
+                               double actuator_bandwidth_Hz);
+
+// Exact zero-order-hold discretisation over T at a frozen load: x[k+1] = E x[k] + G w[k],
+// w = (u_A, u_B, f_imp) held constant over the interval; [E G] = top rows of
+// expm([A B; 0 0] T) (Van Loan 1978).
+struct DiscretePlant {
+  Eigen::MatrixXd E;  // [n x n]
+  Eigen::MatrixXd G;  // [n x 3]
+};
+DiscretePlant discretize_exact(const PlanarPlant& plant, double axial_load_N, double T_s);
+
+}  // namespace buckle::simulate

@@ -1,0 +1,45 @@
+#pragma once
+// [simulation] table: how the ramp is integrated and when the beam counts as lost. The load
+// ramp itself is [load] (load_ramp.h) and the sample rate is the controller's
+// (controller.sample_rate_Hz): the plant is advanced one controller sample at a time.
+
+#include "engine/model/field_visitor.h"
+
+namespace buckle::simulate {
+
+enum class Integrator {
+  exact,         // exact ZOH per sample; [E G] from the Chebyshev family in F (plant_family.h)
+  exact_direct,  // exact ZOH with one expm per load segment (reference; slow)
+};
+
+enum class FailureCriterion {
+  deflection,  // midspan |(v, w)| above model.admissible_deflection_m, or a non-finite state
+  none,        // only a non-finite state (or |r_c| > 1 m) stops the ramp
+};
+
+struct SimulationParameters {
+  Integrator integrator = Integrator::exact;
+  double load_segment_N = 5.0;   // the plant's load is frozen per segment, at its midpoint
+  int substeps = 1;              // plant steps per controller sample (ZOH input held)
+  int decimation = 10;           // keep every k-th sample in the trace
+  FailureCriterion criterion = FailureCriterion::deflection;
+  double family_tolerance = 1e-10;  // relative accuracy of the interpolated [E G]
+
+  void validate() const;  // InvalidParameter naming simulation.*
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("integrator", integrator,
+             {{"exact", Integrator::exact}, {"exact_direct", Integrator::exact_direct}},
+             "plant time integration");
+    v.number("load_segment_N", load_segment_N, "N", "load step over which the plant load is frozen");
+    v.integer("substeps", substeps, "1", "plant steps per controller sample");
+    v.integer("decimation", decimation, "1", "trace keeps every k-th sample");
+    v.choice("criterion", criterion,
+             {{"deflection", FailureCriterion::deflection}, {"none", FailureCriterion::none}},
+             "failure criterion");
+    v.number("family_tolerance", family_tolerance, "1", "relative accuracy of the plant interpolant");
+  }
+};
+
+}  // namespace buckle::simulate

@@ -1,0 +1,86 @@
+#pragma once
+// Closed-loop stability at a frozen axial load (the fast path to F_max; paper Fig. 4 reasons).
+//
+// At a frozen load F the truth plant of each plane, the sampled controller with the gain in
+// force at F (gain_schedule.h), the Tustin filters (measurement.h) and the optional command
+// low-pass form a linear time-invariant discrete system per plane (the planes are uncoupled;
+// saturation, being nonlinear, is ignored here):
+//   x+ = E x + G_u u,  u = c_l l + d_l u_c,  l+ = a_l l + b_l u_c           (plant, low-pass)
+//   u_c = -(G_y y + G_d (c_d w + d_d y) + G_i (c_i s + d_i y)),  y = C x    (controller)
+//   w+ = a_d w + b_d y,  s+ = a_i s + b_i y                                 (filters)
+// It is stable iff the spectral radius of its matrix is < 1. In continuous time (analysis
+// form, continuous filters) the same loop is stable iff the spectral abscissa is < 0.
+//
+// F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from
+// the ramp start (coarse, with every design load added) brackets the first loss of stability
+// and bisection narrows it to the tolerance (default 0.5 N).
+//
+// At the boundary the critical eigenvalue is reported with its frequency and growth rate and
+// the structural mode that dominates its eigenvector (by modal mass participation in the
+// modes of the truth plane at that load): mode 1 or 2 = a controlled mode, higher = spillover
+// into a mode the controller does not know; "controller" when the eigenvector lives mostly in
+// the controller's own states.
+
+#include <Eigen/Dense>
+#include <complex>
+#include <string>
+
+#include "engine/control/controller_parameters.h"
+#include "engine/control/gain_schedule.h"
+#include "engine/simulate/truth_plant.h"
+
+namespace buckle::simulate {
+
+enum class TimeDomain { discrete, continuous };
+
+struct CriticalMode {
+  double load_N = 0;
+  int plane = 0;                  // 0 = y, 1 = z
+  std::complex<double> eigenvalue;  // z (discrete) or s (continuous)
+  double frequency_Hz = 0;
+  double growth_rate_per_s = 0;   // ln|z| / T or Re s
+  int structural_mode = 0;        // 1-based mode of the truth plane dominating the eigenvector
+  double structural_fraction = 0; // share of the eigenvector energy in that mode
+  bool controller_dominated = false;
+  std::string kind() const;       // "controlled mode 1", "higher mode 5", "controller"
+};
+
+struct LoopStability {
+  double radius_or_abscissa = 0;  // spectral radius (discrete) or abscissa (continuous)
+  bool stable = false;
+  int critical_plane = 0;
+};
+
+// Stability of the closed loop at load F.
+LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
+                             const control::ControllerParameters& controller, double F_N,
+                             TimeDomain domain = TimeDomain::discrete);
+
+CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
+                           const control::ControllerParameters& controller, double F_N,
+                           TimeDomain domain = TimeDomain::discrete);
+
+enum class BoundaryStatus { found, stable_to_end, unstable_at_start };
+const char* to_string(BoundaryStatus s);
+
+struct StabilityBoundary {
+  BoundaryStatus status = BoundaryStatus::found;
+  double F_max_eigen_N = 0;      // last stable load (within tolerance)
+  CriticalMode mode;             // just above the boundary
+  int evaluations = 0;
+  double wall_time_s = 0;
+};
+
+struct BoundaryOptions {
+  double F_start_N = 0;
+  double F_end_N = 0;
+  double scan_step_N = 100.0;
+  double tolerance_N = 0.5;
+  TimeDomain domain = TimeDomain::discrete;
+};
+
+StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,
+                                     const control::ControllerParameters& controller,
+                                     const BoundaryOptions& options);
+
+}  // namespace buckle::simulate

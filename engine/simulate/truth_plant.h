@@ -1,0 +1,32 @@
+#pragma once
+// The truth model as the ramp simulation and the stability analysis use it: both planes as
+// planar plants (planar_plant.h) with their exact-ZOH families over the ramp's load interval
+// (plant_family.h). For a symmetric truth model (planes bit-identical) the z plane shares the
+// y plane's family. Built once per (truth model, sample period, actuator bandwidth, load
+// interval) and read-only afterwards, so samples that share the truth model can share it.
+
+#include <array>
+#include <memory>
+
+#include "engine/model/structural_model.h"
+#include "engine/simulate/plant_family.h"
+#include "engine/simulate/planar_plant.h"
+
+namespace buckle::simulate {
+
+struct TruthPlant {
+  std::shared_ptr<const model::StructuralModel> model;
+  std::array<PlanarPlant, 2> planes;
+  std::array<std::shared_ptr<const DiscretePlantFamily>, 2> families;  // may be the same object
+  double step_s = 0;      // plant step T / substeps
+  double F_lo_N = 0, F_hi_N = 0;
+
+  int states(int plane) const { return planes[plane].states; }
+};
+
+// `with_family` = false builds only the continuous plants (for exact_direct or analysis).
+TruthPlant build_truth_plant(std::shared_ptr<const model::StructuralModel> model, double step_s,
+                             double actuator_bandwidth_Hz, double F_lo_N, double F_hi_N,
+                             double family_tolerance, bool with_family = true);
+
+}  // namespace buckle::simulate

@@ -1,0 +1,45 @@
+#include "engine/study/evaluate.h"
+
+namespace buckle::study {
+
+EvaluationInput evaluation_input(const StudyDefinition& s) {
+  return {s.model, s.model, s.imperfection, s.load, s.controller, s.simulation};
+}
+
+simulate::TruthPlant build_truth(const EvaluationInput& in) {
+  auto model = std::make_shared<const model::StructuralModel>(model::build_structural_model(in.truth));
+  const double step = 1.0 / in.controller.sample_rate_Hz / in.simulation.substeps;
+  return simulate::build_truth_plant(model, step, in.controller.actuator.bandwidth_Hz, in.load.start_N,
+                                     in.load.end_N, in.simulation.family_tolerance,
+                                     in.simulation.integrator == simulate::Integrator::exact);
+}
+
+std::shared_ptr<control::GainSchedule> build_schedule(const EvaluationInput& in) {
+  auto design = std::make_shared<const model::StructuralModel>(model::build_structural_model(in.design));
+  return std::make_shared<control::GainSchedule>(design, in.controller);
+}
+
+simulate::RampSetup ramp_setup(const EvaluationInput& in) {
+  simulate::RampSetup s;
+  s.ramp = in.load;
+  s.imperfection = in.imperfection;
+  s.admissible_deflection_m = in.truth.admissible_deflection_m;
+  s.sample_period_s = 1.0 / in.controller.sample_rate_Hz;
+  s.simulation = in.simulation;
+  return s;
+}
+
+RampOutcome run_ramps(const EvaluationInput& in, const simulate::TruthPlant& truth,
+                      const RampOptions& options) {
+  RampOutcome out;
+  out.F_cr_N = truth.model->F_cr_N;
+  const simulate::RampSetup setup = ramp_setup(in);
+  if (options.passive) out.passive = simulate::simulate_ramp(truth, nullptr, setup, options.passive_trace);
+  if (options.controlled && in.controller.kind != control::ControllerKind::none) {
+    control::SampledController controller(in.controller, build_schedule(in));
+    out.controlled = simulate::simulate_ramp(truth, &controller, setup, options.controlled_trace);
+  }
+  return out;
+}
+
+}  // namespace buckle::study
