@@ -32,6 +32,10 @@ find_package(spectra REQUIRED)
 find_package(LAPACK REQUIRED)
 include(cmake/FindCholmod.cmake)
 
+# Eigen must never start its own OpenMP threads: buckle parallelises over samples, and a
+# nested parallel GEMM would oversubscribe the cores and make timings (not results) erratic.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
+
 # Warnings for our targets only (third-party headers are SYSTEM includes).
 add_library(buckle_warnings INTERFACE)
 target_compile_options(buckle_warnings INTERFACE -Wall -Wextra -Wpedantic)

@@ -26,6 +26,9 @@ function(buckle_test_folder)
   add_executable(${BT_NAME}_tests ${_sources})
   target_link_libraries(${BT_NAME}_tests PRIVATE ${BT_DEPS} buckle_test_support GTest::gtest_main buckle_warnings)
   include(GoogleTest)
+  # gtest_discover_tests writes each PROPERTIES value as one argument, so a list value such as
+  # "A=x;B=y" would be split and lose B: set one variable per property instead.
   gtest_discover_tests(${BT_NAME}_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "BUCKLE_SOURCE_DIR=${PROJECT_SOURCE_DIR};BUCKLE_BINARY=$<TARGET_FILE:buckle>")
+    PROPERTIES ENVIRONMENT "BUCKLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+               ENVIRONMENT_MODIFICATION "BUCKLE_BINARY=set:$<TARGET_FILE:buckle>")
 endfunction()

@@ -7,7 +7,11 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/model/invalid_parameter.h"
+#include "engine/control/gain_schedule.h"
+#include "engine/control/modal_model.h"
 #include "engine/model/model_summary.h"
+#include "engine/model/structural_model.h"
 #include "engine/study/study_definition.h"
 
 namespace buckle::cli {
@@ -18,7 +22,18 @@ struct ModelOptions {
   bool json = false;
 };
 
-nlohmann::json summary_json(const model::ModelSummary& s) {
+// F_cr of the controller's reduced model (control/modal_model.h) for the study's modal basis,
+// at the basis of the highest design load (where it matters: the gains beyond F_cr). Null for
+// a passive study.
+nlohmann::json reduced_critical_load(const study::StudyDefinition& study) {
+  if (study.controller.kind == control::ControllerKind::none) return nullptr;
+  const model::StructuralModel design = model::build_structural_model(study.model);
+  const double F_top = study.controller.schedule.design_loads_N.back();
+  const double F_b = control::basis_load_for(study.controller.modal_basis, F_top, design.F_cr_N);
+  return control::reduce(design, control::compute_modal_basis(design, F_b)).F_cr_reduced_N;
+}
+
+nlohmann::json summary_json(const model::ModelSummary& s, const nlohmann::json& F_cr_reduced) {
   nlohmann::json freqs = nlohmann::json::array(), ratios = nlohmann::json::array();
   for (const auto& m : s.modes) {
     freqs.push_back(m.frequency_Hz);
@@ -31,7 +46,7 @@ nlohmann::json summary_json(const model::ModelSummary& s) {
   j["F_cr_N"] = s.F_cr_N;
   j["buckling_loads_N"] = s.buckling_loads_N;
   j["natural_frequencies_Hz"] = freqs;
-  j["F_cr_reduced_N"] = nullptr;
+  j["F_cr_reduced_N"] = F_cr_reduced;
   j["damping"] = {
       {"model", s.damping_model == model::DampingModel::modal ? "modal" : "rayleigh"},
       {"rayleigh_alpha_per_s", s.rayleigh.fit.alpha_per_s},
@@ -45,10 +60,15 @@ nlohmann::json summary_json(const model::ModelSummary& s) {
   return j;
 }
 
-void print_table(const study::StudyDefinition& study, const model::ModelSummary& s) {
+void print_table(const study::StudyDefinition& study, const model::ModelSummary& s,
+                 const nlohmann::json& F_cr_reduced) {
   std::printf("buckle model: %s (%s)\n", study.study.name.c_str(), study.file.c_str());
   std::printf("  nodes, DOFs              %d, %d\n", s.nodes, s.dofs);
   std::printf("  F_cr                     %.1f N          (paper: 3206 N)\n", s.F_cr_N);
+  if (!F_cr_reduced.is_null())
+    std::printf("  F_cr of reduced model    %.1f N          (controller's 2-mode model, basis: %s)\n",
+                F_cr_reduced.get<double>(),
+                study.controller.modal_basis.mode == control::BasisMode::unloaded ? "unloaded" : "loaded");
   std::printf("  buckling loads           ");
   for (size_t k = 0; k < s.buckling_loads_N.size(); ++k)
     std::printf("%s%.1f", k ? ", " : "", s.buckling_loads_N[k]);
@@ -65,12 +85,20 @@ void print_table(const study::StudyDefinition& study, const model::ModelSummary&
 int run_model(const ModelOptions& o) {
   const study::StudyDefinition study =
       o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
-  const model::FeModel fe = model::assemble_fe_model(study.model);
-  const model::ModelSummary s = model::summarize_model(fe, study.imperfection);
+  model::ModelSummary s;
+  try {
+    s = model::summarize_model(model::assemble_fe_model(study.model), study.imperfection);
+  } catch (const InvalidParameter& e) {
+    // A refusal found only while analysing the model (e.g. a Rayleigh fit with negative modal
+    // damping, model.damping.model) is still bad input: report it where the file sets the key.
+    throw study::StudyFileError(study.file, study.position_of_path(e.field()), e.field(), e.value(),
+                                e.reason());
+  }
+  const nlohmann::json F_cr_reduced = reduced_critical_load(study);
   if (o.json)
-    print_json(summary_json(s));
+    print_json(summary_json(s, F_cr_reduced));
   else
-    print_table(study, s);
+    print_table(study, s, F_cr_reduced);
   return kSuccess;
 }
 

@@ -23,13 +23,16 @@ enum class ControllerKind {
 };
 
 // Diagonal of Q per named state, for both planes (eq. 17 order q1y q1z q2y q2z, rates, integrals).
+// Defaults: largest weights on q_1 and its integral (paper §3.2); the values are buckle's, chosen
+// from the F_max study in the README (integral weight 1e16 straightens the imperfect beam in
+// ~0.3 s at 1000 N/s and keeps F_max_eigen near 1.16 F_cr).
 struct StateWeights {
-  double q1_y = 1e10, q1_z = 1e10;
-  double q2_y = 1e8, q2_z = 1e8;
+  double q1_y = 1e12, q1_z = 1e12;
+  double q2_y = 1e10, q2_z = 1e10;
   double q1_dot_y = 1.0, q1_dot_z = 1.0;
   double q2_dot_y = 1.0, q2_dot_z = 1.0;
-  double integral_q1_y = 1e10, integral_q1_z = 1e10;
-  double integral_q2_y = 1e8, integral_q2_z = 1e8;
+  double integral_q1_y = 1e16, integral_q1_z = 1e16;
+  double integral_q2_y = 1e14, integral_q2_z = 1e14;
 
   template <class V>
   void visit(V& v) {
@@ -127,8 +130,8 @@ struct ActuatorParameters {
 struct ControllerParameters {
   ControllerKind kind = ControllerKind::integral_lqr;
   double sample_rate_Hz = 10000.0;
-  double highpass_cutoff_Hz = 100.0;   // f_c of the first-order Butterworth differentiator
-  double command_lowpass_Hz = 0.0;     // f_u of a first-order low-pass on the commands, 0 = off
+  double highpass_cutoff_Hz = 200.0;   // f_c of the first-order Butterworth differentiator
+  double command_lowpass_Hz = 300.0;   // f_u of a first-order low-pass on the commands, 0 = off
   StateWeights q;
   InputWeights r;
   ScheduleParameters schedule;

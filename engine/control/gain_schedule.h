@@ -57,6 +57,7 @@ class GainSchedule {
   GainSchedule(std::shared_ptr<const DesignPlant> plant, const ControllerParameters& parameters);
 
   const std::vector<SchedulePoint>& points() const { return points_; }
+  const DesignPlant& plant() const { return *plant_; }
   double switch_load(double measured_load_N) const;  // F_s
 
   // Strain-space gain G [4 x 12] in force at the measured load (rule + quantisation).

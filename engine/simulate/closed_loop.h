@@ -7,11 +7,13 @@
 //   y_k = C_0 r_k,  r_c = (v_c, w_c)_k           strains and midspan deflection of the truth
 //   failure if |r_c| > admissible (criterion) or the state is not finite
 //   u_k = controller(y_k, F_k)                   sampled controller (or 0: passive)
-//   x_{k+1} = E(F_seg) x_k + G(F_seg) (u_k, F_imp)   exact ZOH per plane (substeps: the same
-//                                                 with T / substeps, u held)
-// where F_seg is the midpoint load of the load segment containing F_k (segments of
-// simulation.load_segment_N). The beam starts in static equilibrium at F_start under F_imp
-// with u = 0; the controller's differentiator starts at steady state.
+//   x_{k+1} = E(F_seg) x_k + G(F_seg) (u_k, F_imp)   exact ZOH per plane
+// evaluated block-wise: the state is advanced S samples at a time and the outputs in between
+// come from the lifted maps (plant_family.h), which is the same recursion re-associated.
+// F_seg is the midpoint load of the load segment holding the block; a segment is a whole
+// number of blocks, round(load_segment_N / (rate T S)) >= 1. The beam starts in static
+// equilibrium at F_start under F_imp with u = 0; the controller's differentiator starts at
+// steady state.
 //
 // F_max is the load at the first exceedance, interpolated linearly in |r_c| between the last
 // sample below and the first above; status `held` if the ramp end is reached (F_max is then

@@ -1,18 +1,29 @@
 #pragma once
-// Exact ZOH discretisations [E(F) G(F)] of a planar plant for every load F in [F_lo, F_hi],
-// by polynomial interpolation in F through Chebyshev points.
+// Exact ZOH discretisations of a planar plant for every load F in [F_lo, F_hi], by polynomial
+// interpolation in F through Chebyshev points, in two forms:
 //
-// Why this is accurate: E(F) = expm((A0 + F A1) T) is an entire function of F, and over the
-// loads of a ramp it varies slowly (each mode's phase per sample changes by well under a radian
-// between 0 and F_end), so its Chebyshev interpolant converges geometrically in the number of
-// nodes m. The family is built with m = 6 nodes and checked against direct expm at F_hi (where
-// the interpolation error of Chebyshev points peaks); m is doubled until the relative error max|dEG| / max|EG| is below `tolerance`
-// (default 1e-10). For Table 1 on 0-4000 N, m = 6 reaches the ~5e-11 floor of expm itself.
+//   single step   x[k+1] = E x[k] + G w[k]                      [E G]: n x (n + 3)
+//   lifted block  of S samples (the simulation's inner loop):
+//                 x[k+S] = E^S x[k] + sum_i E^(S-1-i) G w[k+i]                top: n x (n + 3S)
+//                 o[k+i] = C E^i x[k] + sum_(l<i) C E^(i-1-l) G w[k+l]        out: 3S x (n + 3S)
+//   with w = (u_A, u_B, f_imp) held over each sample and o = C x the three outputs (strains at
+//   both gauges, midspan deflection). The controller needs only o[k+i] at each sample, so the
+//   full state is advanced once per block: n^2 / S + 6 n multiply-adds per sample instead of
+//   n^2 (the same linear maps, re-associated; exact up to rounding).
 //
-// Why it is needed: one expm of the 140-state plane costs ~10 ms; a ramp with the load frozen
-// per 5 N segment has 800 segments, while evaluating the interpolant costs m axpys of
-// [n x (n+3)] (~30 us). Plants that only depend on the truth model, T and the load interval
-// can be shared between samples (see simulate/plant_cache.h).
+// Why interpolation is accurate: E(F) = expm((A0 + F A1) T) is an entire function of F that
+// varies slowly over a ramp's loads (each mode's phase per sample changes by well under a
+// radian between 0 and F_end), so its Chebyshev interpolant converges geometrically in the
+// number of nodes m. Built with m = 4 nodes and checked against a direct expm at F_hi, where
+// the interpolation error of Chebyshev points peaks; m grows by 2 until the relative error
+// max|d[E G]| / max|[E G]| <= tolerance (default 1e-7; for Table 1 on 0-4500 N m = 4 gives
+// 6e-8 and m = 6 the ~5e-11 floor of expm itself). A relative error of 1e-7 in E perturbs the
+// closed loop far less than a 1e-3 N change of load.
+//
+// Why it is needed: one expm of a 140-state plane costs ~10 ms; a ramp with the load frozen per
+// 5 N segment has ~900 segments, while evaluating the interpolant costs m axpys (~25 us).
+// Families depend only on the truth model, T, S and the load interval and are shared between
+// samples that share them (study/sample_evaluation.h, PlantCache).
 //
 // Evaluation: barycentric Lagrange formula for Chebyshev points of the first kind
 // (Berrut & Trefethen 2004), weights w_j = (-1)^j sin((2j+1) pi / (2m)).
@@ -24,30 +35,44 @@
 
 namespace buckle::simulate {
 
+struct LiftedPlant {
+  int lift = 1;            // S
+  Eigen::MatrixXd top;     // [n x (n + 3S)]
+  Eigen::MatrixXd out;     // [3S x (n + 3S)], block lower triangular in the input columns
+};
+
 class DiscretePlantFamily {
  public:
-  DiscretePlantFamily(const PlanarPlant& plant, double T_s, double F_lo_N, double F_hi_N,
-                      double tolerance = 1e-10);
+  DiscretePlantFamily(const PlanarPlant& plant, double T_s, int lift, double F_lo_N, double F_hi_N,
+                      double tolerance = 1e-7);
 
-  // [E G] at load F (clamped to [F_lo, F_hi]); EG must be sized [n x (n + 3)].
+  // [E G] at load F (clamped to [F_lo, F_hi]); EG is resized to [n x (n + 3)].
   void evaluate(double axial_load_N, Eigen::MatrixXd& EG) const;
+  // The lifted block maps at load F (clamped).
+  void evaluate_lifted(double axial_load_N, LiftedPlant& block) const;
 
   int nodes() const { return static_cast<int>(loads_.size()); }
+  int lift() const { return lift_; }
   double error_estimate() const { return error_estimate_; }
   int states() const { return states_; }
   double lo() const { return F_lo_; }
   double hi() const { return F_hi_; }
 
  private:
+  struct Node {
+    Eigen::MatrixXd single, top, out;
+  };
   void build(const PlanarPlant& plant, double T, int m);
-  double check(const PlanarPlant& plant, double T) const;
+  std::vector<double> barycentric(double F, int& exact_node) const;
 
-  int states_ = 0;
+  int states_ = 0, lift_ = 1;
   double F_lo_ = 0, F_hi_ = 0;
-  std::vector<double> loads_;
-  std::vector<double> weights_;
-  std::vector<Eigen::MatrixXd> values_;  // [E G] at each node
+  std::vector<double> loads_, weights_;
+  std::vector<Node> nodes_;
   double error_estimate_ = 0;
 };
+
+// The lifted maps of one block built directly from [E G] and the output matrix C [3 x n].
+LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const Eigen::MatrixXd& C, int lift);
 
 }  // namespace buckle::simulate

@@ -10,8 +10,6 @@ namespace buckle::simulate {
 void SimulationParameters::validate() const {
   if (!std::isfinite(load_segment_N) || load_segment_N <= 0)
     throw InvalidParameter("simulation.load_segment_N", format_value(load_segment_N), "must be > 0");
-  if (substeps < 1 || substeps > 1000)
-    throw InvalidParameter("simulation.substeps", std::to_string(substeps), "must be in 1..1000");
   if (decimation < 1)
     throw InvalidParameter("simulation.decimation", std::to_string(decimation), "must be >= 1");
   if (!std::isfinite(family_tolerance) || family_tolerance <= 0 || family_tolerance > 1e-3)

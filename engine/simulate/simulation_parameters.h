@@ -1,7 +1,11 @@
 #pragma once
 // [simulation] table: how the ramp is integrated and when the beam counts as lost. The load
 // ramp itself is [load] (load_ramp.h) and the sample rate is the controller's
-// (controller.sample_rate_Hz): the plant is advanced one controller sample at a time.
+// (controller.sample_rate_Hz): the plant is advanced by its exact zero-order-hold map over one
+// controller sample, so there is no integration step to choose and no step-size error; what
+// remains are the load frozen per segment (load_segment_N, halve it to check convergence) and
+// the interpolation of the exact maps in F (family_tolerance; integrator = "exact_direct"
+// computes every segment's map by its own matrix exponential instead).
 
 #include "engine/model/field_visitor.h"
 
@@ -20,10 +24,9 @@ enum class FailureCriterion {
 struct SimulationParameters {
   Integrator integrator = Integrator::exact;
   double load_segment_N = 5.0;   // the plant's load is frozen per segment, at its midpoint
-  int substeps = 1;              // plant steps per controller sample (ZOH input held)
   int decimation = 10;           // keep every k-th sample in the trace
   FailureCriterion criterion = FailureCriterion::deflection;
-  double family_tolerance = 1e-10;  // relative accuracy of the interpolated [E G]
+  double family_tolerance = 1e-7;   // relative accuracy of the interpolated [E G]
 
   void validate() const;  // InvalidParameter naming simulation.*
 
@@ -33,7 +36,6 @@ struct SimulationParameters {
              {{"exact", Integrator::exact}, {"exact_direct", Integrator::exact_direct}},
              "plant time integration");
     v.number("load_segment_N", load_segment_N, "N", "load step over which the plant load is frozen");
-    v.integer("substeps", substeps, "1", "plant steps per controller sample");
     v.integer("decimation", decimation, "1", "trace keeps every k-th sample");
     v.choice("criterion", criterion,
              {{"deflection", FailureCriterion::deflection}, {"none", FailureCriterion::none}},

@@ -47,13 +47,8 @@ Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedul
       const DiscretePlant d = discretize_exact(plant, F, truth.step_s);
       EG << d.E, d.G;
     }
-    const int substeps = std::max(1, static_cast<int>(std::lround(1.0 / (c.sample_rate_Hz * truth.step_s))));
     Ax = EG.leftCols(n);
     Bu = EG.middleCols(n, 2);
-    for (int s = 1; s < substeps; ++s) {  // x over S substeps with u held
-      Bu = EG.leftCols(n) * Bu + EG.middleCols(n, 2);
-      Ax = EG.leftCols(n) * Ax;
-    }
   } else {
     Ax = plant.system_matrix(F);
     Bu = plant.B.leftCols(2);
@@ -194,9 +189,12 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
                                      const control::ControllerParameters& c, const BoundaryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StabilityBoundary b;
-  auto stable = [&](double F) {
+  const bool discrete = o.domain == TimeDomain::discrete;
+  // g(F) < 0 <=> stable: spectral radius - 1, or spectral abscissa.
+  auto g = [&](double F) {
     ++b.evaluations;
-    return loop_stability(truth, schedule, c, F, o.domain).stable;
+    const double v = loop_stability(truth, schedule, c, F, o.domain).radius_or_abscissa;
+    return discrete ? v - 1.0 : v;
   };
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
@@ -205,7 +203,8 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     b.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return b;
   };
-  if (!stable(o.F_start_N)) {
+  double lo = o.F_start_N;
+  if (!(g(lo) < 0)) {
     b.status = BoundaryStatus::unstable_at_start;
     return finish(o.F_start_N, o.F_start_N);
   }
@@ -215,10 +214,10 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
   scan.push_back(o.F_end_N);
   std::sort(scan.begin(), scan.end());
-  double lo = o.F_start_N, hi = NAN;
+  double hi = NAN;
   for (double F : scan) {
     if (F <= lo) continue;
-    if (stable(F)) {
+    if (g(F) < 0) {
       lo = F;
     } else {
       hi = F;
@@ -229,9 +228,12 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     b.status = BoundaryStatus::stable_to_end;
     return finish(o.F_end_N, o.F_end_N);
   }
+  // Bisection. (False position does not pay here: on the stable side the spectral radius is
+  // held just below 1 by the lightly damped modes, not by the eigenvalue that crosses, so g is
+  // flat there and secant steps mislead.)
   while (hi - lo > o.tolerance_N) {
     const double mid = 0.5 * (lo + hi);
-    (stable(mid) ? lo : hi) = mid;
+    (g(mid) < 0 ? lo : hi) = mid;
   }
   return finish(lo, hi);
 }

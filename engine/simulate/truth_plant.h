@@ -18,7 +18,8 @@ struct TruthPlant {
   std::shared_ptr<const model::StructuralModel> model;
   std::array<PlanarPlant, 2> planes;
   std::array<std::shared_ptr<const DiscretePlantFamily>, 2> families;  // may be the same object
-  double step_s = 0;      // plant step T / substeps
+  double step_s = 0;      // sample period T
+  int lift = 1;           // samples per lifted block (plant_family.h)
   double F_lo_N = 0, F_hi_N = 0;
 
   int states(int plane) const { return planes[plane].states; }
@@ -26,7 +27,10 @@ struct TruthPlant {
 
 // `with_family` = false builds only the continuous plants (for exact_direct or analysis).
 TruthPlant build_truth_plant(std::shared_ptr<const model::StructuralModel> model, double step_s,
-                             double actuator_bandwidth_Hz, double F_lo_N, double F_hi_N,
+                             int lift, double actuator_bandwidth_Hz, double F_lo_N, double F_hi_N,
                              double family_tolerance, bool with_family = true);
+
+// Samples per lifted block for a ramp: at most 10, and no more than one load segment holds.
+int lift_for(double load_segment_N, double ramp_rate_N_per_s, double sample_period_s);
 
 }  // namespace buckle::simulate

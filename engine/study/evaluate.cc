@@ -8,8 +8,9 @@ EvaluationInput evaluation_input(const StudyDefinition& s) {
 
 simulate::TruthPlant build_truth(const EvaluationInput& in) {
   auto model = std::make_shared<const model::StructuralModel>(model::build_structural_model(in.truth));
-  const double step = 1.0 / in.controller.sample_rate_Hz / in.simulation.substeps;
-  return simulate::build_truth_plant(model, step, in.controller.actuator.bandwidth_Hz, in.load.start_N,
+  const double step = 1.0 / in.controller.sample_rate_Hz;
+  const int lift = simulate::lift_for(in.simulation.load_segment_N, in.load.ramp_rate_N_per_s, step);
+  return simulate::build_truth_plant(model, step, lift, in.controller.actuator.bandwidth_Hz, in.load.start_N,
                                      in.load.end_N, in.simulation.family_tolerance,
                                      in.simulation.integrator == simulate::Integrator::exact);
 }

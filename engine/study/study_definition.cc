@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engine/model/invalid_parameter.h"
+#include "engine/study/sweep_parser.h"
 
 namespace buckle::study {
 
@@ -26,6 +27,7 @@ void StudyDefinition::validate() const {
     load.validate();
     controller.validate();
     simulation.validate();
+    evaluate.validate();
   } catch (const InvalidParameter& e) {
     throw StudyFileError(file, position_of_path(e.field()), e.field(), e.value(), e.reason());
   }
@@ -45,8 +47,10 @@ StudyDefinition parse_study_text(const std::string& text, const std::string& fil
   }
   TomlReader reader(&root, "", file_name, s.positions);
   s.visit(reader);
+  const toml::node* sweep = reader.take("sweep");
   reader.finish();
   s.validate();
+  s.sweep = parse_sweep(sweep, s);  // after validate: tolerances refer to valid nominal values
   return s;
 }
 

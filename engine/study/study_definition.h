@@ -8,7 +8,8 @@
 //   [load]          start_N, end_N, ramp_rate_N_per_s
 //   [controller]    ControllerParameters (incl. q, r, schedule, modal_basis, actuator)
 //   [simulation]    SimulationParameters
-// Later tables ([sweep], [evaluate], [optimize]) extend the same format. Keys absent from the file keep the paper's values.
+//   [evaluate]      EvaluateParameters (sweep_definition.h)
+//   [sweep]         SweepDefinition (sweep_definition.h, read by sweep_parser.h) Keys absent from the file keep the paper's values.
 
 #include <cstdint>
 #include <string>
@@ -17,6 +18,7 @@
 #include "engine/model/beam_column_parameters.h"
 #include "engine/simulate/load_ramp.h"
 #include "engine/simulate/simulation_parameters.h"
+#include "engine/study/sweep_definition.h"
 #include "engine/study/toml_reader.h"
 
 namespace buckle::study {
@@ -47,6 +49,8 @@ struct StudyDefinition {
   simulate::LoadRamp load;
   control::ControllerParameters controller;
   simulate::SimulationParameters simulation;
+  EvaluateParameters evaluate;
+  SweepDefinition sweep;  // [sweep]: parsed by sweep_parser.h, not through visit()
 
   template <class Visitor>
   void visit(Visitor& v) {
@@ -56,6 +60,7 @@ struct StudyDefinition {
     v.table("load", [&](auto& s) { load.visit(s); });
     v.table("controller", [&](auto& s) { controller.visit(s); });
     v.table("simulation", [&](auto& s) { simulation.visit(s); });
+    v.table("evaluate", [&](auto& s) { evaluate.visit(s); });
   }
 
   // Runs every validate(); an InvalidParameter becomes a StudyFileError at the position where

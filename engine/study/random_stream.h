@@ -1,0 +1,33 @@
+#pragma once
+// Reproducible random numbers: every sample of a study draws from its own stream, derived from
+// (study seed, sample index) only, so a sample's values do not depend on thread count, order
+// of completion, sharding or resume.
+//
+// Generator: SplitMix64 (Steele, Lea & Flood 2014) used counter-based: draw k of stream s is
+// mix(s + (k + 1) * golden) with golden = 0x9E3779B97F4A7C15; the stream key s is
+// mix(mix(seed) ^ index). Uniform doubles take the top 53 bits: [0, 1) on the 2^-53 grid.
+// Hand-written on purpose: std::*_distribution are implementation-defined, and results files
+// must reproduce across compilers and standard libraries.
+
+#include <cstdint>
+
+namespace buckle::study {
+
+uint64_t splitmix64(uint64_t x);
+
+class RandomStream {
+ public:
+  RandomStream(uint64_t study_seed, uint64_t sample_index);
+  explicit RandomStream(uint64_t key) : key_(key) {}
+
+  uint64_t key() const { return key_; }
+  uint64_t next_u64();
+  double uniform();       // [0, 1)
+  double open_uniform();  // (0, 1): for inverse CDFs
+
+ private:
+  uint64_t key_;
+  uint64_t counter_ = 0;
+};
+
+}  // namespace buckle::study

@@ -1,0 +1,43 @@
+#include "engine/study/sweep_definition.h"
+
+#include <cmath>
+#include <string>
+
+#include "engine/model/invalid_parameter.h"
+
+namespace buckle::study {
+
+long long SweepDefinition::sample_count() const {
+  switch (method) {
+    case SweepMethod::single: return 1;
+    case SweepMethod::grid: {
+      long long n = 1;
+      for (const auto& p : parameters) n *= static_cast<long long>(p.values.size());
+      return n;
+    }
+    case SweepMethod::monte_carlo:
+    case SweepMethod::latin_hypercube: return samples;
+  }
+  return 0;
+}
+
+const char* to_string(SweepMethod m) {
+  switch (m) {
+    case SweepMethod::single: return "single";
+    case SweepMethod::grid: return "grid";
+    case SweepMethod::monte_carlo: return "monte_carlo";
+    case SweepMethod::latin_hypercube: return "latin_hypercube";
+  }
+  return "?";
+}
+
+void EvaluateParameters::validate() const {
+  if (traces < 0 || traces > 1000)
+    throw InvalidParameter("evaluate.traces", std::to_string(traces), "must be in 0..1000");
+  if (!std::isfinite(eigen_scan_step_N) || eigen_scan_step_N <= 0)
+    throw InvalidParameter("evaluate.eigen_scan_step_N", format_value(eigen_scan_step_N), "must be > 0");
+  if (!std::isfinite(eigen_tolerance_N) || eigen_tolerance_N <= 0)
+    throw InvalidParameter("evaluate.eigen_tolerance_N", format_value(eigen_tolerance_N), "must be > 0");
+}
+
+}  // namespace buckle::study

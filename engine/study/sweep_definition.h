@@ -1,0 +1,100 @@
+#pragma once
+// [sweep] and [evaluate] of a study file.
+//
+//   [sweep]
+//   method = "grid"            # single | grid | monte_carlo | latin_hypercube
+//   samples = 1000             # monte_carlo, latin_hypercube
+//
+//   [[sweep.parameter]]        # one entry per varied study key
+//   path = "model.support_A.k_r_y"      # any numeric key of the file
+//   # grid: one of
+//   values = [100.0, 150.0, 192.4]
+//   linspace = [start, stop, count]
+//   logspace = [start, stop, count]     # start, stop are values (> 0), not exponents
+//   # monte_carlo / latin_hypercube: a distribution around the nominal (the study's value of
+//   # `path`, or `nominal = ...`):
+//   distribution = "uniform"            # uniform | normal | truncated_normal | lognormal
+//   tolerance = "± 5 %"                 # uniform: nominal ± 5 % (or "± 0.3" in the key's unit)
+//   low = ..., high = ...               # uniform bounds; truncated_normal truncation bounds
+//   std = ... | relative_std = 0.02     # normal, truncated_normal, lognormal
+//   tie = ["model.support_A.k_r_z"]     # keys that take the same value (symmetric studies)
+//   applies_to = "truth"                # model.* keys: truth (default) | design | both
+//
+// What a sample changes: by default a model.* tolerance changes the *truth* model only and the
+// controller stays designed on the nominal model (a robustness study); `applies_to = "both"`
+// redesigns the controller on the perturbed model, "design" perturbs only the design model.
+// Keys outside [model] (imperfection, load, controller, simulation) apply to the one
+// evaluation they belong to.
+//
+//   [evaluate]
+//   mode = "ramp"      # ramp | eigen | both: F_max from the ramp, F_max_eigen, or both
+//   passive = true     # also run the passive ramp (F_adm_passive)
+//   traces = 1         # keep load-deflection traces of this many samples
+//   trace_selection = "first"   # first (the first samples in plan order) | worst (lowest F_max)
+
+#include <string>
+#include <vector>
+
+#include "engine/model/field_visitor.h"
+#include "engine/study/distributions.h"
+#include "engine/study/study_file_error.h"
+#include "engine/study/toml_reader.h"
+
+namespace buckle::study {
+
+enum class SweepMethod { single, grid, monte_carlo, latin_hypercube };
+enum class AppliesTo { truth, design, both };
+
+struct SweepParameter {
+  std::string path;
+  std::vector<std::string> tied;   // further paths that receive the same value
+  std::string unit;
+  AppliesTo applies_to = AppliesTo::truth;
+  std::vector<double> values;      // grid
+  DistributionSpec distribution;   // monte_carlo / latin_hypercube
+  double nominal = 0;
+  std::string description;         // e.g. "uniform 182.8 .. 202.0 (192.4 ± 5 %)"
+  SourcePosition position;
+};
+
+struct SweepDefinition {
+  SweepMethod method = SweepMethod::single;
+  long long samples = 1;
+  std::vector<SweepParameter> parameters;
+
+  static constexpr long long kMaxSamples = 10'000'000;
+
+  // Number of samples of the plan (grid: product of the value counts).
+  long long sample_count() const;
+};
+
+const char* to_string(SweepMethod m);
+
+enum class EvaluateMode { ramp, eigen, both };
+enum class TraceSelection { first, worst };
+
+struct EvaluateParameters {
+  EvaluateMode mode = EvaluateMode::ramp;
+  bool passive = true;
+  int traces = 0;
+  TraceSelection trace_selection = TraceSelection::first;
+  double eigen_scan_step_N = 250.0;
+  double eigen_tolerance_N = 0.5;
+
+  void validate() const;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("mode", mode,
+             {{"ramp", EvaluateMode::ramp}, {"eigen", EvaluateMode::eigen}, {"both", EvaluateMode::both}},
+             "what F_max is computed from");
+    v.flag("passive", passive, "also run the passive ramp");
+    v.integer("traces", traces, "1", "keep traces of this many samples");
+    v.choice("trace_selection", trace_selection,
+             {{"first", TraceSelection::first}, {"worst", TraceSelection::worst}}, "which samples keep traces");
+    v.number("eigen_scan_step_N", eigen_scan_step_N, "N", "load step of the stability scan");
+    v.number("eigen_tolerance_N", eigen_tolerance_N, "N", "bisection tolerance of F_max_eigen");
+  }
+};
+
+}  // namespace buckle::study

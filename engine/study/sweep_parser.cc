@@ -1,0 +1,315 @@
+#include "engine/study/sweep_parser.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/model/invalid_parameter.h"
+#include "engine/study/parameter_paths.h"
+#include "engine/study/suggestion.h"
+
+namespace buckle::study {
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+std::string fmt(double x) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", x);
+  return buffer;
+}
+
+// Reads one [[sweep.parameter]] table.
+class ParameterReader {
+ public:
+  ParameterReader(const toml::table& t, const std::string& file, const std::string& prefix,
+                  StudyDefinition& study, SweepMethod method)
+      : table_(t), file_(file), prefix_(prefix), study_(study), method_(method),
+        reader_(&t, prefix, file, study.positions) {}
+
+  SweepParameter read() {
+    SweepParameter p;
+    p.position = position_of(table_);
+    std::string path, distribution, tolerance, applies_to;
+    reader_.text("path", path, "");
+    const toml::node* path_node = table_.get("path");
+    if (path.empty()) fail_table("needs `path = \"<study key>\"`, e.g. \"model.support_A.k_r_y\"");
+    auto fields = numeric_fields(study_);
+    p.path = resolve(path, *path_node, fields);
+    p.unit = fields.at(p.path).unit;
+    p.nominal = fields.at(p.path).get();
+
+    if (const toml::node* tie = reader_.take("tie")) {
+      const toml::array* a = tie->as_array();
+      if (!a) reader_.fail(*tie, "tie", "must be an array of study keys");
+      for (const toml::node& e : *a) {
+        const auto s = e.value<std::string>();
+        if (!s) reader_.fail(e, "tie", "must contain study keys (strings)");
+        const std::string tied = resolve(*s, e, fields);
+        if (fields.at(tied).unit != p.unit)
+          reader_.fail(e, "tie", "has unit " + fields.at(tied).unit + ", but " + p.path + " has " + p.unit);
+        p.tied.push_back(tied);
+      }
+    }
+    reader_.text("applies_to", applies_to, "");
+    if (!applies_to.empty()) {
+      const toml::node& n = *table_.get("applies_to");
+      if (applies_to == "truth") p.applies_to = AppliesTo::truth;
+      else if (applies_to == "design") p.applies_to = AppliesTo::design;
+      else if (applies_to == "both") p.applies_to = AppliesTo::both;
+      else reader_.fail(n, "applies_to", "must be one of: truth, design, both");
+      if (p.path.rfind("model.", 0) != 0)
+        reader_.fail(n, "applies_to", "only model.* keys have separate truth and design values");
+    }
+    if (const toml::node* n = table_.get("nominal")) {
+      double v = 0;
+      reader_.number("nominal", v, "", "");
+      if (!std::isfinite(v)) reader_.fail(*n, "nominal", "must be finite");
+      p.nominal = v;
+    }
+    if (method_ == SweepMethod::grid) read_grid(p);
+    else read_distribution(p);
+    reader_.finish();
+    return p;
+  }
+
+ private:
+  [[noreturn]] void fail_table(const std::string& reason) {
+    throw StudyFileError(file_, position_of(table_), prefix_.substr(0, prefix_.size() - 1), "", reason);
+  }
+
+  std::string resolve(const std::string& path, const toml::node& where,
+                      const std::map<std::string, NumericField>& fields) {
+    if (fields.count(path)) {
+      if (path.rfind("study.", 0) == 0)
+        throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+                             "[study] keys cannot be swept");
+      return path;
+    }
+    const std::vector<std::string> all = all_paths();
+    if (std::find(all.begin(), all.end(), path) != all.end())
+      throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+                           "is not a numeric key (a sweep varies numbers only)");
+    std::vector<std::string> numeric;
+    for (const auto& [k, f] : fields) numeric.push_back(k);
+    throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+                         "unknown study key" + did_you_mean(path, numeric));
+  }
+
+  void read_grid(SweepParameter& p) {
+    std::vector<double> values, lin, log;
+    reader_.number_list("values", values, "", "");
+    reader_.number_list("linspace", lin, "", "");
+    reader_.number_list("logspace", log, "", "");
+    const int given = !values.empty() + !lin.empty() + !log.empty();
+    for (const char* k : {"distribution", "tolerance", "low", "high", "std", "relative_std", "mean"})
+      if (const toml::node* n = table_.get(k))
+        reader_.fail(*n, k, "belongs to monte_carlo / latin_hypercube sweeps; a grid takes values, linspace or logspace");
+    if (given != 1) fail_table("a grid parameter needs exactly one of values, linspace, logspace");
+    if (!values.empty()) {
+      p.values = values;
+    } else {
+      const bool is_log = !log.empty();
+      const std::vector<double>& spec = is_log ? log : lin;
+      const char* key = is_log ? "logspace" : "linspace";
+      const toml::node& n = *table_.get(key);
+      if (spec.size() != 3 || spec[2] < 1 || spec[2] != std::round(spec[2]))
+        reader_.fail(n, key, "must be [start, stop, count] with an integer count >= 1");
+      if (is_log && (spec[0] <= 0 || spec[1] <= 0)) reader_.fail(n, key, "start and stop must be > 0");
+      const int count = static_cast<int>(spec[2]);
+      for (int i = 0; i < count; ++i) {
+        const double t = count == 1 ? 0.0 : static_cast<double>(i) / (count - 1);
+        p.values.push_back(is_log ? std::exp(std::log(spec[0]) + t * (std::log(spec[1]) - std::log(spec[0])))
+                                  : spec[0] + t * (spec[1] - spec[0]));
+      }
+    }
+    for (double v : p.values)
+      if (!std::isfinite(v)) fail_table("grid values must be finite");
+    p.description = std::to_string(p.values.size()) + " values " + fmt(p.values.front()) + " .. " +
+                    fmt(p.values.back());
+  }
+
+  void read_distribution(SweepParameter& p) {
+    for (const char* k : {"values", "linspace", "logspace"})
+      if (const toml::node* n = table_.get(k))
+        reader_.fail(*n, k, "belongs to grid sweeps; monte_carlo / latin_hypercube take a distribution");
+    std::string kind = "uniform", tolerance;
+    reader_.text("distribution", kind, "");
+    reader_.text("tolerance", tolerance, "");
+    double low = NAN, high = NAN, std_abs = NAN, relative = NAN, mean = NAN;
+    reader_.number("low", low, "", "");
+    reader_.number("high", high, "", "");
+    reader_.number("std", std_abs, "", "");
+    reader_.number("relative_std", relative, "", "");
+    reader_.number("mean", mean, "", "");
+    const double nominal = std::isnan(mean) ? p.nominal : mean;
+    DistributionSpec& d = p.distribution;
+    auto node = [&](const char* k) -> const toml::node& { return *table_.get(k); };
+    auto need_std = [&](const char* what) {
+      if (!std::isnan(std_abs) && !std::isnan(relative))
+        reader_.fail(node("relative_std"), "relative_std", "give std or relative_std, not both");
+      if (std::isnan(std_abs) && std::isnan(relative))
+        fail_table(std::string(what) + " needs std or relative_std");
+      if (!std::isnan(std_abs) && !(std_abs >= 0)) reader_.fail(node("std"), "std", "must be >= 0");
+      if (!std::isnan(relative) && !(relative >= 0))
+        reader_.fail(node("relative_std"), "relative_std", "must be >= 0");
+      return std::isnan(std_abs) ? relative * std::abs(nominal) : std_abs;
+    };
+    if (kind == "uniform") {
+      d.kind = Distribution::uniform;
+      if (!tolerance.empty()) {
+        Tolerance t;
+        if (!parse_tolerance(tolerance, t))
+          reader_.fail(node("tolerance"), "tolerance", "must read like \"± 5 %\" or \"± 0.3\"");
+        if (!(t.value >= 0)) reader_.fail(node("tolerance"), "tolerance", "must be >= 0");
+        const double half = t.percent ? std::abs(nominal) * t.value / 100.0 : t.value;
+        d.low = nominal - half;
+        d.high = nominal + half;
+        p.description = "uniform " + fmt(d.low) + " .. " + fmt(d.high) + " (" + fmt(nominal) + " " + trim(tolerance) + ")";
+      } else if (!std::isnan(low) && !std::isnan(high)) {
+        d.low = low;
+        d.high = high;
+        p.description = "uniform " + fmt(low) + " .. " + fmt(high);
+      } else {
+        fail_table("a uniform distribution needs tolerance = \"± x %\" or low and high");
+      }
+      if (!(d.low <= d.high)) fail_table("uniform bounds inverted: low = " + fmt(d.low) + " > high = " + fmt(d.high));
+    } else if (kind == "normal" || kind == "truncated_normal") {
+      d.mean = nominal;
+      d.std = need_std(kind.c_str());
+      if (kind == "normal") {
+        d.kind = Distribution::normal;
+        p.description = "normal mean " + fmt(d.mean) + ", std " + fmt(d.std);
+      } else {
+        d.kind = Distribution::truncated_normal;
+        d.low = std::isnan(low) ? -INFINITY : low;
+        d.high = std::isnan(high) ? INFINITY : high;
+        if (std::isnan(low) && std::isnan(high)) fail_table("truncated_normal needs low and/or high");
+        if (!(d.low < d.high)) fail_table("truncation bounds inverted: low = " + fmt(d.low) + " >= high = " + fmt(d.high));
+        if (!(d.std > 0)) fail_table("truncated_normal needs std > 0");
+        const double mass = normal_cdf((d.high - d.mean) / d.std) - normal_cdf((d.low - d.mean) / d.std);
+        if (!(mass > 1e-12)) fail_table("the truncation interval holds no probability mass of the normal");
+        p.description = "normal mean " + fmt(d.mean) + ", std " + fmt(d.std) + " truncated to " + fmt(d.low) +
+                        " .. " + fmt(d.high);
+      }
+    } else if (kind == "lognormal") {
+      d.kind = Distribution::lognormal;
+      if (!(nominal > 0)) fail_table("lognormal needs a positive nominal (mean), got " + fmt(nominal));
+      const double s = need_std("lognormal");
+      const double r = s / nominal;
+      d.sigma_ln = std::sqrt(std::log1p(r * r));
+      d.median = nominal / std::sqrt(1 + r * r);
+      p.description = "lognormal mean " + fmt(nominal) + ", std " + fmt(s);
+    } else {
+      reader_.fail(node("distribution"), "distribution",
+                   "must be one of: uniform, normal, truncated_normal, lognormal" +
+                       did_you_mean(kind, {"uniform", "normal", "truncated_normal", "lognormal"}));
+    }
+  }
+
+  const toml::table& table_;
+  std::string file_, prefix_;
+  StudyDefinition& study_;
+  SweepMethod method_;
+  TomlReader reader_;
+};
+
+}  // namespace
+
+bool parse_tolerance(const std::string& text, Tolerance& out) {
+  std::string s = trim(text);
+  if (s.rfind("nominal", 0) == 0) s = trim(s.substr(7));
+  for (const char* pm : {"±", "+/-", "+-"}) {
+    if (s.rfind(pm, 0) == 0) {
+      s = trim(s.substr(std::string(pm).size()));
+      std::istringstream in(s);
+      double v;
+      if (!(in >> v)) return false;
+      std::string rest;
+      std::getline(in, rest);
+      rest = trim(rest);
+      if (rest == "%") out.percent = true;
+      else if (!rest.empty()) return false;
+      else out.percent = false;
+      out.value = v;
+      return std::isfinite(v);
+    }
+  }
+  return false;
+}
+
+SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
+  SweepDefinition sweep;
+  if (!node) return sweep;
+  const toml::table* t = node->as_table();
+  if (!t) throw StudyFileError(study.file, position_of(*node), "sweep", "", "must be a table");
+  TomlReader reader(t, "sweep.", study.file, study.positions);
+  std::string method = "single";
+  reader.text("method", method, "");
+  if (method == "single") sweep.method = SweepMethod::single;
+  else if (method == "grid") sweep.method = SweepMethod::grid;
+  else if (method == "monte_carlo") sweep.method = SweepMethod::monte_carlo;
+  else if (method == "latin_hypercube") sweep.method = SweepMethod::latin_hypercube;
+  else
+    reader.fail(*t->get("method"), "method",
+                "must be one of: single, grid, monte_carlo, latin_hypercube" +
+                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube"}));
+  int samples = 0;
+  const toml::node* samples_node = t->get("samples");
+  if (samples_node) {
+    const auto v = samples_node->value<int64_t>();
+    if (!v || !samples_node->is_integer()) reader.fail(*samples_node, "samples", "must be an integer");
+    if (*v < 1) reader.fail(*samples_node, "samples", "must be >= 1");
+    if (*v > SweepDefinition::kMaxSamples)
+      reader.fail(*samples_node, "samples",
+                  "is above the limit of " + std::to_string(SweepDefinition::kMaxSamples) +
+                      " samples per study (split it into shards or several studies)");
+    sweep.samples = *v;
+  }
+  reader.integer("samples", samples, "", "");  // marks the key as known
+  const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube;
+  if (random && !samples_node)
+    throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
+                         "monte_carlo and latin_hypercube sweeps need samples = <count>");
+  if (!random && samples_node)
+    reader.fail(*samples_node, "samples", "applies to monte_carlo and latin_hypercube only");
+  if (const toml::node* params = reader.take("parameter")) {
+    const toml::array* a = params->as_array();
+    if (!a) reader.fail(*params, "parameter", "must be an array of tables: [[sweep.parameter]]");
+    int i = 0;
+    for (const toml::node& e : *a) {
+      const toml::table* pt = e.as_table();
+      if (!pt) reader.fail(e, "parameter", "entries must be tables: [[sweep.parameter]]");
+      ParameterReader pr(*pt, study.file, "sweep.parameter[" + std::to_string(i++) + "].", study, sweep.method);
+      sweep.parameters.push_back(pr.read());
+    }
+  }
+  if (sweep.method != SweepMethod::single && sweep.parameters.empty())
+    throw StudyFileError(study.file, position_of(*t), "sweep", "",
+                         std::string(to_string(sweep.method)) + " sweep without [[sweep.parameter]] entries");
+  if (sweep.method == SweepMethod::single && !sweep.parameters.empty())
+    throw StudyFileError(study.file, position_of(*t), "sweep.method", "\"single\"",
+                         "has [[sweep.parameter]] entries; use grid, monte_carlo or latin_hypercube");
+  // A path may be varied once only (directly or tied).
+  std::vector<std::string> seen;
+  for (const auto& p : sweep.parameters)
+    for (const auto& path : [&] { auto v = p.tied; v.push_back(p.path); return v; }())
+      if (std::find(seen.begin(), seen.end(), path) != seen.end())
+        throw StudyFileError(study.file, p.position, "sweep.parameter", "\"" + path + "\"",
+                             "is varied twice (directly or through tie)");
+      else
+        seen.push_back(path);
+  if (sweep.method == SweepMethod::grid && sweep.sample_count() > SweepDefinition::kMaxSamples)
+    throw StudyFileError(study.file, position_of(*t), "sweep", "",
+                         "the grid has " + std::to_string(sweep.sample_count()) + " points, above the limit of " +
+                             std::to_string(SweepDefinition::kMaxSamples));
+  reader.finish();
+  return sweep;
+}
+
+}  // namespace buckle::study
