@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "engine/control/gain_schedule.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/study_file_error.h"
 
@@ -16,6 +17,11 @@ int run_guarded(const std::function<int()>& body) {
     return kBadInput;
   } catch (const InvalidParameter& e) {
     std::cerr << "buckle: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const control::DesignFailure& e) {
+    // The study's controller cannot be designed (CARE refuses the weights, singular modal
+    // filter): a property of the input, reported as such.
+    std::cerr << "buckle: error: controller design: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "buckle: internal error: " << e.what() << "\n";

@@ -85,21 +85,17 @@ void print_table(const study::StudyDefinition& study, const model::ModelSummary&
 int run_model(const ModelOptions& o) {
   const study::StudyDefinition study =
       o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
-  model::ModelSummary s;
-  try {
-    s = model::summarize_model(model::assemble_fe_model(study.model), study.imperfection);
-  } catch (const InvalidParameter& e) {
-    // A refusal found only while analysing the model (e.g. a Rayleigh fit with negative modal
-    // damping, model.damping.model) is still bad input: report it where the file sets the key.
-    throw study::StudyFileError(study.file, study.position_of_path(e.field()), e.field(), e.value(),
-                                e.reason());
-  }
-  const nlohmann::json F_cr_reduced = reduced_critical_load(study);
-  if (o.json)
-    print_json(summary_json(s, F_cr_reduced));
-  else
-    print_table(study, s, F_cr_reduced);
-  return kSuccess;
+  // A refusal found only while analysing the model (e.g. a Rayleigh fit with negative modal
+  // damping, model.damping.model) is still bad input: reported where the file sets the key.
+  return study::with_study_positions(study, [&] {
+    const model::ModelSummary s = model::summarize_model(model::assemble_fe_model(study.model), study.imperfection);
+    const nlohmann::json F_cr_reduced = reduced_critical_load(study);
+    if (o.json)
+      print_json(summary_json(s, F_cr_reduced));
+    else
+      print_table(study, s, F_cr_reduced);
+    return int{kSuccess};
+  });
 }
 
 }  // namespace

@@ -22,50 +22,52 @@ struct StabilityOptions {
 int run_stability(const StabilityOptions& o) {
   const study::StudyDefinition s =
       o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
-  const study::EvaluationInput in = study::evaluation_input(s);
-  const simulate::TruthPlant truth = study::build_truth(in);
-  std::shared_ptr<control::GainSchedule> schedule;
-  if (in.controller.kind != control::ControllerKind::none) schedule = study::build_schedule(in);
-  simulate::BoundaryOptions bo;
-  bo.F_start_N = in.load.start_N;
-  bo.F_end_N = in.load.end_N;
-  bo.scan_step_N = o.scan_step_N;
-  bo.tolerance_N = o.tolerance_N;
-  bo.domain = o.continuous ? simulate::TimeDomain::continuous : simulate::TimeDomain::discrete;
-  const simulate::StabilityBoundary b = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
-  const double F_cr = truth.model->F_cr_N;
-  nlohmann::json j;
-  j["F_cr_N"] = F_cr;
-  j["F_max_eigen_N"] = b.F_max_eigen_N;
-  j["F_max_eigen_over_F_cr"] = b.F_max_eigen_N / F_cr;
-  j["status"] = simulate::to_string(b.status);
-  j["time_domain"] = o.continuous ? "continuous" : "discrete";
-  if (b.status != simulate::BoundaryStatus::stable_to_end)
-    j["unstable_mode"] = {{"load_N", b.mode.load_N},
-                          {"plane", b.mode.plane == 0 ? "y" : "z"},
-                          {"frequency_Hz", b.mode.frequency_Hz},
-                          {"growth_rate_per_s", b.mode.growth_rate_per_s},
-                          {"structural_mode", b.mode.structural_mode},
-                          {"structural_fraction", b.mode.structural_fraction},
-                          {"kind", b.mode.kind()}};
-  else
-    j["unstable_mode"] = nullptr;
-  j["evaluations"] = b.evaluations;
-  j["wall_time_s"] = b.wall_time_s;
-  if (o.json) {
-    print_json(j);
-    return kSuccess;
-  }
-  std::printf("buckle stability: %s (%s time)\n", s.study.name.c_str(), o.continuous ? "continuous" : "discrete");
-  std::printf("  F_cr                 %8.1f N\n", F_cr);
-  std::printf("  F_max_eigen          %8.1f N = %.3f F_cr   (%s)\n", b.F_max_eigen_N, b.F_max_eigen_N / F_cr,
-              simulate::to_string(b.status));
-  if (b.status != simulate::BoundaryStatus::stable_to_end)
-    std::printf("  unstable at %.1f N:  %s (%.0f %% of the eigenvector), %.1f Hz, growth %.2f 1/s, plane %s\n",
-                b.mode.load_N, b.mode.kind().c_str(), 100 * b.mode.structural_fraction, b.mode.frequency_Hz,
-                b.mode.growth_rate_per_s, b.mode.plane == 0 ? "y" : "z");
-  std::printf("  %d evaluations, %.3f s\n", b.evaluations, b.wall_time_s);
-  return kSuccess;
+  return study::with_study_positions(s, [&] {
+    const study::EvaluationInput in = study::evaluation_input(s);
+    const simulate::TruthPlant truth = study::build_truth(in);
+    std::shared_ptr<control::GainSchedule> schedule;
+    if (in.controller.kind != control::ControllerKind::none) schedule = study::build_schedule(in);
+    simulate::BoundaryOptions bo;
+    bo.F_start_N = in.load.start_N;
+    bo.F_end_N = in.load.end_N;
+    bo.scan_step_N = o.scan_step_N;
+    bo.tolerance_N = o.tolerance_N;
+    bo.domain = o.continuous ? simulate::TimeDomain::continuous : simulate::TimeDomain::discrete;
+    const simulate::StabilityBoundary b = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
+    const double F_cr = truth.model->F_cr_N;
+    nlohmann::json j;
+    j["F_cr_N"] = F_cr;
+    j["F_max_eigen_N"] = b.F_max_eigen_N;
+    j["F_max_eigen_over_F_cr"] = b.F_max_eigen_N / F_cr;
+    j["status"] = simulate::to_string(b.status);
+    j["time_domain"] = o.continuous ? "continuous" : "discrete";
+    if (b.status != simulate::BoundaryStatus::stable_to_end)
+      j["unstable_mode"] = {{"load_N", b.mode.load_N},
+                            {"plane", b.mode.plane == 0 ? "y" : "z"},
+                            {"frequency_Hz", b.mode.frequency_Hz},
+                            {"growth_rate_per_s", b.mode.growth_rate_per_s},
+                            {"structural_mode", b.mode.structural_mode},
+                            {"structural_fraction", b.mode.structural_fraction},
+                            {"kind", b.mode.kind()}};
+    else
+      j["unstable_mode"] = nullptr;
+    j["evaluations"] = b.evaluations;
+    j["wall_time_s"] = b.wall_time_s;
+    if (o.json) {
+      print_json(j);
+      return int{kSuccess};
+    }
+    std::printf("buckle stability: %s (%s time)\n", s.study.name.c_str(), o.continuous ? "continuous" : "discrete");
+    std::printf("  F_cr                 %8.1f N\n", F_cr);
+    std::printf("  F_max_eigen          %8.1f N = %.3f F_cr   (%s)\n", b.F_max_eigen_N, b.F_max_eigen_N / F_cr,
+                simulate::to_string(b.status));
+    if (b.status != simulate::BoundaryStatus::stable_to_end)
+      std::printf("  unstable at %.1f N:  %s (%.0f %% of the eigenvector), %.1f Hz, growth %.2f 1/s, plane %s\n",
+                  b.mode.load_N, b.mode.kind().c_str(), 100 * b.mode.structural_fraction, b.mode.frequency_Hz,
+                  b.mode.growth_rate_per_s, b.mode.plane == 0 ? "y" : "z");
+    std::printf("  %d evaluations, %.3f s\n", b.evaluations, b.wall_time_s);
+    return int{kSuccess};
+  });
 }
 
 }  // namespace

@@ -86,10 +86,10 @@ struct BeamColumnParameters {
   // Failure criterion: admissible midspan deflection magnitude (paper §4.2: 0.5 mm).
   double admissible_deflection_m = 0.5e-3;
 
-  // Bounds on the node count: N >= 6 puts at least three elements on the beam so that a
+  // Bounds on the node count: N >= 7 (odd) puts at least four elements on the beam so that a
   // central node exists; N <= kMaxNodes keeps the dense per-plane matrices of the simulation
   // (2N x 2N) well inside memory. Checked before anything is allocated.
-  static constexpr int kMinNodes = 6;
+  static constexpr int kMinNodes = 7;
   static constexpr int kMaxNodes = 4001;
 
   // Throws InvalidParameter naming the field and value for any non-physical value.

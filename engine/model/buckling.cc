@@ -28,7 +28,9 @@ double critical_load_N(const FeModel& model) { return buckling_loads_N(model, 1)
 
 Eigen::VectorXd static_response(const FeModel& model, double F, const Eigen::VectorXd& load) {
   const SparseMatrix K = model.K_e - F * model.K_g;
-  Eigen::CholmodSimplicialLDLT<SparseMatrix, Eigen::Lower> ldlt(K);
+  Eigen::CholmodSimplicialLDLT<SparseMatrix, Eigen::Lower> ldlt;
+  ldlt.cholmod().print = 0;
+  ldlt.compute(K);
   if (ldlt.info() != Eigen::Success)
     throw std::runtime_error("K_e - F K_g is singular at F = " + std::to_string(F) + " N");
   return ldlt.solve(load);

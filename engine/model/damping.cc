@@ -1,5 +1,6 @@
 #include "engine/model/damping.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -28,7 +29,14 @@ std::string RayleighCheck::describe() const {
   return s.str();
 }
 
-RayleighCheck check_rayleigh(const PlaneModel& plane, const DampingParameters& damping) {
+namespace {
+
+// Plane sizes up to this use all 2N dense modes; above it (N > 300) the check uses Lanczos for
+// the fitted modes, the highest mode and the count of modes below the zero crossing, since a
+// dense eigendecomposition grows as N^3 (about 1.5 min at N = 2001).
+constexpr int kDenseCheckLimit = 600;
+
+RayleighCheck check_dense(const PlaneModel& plane, const DampingParameters& damping) {
   const PlaneModes modes = plane_modes_dense(plane);
   const Eigen::VectorXd& w = modes.omega_rad_per_s;
   RayleighCheck c;
@@ -52,6 +60,57 @@ RayleighCheck check_rayleigh(const PlaneModel& plane, const DampingParameters& d
     }
   }
   return c;
+}
+
+// Number of modes with omega < omega_0, by Lanczos with a growing count.
+int modes_below(const PlaneModel& plane, double omega_0) {
+  const int n = static_cast<int>(plane.M.rows());
+  for (int count = 8;; count = std::min(2 * count, n - 1)) {
+    const PlaneModes m = plane_modes(plane, count);
+    int below = 0;
+    while (below < count && m.omega_rad_per_s(below) < omega_0) ++below;
+    if (below < count || count == n - 1) return below;
+  }
+}
+
+RayleighCheck check_sparse(const PlaneModel& plane, const DampingParameters& damping) {
+  const PlaneModes low = plane_modes(plane, 2);
+  RayleighCheck c;
+  c.omega_1 = low.omega_rad_per_s(0);
+  c.omega_2 = low.omega_rad_per_s(1);
+  c.omega_max = highest_omega_rad_per_s(plane);
+  c.fit = fit_rayleigh(c.omega_1, damping.zeta_1, c.omega_2, damping.zeta_2);
+  const double a = c.fit.alpha_per_s, b = c.fit.beta_s;
+  const int n = static_cast<int>(plane.M.rows());
+  if (a * b < 0) c.zero_crossing_rad_per_s = std::sqrt(-a / b);
+  // zeta(omega) < 0  <=>  a + b omega^2 < 0: above omega_0 if b < 0 < a, below it if a < 0 < b.
+  if (a < 0 && b < 0) {
+    c.negative_modes = n;
+    c.first_negative_mode = 1;
+  } else if (b < 0 && a > 0) {
+    const int below = modes_below(plane, c.zero_crossing_rad_per_s);
+    c.negative_modes = n - below;
+    c.first_negative_mode = c.negative_modes > 0 ? below + 1 : 0;
+  } else if (a < 0 && b > 0) {
+    c.negative_modes = modes_below(plane, c.zero_crossing_rad_per_s);
+    c.first_negative_mode = c.negative_modes > 0 ? 1 : 0;
+  }
+  // zeta is monotone when a b < 0 (extreme at omega_1 or omega_max) and convex otherwise; the
+  // lowest of modes 1, 2 and the highest is the exact minimum in the first case.
+  c.lowest_ratio = c.fit.ratio(c.omega_1);
+  c.omega_at_lowest = c.omega_1;
+  for (double w : {c.omega_2, c.omega_max})
+    if (c.fit.ratio(w) < c.lowest_ratio) {
+      c.lowest_ratio = c.fit.ratio(w);
+      c.omega_at_lowest = w;
+    }
+  return c;
+}
+
+}  // namespace
+
+RayleighCheck check_rayleigh(const PlaneModel& plane, const DampingParameters& damping) {
+  return plane.M.rows() <= kDenseCheckLimit ? check_dense(plane, damping) : check_sparse(plane, damping);
 }
 
 Eigen::VectorXd damping_ratios(const DampingParameters& damping, const RayleighFit& fit,

@@ -45,7 +45,9 @@ struct RayleighCheck {
   std::string describe() const;        // one-line human summary
 };
 
-// Examines the Rayleigh fit of `damping` on `plane` over all 2N modes (dense eigenvalues).
+// Examines the Rayleigh fit of `damping` on `plane` over all 2N modes: dense eigenvalues up to
+// 2N = 600, above that Lanczos for the fitted and the highest mode and a count of the modes
+// below the zero crossing (exact counts; lowest_ratio exact whenever some mode is negative).
 RayleighCheck check_rayleigh(const PlaneModel& plane, const DampingParameters& damping);
 
 // Damping ratios that the chosen model gives the modes with circular frequencies omega

@@ -23,11 +23,7 @@ PlaneModes plane_modes_dense(const PlaneModel& plane, double F) {
     throw std::runtime_error("K_e - F K_g is not positive definite at F = " + std::to_string(F) +
                              " N");
   PlaneModes out{es.eigenvalues().cwiseSqrt(), es.eigenvectors()};
-  for (int j = 0; j < out.shapes.cols(); ++j) {  // same sign rule as the sparse solver
-    Eigen::Index k;
-    out.shapes.col(j).cwiseAbs().maxCoeff(&k);
-    if (out.shapes(k, j) < 0) out.shapes.col(j) *= -1.0;
-  }
+  for (int j = 0; j < out.shapes.cols(); ++j) apply_sign_convention(out.shapes.col(j));
   return out;
 }
 

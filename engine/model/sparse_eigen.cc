@@ -19,6 +19,7 @@ class CholmodInverse {
  public:
   using Scalar = double;
   explicit CholmodInverse(const SparseMatrix& K) : K_(K) {
+    llt_.cholmod().print = 0;  // failures are reported by the exception below, not on stderr
     llt_.compute(K);
     if (llt_.info() != Eigen::Success)
       throw std::runtime_error(
@@ -44,8 +45,7 @@ class CholmodInverse {
 
 GeneralizedEigenpairs normalise(Eigen::VectorXd mu, Eigen::MatrixXd x,
                                 const auto& B_times, int count) {
-  // mu descending -> lambda = 1/mu ascending; normalise x^T B x = 1; fix sign so that the
-  // entry of largest magnitude is positive (a stated, reproducible convention).
+  // mu descending -> lambda = 1/mu ascending; normalise x^T B x = 1; sign by the convention.
   std::vector<int> order(mu.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return mu(a) > mu(b); });
@@ -59,15 +59,19 @@ GeneralizedEigenpairs normalise(Eigen::VectorXd mu, Eigen::MatrixXd x,
     Eigen::VectorXd v = x.col(i);
     const double norm2 = v.dot(B_times(v));
     v /= std::sqrt(norm2);
-    Eigen::Index k;
-    v.cwiseAbs().maxCoeff(&k);
-    if (v(k) < 0) v = -v;
+    apply_sign_convention(v);
     out.vectors.col(j) = v;
   }
   return out;
 }
 
 }  // namespace
+
+void apply_sign_convention(Eigen::Ref<Eigen::VectorXd> x) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) s += static_cast<double>(i + 1) * x(i);
+  if (s < 0) x = -x;
+}
 
 GeneralizedEigenpairs lowest_generalized_eigenpairs(const SparseMatrix& K, const SparseMatrix& B,
                                                      int count) {

@@ -16,8 +16,13 @@ namespace buckle::model {
 
 struct GeneralizedEigenpairs {
   Eigen::VectorXd values;   // [k] ascending lambda
-  Eigen::MatrixXd vectors;  // [n x k] columns normalised to x^T B x = 1
+  Eigen::MatrixXd vectors;  // [n x k] columns normalised to x^T B x = 1, signed by sign_convention()
 };
+
+// The sign convention of every eigenvector buckle returns: sum_i (i + 1) x_i > 0 (a fixed
+// ramp weight, so mirror-symmetric structures, whose modes have entries of equal magnitude and
+// opposite sign, still get one reproducible sign from both the sparse and the dense solver).
+void apply_sign_convention(Eigen::Ref<Eigen::VectorXd> x);
 
 // Throws std::runtime_error if K is not positive definite (for the beam: supports leave it
 // free) or if Lanczos does not converge. Requires 1 <= count < K.rows().

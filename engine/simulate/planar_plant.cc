@@ -64,7 +64,9 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(states);
   if (f_imp == 0.0) return x;
   const model::SparseMatrix K = K_e - F * K_g;
-  Eigen::CholmodSimplicialLDLT<model::SparseMatrix, Eigen::Lower> ldlt(K);
+  Eigen::CholmodSimplicialLDLT<model::SparseMatrix, Eigen::Lower> ldlt;
+  ldlt.cholmod().print = 0;
+  ldlt.compute(K);
   if (ldlt.info() != Eigen::Success)
     throw std::runtime_error("no static equilibrium at the start load");
   x.head(dofs) = ldlt.solve(Eigen::VectorXd(b_imp * f_imp));

@@ -20,6 +20,10 @@ SourcePosition StudyDefinition::position_of_path(const std::string& path) const 
   return {};
 }
 
+StudyFileError StudyDefinition::located(const InvalidParameter& e) const {
+  return StudyFileError(file, position_of_path(e.field()), e.field(), e.value(), e.reason());
+}
+
 void StudyDefinition::validate() const {
   try {
     model.validate();
@@ -29,7 +33,7 @@ void StudyDefinition::validate() const {
     simulation.validate();
     evaluate.validate();
   } catch (const InvalidParameter& e) {
-    throw StudyFileError(file, position_of_path(e.field()), e.field(), e.value(), e.reason());
+    throw located(e);
   }
 }
 

@@ -16,6 +16,7 @@
 
 #include "engine/control/controller_parameters.h"
 #include "engine/model/beam_column_parameters.h"
+#include "engine/model/invalid_parameter.h"
 #include "engine/simulate/load_ramp.h"
 #include "engine/simulate/simulation_parameters.h"
 #include "engine/study/sweep_definition.h"
@@ -69,7 +70,22 @@ struct StudyDefinition {
 
   // Position of a key path in the file (the key, else its nearest enclosing table, else 0:0).
   SourcePosition position_of_path(const std::string& path) const;
+
+  // The same error located in this study file (at the key the field names).
+  StudyFileError located(const InvalidParameter& e) const;
 };
+
+// Runs fn(); an InvalidParameter it throws (a model that refuses the study's values, found only
+// when it is built, e.g. a Rayleigh fit with negative damping) comes out as a StudyFileError at
+// the key's position in the study file.
+template <class Fn>
+auto with_study_positions(const StudyDefinition& study, Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const InvalidParameter& e) {
+    throw study.located(e);
+  }
+}
 
 // Parses and validates. Throws StudyFileError (syntax errors, unknown keys, wrong types,
 // invalid values) and std::runtime_error if the file cannot be read.

@@ -147,10 +147,10 @@ TEST_P(ModelCliBadInput, ExitsTwoWithFileLineColumnAndKey) {
 INSTANTIATE_TEST_SUITE_P(
     StudyFiles, ModelCliBadInput,
     ::testing::Values(
-        BadInput{"too_few_nodes", "[model]\nnodes = 5\n", "2:9", "model.nodes", "between 6 and 4001"},
-        BadInput{"negative_nodes", "[model]\nnodes = -35\n", "2:9", "model.nodes", "between 6 and 4001"},
-        BadInput{"too_many_nodes", "[model]\nnodes = 4003\n", "2:9", "model.nodes", "between 6 and 4001"},
-        BadInput{"absurd_nodes", "[model]\nnodes = 2000000000\n", "2:9", "model.nodes", "between 6 and 4001"},
+        BadInput{"too_few_nodes", "[model]\nnodes = 5\n", "2:9", "model.nodes", "between 7 and 4001"},
+        BadInput{"negative_nodes", "[model]\nnodes = -35\n", "2:9", "model.nodes", "between 7 and 4001"},
+        BadInput{"too_many_nodes", "[model]\nnodes = 4003\n", "2:9", "model.nodes", "between 7 and 4001"},
+        BadInput{"absurd_nodes", "[model]\nnodes = 2000000000\n", "2:9", "model.nodes", "between 7 and 4001"},
         BadInput{"nodes_beyond_int", "[model]\nnodes = 3000000000\n", "2:9", "model.nodes", "integer range"},
         BadInput{"even_nodes", "[model]\nnodes = 36\n", "2:9", "model.nodes", "must be odd"},
         BadInput{"zero_length", "[model]\nbeam_length_m = 0.0\n", "2:17", "model.beam_length_m", "must be > 0"},

@@ -81,12 +81,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 INSTANTIATE_TEST_SUITE_P(
     Fields, InvalidBeamColumnParameters,
     ::testing::Values(
-        BadCase{"nodes_below_minimum", [](auto& p) { p.nodes = 5; }, "model.nodes", "between 6 and 4001"},
+        BadCase{"nodes_below_minimum", [](auto& p) { p.nodes = 5; }, "model.nodes", "between 7 and 4001"},
         BadCase{"nodes_negative", [](auto& p) { p.nodes = -35; }, "model.nodes", "between"},
         BadCase{"nodes_above_maximum", [](auto& p) { p.nodes = 4003; }, "model.nodes", "between"},
         BadCase{"nodes_huge", [](auto& p) { p.nodes = 2000000000; }, "model.nodes", "between"},
         BadCase{"nodes_even", [](auto& p) { p.nodes = 36; }, "model.nodes", "must be odd"},
-        BadCase{"nodes_six_is_even", [](auto& p) { p.nodes = 6; }, "model.nodes", "must be odd"},
+        BadCase{"nodes_six_is_below_minimum", [](auto& p) { p.nodes = 6; }, "model.nodes", "between 7 and 4001"},
         BadCase{"length_zero", [](auto& p) { p.beam_length_m = 0; }, "model.beam_length_m", "> 0"},
         BadCase{"length_negative", [](auto& p) { p.beam_length_m = -0.4; }, "model.beam_length_m", "> 0"},
         BadCase{"length_inf", [](auto& p) { p.beam_length_m = kInf; }, "model.beam_length_m", "finite"},

@@ -114,13 +114,14 @@ TEST_P(SparseVsDense, AgreeOnThePaperModel) {
       EXPECT_GT(s.values(j), s.values(j - 1) * 1.5) << "simple, well separated";
     }
     EXPECT_LT(up_to_sign(s.vectors.col(j), d.vectors.col(j)), 1e-8) << c.name << " " << j;
+    // The sign convention makes both solvers return the same vector, not just up to sign.
+    EXPECT_LT((s.vectors.col(j) - d.vectors.col(j)).cwiseAbs().maxCoeff() / d.vectors.col(j).cwiseAbs().maxCoeff(), 1e-8)
+        << c.name << " " << j;
     for (const GeneralizedEigenpairs* e : {&s, &d}) {
       const Eigen::VectorXd x = e->vectors.col(j);
       EXPECT_NEAR(x.dot(Bd * x), 1.0, 1e-12);
-      // Same sign convention: the entry of largest magnitude is positive.
-      Eigen::Index k;
-      x.cwiseAbs().maxCoeff(&k);
-      EXPECT_GT(x(k), 0.0);
+      // Same sign convention (sparse_eigen.h): sum_i (i + 1) x_i > 0.
+      EXPECT_GT((Eigen::VectorXd::LinSpaced(x.size(), 1.0, static_cast<double>(x.size()))).dot(x), 0.0);
       // Residual relative to ||K x||: 1e-10 (as in buckling_test).
       EXPECT_LT((Kd * x - e->values(j) * Bd * x).norm() / (Kd * x).norm(), 1e-10);
     }
