@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libsuitesparse-dev libspectra-dev liblapack-dev
-  libhdf5-dev hdf5-tools libnlopt-dev libnlopt-cxx-dev
+  libhdf5-dev hdf5-tools libssl-dev libnlopt-dev libnlopt-cxx-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest

@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "engine/control/gain_schedule.h"
+#include "engine/io/results_file.h"
+#include "engine/study/batch_runner.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/study_file_error.h"
 
@@ -18,6 +20,14 @@ int run_guarded(const std::function<int()>& body) {
   } catch (const InvalidParameter& e) {
     std::cerr << "buckle: error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const study::RunInputError& e) {
+    std::cerr << "buckle: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const io::ResultsFileError& e) {
+    // Existing output without --force, unwritable path, not a results file: the user's input.
+    const bool input = e.reason() != io::ResultsFileError::Reason::io;
+    std::cerr << "buckle: " << (input ? "error: " : "internal error: ") << e.what() << "\n";
+    return input ? kBadInput : kInternalError;
   } catch (const control::DesignFailure& e) {
     // The study's controller cannot be designed (CARE refuses the weights, singular modal
     // filter): a property of the input, reported as such.

@@ -12,6 +12,7 @@ enum ExitCode : int {
   kSomeSamplesFailed = 1,  // the run finished; the results file says which samples failed
   kBadInput = 2,           // study file or arguments: the message names file, line:column, key
   kInternalError = 3,      // a bug or an environment failure (message on stderr)
+  kInterrupted = 130,      // Ctrl-C: the results file is valid up to its last flush
 };
 
 // Runs a subcommand body; turns StudyFileError / InvalidParameter / CLI errors into a one-line

@@ -28,7 +28,10 @@ int main(int argc, char** argv) {
   };
   add(&buckle::cli::add_model_command);
   add(&buckle::cli::add_simulate_command);
+  add(&buckle::cli::add_design_command);
   add(&buckle::cli::add_stability_command);
+  add(&buckle::cli::add_run_command);
+  add(&buckle::cli::add_check_results_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

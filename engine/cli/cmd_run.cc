@@ -1,0 +1,76 @@
+// buckle run STUDY [-o FILE.h5] [--threads N] [--resume] [--shard K/N] [--dry-run] [--samples N]
+//            [--force] [--quiet]: every sample of the study into one results file.
+
+#include <cstdio>
+#include <regex>
+#include <string>
+
+#include "buckle_version.h"
+#include "engine/cli/cli_common.h"
+#include "engine/cli/commands.h"
+#include "engine/study/batch_runner.h"
+
+namespace buckle::cli {
+namespace {
+
+struct RunCommandOptions {
+  std::string study_path;
+  std::string shard = "1/1";
+  bool dry_run = false;
+  study::RunOptions run;
+};
+
+void parse_shard(const std::string& text, study::RunOptions& o) {
+  std::smatch m;
+  if (!std::regex_match(text, m, std::regex(R"((\d+)/(\d+))")))
+    throw CLI::ValidationError("--shard", "must be K/N with 1 <= K <= N, got '" + text + "'");
+  const long K = std::stol(m[1]), N = std::stol(m[2]);
+  if (K < 1 || N < 1 || K > N || N > 100000)
+    throw CLI::ValidationError("--shard", "must be K/N with 1 <= K <= N, got '" + text + "'");
+  o.shard_index = static_cast<int>(K);
+  o.shard_count = static_cast<int>(N);
+}
+
+int run(RunCommandOptions& o) {
+  parse_shard(o.shard, o.run);
+  o.run.buckle_version = BUCKLE_VERSION;
+  o.run.git_commit = BUCKLE_GIT_COMMIT;
+  const study::StudyDefinition s = study::parse_study_file(o.study_path);
+  return study::with_study_positions(s, [&] {
+    if (o.dry_run) {
+      std::printf("%s", study::describe_plan(s, o.run, true).c_str());
+      return int{kSuccess};
+    }
+    const study::RunReport r = study::run_study(s, o.run);
+    if (!o.run.quiet)
+      std::fprintf(stderr, "results: %s (%lld samples, %lld failed)%s\n", r.output.c_str(), r.samples_in_file,
+                   r.failed, r.interrupted ? "; interrupted: continue with --resume" : "");
+    if (r.interrupted) return int{kInterrupted};
+    return r.failed > 0 ? int{kSomeSamplesFailed} : int{kSuccess};
+  });
+}
+
+}  // namespace
+
+Handler add_run_command(CLI::App& app) {
+  auto o = std::make_shared<RunCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run every sample of a study (sweep, Monte Carlo, ...) into one HDF5 results file.\n"
+      "Exit code 0: all samples ok; 1: some samples failed (the file says which and why);\n"
+      "2: bad input; 130: interrupted (the file is valid, continue with --resume).\n"
+      "Example: buckle run studies/imperfection_grid.toml -o results/grid.h5 --threads 2");
+  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->run.output, "results file (default: [study] output, else results/<study>.h5)");
+  cmd->add_option("--threads", o->run.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_flag("--resume", o->run.resume, "continue an interrupted run in the same file");
+  cmd->add_option("--shard", o->shard, "run only shard K of N (samples i with i mod N = K-1), e.g. 2/8");
+  cmd->add_flag("--dry-run", o->dry_run, "print the plan and a time estimate, compute nothing");
+  cmd->add_option("--samples", o->run.samples, "override the sample count (grid: the first N points)")
+      ->check(CLI::Range(1LL, 10'000'000LL));
+  cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
+  cmd->add_flag("--quiet", o->run.quiet, "no progress line");
+  return [o] { return run(*o); };
+}
+
+}  // namespace buckle::cli

@@ -1,0 +1,485 @@
+#include "engine/io/check_results.h"
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "engine/io/hdf5_access.h"
+#include "engine/io/results_file.h"
+#include "engine/io/results_schema.h"
+#include "engine/io/study_hash.h"
+
+namespace buckle::io {
+
+namespace {
+
+using json = nlohmann::json;
+
+std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
+
+std::string enum_list(const std::vector<std::string>& values) {
+  std::string s;
+  for (const auto& v : values) s += (s.empty() ? "" : " | ") + in_quotes(v);
+  return s;
+}
+
+std::string shape_text(const std::vector<std::string>& shape) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < shape.size(); ++k) s += (k ? ", " : "") + shape[k];
+  return s + "]";
+}
+
+std::string extents_text(const std::vector<hsize_t>& e) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < e.size(); ++k) s += (k ? ", " : "") + std::to_string(e[k]);
+  return s + "]";
+}
+
+class Checker {
+ public:
+  explicit Checker(const std::string& path) { report_.path = path; }
+
+  CheckReport run() {
+    h5::install_error_capture();
+    std::error_code ec;
+    if (!std::filesystem::exists(report_.path, ec)) return fatal("/", "file does not exist");
+    if (H5Fis_hdf5(report_.path.c_str()) <= 0) return fatal("/", "not an HDF5 file");
+    try {
+      file_.openFile(report_.path, H5F_ACC_RDONLY);
+    } catch (const H5::Exception& e) {
+      std::string detail = h5::last_error_text();
+      if (detail.find("lock") != std::string::npos)
+        detail += " (is a buckle process writing it? set HDF5_USE_FILE_LOCKING=FALSE to check it anyway)";
+      return fatal("/", "cannot open: " + (detail.empty() ? e.getDetailMsg() : detail));
+    }
+    if (!check_identity()) return report_;
+    for (const SchemaObject& o : schema_.objects) check_object(o);
+    check_semantics();
+    describe();
+    return report_;
+  }
+
+ private:
+  const ResultsSchema& schema_ = results_schema_v1();
+  CheckReport report_;
+  H5::H5File file_;
+  std::map<std::string, int64_t> dims_;
+  std::map<std::string, std::string> bound_by_;
+  std::vector<std::string> absent_;  // groups whose subtree is skipped
+  std::vector<uint8_t> completed_;
+  bool have_completed_ = false;
+  int64_t history_length_ = -1;
+
+  void problem(const std::string& where, const std::string& what) { report_.problems.push_back(where + ": " + what); }
+
+  CheckReport fatal(const std::string& where, const std::string& what) {
+    problem(where, what);
+    return report_;
+  }
+
+  bool check_identity() {
+    const H5::Group root = file_.openGroup("/");
+    if (!h5::attribute_exists(root, "schema_name")) {
+      problem("/", "attribute 'schema_name' is missing (not a buckle results file?)");
+      return false;
+    }
+    std::string name;
+    try {
+      name = h5::read_string_attribute(root, "schema_name");
+    } catch (const std::exception& e) {
+      problem("/", std::string("attribute 'schema_name': ") + e.what());
+      return false;
+    }
+    if (name != schema_.name) {
+      problem("/", "schema_name is " + in_quotes(name) + ", not " + in_quotes(schema_.name) + " (not a buckle results file)");
+      return false;
+    }
+    if (!h5::attribute_exists(root, "schema_version")) {
+      problem("/", "attribute 'schema_version' is missing");
+      return false;
+    }
+    const H5::Attribute a = root.openAttribute("schema_version");
+    if (a.getTypeClass() != H5T_INTEGER) {
+      problem("/", "attribute 'schema_version' is " + h5::describe(a.getDataType()) + ", the schema says int64");
+      return false;
+    }
+    const int64_t version = h5::read_int64_attribute(root, "schema_version");
+    if (version != schema_.version) {
+      problem("/", "schema_version is " + std::to_string(version) + "; this buckle supports schema_version " +
+                       std::to_string(schema_.version));
+      return false;
+    }
+    return true;
+  }
+
+  // Binds a dimension or checks it against its binding.
+  void bind(const std::string& dim, int64_t value, const std::string& where) {
+    auto it = dims_.find(dim);
+    if (it == dims_.end()) {
+      dims_[dim] = value;
+      bound_by_[dim] = where;
+    } else if (it->second != value) {
+      problem(where, "extent " + std::to_string(value) + " of dimension '" + dim + "' differs from " +
+                         std::to_string(it->second) + " (set by " + bound_by_[dim] + ")");
+    }
+  }
+
+  bool skipped(const std::string& path) const {
+    return std::any_of(absent_.begin(), absent_.end(), [&](const std::string& g) {
+      return path.compare(0, g.size() + 1, g + "/") == 0;
+    });
+  }
+
+  void check_object(const SchemaObject& o) {
+    if (!o.repeat.empty()) {
+      auto it = dims_.find(o.repeat);
+      if (it == dims_.end()) return;  // its defining attribute is missing: reported there
+      for (int64_t k = 0; k < it->second; ++k) check_instance(o, expand_slot(o.path, slot_name(k, it->second)));
+      return;
+    }
+    check_instance(o, o.path);
+  }
+
+  void check_instance(const SchemaObject& o, const std::string& path) {
+    if (skipped(path)) return;
+    if (!h5::exists(file_, path)) {
+      if (o.is_group) absent_.push_back(path);
+      if (!o.optional) problem(path, std::string(o.is_group ? "group" : "dataset") + " is missing");
+      return;
+    }
+    try {
+      const H5O_type_t type = path == "/" ? H5O_TYPE_GROUP : file_.childObjType(path);
+      if (o.is_group) {
+        if (type != H5O_TYPE_GROUP) {
+          problem(path, "is not a group");
+          absent_.push_back(path);
+          return;
+        }
+        const H5::Group g = file_.openGroup(path);
+        check_attributes(o, g, path);
+      } else {
+        if (type != H5O_TYPE_DATASET) {
+          problem(path, "is not a dataset");
+          return;
+        }
+        const H5::DataSet d = file_.openDataSet(path);
+        check_attributes(o, d, path);
+        check_dataset(o, d, path);
+      }
+    } catch (const H5::Exception& e) {
+      const std::string detail = h5::last_error_text();
+      problem(path, "cannot be read: " + (detail.empty() ? e.getDetailMsg() : detail));
+    } catch (const std::exception& e) {
+      problem(path, std::string("cannot be read: ") + e.what());
+    }
+  }
+
+  void check_attributes(const SchemaObject& o, const H5::H5Object& object, const std::string& path) {
+    for (const SchemaAttribute& a : o.attributes) {
+      const std::string where = path + " attribute '" + a.name + "'";
+      if (!h5::attribute_exists(object, a.name)) {
+        problem(path, "attribute '" + a.name + "' is missing");
+        continue;
+      }
+      const Dtype d = parse_dtype(a.dtype);
+      const H5::Attribute attr = object.openAttribute(a.name);
+      const H5::DataType type = attr.getDataType();
+      if (!h5::matches(type, d)) {
+        problem(path, "attribute '" + a.name + "' is " + h5::describe(type) + ", the schema says " + a.dtype);
+        continue;
+      }
+      if (attr.getSpace().getSimpleExtentType() != H5S_SCALAR) {
+        problem(path, "attribute '" + a.name + "' is not a scalar");
+        continue;
+      }
+      if (d.kind == DtypeKind::string) {
+        const std::string v = h5::read_string_attribute(object, a.name);
+        if (a.value.is_string() && v != a.value.get<std::string>())
+          problem(path, "attribute '" + a.name + "' is " + in_quotes(v) + ", the schema requires " +
+                            in_quotes(a.value.get<std::string>()));
+        if (!a.enum_values.empty() && std::find(a.enum_values.begin(), a.enum_values.end(), v) == a.enum_values.end())
+          problem(path, "attribute '" + a.name + "' is " + in_quotes(v) + ", not one of " + enum_list(a.enum_values));
+      } else if (d.kind == DtypeKind::int64) {
+        const int64_t v = h5::read_int64_attribute(object, a.name);
+        if (a.value.is_number_integer() && v != a.value.get<int64_t>())
+          problem(path, "attribute '" + a.name + "' is " + std::to_string(v) + ", the schema requires " +
+                            std::to_string(a.value.get<int64_t>()));
+        if (!a.dimension.empty()) {
+          if (v < 0)
+            problem(path, "attribute '" + a.name + "' is negative");
+          else
+            bind(a.dimension, v, where);
+        }
+        if (path == "/optimization/history" && a.name == "length") history_length_ = v;
+      }
+    }
+  }
+
+  void check_dataset(const SchemaObject& o, const H5::DataSet& d, const std::string& path) {
+    // units and description
+    if (!h5::attribute_exists(d, "description")) problem(path, "attribute 'description' is missing");
+    if (o.has_units) {
+      if (!h5::attribute_exists(d, "units")) {
+        problem(path, "attribute 'units' is missing (the schema says " + in_quotes(o.units) + ")");
+      } else {
+        try {
+          const std::string units = h5::read_string_attribute(d, "units");
+          if (units != o.units) problem(path, "units is " + in_quotes(units) + ", the schema says " + in_quotes(o.units));
+        } catch (const std::exception& e) {
+          problem(path, std::string("attribute 'units': ") + e.what());
+        }
+      }
+    }
+    // dtype
+    const Dtype dtype = parse_dtype(o.dtype);
+    const H5::DataType type = d.getDataType();
+    const bool dtype_ok = h5::matches(type, dtype);
+    if (!dtype_ok) problem(path, "dtype is " + h5::describe(type) + ", the schema says " + o.dtype);
+    // shape
+    const H5::DataSpace space = d.getSpace();
+    const bool scalar = space.getSimpleExtentType() == H5S_SCALAR;
+    const std::vector<hsize_t> extent = scalar ? std::vector<hsize_t>{} : h5::extents(d);
+    if (o.shape.empty() != scalar || extent.size() != o.shape.size()) {
+      problem(path, "shape is " + (scalar ? std::string("scalar") : extents_text(extent)) + ", the schema says " +
+                        (o.shape.empty() ? std::string("scalar") : shape_text(o.shape)));
+      return;
+    }
+    bool shape_ok = true;
+    for (std::size_t k = 0; k < o.shape.size(); ++k) {
+      const auto e = static_cast<int64_t>(extent[k]);
+      if (is_literal_extent(o.shape[k])) {
+        if (e != std::stoll(o.shape[k])) {
+          problem(path, "extent " + std::to_string(e) + " of axis " + std::to_string(k) + ", the schema says " +
+                            o.shape[k] + " (shape " + shape_text(o.shape) + ")");
+          shape_ok = false;
+        }
+      } else {
+        const std::size_t before = report_.problems.size();
+        bind(o.shape[k], e, path);
+        shape_ok = shape_ok && report_.problems.size() == before;
+      }
+    }
+    if (!dtype_ok || !shape_ok) return;
+    if (path == "/samples/completed") {
+      completed_.assign(extent.empty() ? 0 : extent[0], 0);
+      if (!completed_.empty()) d.read(completed_.data(), H5::PredType::NATIVE_UINT8);
+      have_completed_ = true;
+    }
+    if (!o.enum_values.empty()) check_enum(o, d, path, extent);
+  }
+
+  void check_enum(const SchemaObject& o, const H5::DataSet& d, const std::string& path,
+                  const std::vector<hsize_t>& extent) {
+    const H5::DataType type = d.getDataType();
+    const std::size_t length = type.getSize();
+    hsize_t n = 1;
+    for (hsize_t e : extent) n *= e;
+    std::vector<char> buffer(n * length);
+    if (n) d.read(buffer.data(), type);
+    const std::vector<std::string> values = h5::unpack(buffer, length);
+    int bad = 0;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (o.written == "row" && (!have_completed_ || i >= completed_.size() || completed_[i] != 1)) continue;
+      if (o.written == "evaluation" && static_cast<int64_t>(i) >= history_length_) continue;
+      if (std::find(o.enum_values.begin(), o.enum_values.end(), values[i]) != o.enum_values.end()) continue;
+      if (++bad <= 5)
+        problem(path + "[" + std::to_string(i) + "]", in_quotes(values[i]) + " is not one of " + enum_list(o.enum_values));
+    }
+    if (bad > 5) problem(path, std::to_string(bad - 5) + " more values outside " + enum_list(o.enum_values));
+  }
+
+  // ---- what the schema cannot say ----
+
+  template <class T>
+  bool read_all(const std::string& path, const H5::PredType& memory, std::vector<T>& out) {
+    if (!h5::exists(file_, path)) return false;
+    try {
+      const H5::DataSet d = file_.openDataSet(path);
+      hsize_t n = 1;
+      for (hsize_t e : h5::extents(d)) n *= e;
+      out.assign(n, T{});
+      if (n) d.read(out.data(), memory);
+      return true;
+    } catch (const H5::Exception&) {
+      return false;
+    }
+  }
+
+  int64_t root_int(const char* name, int64_t otherwise) {
+    try {
+      return h5::read_int64_attribute(file_.openGroup("/"), name);
+    } catch (...) {
+      return otherwise;
+    }
+  }
+
+  std::string root_string(const char* name) {
+    try {
+      return h5::read_string_attribute(file_.openGroup("/"), name);
+    } catch (...) {
+      return "";
+    }
+  }
+
+  void check_semantics() {
+    const int64_t n_samples = root_int("n_samples", -1);
+    const int64_t K = root_int("shard_index", 1), N = root_int("shard_count", 1);
+    if (K < 1 || N < 1 || K > N) problem("/", "shard_index/shard_count = " + std::to_string(K) + "/" +
+                                                  std::to_string(N) + " is not K/N with 1 <= K <= N");
+    if (n_samples >= 0 && dims_.count("n_rows") && dims_["n_rows"] > n_samples)
+      problem("/samples", "holds " + std::to_string(dims_["n_rows"]) + " rows, more than n_samples = " +
+                              std::to_string(n_samples));
+
+    if (have_completed_) {
+      int bad = 0;
+      for (std::size_t i = 0; i < completed_.size(); ++i)
+        if (completed_[i] > 1 && ++bad <= 5)
+          problem("/samples/completed[" + std::to_string(i) + "]", "is " + std::to_string(completed_[i]) + ", not 0 or 1");
+      std::vector<int64_t> index;
+      if (read_all("/samples/index", H5::PredType::NATIVE_INT64, index) && index.size() == completed_.size()) {
+        std::set<int64_t> seen;
+        for (std::size_t i = 0; i < index.size(); ++i) {
+          if (completed_[i] != 1) continue;
+          if (index[i] < 0 || (n_samples >= 0 && index[i] >= n_samples))
+            problem("/samples/index[" + std::to_string(i) + "]",
+                    "completed row has sample index " + std::to_string(index[i]) + " outside 0 .. n_samples-1");
+          else if (!seen.insert(index[i]).second)
+            problem("/samples/index[" + std::to_string(i) + "]",
+                    "sample index " + std::to_string(index[i]) + " appears in more than one completed row");
+        }
+      }
+      if (h5::exists(file_, "/samples/status")) {
+        try {
+          const H5::DataSet d = file_.openDataSet("/samples/status");
+          const H5::DataType type = d.getDataType();
+          if (h5::matches(type, Dtype{DtypeKind::string, 0}) && h5::extents(d).size() == 1 &&
+              h5::extents(d)[0] == completed_.size()) {
+            std::vector<char> buffer(completed_.size() * type.getSize());
+            if (!buffer.empty()) d.read(buffer.data(), type);
+            const std::vector<std::string> status = h5::unpack(buffer, type.getSize());
+            for (std::size_t i = 0; i < status.size(); ++i)
+              if (completed_[i] == 1 && status[i] == "pending")
+                problem("/samples/status[" + std::to_string(i) + "]", "completed row has status 'pending'");
+          }
+        } catch (const H5::Exception&) {
+        }
+      }
+    }
+
+    // study_hash
+    try {
+      if (h5::exists(file_, "/study_text")) {
+        const H5::DataSet d = file_.openDataSet("/study_text");
+        const H5::DataType type = d.getDataType();
+        if (h5::matches(type, Dtype{DtypeKind::string, 0}) && d.getSpace().getSimpleExtentType() == H5S_SCALAR) {
+          std::vector<char> buffer(type.getSize());
+          d.read(buffer.data(), type);
+          const std::string hash = root_string("study_hash");
+          if (hash != sha256_hex(h5::unpack(buffer, type.getSize()).at(0)))
+            problem("/", "study_hash " + in_quotes(hash) + " is not the SHA-256 of /study_text");
+        }
+      }
+    } catch (const H5::Exception&) {
+    }
+
+    // trace slots
+    if (dims_.count("n_trace_slots") && dims_.count("trace_capacity")) {
+      const int64_t n = dims_["n_trace_slots"], capacity = dims_["trace_capacity"];
+      for (int64_t k = 0; k < n; ++k) {
+        const std::string path = "/traces/" + slot_name(k, n);
+        if (!h5::exists(file_, path)) continue;
+        try {
+          const H5::Group g = file_.openGroup(path);
+          const int64_t length = h5::read_int64_attribute(g, "length");
+          if (length < 0 || length > capacity)
+            problem(path, "length " + std::to_string(length) + " is outside 0 .. capacity = " + std::to_string(capacity));
+          if (length > 0 && (h5::read_int64_attribute(g, "sample_index") < 0 || h5::read_string_attribute(g, "kind").empty()))
+            problem(path, "holds " + std::to_string(length) + " rows but no sample_index or kind");
+          if (length > 0) ++traces_used_;
+        } catch (...) {  // missing / mistyped attributes are already reported
+        }
+      }
+    }
+    if (history_length_ >= 0 && dims_.count("n_optimization_capacity") &&
+        history_length_ > dims_["n_optimization_capacity"])
+      problem("/optimization/history", "length " + std::to_string(history_length_) + " exceeds the capacity " +
+                                           std::to_string(dims_["n_optimization_capacity"]));
+  }
+
+  int64_t traces_used_ = 0;
+
+  void describe() {
+    int64_t n_completed = 0, n_ok = 0, n_error = 0;
+    for (uint8_t c : completed_) n_completed += c == 1;
+    try {
+      if (have_completed_ && h5::exists(file_, "/samples/status")) {
+        const H5::DataSet d = file_.openDataSet("/samples/status");
+        const H5::DataType type = d.getDataType();
+        if (h5::matches(type, Dtype{DtypeKind::string, 0}) && h5::extents(d).size() == 1 &&
+            h5::extents(d)[0] == completed_.size()) {
+          std::vector<char> buffer(completed_.size() * type.getSize());
+          if (!buffer.empty()) d.read(buffer.data(), type);
+          const std::vector<std::string> status = h5::unpack(buffer, type.getSize());
+          for (std::size_t i = 0; i < status.size(); ++i) {
+            if (completed_[i] != 1) continue;
+            n_ok += status[i] == "ok";
+            n_error += status[i] == "error";
+          }
+        }
+      }
+    } catch (const H5::Exception&) {
+    }
+    auto dim = [&](const char* d) { return dims_.count(d) ? dims_[d] : int64_t{0}; };
+    json& f = report_.facts;
+    f["schema_name"] = schema_.name;
+    f["schema_version"] = schema_.version;
+    f["study_name"] = root_string("study_name");
+    f["study_kind"] = root_string("study_kind");
+    f["evaluate"] = root_string("evaluate");
+    f["shard_index"] = root_int("shard_index", 0);
+    f["shard_count"] = root_int("shard_count", 0);
+    f["n_samples"] = root_int("n_samples", 0);
+    f["n_rows"] = dim("n_rows");
+    f["n_completed"] = n_completed;
+    f["n_ok"] = n_ok;
+    f["n_error"] = n_error;
+    f["n_parameters"] = dim("n_parameters");
+    f["n_trace_slots"] = dim("n_trace_slots");
+    f["trace_slots_used"] = traces_used_;
+    f["dimensions"] = dims_;
+    report_.summary = schema_.name + " v" + std::to_string(schema_.version) + ", study " +
+                      in_quotes(f["study_name"].get<std::string>()) + " (" + f["study_kind"].get<std::string>() +
+                      ", evaluate=" + f["evaluate"].get<std::string>() + "), shard " +
+                      std::to_string(f["shard_index"].get<int64_t>()) + "/" +
+                      std::to_string(f["shard_count"].get<int64_t>()) + ", " + std::to_string(n_completed) + " of " +
+                      std::to_string(dim("n_rows")) + " rows completed (" + std::to_string(n_ok) + " ok, " +
+                      std::to_string(n_error) + " error), " + std::to_string(dim("n_parameters")) + " parameters, " +
+                      std::to_string(traces_used_) + " of " + std::to_string(dim("n_trace_slots")) +
+                      " trace slots used";
+  }
+};
+
+}  // namespace
+
+CheckReport check_results_file(const std::string& path) {
+  try {
+    return Checker(path).run();
+  } catch (const H5::Exception& e) {
+    CheckReport r;
+    r.path = path;
+    const std::string detail = h5::last_error_text();
+    r.problems.push_back("/: cannot be read: " + (detail.empty() ? e.getDetailMsg() : detail));
+    return r;
+  } catch (const std::exception& e) {
+    CheckReport r;
+    r.path = path;
+    r.problems.push_back(std::string("/: cannot be read: ") + e.what());
+    return r;
+  }
+}
+
+}  // namespace buckle::io

@@ -1,0 +1,274 @@
+#include "engine/io/hdf5_access.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace buckle::io::h5 {
+
+namespace {
+
+std::string& captured_error() {
+  static std::string text;
+  return text;
+}
+
+herr_t collect_messages(unsigned n, const H5E_error2_t* e, void* data) {
+  auto* text = static_cast<std::string*>(data);
+  if (n >= 2 || !e->desc || !*e->desc) return 0;  // the two innermost messages say enough
+  if (!text->empty()) *text += "; ";
+  *text += e->desc;
+  return 0;
+}
+
+herr_t capture_error_stack(hid_t stack, void*) {
+  std::string text;
+  H5Ewalk2(stack, H5E_WALK_UPWARD, collect_messages, &text);
+  captured_error() = text;
+  return 0;
+}
+
+}  // namespace
+
+void install_error_capture() {
+  static const bool installed = [] {
+    H5Eset_auto2(H5E_DEFAULT, capture_error_stack, nullptr);
+    return true;
+  }();
+  (void)installed;
+}
+
+std::string last_error_text() { return captured_error(); }
+
+static H5::StrType string_type(std::size_t length) {
+  H5::StrType t(H5::PredType::C_S1, length);
+  t.setStrpad(H5T_STR_NULLPAD);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+
+H5::DataType file_type(const Dtype& d, std::size_t exact_length) {
+  switch (d.kind) {
+    case DtypeKind::float64: return H5::PredType::IEEE_F64LE;
+    case DtypeKind::int64: return H5::PredType::STD_I64LE;
+    case DtypeKind::uint64: return H5::PredType::STD_U64LE;
+    case DtypeKind::int32: return H5::PredType::STD_I32LE;
+    case DtypeKind::uint8: return H5::PredType::STD_U8LE;
+    case DtypeKind::string: return string_type(d.length ? d.length : std::max<std::size_t>(exact_length, 1));
+  }
+  throw std::logic_error("file_type: unknown dtype");
+}
+
+H5::DataType memory_type(const Dtype& d, std::size_t exact_length) {
+  switch (d.kind) {
+    case DtypeKind::float64: return H5::PredType::NATIVE_DOUBLE;
+    case DtypeKind::int64: return H5::PredType::NATIVE_INT64;
+    case DtypeKind::uint64: return H5::PredType::NATIVE_UINT64;
+    case DtypeKind::int32: return H5::PredType::NATIVE_INT32;
+    case DtypeKind::uint8: return H5::PredType::NATIVE_UINT8;
+    case DtypeKind::string: return file_type(d, exact_length);
+  }
+  throw std::logic_error("memory_type: unknown dtype");
+}
+
+std::string describe(const H5::DataType& type) {
+  const hid_t id = type.getId();
+  const std::size_t size = H5Tget_size(id);
+  switch (H5Tget_class(id)) {
+    case H5T_FLOAT: return "float" + std::to_string(8 * size);
+    case H5T_INTEGER:
+      return std::string(H5Tget_sign(id) == H5T_SGN_NONE ? "uint" : "int") + std::to_string(8 * size);
+    case H5T_STRING:
+      if (H5Tis_variable_str(id) > 0) return "variable-length string";
+      return "string" + std::to_string(size);
+    case H5T_COMPOUND: return "compound";
+    case H5T_ENUM: return "enum";
+    case H5T_VLEN: return "variable-length sequence";
+    case H5T_ARRAY: return "array";
+    default: return "type class " + std::to_string(static_cast<int>(H5Tget_class(id)));
+  }
+}
+
+bool matches(const H5::DataType& type, const Dtype& d) {
+  const hid_t id = type.getId();
+  const H5T_class_t cls = H5Tget_class(id);
+  const std::size_t size = H5Tget_size(id);
+  const bool is_signed = cls == H5T_INTEGER && H5Tget_sign(id) != H5T_SGN_NONE;
+  switch (d.kind) {
+    case DtypeKind::float64: return cls == H5T_FLOAT && size == 8;
+    case DtypeKind::int64: return cls == H5T_INTEGER && size == 8 && is_signed;
+    case DtypeKind::uint64: return cls == H5T_INTEGER && size == 8 && !is_signed;
+    case DtypeKind::int32: return cls == H5T_INTEGER && size == 4 && is_signed;
+    case DtypeKind::uint8: return cls == H5T_INTEGER && size == 1 && !is_signed;
+    case DtypeKind::string:
+      if (cls != H5T_STRING || H5Tis_variable_str(id) > 0) return false;
+      return d.length == 0 || size == d.length;
+  }
+  return false;
+}
+
+bool exists(const H5::H5File& file, const std::string& path) {
+  if (path == "/") return true;
+  if (path.empty() || path[0] != '/') return false;
+  const hid_t id = file.getId();
+  std::size_t at = 0;
+  while (at != std::string::npos) {
+    at = path.find('/', at + 1);
+    const std::string prefix = path.substr(0, at);
+    if (H5Lexists(id, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (H5Oexists_by_name(id, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+bool attribute_exists(const H5::H5Object& object, const std::string& name) {
+  return H5Aexists(object.getId(), name.c_str()) > 0;
+}
+
+std::vector<char> pack(const std::vector<std::string>& values, std::size_t length) {
+  std::vector<char> buffer(values.size() * length, '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (values[k].size() > length)
+      throw std::invalid_argument("string '" + values[k] + "' is longer than " + std::to_string(length) +
+                                  " bytes");
+    std::memcpy(buffer.data() + k * length, values[k].data(), values[k].size());
+  }
+  return buffer;
+}
+
+std::vector<std::string> unpack(const std::vector<char>& buffer, std::size_t length) {
+  std::vector<std::string> out;
+  if (length == 0) return out;
+  for (std::size_t at = 0; at + length <= buffer.size(); at += length) {
+    const char* p = buffer.data() + at;
+    out.emplace_back(p, strnlen(p, length));
+  }
+  return out;
+}
+
+std::vector<hsize_t> extents(const H5::DataSet& dataset) {
+  const H5::DataSpace space = dataset.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) space.getSimpleExtentDims(dims.data());
+  return dims;
+}
+
+namespace {
+
+// File and memory spaces for rows [first, first + count).
+struct RowSelection {
+  H5::DataSpace file;
+  H5::DataSpace memory;
+  bool empty = false;
+};
+
+RowSelection select_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count) {
+  RowSelection s{dataset.getSpace(), H5::DataSpace(), false};
+  const int rank = s.file.getSimpleExtentNdims();
+  if (rank == 0) {
+    if (first != 0 || count != 1) throw std::out_of_range("scalar dataset: only row 0 of 1");
+    s.memory = H5::DataSpace(H5S_SCALAR);
+    return s;
+  }
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  s.file.getSimpleExtentDims(dims.data());
+  if (first + count > dims[0])
+    throw std::out_of_range("rows " + std::to_string(first) + " .. " + std::to_string(first + count) +
+                            " exceed the dataset's " + std::to_string(dims[0]) + " rows");
+  std::vector<hsize_t> start(dims.size(), 0), block = dims;
+  start[0] = first;
+  block[0] = count;
+  hsize_t elements = 1;
+  for (hsize_t b : block) elements *= b;
+  if (elements == 0) {
+    s.empty = true;
+    return s;
+  }
+  s.file.selectHyperslab(H5S_SELECT_SET, block.data(), start.data());
+  s.memory = H5::DataSpace(static_cast<int>(block.size()), block.data());
+  return s;
+}
+
+}  // namespace
+
+void write_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H5::DataType& memory,
+                const void* buffer) {
+  RowSelection s = select_rows(dataset, first, count);
+  if (s.empty) return;
+  dataset.write(buffer, memory, s.memory, s.file);
+}
+
+void read_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H5::DataType& memory,
+               void* buffer) {
+  RowSelection s = select_rows(dataset, first, count);
+  if (s.empty) return;
+  dataset.read(buffer, memory, s.memory, s.file);
+}
+
+void create_attribute(H5::H5Object& object, const std::string& name, const Dtype& d,
+                      const nlohmann::json& value) {
+  const H5::DataSpace scalar(H5S_SCALAR);
+  if (d.kind == DtypeKind::string) {
+    const std::string text = value.is_string() ? value.get<std::string>() : std::string();
+    const std::size_t length = d.length ? d.length : std::max<std::size_t>(text.size(), 1);
+    const H5::DataType type = file_type(d, length);
+    H5::Attribute a = object.createAttribute(name, type, scalar);
+    const std::vector<char> buffer = pack({text}, length);
+    a.write(type, buffer.data());
+    return;
+  }
+  H5::Attribute a = object.createAttribute(name, file_type(d), scalar);
+  switch (d.kind) {
+    case DtypeKind::float64: {
+      const double v = value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
+      a.write(H5::PredType::NATIVE_DOUBLE, &v);
+      return;
+    }
+    case DtypeKind::uint64: {
+      const uint64_t v = value.is_number() ? value.get<uint64_t>() : 0;
+      a.write(H5::PredType::NATIVE_UINT64, &v);
+      return;
+    }
+    default: {
+      const int64_t v = value.is_number() ? value.get<int64_t>() : 0;
+      a.write(H5::PredType::NATIVE_INT64, &v);
+      return;
+    }
+  }
+}
+
+int64_t read_int64_attribute(const H5::H5Object& object, const std::string& name) {
+  const H5::Attribute a = object.openAttribute(name);
+  if (a.getTypeClass() != H5T_INTEGER)
+    throw std::runtime_error("attribute " + name + " is " + describe(a.getDataType()) + ", not an integer");
+  int64_t v = 0;
+  a.read(H5::PredType::NATIVE_INT64, &v);
+  return v;
+}
+
+void write_int64_attribute(const H5::H5Object& object, const std::string& name, int64_t value) {
+  const H5::Attribute a = object.openAttribute(name);
+  a.write(H5::PredType::NATIVE_INT64, &value);
+}
+
+std::string read_string_attribute(const H5::H5Object& object, const std::string& name) {
+  const H5::Attribute a = object.openAttribute(name);
+  const H5::DataType type = a.getDataType();
+  if (!matches(type, Dtype{DtypeKind::string, 0}))
+    throw std::runtime_error("attribute " + name + " is " + describe(type) + ", not a fixed-length string");
+  const std::size_t length = type.getSize();
+  std::vector<char> buffer(length, '\0');
+  a.read(type, buffer.data());
+  return unpack(buffer, length).at(0);
+}
+
+void write_string_attribute(const H5::H5Object& object, const std::string& name, const std::string& value) {
+  const H5::Attribute a = object.openAttribute(name);
+  const H5::DataType type = a.getDataType();
+  const std::vector<char> buffer = pack({value}, type.getSize());
+  a.write(type, buffer.data());
+}
+
+}  // namespace buckle::io::h5

@@ -1,0 +1,67 @@
+#pragma once
+// Internal helpers over the HDF5 C++ API (H5Cpp.h) for results_file.cc and check_results.cc:
+// the HDF5 types of the schema's dtypes, fixed-length NUL-padded strings, row-wise hyperslab
+// I/O, existence tests that never throw, and readable HDF5 error text.
+//
+// Not thread-safe, and neither is the HDF5 library as Debian builds it (no --enable-threadsafe):
+// all HDF5 calls of a process must come from one thread at a time.
+
+#include <H5Cpp.h>
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/io/results_schema.h"
+
+namespace buckle::io::h5 {
+
+// Installs (once per process) an HDF5 error handler that prints nothing and keeps the text of
+// the latest error stack for last_error_text(). Call before any other HDF5 call of this file.
+void install_error_capture();
+// The innermost messages of the latest HDF5 error stack, e.g. "unable to lock file, errno =
+// 11, error message = 'Resource temporarily unavailable'" ("" if none was captured).
+std::string last_error_text();
+
+// File / memory type of a schema dtype; strings get `exact_length` bytes if dtype.length is 0.
+H5::DataType file_type(const Dtype& dtype, std::size_t exact_length = 1);
+H5::DataType memory_type(const Dtype& dtype, std::size_t exact_length = 1);
+// Schema-style name of a stored type: "float64", "int32", "string32", "variable-length
+// string", "float32", "compound", ...
+std::string describe(const H5::DataType& type);
+// True if `type` is what `dtype` asks for (a "string" dtype accepts any fixed length).
+bool matches(const H5::DataType& type, const Dtype& dtype);
+
+// Whether the object at an absolute path exists (checks every component; never throws).
+bool exists(const H5::H5File& file, const std::string& path);
+bool attribute_exists(const H5::H5Object& object, const std::string& name);
+
+// Fixed-length strings: `count` NUL-padded fields of `length` bytes (strings longer than
+// `length` are an error here: callers cut or refuse first).
+std::vector<char> pack(const std::vector<std::string>& values, std::size_t length);
+std::vector<std::string> unpack(const std::vector<char>& buffer, std::size_t length);
+
+// Extents of a dataset (empty for a scalar).
+std::vector<hsize_t> extents(const H5::DataSet& dataset);
+
+// Rows [first, first + count) along dimension 0, all of the other dimensions; `count` may be 0.
+// For a scalar dataset first must be 0 and count 1.
+void write_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H5::DataType& memory,
+                const void* buffer);
+void read_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H5::DataType& memory,
+               void* buffer);
+
+// Attributes (scalar). create_attribute writes `value` (a JSON number or string) at creation;
+// string attributes of dtype "string" get the exact length of the value.
+void create_attribute(H5::H5Object& object, const std::string& name, const Dtype& dtype,
+                      const nlohmann::json& value);
+int64_t read_int64_attribute(const H5::H5Object& object, const std::string& name);
+void write_int64_attribute(const H5::H5Object& object, const std::string& name, int64_t value);
+// Reads a fixed-length string attribute; throws std::runtime_error if the
+// attribute holds a variable-length or non-string type.
+std::string read_string_attribute(const H5::H5Object& object, const std::string& name);
+// Overwrites a fixed-length string attribute in place (value must fit its length).
+void write_string_attribute(const H5::H5Object& object, const std::string& name, const std::string& value);
+
+}  // namespace buckle::io::h5

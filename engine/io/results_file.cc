@@ -1,0 +1,1005 @@
+#include "engine/io/results_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <H5Cpp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "engine/io/hdf5_access.h"
+#include "engine/io/results_schema.h"
+#include "engine/io/study_hash.h"
+
+namespace buckle::io {
+
+using Reason = ResultsFileError::Reason;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail(Reason reason, const std::string& path, const std::string& message) {
+  throw ResultsFileError(reason, path, message);
+}
+
+std::string hdf5_detail(const H5::Exception& e) {
+  const std::string text = h5::last_error_text();
+  return text.empty() ? e.getDetailMsg() : text;
+}
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+// ---- schema-driven sizes and enums ----
+
+using Dims = std::map<std::string, int64_t>;
+
+Dims dims_of(const FileLayout& layout, const NominalInfo& nominal) {
+  return {
+      {"n_rows", layout.n_samples_in_file},
+      {"n_parameters", static_cast<int64_t>(layout.parameter_names.size())},
+      {"n_modes", static_cast<int64_t>(nominal.natural_frequencies_Hz.size())},
+      {"n_buckling_loads", static_cast<int64_t>(nominal.buckling_loads_N.size())},
+      {"n_design_loads", static_cast<int64_t>(nominal.gain_schedule.design_loads_N.size())},
+      {"n_trace_slots", layout.n_trace_slots},
+      {"trace_capacity", layout.trace_capacity},
+      {"n_quantiles", static_cast<int64_t>(layout.quantile_levels.size())},
+      {"n_optimization_capacity", layout.optimization_capacity},
+      {"n_optimization_variables", static_cast<int64_t>(layout.optimization_variable_names.size())},
+  };
+}
+
+const std::vector<std::string>& dataset_enum(const std::string& path) {
+  return results_schema_v1().find(path).enum_values;
+}
+
+const std::vector<std::string>& attribute_enum(const std::string& object, const std::string& name) {
+  for (const auto& a : results_schema_v1().find(object).attributes)
+    if (a.name == name) return a.enum_values;
+  throw std::logic_error("results schema: no attribute " + name + " on " + object);
+}
+
+bool in_enum(const std::vector<std::string>& values, const std::string& v) {
+  return std::find(values.begin(), values.end(), v) != values.end();
+}
+
+std::string enum_list(const std::vector<std::string>& values) {
+  std::string s;
+  for (const auto& v : values) s += (s.empty() ? "" : " | ") + ("'" + v + "'");
+  return s;
+}
+
+// ---- validation of create() inputs (before anything touches the disk) ----
+
+void validate_create_inputs(const std::string& path, const FileLayout& layout, const RootInfo& root,
+                            const NominalInfo& nominal) {
+  const std::string where = "cannot create results file '" + path + "': ";
+  auto refuse = [&](const std::string& why) { fail(Reason::invalid_record, path, where + why); };
+  if (layout.n_samples_in_file < 0) refuse("layout.n_samples_in_file is negative");
+  if (root.n_samples < layout.n_samples_in_file)
+    refuse("root.n_samples = " + std::to_string(root.n_samples) + " is less than the file's " +
+           std::to_string(layout.n_samples_in_file) + " rows");
+  if (root.shard_count < 1 || root.shard_index < 1 || root.shard_index > root.shard_count)
+    refuse("shard " + std::to_string(root.shard_index) + "/" + std::to_string(root.shard_count) +
+           " is not K/N with 1 <= K <= N");
+  for (const char* name : {"study_kind", "evaluate"}) {
+    const std::string& v = std::string(name) == "study_kind" ? root.study_kind : root.evaluate;
+    if (!in_enum(attribute_enum("/", name), v))
+      refuse(std::string(name) + " = '" + v + "' is not one of " + enum_list(attribute_enum("/", name)));
+  }
+  if (!root.study_hash.empty() && root.study_hash != sha256_hex(root.study_text))
+    refuse("root.study_hash is not the SHA-256 of root.study_text (leave it empty: create() computes it)");
+
+  const std::size_t p = layout.parameter_names.size();
+  if (layout.parameter_units.size() != p)
+    refuse("layout.parameter_units has " + std::to_string(layout.parameter_units.size()) + " entries for " +
+           std::to_string(p) + " parameter_names");
+  std::set<std::string> seen;
+  for (std::size_t j = 0; j < p; ++j) {
+    const std::string& name = layout.parameter_names[j];
+    if (name.empty() || name.size() > kNameLength)
+      refuse("parameter name '" + name + "' must have 1 to " + std::to_string(kNameLength) + " bytes");
+    if (!seen.insert(name).second) refuse("parameter name '" + name + "' appears twice");
+    if (layout.parameter_units[j].size() > kUnitLength)
+      refuse("units '" + layout.parameter_units[j] + "' of " + name + " are longer than " +
+             std::to_string(kUnitLength) + " bytes");
+  }
+  if (layout.n_trace_slots < 0 || layout.trace_capacity < 0)
+    refuse("layout.n_trace_slots and trace_capacity must be >= 0");
+  for (double q : layout.quantile_levels)
+    if (!(q >= 0 && q <= 1)) refuse("quantile level " + std::to_string(q) + " is not in [0, 1]");
+  if (layout.optimization_capacity < 0) refuse("layout.optimization_capacity is negative");
+  if (layout.optimization_capacity == 0 && !layout.optimization_variable_names.empty())
+    refuse("optimization_variable_names given but optimization_capacity is 0");
+  if (layout.optimization_capacity > 0 && layout.optimization_variable_names.empty())
+    refuse("optimization_capacity > 0 needs optimization_variable_names");
+  for (const auto& name : layout.optimization_variable_names)
+    if (name.empty() || name.size() > kNameLength)
+      refuse("optimization variable name '" + name + "' must have 1 to " + std::to_string(kNameLength) +
+             " bytes");
+  if (!layout.sample_indices.empty()) {
+    if (static_cast<int64_t>(layout.sample_indices.size()) != layout.n_samples_in_file)
+      refuse("layout.sample_indices has " + std::to_string(layout.sample_indices.size()) + " entries for " +
+             std::to_string(layout.n_samples_in_file) + " rows");
+    std::set<int64_t> unique;
+    for (int64_t i : layout.sample_indices) {
+      if (i < 0 || i >= root.n_samples)
+        refuse("sample index " + std::to_string(i) + " is outside 0 .. n_samples-1 = " +
+               std::to_string(root.n_samples - 1));
+      if (!unique.insert(i).second) refuse("sample index " + std::to_string(i) + " appears twice");
+    }
+  }
+  if (nominal.damping_ratios.size() != nominal.natural_frequencies_Hz.size())
+    refuse("nominal.damping_ratios has " + std::to_string(nominal.damping_ratios.size()) + " entries for " +
+           std::to_string(nominal.natural_frequencies_Hz.size()) + " natural frequencies");
+  const GainScheduleInfo& g = nominal.gain_schedule;
+  const std::size_t n_d = g.design_loads_N.size();
+  if (g.basis_load_N.size() != n_d || g.K.size() != n_d || g.care_relative_residual.size() != n_d)
+    refuse("nominal.gain_schedule: basis_load_N, K and care_relative_residual need one entry per design load (" +
+           std::to_string(n_d) + ")");
+}
+
+// ---- creation ----
+
+// Creates one dataset of the schema: contiguous, allocated early, filled.
+H5::DataSet create_dataset(H5::H5File& file, const SchemaObject& o, const std::string& path, const Dims& dims,
+                           std::size_t exact_string_length) {
+  const Dtype d = parse_dtype(o.dtype);
+  std::vector<hsize_t> extent;
+  for (const auto& e : o.shape) extent.push_back(static_cast<hsize_t>(is_literal_extent(e) ? std::stoll(e) : dims.at(e)));
+  const H5::DataSpace space =
+      extent.empty() ? H5::DataSpace(H5S_SCALAR) : H5::DataSpace(static_cast<int>(extent.size()), extent.data());
+  const H5::DataType type = h5::file_type(d, exact_string_length);
+
+  H5::DSetCreatPropList plist;
+  plist.setLayout(H5D_CONTIGUOUS);
+  plist.setAllocTime(H5D_ALLOC_TIME_EARLY);
+  plist.setFillTime(H5D_FILL_TIME_ALLOC);
+  switch (d.kind) {
+    case DtypeKind::float64: {
+      const double fill = o.fill.is_number() ? o.fill.get<double>() : std::nan("");
+      plist.setFillValue(H5::PredType::NATIVE_DOUBLE, &fill);
+      break;
+    }
+    case DtypeKind::uint64:
+    case DtypeKind::uint8: {
+      const uint64_t fill = o.fill.is_number() ? o.fill.get<uint64_t>() : 0;
+      plist.setFillValue(H5::PredType::NATIVE_UINT64, &fill);
+      break;
+    }
+    case DtypeKind::int64:
+    case DtypeKind::int32: {
+      const int64_t fill = o.fill.is_number() ? o.fill.get<int64_t>() : 0;
+      plist.setFillValue(H5::PredType::NATIVE_INT64, &fill);
+      break;
+    }
+    case DtypeKind::string: {
+      const std::vector<char> fill = h5::pack({o.fill.is_string() ? o.fill.get<std::string>() : ""}, type.getSize());
+      plist.setFillValue(type, fill.data());
+      break;
+    }
+  }
+  H5::DataSet ds = file.createDataSet(path, type, space, plist);
+  if (o.has_units) h5::create_attribute(ds, "units", Dtype{DtypeKind::string, 0}, o.units);
+  h5::create_attribute(ds, "description", Dtype{DtypeKind::string, 0}, o.description);
+  return ds;
+}
+
+json root_attribute_values(const RootInfo& r) {
+  return {
+      {"schema_name", kSchemaName},   {"schema_version", kSchemaVersion}, {"buckle_version", r.buckle_version},
+      {"git_commit", r.git_commit},   {"created_utc", r.created_utc},     {"study_name", r.study_name},
+      {"study_kind", r.study_kind},   {"study_file", r.study_file},       {"study_hash", r.study_hash},
+      {"seed", r.seed},               {"evaluate", r.evaluate},           {"shard_index", r.shard_index},
+      {"shard_count", r.shard_count}, {"n_samples", r.n_samples},
+  };
+}
+
+bool under(const std::string& path, const std::string& group) {
+  return path == group || path.compare(0, group.size() + 1, group + "/") == 0;
+}
+
+void write_doubles(const H5::DataSet& ds, const std::vector<double>& v) {
+  if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+void write_strings(const H5::DataSet& ds, const std::vector<std::string>& v) {
+  if (v.empty()) return;
+  const H5::DataType type = ds.getDataType();
+  const std::vector<char> buffer = h5::pack(v, type.getSize());
+  ds.write(buffer.data(), type);
+}
+
+// The object build_layout() is working on (for error messages).
+std::string& current_object() {
+  static std::string path;
+  return path;
+}
+
+// Builds the complete layout in `file` and writes everything known at creation.
+void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& root, const NominalInfo& nominal) {
+  const ResultsSchema& schema = results_schema_v1();
+  const Dims dims = dims_of(layout, nominal);
+  const json root_values = root_attribute_values(root);
+  std::vector<std::string> skipped_groups;  // optional groups left out
+
+  for (const SchemaObject& o : schema.objects) {
+    if (std::any_of(skipped_groups.begin(), skipped_groups.end(), [&](const std::string& g) { return under(o.path, g); }))
+      continue;
+    if (o.optional && o.path == "/optimization" && layout.optimization_capacity == 0) {
+      skipped_groups.push_back(o.path);
+      continue;
+    }
+    const int64_t repeats = o.repeat.empty() ? 1 : dims.at(o.repeat);
+    for (int64_t k = 0; k < repeats; ++k) {
+      const std::string path = o.repeat.empty() ? o.path : expand_slot(o.path, slot_name(k, repeats));
+      current_object() = path;
+      H5::Group group;
+      H5::DataSet dataset;
+      H5::H5Object* object = nullptr;
+      if (o.is_group) {
+        group = path == "/" ? file.openGroup("/") : file.createGroup(path);
+        if (path != "/") h5::create_attribute(group, "description", Dtype{DtypeKind::string, 0}, o.description);
+        object = &group;
+      } else {
+        const std::size_t exact = path == "/study_text" ? root.study_text.size() : 1;
+        dataset = create_dataset(file, o, path, dims, exact);
+        object = &dataset;
+      }
+      for (const SchemaAttribute& a : o.attributes) {
+        json value = a.fill;
+        if (!a.dimension.empty()) value = dims.at(a.dimension);
+        if (path == "/") {
+          if (!root_values.contains(a.name)) throw std::logic_error("no value for root attribute " + a.name);
+          value = root_values.at(a.name);
+        }
+        h5::create_attribute(*object, a.name, parse_dtype(a.dtype), value);
+      }
+    }
+  }
+
+  // Data known at creation.
+  current_object() = "data written at creation";
+  {
+    const H5::DataSet ds = file.openDataSet("/study_text");
+    const H5::DataType type = ds.getDataType();
+    const std::vector<char> buffer = h5::pack({root.study_text}, type.getSize());
+    ds.write(buffer.data(), type);
+  }
+  auto scalar = [&](const char* path, double v) { file.openDataSet(path).write(&v, H5::PredType::NATIVE_DOUBLE); };
+  scalar("/nominal/F_cr_N", nominal.F_cr_N);
+  scalar("/nominal/F_cr_reduced_N", nominal.F_cr_reduced_N);
+  scalar("/nominal/F_adm_static_N", nominal.F_adm_static_N);
+  scalar("/nominal/admissible_deflection_m", nominal.admissible_deflection_m);
+  write_doubles(file.openDataSet("/nominal/natural_frequencies_Hz"), nominal.natural_frequencies_Hz);
+  write_doubles(file.openDataSet("/nominal/buckling_loads_N"), nominal.buckling_loads_N);
+  write_doubles(file.openDataSet("/nominal/damping_ratios"), nominal.damping_ratios);
+  const GainScheduleInfo& g = nominal.gain_schedule;
+  write_doubles(file.openDataSet("/nominal/gain_schedule/design_loads_N"), g.design_loads_N);
+  write_doubles(file.openDataSet("/nominal/gain_schedule/basis_load_N"), g.basis_load_N);
+  std::vector<double> K;
+  for (const auto& k : g.K) K.insert(K.end(), k.begin(), k.end());
+  write_doubles(file.openDataSet("/nominal/gain_schedule/K"), K);
+  write_doubles(file.openDataSet("/nominal/gain_schedule/care_relative_residual"), g.care_relative_residual);
+  write_strings(file.openDataSet("/samples/parameter_names"), layout.parameter_names);
+  write_strings(file.openDataSet("/samples/parameter_units"), layout.parameter_units);
+  write_doubles(file.openDataSet("/summary/F_max_N/quantile_levels"), layout.quantile_levels);
+  write_doubles(file.openDataSet("/summary/F_max_eigen_N/quantile_levels"), layout.quantile_levels);
+  if (layout.optimization_capacity > 0)
+    write_strings(file.openDataSet("/optimization/history/variable_names"), layout.optimization_variable_names);
+  if (!layout.sample_indices.empty())
+    file.openDataSet("/samples/index").write(layout.sample_indices.data(), H5::PredType::NATIVE_INT64);
+}
+
+std::string temporary_name(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  return (target.parent_path() / ("." + target.filename().string() + ".partial-" + std::to_string(getpid()) + "-" +
+                                  std::to_string(counter++)))
+      .string();
+}
+
+// Moves `from` to `to`; without `replace` an existing `to` is never overwritten (atomically
+// where the file system supports RENAME_NOREPLACE). Returns errno (0 on success).
+int move_into_place(const std::string& from, const std::string& to, bool replace) {
+  if (replace) return std::rename(from.c_str(), to.c_str()) == 0 ? 0 : errno;
+  if (renameat2(AT_FDCWD, from.c_str(), AT_FDCWD, to.c_str(), RENAME_NOREPLACE) == 0) return 0;
+  if (errno != EINVAL && errno != ENOSYS) return errno;
+  // File system without RENAME_NOREPLACE: link() also refuses an existing target.
+  if (link(from.c_str(), to.c_str()) != 0) return errno;
+  unlink(from.c_str());
+  return 0;
+}
+
+// ---- reading helpers ----
+
+std::vector<double> read_doubles(const H5::DataSet& ds) {
+  hsize_t n = 1;
+  for (hsize_t e : h5::extents(ds)) n *= e;
+  std::vector<double> v(n);
+  if (n) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+std::vector<std::string> read_strings(const H5::DataSet& ds) {
+  const H5::DataType type = ds.getDataType();
+  if (!h5::matches(type, Dtype{DtypeKind::string, 0}))
+    throw std::runtime_error(h5::describe(type) + " is not a fixed-length string");
+  hsize_t n = 1;
+  for (hsize_t e : h5::extents(ds)) n *= e;
+  std::vector<char> buffer(n * type.getSize());
+  if (n) ds.read(buffer.data(), type);
+  return h5::unpack(buffer, type.getSize());
+}
+
+double read_scalar(const H5::DataSet& ds) {
+  double v = std::nan("");
+  ds.read(&v, H5::PredType::NATIVE_DOUBLE);
+  return v;
+}
+
+int64_t read_scalar_int(const H5::DataSet& ds) {
+  int64_t v = 0;
+  ds.read(&v, H5::PredType::NATIVE_INT64);
+  return v;
+}
+
+}  // namespace
+
+std::string truncate_message(const std::string& message, std::size_t max_bytes) {
+  if (message.size() <= max_bytes) return message;
+  const std::string ellipsis = "...";
+  if (max_bytes < ellipsis.size()) return ellipsis.substr(0, max_bytes);
+  std::size_t cut = max_bytes - ellipsis.size();
+  // Step back over UTF-8 continuation bytes (10xxxxxx) so that no character is split.
+  while (cut > 0 && (static_cast<unsigned char>(message[cut]) & 0xC0) == 0x80) --cut;
+  return message.substr(0, cut) + ellipsis;
+}
+
+// =====================================================================================
+
+struct ResultsFile::Impl {
+  std::string path;
+  bool writable = false;
+  bool open = false;
+  H5::H5File file;
+  RootInfo root;
+  FileLayout layout;
+  NominalInfo nominal;
+  std::map<std::string, H5::DataSet> datasets;  // opened on first use
+  std::vector<uint8_t> completed;
+  std::vector<int64_t> indices;
+  std::vector<int64_t> pending_rows;
+  struct SlotHeader {
+    int64_t sample_index = -1;
+    std::string kind;
+    int64_t length = 0;
+  };
+  std::map<int, SlotHeader> pending_traces;
+  int64_t optimization_length = 0;
+  int64_t pending_optimization_length = 0;
+  bool directory_synced = false;
+
+  [[noreturn]] void io_error(const std::string& what, const H5::Exception& e) const {
+    fail(Reason::io, path, "results file '" + path + "': " + what + ": " + hdf5_detail(e));
+  }
+  [[noreturn]] void refuse(const std::string& why) const {
+    fail(Reason::invalid_record, path, "results file '" + path + "': " + why);
+  }
+  void require_open() const {
+    if (!open) fail(Reason::io, path, "results file '" + path + "' is closed");
+  }
+  void require_writable() const {
+    require_open();
+    if (!writable) fail(Reason::io, path, "results file '" + path + "' is open read-only");
+  }
+  const H5::DataSet& dataset(const std::string& p) {
+    auto it = datasets.find(p);
+    if (it == datasets.end()) it = datasets.emplace(p, file.openDataSet(p)).first;
+    return it->second;
+  }
+  std::string slot_path(int slot) const { return "/traces/" + slot_name(slot, layout.n_trace_slots); }
+
+  void flush_file(Durability durability) {
+    file.flush(H5F_SCOPE_GLOBAL);
+    if (durability != Durability::power_loss) return;
+    void* handle = nullptr;
+    H5Fget_vfd_handle(file.getId(), H5P_DEFAULT, &handle);
+    if (!handle || fsync(*static_cast<int*>(handle)) != 0)
+      fail(Reason::io, path, "results file '" + path + "': fsync failed: " + std::strerror(errno));
+    if (!directory_synced) {  // make the rename of create() durable too
+      const std::string dir = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+      const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+      if (fd >= 0) {
+        fsync(fd);
+        ::close(fd);
+      }
+      directory_synced = true;
+    }
+  }
+
+  void write_completed(int64_t first, int64_t count, uint8_t value) {
+    const std::vector<uint8_t> flags(static_cast<std::size_t>(count), value);
+    h5::write_rows(dataset("/samples/completed"), first, count, H5::PredType::NATIVE_UINT8, flags.data());
+    std::fill_n(completed.begin() + first, count, value);
+  }
+
+  void write_double_row(const std::string& p, int64_t row, double v) {
+    h5::write_rows(dataset(p), row, 1, H5::PredType::NATIVE_DOUBLE, &v);
+  }
+  void write_string_row(const std::string& p, int64_t row, const std::string& v) {
+    const H5::DataSet& ds = dataset(p);
+    const H5::DataType type = ds.getDataType();
+    const std::vector<char> buffer = h5::pack({v}, type.getSize());
+    h5::write_rows(ds, row, 1, type, buffer.data());
+  }
+  double read_double_row(const std::string& p, int64_t row) {
+    double v = std::nan("");
+    h5::read_rows(dataset(p), row, 1, H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+  }
+  std::string read_string_row(const std::string& p, int64_t row) {
+    const H5::DataSet& ds = dataset(p);
+    const H5::DataType type = ds.getDataType();
+    std::vector<char> buffer(type.getSize());
+    h5::read_rows(ds, row, 1, type, buffer.data());
+    return h5::unpack(buffer, type.getSize()).at(0);
+  }
+
+  void load();  // reads root, layout, nominal, completed, indices
+};
+
+void ResultsFile::Impl::load() {
+  const H5::Group rootgroup = file.openGroup("/");
+  if (!h5::attribute_exists(rootgroup, "schema_name"))
+    fail(Reason::not_results_file, path, "'" + path + "' is not a buckle results file (no root attribute schema_name)");
+  const std::string name = h5::read_string_attribute(rootgroup, "schema_name");
+  if (name != kSchemaName)
+    fail(Reason::not_results_file, path,
+         "'" + path + "' is not a buckle results file (schema_name is '" + name + "', not '" + kSchemaName + "')");
+  const int64_t version = h5::attribute_exists(rootgroup, "schema_version")
+                              ? h5::read_int64_attribute(rootgroup, "schema_version")
+                              : -1;
+  if (version != kSchemaVersion)
+    fail(Reason::unsupported_version, path,
+         "'" + path + "' has results schema_version " + std::to_string(version) + "; this buckle reads version " +
+             std::to_string(kSchemaVersion));
+
+  auto s = [&](const char* a) { return h5::read_string_attribute(rootgroup, a); };
+  auto i = [&](const char* a) { return h5::read_int64_attribute(rootgroup, a); };
+  root.buckle_version = s("buckle_version");
+  root.git_commit = s("git_commit");
+  root.created_utc = s("created_utc");
+  root.study_name = s("study_name");
+  root.study_kind = s("study_kind");
+  root.study_file = s("study_file");
+  root.study_hash = s("study_hash");
+  root.seed = i("seed");
+  root.evaluate = s("evaluate");
+  root.shard_index = i("shard_index");
+  root.shard_count = i("shard_count");
+  root.n_samples = i("n_samples");
+  root.study_text = read_strings(dataset("/study_text")).at(0);
+
+  nominal.F_cr_N = read_scalar(dataset("/nominal/F_cr_N"));
+  nominal.F_cr_reduced_N = read_scalar(dataset("/nominal/F_cr_reduced_N"));
+  nominal.F_adm_static_N = read_scalar(dataset("/nominal/F_adm_static_N"));
+  nominal.admissible_deflection_m = read_scalar(dataset("/nominal/admissible_deflection_m"));
+  nominal.natural_frequencies_Hz = read_doubles(dataset("/nominal/natural_frequencies_Hz"));
+  nominal.buckling_loads_N = read_doubles(dataset("/nominal/buckling_loads_N"));
+  nominal.damping_ratios = read_doubles(dataset("/nominal/damping_ratios"));
+  GainScheduleInfo& g = nominal.gain_schedule;
+  g.design_loads_N = read_doubles(dataset("/nominal/gain_schedule/design_loads_N"));
+  g.basis_load_N = read_doubles(dataset("/nominal/gain_schedule/basis_load_N"));
+  const std::vector<double> K = read_doubles(dataset("/nominal/gain_schedule/K"));
+  g.K.assign(K.size() / 48, {});
+  for (std::size_t d = 0; d < g.K.size(); ++d) std::copy_n(K.begin() + 48 * d, 48, g.K[d].begin());
+  g.care_relative_residual = read_doubles(dataset("/nominal/gain_schedule/care_relative_residual"));
+
+  const H5::DataSet& index = dataset("/samples/index");
+  layout.n_samples_in_file = static_cast<int64_t>(h5::extents(index).at(0));
+  indices.assign(static_cast<std::size_t>(layout.n_samples_in_file), -1);
+  if (!indices.empty()) index.read(indices.data(), H5::PredType::NATIVE_INT64);
+  layout.sample_indices = indices;
+  completed.assign(indices.size(), 0);
+  if (!completed.empty()) dataset("/samples/completed").read(completed.data(), H5::PredType::NATIVE_UINT8);
+  layout.parameter_names = read_strings(dataset("/samples/parameter_names"));
+  layout.parameter_units = read_strings(dataset("/samples/parameter_units"));
+  const H5::Group traces = file.openGroup("/traces");
+  layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
+  layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
+  layout.quantile_levels = read_doubles(dataset("/summary/F_max_N/quantile_levels"));
+  if (h5::exists(file, "/optimization")) {
+    const H5::DataSet& objective = dataset("/optimization/history/objective");
+    layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
+    layout.optimization_variable_names = read_strings(dataset("/optimization/history/variable_names"));
+    optimization_length = h5::read_int64_attribute(file.openGroup("/optimization/history"), "length");
+    pending_optimization_length = optimization_length;
+  }
+}
+
+// =====================================================================================
+
+ResultsFile::ResultsFile(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ResultsFile::ResultsFile(ResultsFile&&) noexcept = default;
+ResultsFile& ResultsFile::operator=(ResultsFile&& other) noexcept {
+  if (this != &other) {
+    ResultsFile old(std::move(impl_));  // flushed and closed by its destructor
+    impl_ = std::move(other.impl_);
+  }
+  return *this;
+}
+
+ResultsFile::~ResultsFile() {
+  if (!impl_ || !impl_->open) return;
+  try {
+    if (impl_->writable) flush();
+  } catch (...) {
+  }
+  try {
+    impl_->datasets.clear();
+    impl_->file.close();
+  } catch (...) {
+  }
+}
+
+ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layout, const RootInfo& root_in,
+                                const NominalInfo& nominal, bool force) {
+  h5::install_error_capture();
+  validate_create_inputs(path, layout, root_in, nominal);
+  RootInfo root = root_in;
+  root.study_hash = sha256_hex(root.study_text);
+  if (root.created_utc.empty()) root.created_utc = utc_now_iso8601();
+
+  std::error_code ec;
+  const fs::path target(path);
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  if (!fs::is_directory(dir, ec))
+    fail(Reason::cannot_create, path,
+         "cannot create results file '" + path + "': directory '" + dir.string() + "' does not exist");
+  if (fs::is_directory(target, ec))
+    fail(Reason::cannot_create, path, "cannot create results file '" + path + "': it is a directory");
+  if (fs::exists(fs::symlink_status(target, ec)) && !force)
+    fail(Reason::exists, path, "results file '" + path + "' already exists; use --force to overwrite it");
+
+  const std::string temp = temporary_name(target);
+  const int fd = ::open(temp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
+  if (fd < 0)
+    fail(Reason::cannot_create, path,
+         "cannot create results file '" + path + "': " + std::strerror(errno) + " (in directory '" + dir.string() +
+             "')");
+  ::close(fd);
+
+  // The C handle holds the last reference, so that a close that fails (disk full) fails in
+  // H5Fclose below, quietly, and not in ~H5File, which would print to stderr.
+  const hid_t fid = H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (fid < 0) {
+    const std::string detail = h5::last_error_text();
+    std::remove(temp.c_str());
+    fail(Reason::cannot_create, path, "cannot create results file '" + path + "': " + detail);
+  }
+  try {
+    {
+      H5::H5File file(fid);  // a second reference to fid
+      build_layout(file, layout, root, nominal);
+    }
+    if (H5Fclose(fid) < 0) throw H5::FileIException("H5Fclose", "closing the new file failed");
+  } catch (const H5::Exception& e) {
+    const std::string detail = hdf5_detail(e);
+    H5Fclose(fid);
+    std::remove(temp.c_str());
+    fail(Reason::cannot_create, path,
+         "cannot create results file '" + path + "': " + current_object() + ": " + detail);
+  } catch (...) {
+    H5Fclose(fid);
+    std::remove(temp.c_str());
+    throw;
+  }
+  if (const int err = move_into_place(temp, path, force); err != 0) {
+    std::remove(temp.c_str());
+    if (err == EEXIST)
+      fail(Reason::exists, path, "results file '" + path + "' already exists; use --force to overwrite it");
+    fail(Reason::cannot_create, path, "cannot create results file '" + path + "': rename: " + std::strerror(err));
+  }
+  return open_existing(path, true);
+}
+
+ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
+  h5::install_error_capture();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) fail(Reason::cannot_open, path, "results file '" + path + "' does not exist");
+  if (fs::is_directory(path, ec)) fail(Reason::cannot_open, path, "results file '" + path + "' is a directory");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    fail(Reason::cannot_open, path, "'" + path + "' is not an HDF5 file");
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->writable = writable;
+  try {
+    impl->file.openFile(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    std::string detail = hdf5_detail(e);
+    if (detail.find("lock") != std::string::npos)
+      detail += " (is another buckle process writing it? readers may set HDF5_USE_FILE_LOCKING=FALSE)";
+    fail(Reason::cannot_open, path,
+         "cannot open results file '" + path + "' for " + (writable ? "writing" : "reading") + ": " + detail);
+  }
+  impl->open = true;
+  try {
+    impl->load();
+  } catch (const H5::Exception& e) {
+    impl->io_error("cannot read the layout (run buckle check-results)", e);
+  } catch (const ResultsFileError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(Reason::not_results_file, path,
+         "results file '" + path + "': cannot read the layout (run buckle check-results): " + e.what());
+  }
+  return ResultsFile(std::move(impl));
+}
+
+const std::string& ResultsFile::path() const { return impl_->path; }
+bool ResultsFile::writable() const { return impl_->writable; }
+const RootInfo& ResultsFile::root() const { return impl_->root; }
+const FileLayout& ResultsFile::layout() const { return impl_->layout; }
+const NominalInfo& ResultsFile::nominal() const { return impl_->nominal; }
+std::vector<uint8_t> ResultsFile::completed() const { return impl_->completed; }
+std::vector<int64_t> ResultsFile::sample_indices() const { return impl_->indices; }
+
+void ResultsFile::write_row(int64_t position, const SampleRow& row) {
+  Impl& m = *impl_;
+  m.require_writable();
+  if (position < 0 || position >= m.layout.n_samples_in_file)
+    m.refuse("row " + std::to_string(position) + " is outside 0 .. " + std::to_string(m.layout.n_samples_in_file - 1));
+  if (row.parameters.size() != m.layout.parameter_names.size())
+    m.refuse("row " + std::to_string(position) + " has " + std::to_string(row.parameters.size()) +
+             " parameters, the file " + std::to_string(m.layout.parameter_names.size()));
+  if (row.index < 0 || row.index >= m.root.n_samples)
+    m.refuse("row " + std::to_string(position) + ": sample index " + std::to_string(row.index) +
+             " is outside 0 .. n_samples-1 = " + std::to_string(m.root.n_samples - 1));
+  const int64_t stored = m.indices[static_cast<std::size_t>(position)];
+  if (stored >= 0 && stored != row.index)
+    m.refuse("row " + std::to_string(position) + " belongs to sample " + std::to_string(stored) + ", not " +
+             std::to_string(row.index));
+  const std::pair<const char*, const std::string*> enums[] = {{"/samples/status", &row.status},
+                                                              {"/samples/ramp_outcome", &row.ramp_outcome},
+                                                              {"/samples/eigen_outcome", &row.eigen_outcome}};
+  for (const auto& [p, v] : enums)
+    if (!in_enum(dataset_enum(p), *v))
+      m.refuse(std::string(p) + " = '" + *v + "' is not one of " + enum_list(dataset_enum(p)));
+  if (row.status == "pending")
+    m.refuse("row " + std::to_string(position) + ": a written row has status 'ok' or 'error', not 'pending'");
+  try {
+    if (m.completed[static_cast<std::size_t>(position)]) {  // un-commit before overwriting
+      m.write_completed(position, 1, 0);
+      m.flush_file(Durability::process_crash);
+    }
+    h5::write_rows(m.dataset("/samples/index"), position, 1, H5::PredType::NATIVE_INT64, &row.index);
+    h5::write_rows(m.dataset("/samples/seed"), position, 1, H5::PredType::NATIVE_UINT64, &row.seed);
+    h5::write_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, row.parameters.data());
+    m.write_string_row("/samples/status", position, row.status);
+    m.write_string_row("/samples/message", position, truncate_message(row.message));
+    m.write_double_row("/samples/F_max_N", position, row.F_max_N);
+    m.write_double_row("/samples/F_max_over_F_cr", position, row.F_max_over_F_cr);
+    m.write_double_row("/samples/F_max_eigen_N", position, row.F_max_eigen_N);
+    m.write_double_row("/samples/F_adm_passive_N", position, row.F_adm_passive_N);
+    m.write_double_row("/samples/F_cr_N", position, row.F_cr_N);
+    m.write_double_row("/samples/F_cr_reduced_N", position, row.F_cr_reduced_N);
+    m.write_string_row("/samples/ramp_outcome", position, row.ramp_outcome);
+    m.write_string_row("/samples/eigen_outcome", position, row.eigen_outcome);
+    m.write_double_row("/samples/unstable_frequency_Hz", position, row.unstable_frequency_Hz);
+    m.write_double_row("/samples/unstable_growth_rate_per_s", position, row.unstable_growth_rate_per_s);
+    const int32_t mode = row.unstable_mode;
+    h5::write_rows(m.dataset("/samples/unstable_mode"), position, 1, H5::PredType::NATIVE_INT32, &mode);
+    m.write_double_row("/samples/wall_time_s", position, row.wall_time_s);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot write row " + std::to_string(position), e);
+  }
+  m.indices[static_cast<std::size_t>(position)] = row.index;
+  m.pending_rows.push_back(position);
+}
+
+SampleRow ResultsFile::read_row(int64_t position) const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (position < 0 || position >= m.layout.n_samples_in_file)
+    m.refuse("row " + std::to_string(position) + " is outside 0 .. " + std::to_string(m.layout.n_samples_in_file - 1));
+  SampleRow r;
+  try {
+    h5::read_rows(m.dataset("/samples/index"), position, 1, H5::PredType::NATIVE_INT64, &r.index);
+    h5::read_rows(m.dataset("/samples/seed"), position, 1, H5::PredType::NATIVE_UINT64, &r.seed);
+    r.parameters.assign(m.layout.parameter_names.size(), 0.0);
+    h5::read_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, r.parameters.data());
+    r.status = m.read_string_row("/samples/status", position);
+    r.message = m.read_string_row("/samples/message", position);
+    r.F_max_N = m.read_double_row("/samples/F_max_N", position);
+    r.F_max_over_F_cr = m.read_double_row("/samples/F_max_over_F_cr", position);
+    r.F_max_eigen_N = m.read_double_row("/samples/F_max_eigen_N", position);
+    r.F_adm_passive_N = m.read_double_row("/samples/F_adm_passive_N", position);
+    r.F_cr_N = m.read_double_row("/samples/F_cr_N", position);
+    r.F_cr_reduced_N = m.read_double_row("/samples/F_cr_reduced_N", position);
+    r.ramp_outcome = m.read_string_row("/samples/ramp_outcome", position);
+    r.eigen_outcome = m.read_string_row("/samples/eigen_outcome", position);
+    r.unstable_frequency_Hz = m.read_double_row("/samples/unstable_frequency_Hz", position);
+    r.unstable_growth_rate_per_s = m.read_double_row("/samples/unstable_growth_rate_per_s", position);
+    int32_t mode = 0;
+    h5::read_rows(m.dataset("/samples/unstable_mode"), position, 1, H5::PredType::NATIVE_INT32, &mode);
+    r.unstable_mode = mode;
+    r.wall_time_s = m.read_double_row("/samples/wall_time_s", position);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot read row " + std::to_string(position), e);
+  }
+  return r;
+}
+
+void ResultsFile::write_trace(int slot, const TraceData& t) {
+  Impl& m = *impl_;
+  m.require_writable();
+  if (slot < 0 || slot >= m.layout.n_trace_slots)
+    m.refuse("trace slot " + std::to_string(slot) + " is outside 0 .. " + std::to_string(m.layout.n_trace_slots - 1));
+  const auto& kinds = attribute_enum("/traces/{slot}", "kind");
+  if (t.kind.empty() || !in_enum(kinds, t.kind))
+    m.refuse("trace kind '" + t.kind + "' is not 'controlled' or 'passive'");
+  if (t.sample_index < 0 || t.sample_index >= m.root.n_samples)
+    m.refuse("trace sample index " + std::to_string(t.sample_index) + " is outside 0 .. n_samples-1");
+  const std::size_t n = t.t_s.size();
+  if (t.F_x_N.size() != n || t.v_c_m.size() != n || t.w_c_m.size() != n || t.u_N.size() != n || t.strain.size() != n)
+    m.refuse("trace columns t_s, F_x_N, v_c_m, w_c_m, u_N, strain must have the same length");
+  const int64_t length = std::min<int64_t>(static_cast<int64_t>(n), m.layout.trace_capacity);
+  const std::string base = m.slot_path(slot);
+  try {
+    const H5::Group group = m.file.openGroup(base);
+    if (h5::read_int64_attribute(group, "sample_index") != -1 || h5::read_int64_attribute(group, "length") != 0) {
+      // Mark the slot unused before overwriting its data, so a torn rewrite is never read as data.
+      h5::write_int64_attribute(group, "sample_index", -1);
+      h5::write_string_attribute(group, "kind", "");
+      h5::write_int64_attribute(group, "length", 0);
+      m.flush_file(Durability::process_crash);
+    }
+    auto column = [&](const char* name, const void* data) {
+      h5::write_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, data);
+    };
+    column("t_s", t.t_s.data());
+    column("F_x_N", t.F_x_N.data());
+    column("v_c_m", t.v_c_m.data());
+    column("w_c_m", t.w_c_m.data());
+    column("u_N", t.u_N.data());
+    column("strain", t.strain.data());
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot write trace slot " + base, e);
+  }
+  m.pending_traces[slot] = {t.sample_index, t.kind, length};
+}
+
+TraceData ResultsFile::read_trace(int slot) const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (slot < 0 || slot >= m.layout.n_trace_slots)
+    m.refuse("trace slot " + std::to_string(slot) + " is outside 0 .. " + std::to_string(m.layout.n_trace_slots - 1));
+  const std::string base = m.slot_path(slot);
+  TraceData t;
+  try {
+    const H5::Group group = m.file.openGroup(base);
+    t.sample_index = h5::read_int64_attribute(group, "sample_index");
+    t.kind = h5::read_string_attribute(group, "kind");
+    const int64_t length = std::clamp<int64_t>(h5::read_int64_attribute(group, "length"), 0, m.layout.trace_capacity);
+    const auto n = static_cast<std::size_t>(length);
+    t.t_s.resize(n);
+    t.F_x_N.resize(n);
+    t.v_c_m.resize(n);
+    t.w_c_m.resize(n);
+    t.u_N.resize(n);
+    t.strain.resize(n);
+    auto column = [&](const char* name, void* data) {
+      h5::read_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, data);
+    };
+    column("t_s", t.t_s.data());
+    column("F_x_N", t.F_x_N.data());
+    column("v_c_m", t.v_c_m.data());
+    column("w_c_m", t.w_c_m.data());
+    column("u_N", t.u_N.data());
+    column("strain", t.strain.data());
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot read trace slot " + base, e);
+  }
+  return t;
+}
+
+void ResultsFile::write_summary(const SummaryData& s) {
+  Impl& m = *impl_;
+  m.require_writable();
+  const std::size_t p = m.layout.parameter_names.size(), q = m.layout.quantile_levels.size();
+  if (s.spearman_F_max.size() != p || s.spearman_F_max_eigen.size() != p)
+    m.refuse("summary: spearman_F_max and spearman_F_max_eigen need " + std::to_string(p) + " entries");
+  for (const QuantityStats* st : {&s.F_max_N, &s.F_max_eigen_N})
+    if (st->quantiles.size() != q || st->quantile_levels != m.layout.quantile_levels)
+      m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
+  try {
+    auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
+    auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
+    for (const auto& [name, st] : {std::pair{"F_max_N", &s.F_max_N}, std::pair{"F_max_eigen_N", &s.F_max_eigen_N}}) {
+      const std::string g = std::string("/summary/") + name;
+      put_int(g + "/count", st->count);
+      put(g + "/mean", st->mean);
+      put(g + "/std", st->std);
+      put(g + "/min", st->min);
+      put(g + "/max", st->max);
+      write_doubles(m.dataset(g + "/quantiles"), st->quantiles);
+    }
+    write_doubles(m.dataset("/summary/spearman_F_max"), s.spearman_F_max);
+    write_doubles(m.dataset("/summary/spearman_F_max_eigen"), s.spearman_F_max_eigen);
+    put_int("/summary/n_completed", s.n_completed);
+    put_int("/summary/n_ok", s.n_ok);
+    put_int("/summary/n_error", s.n_error);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot write /summary", e);
+  }
+}
+
+SummaryData ResultsFile::read_summary() const {
+  Impl& m = *impl_;
+  m.require_open();
+  SummaryData s;
+  try {
+    s.n_completed = read_scalar_int(m.dataset("/summary/n_completed"));
+    s.n_ok = read_scalar_int(m.dataset("/summary/n_ok"));
+    s.n_error = read_scalar_int(m.dataset("/summary/n_error"));
+    for (const auto& [name, st] : {std::pair{"F_max_N", &s.F_max_N}, std::pair{"F_max_eigen_N", &s.F_max_eigen_N}}) {
+      const std::string g = std::string("/summary/") + name;
+      st->count = read_scalar_int(m.dataset(g + "/count"));
+      st->mean = read_scalar(m.dataset(g + "/mean"));
+      st->std = read_scalar(m.dataset(g + "/std"));
+      st->min = read_scalar(m.dataset(g + "/min"));
+      st->max = read_scalar(m.dataset(g + "/max"));
+      st->quantile_levels = read_doubles(m.dataset(g + "/quantile_levels"));
+      st->quantiles = read_doubles(m.dataset(g + "/quantiles"));
+    }
+    s.spearman_F_max = read_doubles(m.dataset("/summary/spearman_F_max"));
+    s.spearman_F_max_eigen = read_doubles(m.dataset("/summary/spearman_F_max_eigen"));
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot read /summary", e);
+  }
+  return s;
+}
+
+void ResultsFile::write_optimization_entry(int64_t k, const OptimizationEntry& e) {
+  Impl& m = *impl_;
+  m.require_writable();
+  if (m.layout.optimization_capacity == 0) m.refuse("the file has no /optimization group (optimization_capacity 0)");
+  if (k < 0 || k >= m.layout.optimization_capacity)
+    m.refuse("optimization entry " + std::to_string(k) + " is outside 0 .. " +
+             std::to_string(m.layout.optimization_capacity - 1));
+  if (k < m.optimization_length) m.refuse("optimization entry " + std::to_string(k) + " is already committed");
+  if (e.variables.size() != m.layout.optimization_variable_names.size())
+    m.refuse("optimization entry has " + std::to_string(e.variables.size()) + " variables, the file " +
+             std::to_string(m.layout.optimization_variable_names.size()));
+  if (!in_enum(dataset_enum("/optimization/history/status"), e.status))
+    m.refuse("optimization status '" + e.status + "' is not one of " +
+             enum_list(dataset_enum("/optimization/history/status")));
+  try {
+    h5::write_rows(m.dataset("/optimization/history/variables"), k, 1, H5::PredType::NATIVE_DOUBLE, e.variables.data());
+    m.write_double_row("/optimization/history/objective", k, e.objective);
+    m.write_double_row("/optimization/history/F_max_N", k, e.F_max_N);
+    m.write_string_row("/optimization/history/status", k, e.status);
+    m.write_double_row("/optimization/history/time_s", k, e.time_s);
+  } catch (const H5::Exception& ex) {
+    m.io_error("cannot write optimization entry " + std::to_string(k), ex);
+  }
+  m.pending_optimization_length = std::max(m.pending_optimization_length, k + 1);
+}
+
+OptimizationEntry ResultsFile::read_optimization_entry(int64_t k) const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (k < 0 || k >= m.layout.optimization_capacity)
+    m.refuse("optimization entry " + std::to_string(k) + " is outside the history's capacity " +
+             std::to_string(m.layout.optimization_capacity));
+  OptimizationEntry e;
+  try {
+    e.variables.assign(m.layout.optimization_variable_names.size(), 0.0);
+    h5::read_rows(m.dataset("/optimization/history/variables"), k, 1, H5::PredType::NATIVE_DOUBLE, e.variables.data());
+    e.objective = m.read_double_row("/optimization/history/objective", k);
+    e.F_max_N = m.read_double_row("/optimization/history/F_max_N", k);
+    e.status = m.read_string_row("/optimization/history/status", k);
+    e.time_s = m.read_double_row("/optimization/history/time_s", k);
+  } catch (const H5::Exception& ex) {
+    m.io_error("cannot read optimization entry " + std::to_string(k), ex);
+  }
+  return e;
+}
+
+int64_t ResultsFile::optimization_length() const { return impl_->optimization_length; }
+
+void ResultsFile::write_optimization_best(const OptimizationBest& b) {
+  Impl& m = *impl_;
+  m.require_writable();
+  if (m.layout.optimization_capacity == 0) m.refuse("the file has no /optimization group (optimization_capacity 0)");
+  if (b.variables.size() != m.layout.optimization_variable_names.size())
+    m.refuse("optimization best has " + std::to_string(b.variables.size()) + " variables, the file " +
+             std::to_string(m.layout.optimization_variable_names.size()));
+  try {
+    write_doubles(m.dataset("/optimization/best/variables"), b.variables);
+    m.dataset("/optimization/best/F_max_N").write(&b.F_max_N, H5::PredType::NATIVE_DOUBLE);
+    m.dataset("/optimization/best/F_max_confirmed_N").write(&b.F_max_confirmed_N, H5::PredType::NATIVE_DOUBLE);
+    m.dataset("/optimization/best/objective").write(&b.objective, H5::PredType::NATIVE_DOUBLE);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot write /optimization/best", e);
+  }
+}
+
+OptimizationBest ResultsFile::read_optimization_best() const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (m.layout.optimization_capacity == 0) m.refuse("the file has no /optimization group");
+  OptimizationBest b;
+  try {
+    b.variables = read_doubles(m.dataset("/optimization/best/variables"));
+    b.F_max_N = read_scalar(m.dataset("/optimization/best/F_max_N"));
+    b.F_max_confirmed_N = read_scalar(m.dataset("/optimization/best/F_max_confirmed_N"));
+    b.objective = read_scalar(m.dataset("/optimization/best/objective"));
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot read /optimization/best", e);
+  }
+  return b;
+}
+
+void ResultsFile::flush(Durability durability) {
+  Impl& m = *impl_;
+  m.require_open();
+  if (!m.writable) return;
+  try {
+    m.flush_file(durability);  // 1. the data
+    std::sort(m.pending_rows.begin(), m.pending_rows.end());
+    m.pending_rows.erase(std::unique(m.pending_rows.begin(), m.pending_rows.end()), m.pending_rows.end());
+    for (std::size_t a = 0; a < m.pending_rows.size();) {  // 2. the flags, in runs of adjacent rows
+      std::size_t b = a + 1;
+      while (b < m.pending_rows.size() && m.pending_rows[b] == m.pending_rows[b - 1] + 1) ++b;
+      m.write_completed(m.pending_rows[a], static_cast<int64_t>(b - a), 1);
+      a = b;
+    }
+    for (const auto& [slot, header] : m.pending_traces) {
+      const H5::Group group = m.file.openGroup(m.slot_path(slot));
+      h5::write_int64_attribute(group, "length", header.length);
+      h5::write_string_attribute(group, "kind", header.kind);
+      h5::write_int64_attribute(group, "sample_index", header.sample_index);
+    }
+    if (m.pending_optimization_length != m.optimization_length)
+      h5::write_int64_attribute(m.file.openGroup("/optimization/history"), "length", m.pending_optimization_length);
+    m.flush_file(durability);  // 3. the flags
+  } catch (const H5::Exception& e) {
+    m.io_error("flush failed", e);
+  }
+  m.pending_rows.clear();
+  m.pending_traces.clear();
+  m.optimization_length = m.pending_optimization_length;
+}
+
+void ResultsFile::close() {
+  Impl& m = *impl_;
+  if (!m.open) return;
+  if (m.writable) flush();
+  try {
+    m.datasets.clear();
+    m.file.close();
+  } catch (const H5::Exception& e) {
+    m.io_error("close failed", e);
+  }
+  m.open = false;
+}
+
+}  // namespace buckle::io

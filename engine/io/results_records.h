@@ -1,0 +1,149 @@
+#pragma once
+// The plain records of the results file (layout v1: results_schema/results.v1.json and its
+// README). The study layer converts its results into these; io knows nothing of control,
+// simulate or study. SI units, unit in the name; NaN (kNotEvaluated) = "not evaluated".
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace buckle::io {
+
+inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN();
+
+// Byte lengths of the fixed-length (NUL-padded, UTF-8) string datasets and rewritable string
+// attributes. Enum values, names and units longer than their length are refused (exception);
+// messages are cut at a UTF-8 boundary to kMessageLength bytes ending in "...".
+inline constexpr std::size_t kEnumLength = 32;      // status, outcomes, trace kind
+inline constexpr std::size_t kUnitLength = 32;      // parameter_units
+inline constexpr std::size_t kNameLength = 128;     // parameter_names, optimization variable names
+inline constexpr std::size_t kMessageLength = 256;  // samples/message
+
+// Root attributes (+ the dataset /study_text).
+struct RootInfo {
+  std::string buckle_version;
+  std::string git_commit;
+  std::string created_utc;             // ISO 8601 UTC "2025-01-31T12:00:00Z"; create() fills it if empty
+  std::string study_name;
+  std::string study_kind = "single";   // single | grid | monte_carlo | latin_hypercube | optimization
+  std::string study_file;              // as given on the command line ("" for built-in defaults)
+  std::string study_text;              // the whole study file; stored as the dataset /study_text
+  std::string study_hash;              // SHA-256 hex of study_text: create() computes it (a
+                                       // non-empty value that differs is refused)
+  int64_t seed = 0;
+  std::string evaluate = "ramp";       // ramp | eigen | both
+  int64_t shard_index = 1;             // 1-based K of N (1/1 for a full run)
+  int64_t shard_count = 1;
+  int64_t n_samples = 0;               // samples in the whole study (all shards)
+};
+
+// /nominal/gain_schedule (all empty for a passive study).
+struct GainScheduleInfo {
+  std::vector<double> design_loads_N;          // [n_d]
+  std::vector<double> basis_load_N;            // [n_d]
+  std::vector<std::array<double, 48>> K;       // [n_d], each the 4 x 12 gain row-major: K[d][i*12 + j]
+  std::vector<double> care_relative_residual;  // [n_d]
+};
+
+// /nominal: nominal truth model and nominal design.
+struct NominalInfo {
+  double F_cr_N = kNotEvaluated;
+  double F_cr_reduced_N = kNotEvaluated;        // NaN for a passive study
+  double F_adm_static_N = kNotEvaluated;
+  double admissible_deflection_m = kNotEvaluated;
+  std::vector<double> natural_frequencies_Hz;   // [n_modes] (6 by default)
+  std::vector<double> buckling_loads_N;         // [n_buckling_loads] (3 by default)
+  std::vector<double> damping_ratios;           // [n_modes]
+  GainScheduleInfo gain_schedule;
+};
+
+// One row of /samples.
+struct SampleRow {
+  int64_t index = -1;                  // global sample index in the study's plan
+  uint64_t seed = 0;
+  std::vector<double> parameters;      // [n_parameters], units /samples/parameter_units
+  std::string status = "pending";      // ok | error | pending
+  std::string message;                 // cut to kMessageLength bytes when written
+  double F_max_N = kNotEvaluated;
+  double F_max_over_F_cr = kNotEvaluated;
+  double F_max_eigen_N = kNotEvaluated;
+  double F_adm_passive_N = kNotEvaluated;
+  double F_cr_N = kNotEvaluated;
+  double F_cr_reduced_N = kNotEvaluated;
+  std::string ramp_outcome;            // held | failed_deflection | failed_nonfinite | ""
+  std::string eigen_outcome;           // found | stable_to_end | unstable_at_start | ""
+  double unstable_frequency_Hz = kNotEvaluated;
+  double unstable_growth_rate_per_s = kNotEvaluated;
+  int unstable_mode = 0;               // 1-based structural mode, 0 if none
+  double wall_time_s = kNotEvaluated;
+};
+
+// One trace slot. All columns have the same length (rows); write_trace keeps the first
+// `trace_capacity` rows.
+struct TraceData {
+  int64_t sample_index = -1;           // -1: unused slot
+  std::string kind;                    // controlled | passive ("" if unused)
+  std::vector<double> t_s, F_x_N, v_c_m, w_c_m;
+  std::vector<std::array<double, 4>> u_N;     // F_y,A F_z,A F_y,B F_z,B
+  std::vector<std::array<double, 4>> strain;  // eps_y1 eps_z1 eps_y2 eps_z2 (dimensionless)
+};
+
+// Statistics of one quantity (summary.h says how they are computed).
+struct QuantityStats {
+  int64_t count = 0;                   // finite values of ok rows the statistics are over
+  double mean = kNotEvaluated;
+  double std = kNotEvaluated;          // sample standard deviation (divisor count - 1)
+  double min = kNotEvaluated;
+  double max = kNotEvaluated;
+  std::vector<double> quantile_levels; // [q] probabilities
+  std::vector<double> quantiles;       // [q] numpy 'linear'
+};
+
+// /summary.
+struct SummaryData {
+  int64_t n_completed = 0;
+  int64_t n_ok = 0;
+  int64_t n_error = 0;
+  QuantityStats F_max_N;
+  QuantityStats F_max_eigen_N;
+  std::vector<double> spearman_F_max;        // [n_parameters]
+  std::vector<double> spearman_F_max_eigen;  // [n_parameters]
+};
+
+// One row of /optimization/history.
+struct OptimizationEntry {
+  std::vector<double> variables;       // [n_optimization_variables]
+  double objective = kNotEvaluated;
+  double F_max_N = kNotEvaluated;
+  std::string status = "pending";      // ok | error | pending
+  double time_s = kNotEvaluated;
+};
+
+// /optimization/best.
+struct OptimizationBest {
+  std::vector<double> variables;       // [n_optimization_variables]
+  double F_max_N = kNotEvaluated;
+  double F_max_confirmed_N = kNotEvaluated;
+  double objective = kNotEvaluated;
+};
+
+// Sizes of everything pre-allocated at creation.
+struct FileLayout {
+  int64_t n_samples_in_file = 0;                 // rows of /samples
+  std::vector<std::string> parameter_names;      // [p] study paths, <= kNameLength bytes
+  std::vector<std::string> parameter_units;      // [p] <= kUnitLength bytes
+  int n_trace_slots = 0;
+  int64_t trace_capacity = 0;                    // rows per slot
+  std::vector<double> quantile_levels = {0.05, 0.25, 0.5, 0.75, 0.95};
+  int optimization_capacity = 0;                 // 0: no /optimization group
+  std::vector<std::string> optimization_variable_names;
+  // Optional: global sample index of each row, written at creation (resume then knows which
+  // sample a pending row is). Empty: /samples/index stays -1 until write_row sets it. When
+  // given, write_row refuses a row whose index differs.
+  std::vector<int64_t> sample_indices;
+};
+
+}  // namespace buckle::io

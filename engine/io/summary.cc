@@ -1,0 +1,106 @@
+#include "engine/io/summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace buckle::io {
+
+double quantile_linear(const std::vector<double>& sorted, double level) {
+  if (sorted.empty()) return kNotEvaluated;
+  const double h = (static_cast<double>(sorted.size()) - 1) * level;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
+QuantityStats describe_values(std::vector<double> values, const std::vector<double>& levels) {
+  QuantityStats s;
+  s.quantile_levels = levels;
+  s.quantiles.assign(levels.size(), kNotEvaluated);
+  s.count = static_cast<int64_t>(values.size());
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / n;
+  if (values.size() >= 2) {
+    double ss = 0;  // two-pass: sum of squared deviations from the mean
+    for (double v : values) ss += (v - s.mean) * (v - s.mean);
+    s.std = std::sqrt(ss / (n - 1));
+  }
+  s.min = values.front();
+  s.max = values.back();
+  for (std::size_t k = 0; k < levels.size(); ++k) s.quantiles[k] = quantile_linear(values, levels[k]);
+  return s;
+}
+
+std::vector<double> average_ranks(const std::vector<double>& values) {
+  std::vector<std::size_t> order(values.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::vector<double> ranks(values.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && values[order[j]] == values[order[i]]) ++j;
+    const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1 .. j
+    for (std::size_t k = i; k < j; ++k) ranks[order[k]] = rank;
+    i = j;
+  }
+  return ranks;
+}
+
+double spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  if (x.size() != y.size()) throw std::invalid_argument("spearman: x and y differ in length");
+  if (x.size() < 2) return kNotEvaluated;
+  const std::vector<double> rx = average_ranks(x), ry = average_ranks(y);
+  const double n = static_cast<double>(x.size());
+  const double mx = std::accumulate(rx.begin(), rx.end(), 0.0) / n;
+  const double my = std::accumulate(ry.begin(), ry.end(), 0.0) / n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    sxy += (rx[i] - mx) * (ry[i] - my);
+    sxx += (rx[i] - mx) * (rx[i] - mx);
+    syy += (ry[i] - my) * (ry[i] - my);
+  }
+  if (sxx == 0 || syy == 0) return kNotEvaluated;
+  return sxy / std::sqrt(sxx * syy);
+}
+
+SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
+                      const std::vector<double>& levels) {
+  for (double q : levels)
+    if (!(q >= 0 && q <= 1)) throw std::invalid_argument("summarize: quantile level " + std::to_string(q) + " is not in [0, 1]");
+  SummaryData s;
+  s.n_completed = static_cast<int64_t>(rows.size());
+  for (const SampleRow& r : rows) {
+    if (r.parameters.size() != n_parameters)
+      throw std::invalid_argument("summarize: sample " + std::to_string(r.index) + " has " +
+                                  std::to_string(r.parameters.size()) + " parameters, expected " +
+                                  std::to_string(n_parameters));
+    if (r.status == "ok") ++s.n_ok;
+    if (r.status == "error") ++s.n_error;
+  }
+  auto quantity = [&](double SampleRow::*field, QuantityStats& stats, std::vector<double>& rho) {
+    std::vector<double> values;
+    for (const SampleRow& r : rows)
+      if (r.status == "ok" && std::isfinite(r.*field)) values.push_back(r.*field);
+    stats = describe_values(values, levels);
+    rho.assign(n_parameters, kNotEvaluated);
+    for (std::size_t j = 0; j < n_parameters; ++j) {
+      std::vector<double> x, y;
+      for (const SampleRow& r : rows)
+        if (r.status == "ok" && std::isfinite(r.*field) && std::isfinite(r.parameters[j])) {
+          x.push_back(r.parameters[j]);
+          y.push_back(r.*field);
+        }
+      rho[j] = spearman(x, y);
+    }
+  };
+  quantity(&SampleRow::F_max_N, s.F_max_N, s.spearman_F_max);
+  quantity(&SampleRow::F_max_eigen_N, s.F_max_eigen_N, s.spearman_F_max_eigen);
+  return s;
+}
+
+}  // namespace buckle::io

@@ -1,0 +1,34 @@
+#pragma once
+// Statistics of a set of completed sample rows for /summary (pure math, no HDF5).
+//
+// Over the rows with status "ok" and a finite value of the quantity (F_max_N, F_max_eigen_N):
+//   count, mean, std = sample standard deviation (divisor count - 1; NaN if count < 2),
+//   min, max, and quantiles at the given levels by linear interpolation between order
+//   statistics, numpy.quantile's default method 'linear' (Hyndman & Fan 1996, type 7):
+//     sorted x_0 <= ... <= x_{n-1},  h = (n - 1) p,  Q(p) = x_floor(h) + (h - floor(h)) (x_floor(h)+1 - x_floor(h))
+//   (NaN if count = 0).
+// Spearman rank correlation of each parameter column with the quantity, over the ok rows where
+// both are finite: the Pearson correlation of their ranks, ties getting the average of the ranks
+// they span (scipy.stats.spearmanr). NaN if fewer than 2 such rows or either rank column is
+// constant.
+// n_completed = rows.size() (the caller passes the completed rows), n_ok / n_error count status.
+
+#include <cstddef>
+#include <vector>
+
+#include "engine/io/results_records.h"
+
+namespace buckle::io {
+
+// Throws std::invalid_argument if a row has a parameter count other than n_parameters or a
+// level is outside [0, 1].
+SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
+                      const std::vector<double>& quantile_levels);
+
+// The pieces, for tests and other callers.
+QuantityStats describe_values(std::vector<double> values, const std::vector<double>& quantile_levels);
+double quantile_linear(const std::vector<double>& sorted, double level);  // sorted ascending, non-empty
+std::vector<double> average_ranks(const std::vector<double>& values);     // 1-based ranks
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+}  // namespace buckle::io

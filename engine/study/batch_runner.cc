@@ -1,0 +1,344 @@
+#include "engine/study/batch_runner.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "engine/io/results_file.h"
+#include "engine/io/study_hash.h"
+#include "engine/io/summary.h"
+#include "engine/study/interrupt.h"
+#include "engine/study/nominal.h"
+#include "engine/study/progress.h"
+#include "engine/study/sample_evaluation.h"
+#include "engine/study/sampling.h"
+
+namespace buckle::study {
+namespace {
+
+const char* evaluate_name(EvaluateMode m) {
+  switch (m) {
+    case EvaluateMode::ramp: return "ramp";
+    case EvaluateMode::eigen: return "eigen";
+    case EvaluateMode::both: return "both";
+  }
+  return "?";
+}
+
+io::SampleRow to_row(const SampleOutcome& o) {
+  io::SampleRow r;
+  r.index = o.index;
+  r.seed = o.seed;
+  r.parameters = o.parameters;
+  r.status = o.ok ? "ok" : "error";
+  r.message = o.message;
+  r.F_max_N = o.F_max_N;
+  r.F_max_over_F_cr = o.F_max_N / o.F_cr_N;
+  r.F_max_eigen_N = o.F_max_eigen_N;
+  r.F_adm_passive_N = o.F_adm_passive_N;
+  r.F_cr_N = o.F_cr_N;
+  r.F_cr_reduced_N = o.F_cr_reduced_N;
+  r.ramp_outcome = o.ramp_outcome;
+  r.eigen_outcome = o.eigen_outcome;
+  r.unstable_frequency_Hz = o.unstable_frequency_Hz;
+  r.unstable_growth_rate_per_s = o.unstable_growth_rate_per_s;
+  r.unstable_mode = o.unstable_mode;
+  r.wall_time_s = o.wall_time_s;
+  return r;
+}
+
+io::TraceData to_trace(const Trace& t, int64_t index) {
+  io::TraceData d;
+  d.sample_index = index;
+  d.kind = t.kind;
+  d.t_s = t.t_s;
+  d.F_x_N = t.F_x_N;
+  d.v_c_m = t.v_c_m;
+  d.w_c_m = t.w_c_m;
+  d.u_N = t.u_N;
+  d.strain = t.strain;
+  return d;
+}
+
+struct TracePlan {
+  int per_sample = 0;       // trace slots per traced sample (passive and/or controlled)
+  int samples = 0;          // how many samples keep traces
+  int64_t capacity = 0;     // rows per slot
+};
+
+TracePlan trace_plan(const StudyDefinition& s, size_t samples_in_file) {
+  TracePlan t;
+  const bool ramp = s.evaluate.mode != EvaluateMode::eigen;
+  const bool controlled = s.controller.kind != control::ControllerKind::none;
+  if (!ramp) return t;
+  t.per_sample = (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
+  t.samples = static_cast<int>(std::min<size_t>(s.evaluate.traces, samples_in_file));
+  const double samples = s.load.duration_s() * s.controller.sample_rate_Hz;
+  t.capacity = static_cast<int64_t>(std::ceil(samples / s.simulation.decimation)) + 3;
+  return t;
+}
+
+// The slot of trace `k` (0-based among a sample's traces, passive first) of traced sample j.
+int slot_of(const TracePlan& t, int j, int k) { return j * t.per_sample + k; }
+
+io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string& path, long long plan_samples,
+                                const RunOptions& o, size_t samples_in_file) {
+  if (!std::filesystem::exists(path))
+    throw RunInputError(path + ": --resume needs an existing results file (none there)");
+  io::ResultsFile f = io::ResultsFile::open_existing(path, true);
+  const io::RootInfo& root = f.root();
+  if (root.study_hash != io::sha256_hex(study.text))
+    throw RunInputError(path + ": was written by a different study (SHA-256 " + root.study_hash.substr(0, 12) +
+                        "..., this study " + io::sha256_hex(study.text).substr(0, 12) +
+                        "...); resume needs the same study text. Run without --resume (with --force to "
+                        "overwrite) or use the original study file");
+  if (root.n_samples != plan_samples)
+    throw RunInputError(path + ": holds a plan of " + std::to_string(root.n_samples) + " samples, this run asks for " +
+                        std::to_string(plan_samples) + " (--samples must match the original run)");
+  if (root.shard_index != o.shard_index || root.shard_count != o.shard_count)
+    throw RunInputError(path + ": is shard " + std::to_string(root.shard_index) + "/" +
+                        std::to_string(root.shard_count) + ", this run asks for shard " +
+                        std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
+  if (static_cast<size_t>(f.layout().n_samples_in_file) != samples_in_file)
+    throw RunInputError(path + ": has " + std::to_string(f.layout().n_samples_in_file) + " rows, expected " +
+                        std::to_string(samples_in_file));
+  return f;
+}
+
+std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+}  // namespace
+
+std::string default_output_path(const StudyDefinition& s) {
+  if (!s.study.output.empty()) return s.study.output;
+  const std::string base = s.file.empty() || s.file == "(defaults)" ? s.study.name : stem(s.file);
+  return "results/" + base + ".h5";
+}
+
+std::vector<int64_t> shard_indices(long long samples, int K, int N) {
+  std::vector<int64_t> out;
+  for (long long i = K - 1; i < samples; i += N) out.push_back(i);
+  return out;
+}
+
+RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RunReport report;
+  report.output = o.output.empty() ? default_output_path(study) : o.output;
+  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), o.samples);
+  const std::vector<int64_t> indices = shard_indices(plan.samples, o.shard_index, o.shard_count);
+  const size_t rows = indices.size();
+  report.samples_in_file = static_cast<long long>(rows);
+  const TracePlan traces = trace_plan(study, rows);
+  const bool worst = study.evaluate.trace_selection == TraceSelection::worst;
+
+  std::optional<io::ResultsFile> file;
+  if (o.resume) {
+    file.emplace(open_for_resume(study, report.output, plan.samples, o, rows));
+  } else {
+    io::FileLayout layout;
+    layout.n_samples_in_file = static_cast<int64_t>(rows);
+    layout.parameter_names = plan.names;
+    layout.parameter_units = plan.units;
+    layout.n_trace_slots = traces.samples * traces.per_sample;
+    layout.trace_capacity = traces.capacity;
+    layout.sample_indices = indices;
+    io::RootInfo root;
+    root.buckle_version = o.buckle_version;
+    root.git_commit = o.git_commit;
+    root.study_name = study.study.name;
+    root.study_kind = to_string(study.sweep.method);
+    root.study_file = study.file == "(defaults)" ? "" : study.file;
+    root.study_text = study.text;
+    root.seed = study.study.seed;
+    root.evaluate = evaluate_name(study.evaluate.mode);
+    root.shard_index = o.shard_index;
+    root.shard_count = o.shard_count;
+    root.n_samples = plan.samples;
+    const io::NominalInfo nominal = nominal_info(study);
+    const std::filesystem::path parent = std::filesystem::path(report.output).parent_path();
+    if (!parent.empty() && !std::filesystem::exists(parent)) {
+      std::error_code ec;
+      std::filesystem::create_directories(parent, ec);  // results/ by default; errors surface in create()
+    }
+    file.emplace(io::ResultsFile::create(report.output, layout, root, nominal, o.force));
+  }
+
+  // Rows already committed (resume) count for the summary and are not recomputed.
+  std::vector<io::SampleRow> all_rows(rows);
+  std::vector<uint8_t> have(rows, 0);
+  const std::vector<uint8_t> completed = file->completed();
+  std::vector<int64_t> pending;
+  for (size_t p = 0; p < rows; ++p) {
+    if (completed[p]) {
+      all_rows[p] = file->read_row(static_cast<int64_t>(p));
+      have[p] = 1;
+      ++report.already_done;
+    } else {
+      pending.push_back(static_cast<int64_t>(p));
+    }
+  }
+  auto summary = [&] {
+    std::vector<io::SampleRow> done;
+    for (size_t p = 0; p < rows; ++p)
+      if (have[p]) done.push_back(all_rows[p]);
+    return io::summarize(done, plan.names.size(), file->layout().quantile_levels);
+  };
+
+  install_interrupt_handler();
+  const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+  Progress progress("samples", static_cast<long long>(rows), o.quiet);
+  PlantCache cache;
+
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<std::pair<int64_t, SampleOutcome>> queue;
+  bool producers_done = false;
+  std::atomic<bool> stop{false};
+  std::exception_ptr writer_error;
+  long long written = report.already_done;
+
+  std::thread writer([&] {
+    try {
+      auto last_flush = std::chrono::steady_clock::now();
+      int since_flush = 0;
+      for (;;) {
+        std::deque<std::pair<int64_t, SampleOutcome>> batch;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          ready.wait(lock, [&] { return !queue.empty() || producers_done; });
+          if (queue.empty() && producers_done) break;
+          batch.swap(queue);
+        }
+        for (auto& [p, outcome] : batch) {
+          io::SampleRow row = to_row(outcome);
+          file->write_row(p, row);
+          if (!worst && p < traces.samples)
+            for (size_t k = 0; k < outcome.traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
+              file->write_trace(slot_of(traces, static_cast<int>(p), static_cast<int>(k)),
+                                to_trace(outcome.traces[k], outcome.index));
+          all_rows[p] = std::move(row);
+          have[p] = 1;
+          ++since_flush;
+          ++written;
+          ++report.computed;
+          if (o.stop_after > 0 && report.computed >= o.stop_after) stop = true;
+        }
+        const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
+        if (since_flush >= o.flush_rows || since >= o.flush_seconds) {
+          file->write_summary(summary());
+          file->flush();
+          since_flush = 0;
+          last_flush = std::chrono::steady_clock::now();
+        }
+        progress.update(written);
+      }
+      file->write_summary(summary());
+      file->flush();
+    } catch (...) {
+      writer_error = std::current_exception();
+      stop = true;
+    }
+  });
+
+  progress.update(written);
+  const long long n_pending = static_cast<long long>(pending.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long long j = 0; j < n_pending; ++j) {
+    if (stop.load(std::memory_order_relaxed) || interrupt_requested()) continue;
+    const int64_t p = pending[j];
+    const bool keep = !worst && p < traces.samples;
+    SampleOutcome outcome = evaluate_sample(study, plan, indices[p], keep, &cache);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      queue.emplace_back(p, std::move(outcome));
+    }
+    ready.notify_one();
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    producers_done = true;
+  }
+  ready.notify_one();
+  writer.join();
+  if (writer_error) std::rethrow_exception(writer_error);
+  report.interrupted = interrupt_requested() || stop.load();
+
+  bool all_done = std::all_of(have.begin(), have.end(), [](uint8_t h) { return h != 0; });
+  if (worst && all_done && traces.samples > 0) {
+    // Lowest F_max (ramp, else eigen) among ok rows, ties by position: simulate again with traces.
+    std::vector<int64_t> order;
+    for (size_t p = 0; p < rows; ++p)
+      if (all_rows[p].status == "ok") order.push_back(static_cast<int64_t>(p));
+    auto key = [&](int64_t p) {
+      const double f = all_rows[p].F_max_N;
+      return std::isfinite(f) ? f : all_rows[p].F_max_eigen_N;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
+    order.resize(std::min<size_t>(order.size(), traces.samples));
+    std::vector<SampleOutcome> traced(order.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long long j = 0; j < static_cast<long long>(order.size()); ++j)
+      traced[j] = evaluate_sample(study, plan, indices[order[j]], true, &cache);
+    for (size_t j = 0; j < traced.size(); ++j)
+      for (size_t k = 0; k < traced[j].traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
+        file->write_trace(slot_of(traces, static_cast<int>(j), static_cast<int>(k)),
+                          to_trace(traced[j].traces[k], traced[j].index));
+    file->flush();
+  }
+  for (size_t p = 0; p < rows; ++p)
+    if (have[p] && all_rows[p].status == "error") ++report.failed;
+  file->close();
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream tail;
+  tail << report.computed << " computed";
+  if (report.already_done) tail << ", " << report.already_done << " from the file";
+  if (report.failed) tail << ", " << report.failed << " failed";
+  if (report.interrupted) tail << ", interrupted";
+  progress.finish(tail.str());
+  return report;
+}
+
+std::string describe_plan(const StudyDefinition& study, const RunOptions& o, bool time_one_sample) {
+  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), o.samples);
+  const std::vector<int64_t> indices = shard_indices(plan.samples, o.shard_index, o.shard_count);
+  std::ostringstream s;
+  s << "study      " << study.study.name << " (" << study.file << ")\n";
+  s << "method     " << to_string(study.sweep.method) << ", " << plan.samples << " samples";
+  if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << indices.size();
+  s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
+    << ", traces of " << study.evaluate.traces << " sample(s)\n";
+  s << "output     " << (o.output.empty() ? default_output_path(study) : o.output) << "\n";
+  for (const SweepParameter& p : study.sweep.parameters) {
+    s << "parameter  " << p.path << " [" << p.unit << "]: " << p.description;
+    if (p.path.rfind("model.", 0) == 0)
+      s << (p.applies_to == AppliesTo::truth ? " (truth model; controller on nominal)"
+            : p.applies_to == AppliesTo::design ? " (design model only)" : " (truth and design)");
+    for (const auto& t : p.tied) s << ", tied: " << t;
+    s << "\n";
+  }
+  if (time_one_sample && !indices.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const SampleOutcome one = evaluate_sample(study, plan, indices.front(), false);
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+    s << "estimate   " << format_duration(t * static_cast<double>(indices.size()) / threads) << " on " << threads
+      << " thread(s) (sample " << indices.front() << " took " << format_duration(t)
+      << (one.ok ? "" : ", and failed: " + one.message) << "; samples that lose the beam early are faster)\n";
+  }
+  return s.str();
+}
+
+}  // namespace buckle::study
