@@ -1,12 +1,17 @@
-// buckle simulate [STUDY] [--json] [-o FILE.h5]: one passive and one controlled ramp simulation.
+// buckle simulate [STUDY] [--json] [-o FILE.h5] [--force]: one passive and one controlled ramp
+// simulation of the study's nominal truth model (no sweep), optionally with its traces written
+// as a results file of kind "single".
 
 #include <chrono>
 #include <cstdio>
 #include <string>
 
+#include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
-#include "engine/study/evaluate.h"
+#include "engine/study/batch_runner.h"
+#include "engine/study/sample_evaluation.h"
+#include "engine/study/sampling.h"
 
 namespace buckle::cli {
 namespace {
@@ -14,43 +19,56 @@ namespace {
 struct SimulateOptions {
   std::string study_path;
   bool json = false;
+  bool force = false;
   std::string output;
 };
 
 int run_simulate(const SimulateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const study::StudyDefinition s =
+  study::StudyDefinition s =
       o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
+  // One nominal sample, ramps only (the stability boundary is `buckle stability`).
+  s.sweep = study::SweepDefinition{};
+  s.evaluate.mode = study::EvaluateMode::ramp;
+  s.evaluate.passive = true;
+  s.evaluate.traces = o.output.empty() ? 0 : 1;
   return study::with_study_positions(s, [&] {
-    const study::EvaluationInput in = study::evaluation_input(s);
-    const simulate::TruthPlant truth = study::build_truth(in);
-    const study::RampOutcome r = study::run_ramps(in, truth, {});
+    const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+    const study::SampleOutcome r = study::evaluate_sample(s, plan, 0, !o.output.empty());
+    if (!r.ok) throw std::runtime_error(r.message);
+    if (!o.output.empty()) {
+      study::RunOptions ro;
+      ro.output = o.output;
+      ro.force = o.force;
+      ro.buckle_version = BUCKLE_VERSION;
+      ro.git_commit = BUCKLE_GIT_COMMIT;
+      study::write_single_result(s, r, ro);
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const simulate::RampResult& main = r.controlled ? *r.controlled : *r.passive;
+    const bool controlled = s.controller.kind != control::ControllerKind::none;
     nlohmann::json j;
     j["F_cr_N"] = r.F_cr_N;
-    j["F_adm_passive_N"] = r.passive ? number_or_null(r.passive->F_max_N) : nlohmann::json();
-    j["passive_status"] = r.passive ? simulate::to_string(r.passive->status) : "not_run";
-    j["F_max_N"] = main.F_max_N;
-    j["F_max_over_F_cr"] = main.F_max_N / r.F_cr_N;
-    j["status"] = simulate::to_string(main.status);
-    j["steps"] = main.steps;
+    j["F_adm_passive_N"] = number_or_null(r.F_adm_passive_N);
+    j["passive_status"] = r.passive_outcome;
+    j["F_max_N"] = number_or_null(r.F_max_N);
+    j["F_max_over_F_cr"] = number_or_null(r.F_max_N / r.F_cr_N);
+    j["status"] = r.ramp_outcome;
+    j["steps"] = r.ramp_steps;
     j["wall_time_s"] = wall;
     if (o.json) {
       print_json(j);
-    } else {
-      std::printf("buckle simulate: %s\n", s.study.name.c_str());
-      std::printf("  F_cr (truth model)        %8.1f N            paper 3206 N\n", r.F_cr_N);
-      if (r.passive)
-        std::printf("  passive F at %.2f mm      %8.1f N = %.3f F_cr  paper 2858 N = 0.89 F_cr  (%s)\n",
-                    in.truth.admissible_deflection_m * 1e3, r.passive->F_max_N, r.passive->F_max_N / r.F_cr_N,
-                    simulate::to_string(r.passive->status));
-      if (r.controlled)
-        std::printf("  controlled F_max          %8.1f N = %.3f F_cr  paper 3360 N = 1.05 F_cr  (%s)\n",
-                    r.controlled->F_max_N, r.controlled->F_max_N / r.F_cr_N,
-                    simulate::to_string(r.controlled->status));
-      std::printf("  %lld samples, %.3f s\n", main.steps, wall);
+      return int{kSuccess};
     }
+    std::printf("buckle simulate: %s\n", s.study.name.c_str());
+    std::printf("  F_cr (truth model)        %8.1f N                 paper 3206 N\n", r.F_cr_N);
+    std::printf("  passive F at %.2f mm      %8.1f N = %.3f F_cr     paper 2858 N = 0.89 F_cr  (%s)\n",
+                s.model.admissible_deflection_m * 1e3, r.F_adm_passive_N, r.F_adm_passive_N / r.F_cr_N,
+                r.passive_outcome.c_str());
+    if (controlled)
+      std::printf("  controlled F_max          %8.1f N = %.3f F_cr     paper 3360 N = 1.05 F_cr  (%s)\n", r.F_max_N,
+                  r.F_max_N / r.F_cr_N, r.ramp_outcome.c_str());
+    std::printf("  %lld samples of the %s ramp, %.2f s%s%s\n", r.ramp_steps, controlled ? "controlled" : "passive",
+                wall, o.output.empty() ? "" : ", traces in ", o.output.c_str());
     return int{kSuccess};
   });
 }
@@ -61,11 +79,14 @@ Handler add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
       "simulate",
-      "One passive and one controlled ramp simulation of the study's truth model.\n"
-      "Example: buckle simulate studies/paper_baseline.toml --json");
+      "One passive and one controlled ramp simulation of the study's truth model (sweeps are\n"
+      "ignored: that is `buckle run`). JSON keys: F_cr_N, F_adm_passive_N, F_max_N,\n"
+      "F_max_over_F_cr, status, steps, wall_time_s.\n"
+      "Example: buckle simulate studies/paper_baseline.toml --json -o results/baseline_traces.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
-  cmd->add_option("-o,--output", o->output, "write the traces to an HDF5 file");
+  cmd->add_option("-o,--output", o->output, "write the row and both traces as a results file (HDF5)");
+  cmd->add_flag("--force", o->force, "overwrite an existing results file");
   return [o] { return run_simulate(*o); };
 }
 

@@ -24,7 +24,11 @@ SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters&
   const Eigen::JacobiSVD<Matrix4> svd(s.reduced.C_strain);
   const auto& sv = svd.singularValues();
   s.modal_filter_condition = sv(0) / sv(3);
-  if (!(sv(3) > 1e-12 * sv(0)))
+  // Singular to the accuracy C_0 Phi is known with: the mode shapes come from a Lanczos solver
+  // converged to ~1e-11 relative (a placement that is exactly singular by symmetry, gauges at
+  // the curvature nodes of mode 2, gives sv(3) / sv(0) = 5e-12, not 0), so anything below
+  // 1e-8 (cond > 1e8) cannot be told from singular.
+  if (!(sv(3) > 1e-8 * sv(0)))
     throw DesignFailure(
         "the strain gauges cannot tell the two modes apart: C_0 Phi is singular (condition " +
         std::to_string(s.modal_filter_condition) +

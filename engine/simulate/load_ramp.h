@@ -8,7 +8,7 @@ namespace buckle::simulate {
 
 struct LoadRamp {
   double start_N = 0.0;
-  double end_N = 4000.0;
+  double end_N = 5000.0;
   double ramp_rate_N_per_s = 1000.0;
 
   double duration_s() const { return (end_N - start_N) / ramp_rate_N_per_s; }

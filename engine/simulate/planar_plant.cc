@@ -8,6 +8,9 @@
 
 #include "engine/model/sparse_eigen.h"
 
+extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi,
+                        double* scale, int* info);
+
 namespace buckle::simulate {
 
 PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane plane_id,
@@ -57,6 +60,21 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
   s.C_out = Eigen::MatrixXd::Zero(3, s.states);
   s.C_out.block(0, 0, 2, n) = plane.C;
   s.C_out(2, plane.central_lateral) = 1.0;
+
+  // Balance A(0) (dgebal, job 'S': diagonal powers of two, no permutation): x = D^-1 x_w.
+  Eigen::MatrixXd work = s.A0;
+  const int N = s.states;
+  int ilo = 0, ihi = 0, info = 0;
+  Eigen::VectorXd D(N);
+  dgebal_("S", &N, work.data(), &N, &ilo, &ihi, D.data(), &info);
+  if (info != 0) throw std::runtime_error("dgebal failed");
+  const Eigen::VectorXd Dinv = D.cwiseInverse();
+  s.A0 = Dinv.asDiagonal() * s.A0 * D.asDiagonal();
+  s.A1 = Dinv.asDiagonal() * s.A1 * D.asDiagonal();
+  s.B = Dinv.asDiagonal() * s.B;
+  s.C_out = s.C_out * D.asDiagonal();
+  s.scale = D;
+  s.scale.segment(n, n) *= w;
   return s;
 }
 
@@ -70,7 +88,7 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
   if (ldlt.info() != Eigen::Success)
     throw std::runtime_error("no static equilibrium at the start load");
   x.head(dofs) = ldlt.solve(Eigen::VectorXd(b_imp * f_imp));
-  return x;
+  return x.cwiseQuotient(scale);
 }
 
 DiscretePlant discretize_exact(const PlanarPlant& plant, double F, double T) {

@@ -4,12 +4,12 @@
 //
 //   d/dt [r; dr/dt] = [0 I; -M^-1 (K_e - F_x K_g)  -M^-1 D] [r; dr/dt] + [0; M^-1 b_u] f
 //
-// Scaled coordinates: the velocities are carried as dr/dt / omega_s with omega_s the square root
-// of the largest eigenvalue of M^-1 K_e (the highest natural frequency, MHz range here). Both
-// off-diagonal blocks then have norm ~omega_s, so ||A T|| drops from ~omega_s^2 T (1e12 for
-// Table 1) to ~omega_s T (1e4) and the matrix exponential needs ~13 instead of ~43 squarings;
-// unscaled, scaling-and-squaring loses all accuracy on this model (observed: a discrete
-// spectral radius of 1e145 for a stable plant).
+// Scaled coordinates: x = S^-1 [r; dr/dt; a] with a diagonal S of powers of two, found by
+// (1) carrying the velocities as dr/dt / omega_s, omega_s the highest natural frequency
+// (MHz range here), then (2) LAPACK dgebal balancing (scaling only) of A(0). Unscaled, ||A T||_1
+// is ~1e12 for Table 1 and scaling-and-squaring loses all accuracy (observed: a discrete spectral
+// radius of 1e145 for a stable plant); after (1) it is ~5e5, after (2) ~3e3, so the matrix
+// exponential needs ~10 instead of ~43 squarings. Powers of two make the scaling exact.
 //
 // Actuator bandwidth (first-order stack lag, hardware): with f_a > 0 two states a = (a_A, a_B)
 // [N] are appended, da/dt = omega_a (u - a), and the structure is driven by a instead of u.
@@ -30,6 +30,7 @@ struct PlanarPlant {
   int dofs = 0;          // 2N
   int states = 0;        // 4N (+2 with actuator lag)
   double omega_scale = 1.0;
+  Eigen::VectorXd scale; // [states] physical state = scale .* x (r [m, rad], dr/dt, a [N])
   double actuator_bandwidth_Hz = 0.0;
   Eigen::MatrixXd A0;    // [states x states] A(F) = A0 + F A1
   Eigen::MatrixXd A1;

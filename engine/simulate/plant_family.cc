@@ -42,20 +42,24 @@ LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const
 DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int lift, double F_lo,
                                          double F_hi, double tolerance)
     : states_(plant.states), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)) {
-  for (int m = 4;; m += 2) {
+  for (int m : {5, 8, 12, 16, 24}) {
     build(plant, T, m);
     if (nodes() < 2) return;
-    Eigen::MatrixXd EG;
-    evaluate(F_hi_, EG);  // F_hi is not a node: Chebyshev points of the first kind are interior
-    const DiscretePlant d = discretize_exact(plant, F_hi_, T);
-    Eigen::MatrixXd exact(states_, states_ + 3);
-    exact << d.E, d.G;
-    error_estimate_ = (EG - exact).cwiseAbs().maxCoeff() / exact.cwiseAbs().maxCoeff();
+    // The last Chebyshev coefficient c_(m-1) = (2/m) sum_j f(x_j) cos((m-1) theta_j) bounds the
+    // interpolation error of a function whose coefficients decay geometrically (E(F) is entire):
+    // the error is about |c_m| < |c_(m-1)|. Relative to the largest entry of [E G].
+    Eigen::MatrixXd last = Eigen::MatrixXd::Zero(states_, states_ + 3);
+    double scale = 0;
+    for (int j = 0; j < m; ++j) {
+      const double theta = (2.0 * j + 1.0) * std::numbers::pi / (2.0 * m);
+      last += (2.0 / m) * std::cos((m - 1) * theta) * nodes_[j].single;
+      scale = std::max(scale, nodes_[j].single.cwiseAbs().maxCoeff());
+    }
+    error_estimate_ = last.cwiseAbs().maxCoeff() / scale;
     if (error_estimate_ <= tolerance) return;
-    if (m >= 24)
-      throw std::runtime_error("the plant interpolation in F does not converge (relative error " +
-                               std::to_string(error_estimate_) + " with 24 nodes)");
   }
+  throw std::runtime_error("the plant interpolation in F does not converge (last Chebyshev coefficient " +
+                           std::to_string(error_estimate_) + " relative with 24 nodes)");
 }
 
 void DiscretePlantFamily::build(const PlanarPlant& plant, double T, int m) {

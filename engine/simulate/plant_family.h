@@ -14,11 +14,11 @@
 // Why interpolation is accurate: E(F) = expm((A0 + F A1) T) is an entire function of F that
 // varies slowly over a ramp's loads (each mode's phase per sample changes by well under a
 // radian between 0 and F_end), so its Chebyshev interpolant converges geometrically in the
-// number of nodes m. Built with m = 4 nodes and checked against a direct expm at F_hi, where
-// the interpolation error of Chebyshev points peaks; m grows by 2 until the relative error
-// max|d[E G]| / max|[E G]| <= tolerance (default 1e-7; for Table 1 on 0-4500 N m = 4 gives
-// 6e-8 and m = 6 the ~5e-11 floor of expm itself). A relative error of 1e-7 in E perturbs the
-// closed loop far less than a 1e-3 N change of load.
+// number of nodes m. Built with m = 5 nodes; the size of the last Chebyshev coefficient
+// (relative to max|[E G]|) estimates the interpolation error from above, and m grows
+// (5, 8, 12, 16, 24) until it is <= tolerance (default 1e-7). For Table 1 on 0-5000 N, m = 5
+// passes (the true error is ~3e-10; tests compare against direct expm over the interval). A
+// relative error of 1e-7 in E perturbs the closed loop far less than a 1e-3 N change of load.
 //
 // Why it is needed: one expm of a 140-state plane costs ~10 ms; a ramp with the load frozen per
 // 5 N segment has ~900 segments, while evaluating the interpolant costs m axpys (~25 us).

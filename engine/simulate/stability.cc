@@ -168,11 +168,11 @@ CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* sched
   const PlanarPlant& plant = truth.planes[p];
   const model::PlaneModes modes = model::plane_modes_dense(truth.model->planes[p]);
   const Eigen::MatrixXd M(truth.model->planes[p].M);
-  const Eigen::VectorXcd v = es.eigenvectors().col(k).head(n);
+  const Eigen::VectorXcd v = es.eigenvectors().col(k).head(n).cwiseProduct(plant.scale.cast<std::complex<double>>());
   const int dofs = plant.dofs;
   const Eigen::MatrixXcd PhiM = (modes.shapes.transpose() * M).cast<std::complex<double>>();
   const Eigen::VectorXcd q = PhiM * v.head(dofs);
-  const Eigen::VectorXcd qd = PhiM * v.segment(dofs, dofs) * plant.omega_scale;
+  const Eigen::VectorXcd qd = PhiM * v.segment(dofs, dofs);
   Eigen::VectorXd energy(q.size());
   for (int j = 0; j < q.size(); ++j)
     energy(j) = std::norm(q(j)) * modes.omega_rad_per_s(j) * modes.omega_rad_per_s(j) + std::norm(qd(j));

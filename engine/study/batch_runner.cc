@@ -119,6 +119,37 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
+io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePlan& plan,
+                                    const std::vector<int64_t>& indices, const TracePlan& traces,
+                                    const RunOptions& o, const std::string& path) {
+  io::FileLayout layout;
+  layout.n_samples_in_file = static_cast<int64_t>(indices.size());
+  layout.parameter_names = plan.names;
+  layout.parameter_units = plan.units;
+  layout.n_trace_slots = traces.samples * traces.per_sample;
+  layout.trace_capacity = traces.capacity;
+  layout.sample_indices = indices;
+  io::RootInfo root;
+  root.buckle_version = o.buckle_version;
+  root.git_commit = o.git_commit;
+  root.study_name = study.study.name;
+  root.study_kind = to_string(study.sweep.method);
+  root.study_file = study.file == "(defaults)" ? "" : study.file;
+  root.study_text = study.text;
+  root.seed = study.study.seed;
+  root.evaluate = evaluate_name(study.evaluate.mode);
+  root.shard_index = o.shard_index;
+  root.shard_count = o.shard_count;
+  root.n_samples = plan.samples;
+  const io::NominalInfo nominal = nominal_info(study);
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::exists(parent)) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);  // results/ by default; errors surface in create()
+  }
+  return io::ResultsFile::create(path, layout, root, nominal, o.force);
+}
+
 }  // namespace
 
 std::string default_output_path(const StudyDefinition& s) {
@@ -145,36 +176,10 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   const bool worst = study.evaluate.trace_selection == TraceSelection::worst;
 
   std::optional<io::ResultsFile> file;
-  if (o.resume) {
+  if (o.resume)
     file.emplace(open_for_resume(study, report.output, plan.samples, o, rows));
-  } else {
-    io::FileLayout layout;
-    layout.n_samples_in_file = static_cast<int64_t>(rows);
-    layout.parameter_names = plan.names;
-    layout.parameter_units = plan.units;
-    layout.n_trace_slots = traces.samples * traces.per_sample;
-    layout.trace_capacity = traces.capacity;
-    layout.sample_indices = indices;
-    io::RootInfo root;
-    root.buckle_version = o.buckle_version;
-    root.git_commit = o.git_commit;
-    root.study_name = study.study.name;
-    root.study_kind = to_string(study.sweep.method);
-    root.study_file = study.file == "(defaults)" ? "" : study.file;
-    root.study_text = study.text;
-    root.seed = study.study.seed;
-    root.evaluate = evaluate_name(study.evaluate.mode);
-    root.shard_index = o.shard_index;
-    root.shard_count = o.shard_count;
-    root.n_samples = plan.samples;
-    const io::NominalInfo nominal = nominal_info(study);
-    const std::filesystem::path parent = std::filesystem::path(report.output).parent_path();
-    if (!parent.empty() && !std::filesystem::exists(parent)) {
-      std::error_code ec;
-      std::filesystem::create_directories(parent, ec);  // results/ by default; errors surface in create()
-    }
-    file.emplace(io::ResultsFile::create(report.output, layout, root, nominal, o.force));
-  }
+  else
+    file.emplace(create_results_file(study, plan, indices, traces, o, report.output));
 
   // Rows already committed (resume) count for the summary and are not recomputed.
   std::vector<io::SampleRow> all_rows(rows);
@@ -309,6 +314,21 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   if (report.interrupted) tail << ", interrupted";
   progress.finish(tail.str());
   return report;
+}
+
+void write_single_result(const StudyDefinition& study, const SampleOutcome& outcome, const RunOptions& o) {
+  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), 1);
+  TracePlan traces = trace_plan(study, 1);
+  traces.samples = outcome.traces.empty() ? 0 : 1;
+  traces.per_sample = static_cast<int>(outcome.traces.size());
+  io::ResultsFile file = create_results_file(study, plan, {outcome.index}, traces, o,
+                                             o.output.empty() ? default_output_path(study) : o.output);
+  const io::SampleRow row = to_row(outcome);
+  file.write_row(0, row);
+  for (size_t k = 0; k < outcome.traces.size(); ++k)
+    file.write_trace(static_cast<int>(k), to_trace(outcome.traces[k], outcome.index));
+  file.write_summary(io::summarize({row}, plan.names.size(), file.layout().quantile_levels));
+  file.close();
 }
 
 std::string describe_plan(const StudyDefinition& study, const RunOptions& o, bool time_one_sample) {

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/study/sample_evaluation.h"
 #include "engine/study/study_definition.h"
 
 namespace buckle::study {
@@ -68,6 +69,11 @@ struct RunReport {
 };
 
 RunReport run_study(const StudyDefinition& study, const RunOptions& options);
+
+// One evaluated sample as a complete results file of kind "single" (what `buckle simulate -o`
+// writes): root, /nominal, the row, its traces and /summary. Refuses an existing file unless
+// options.force.
+void write_single_result(const StudyDefinition& study, const SampleOutcome& outcome, const RunOptions& options);
 
 // study.output if set, else results/<study file stem>.h5 (results/<study name>.h5 without file).
 std::string default_output_path(const StudyDefinition& study);

@@ -173,9 +173,11 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
       const simulate::RampResult r =
           simulate::simulate_ramp(*truth, nullptr, setup, keep_traces ? recorder(t) : simulate::TraceSink{});
       out.F_adm_passive_N = r.F_max_N;
+      out.passive_outcome = simulate::to_string(r.status);
       if (!schedule) {
         out.F_max_N = r.F_max_N;
         out.ramp_outcome = simulate::to_string(r.status);
+        out.ramp_steps = r.steps;
       }
       if (keep_traces) out.traces.push_back(std::move(t));
     }
@@ -187,6 +189,7 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
           simulate::simulate_ramp(*truth, &controller, setup, keep_traces ? recorder(t) : simulate::TraceSink{});
       out.F_max_N = r.F_max_N;
       out.ramp_outcome = simulate::to_string(r.status);
+      out.ramp_steps = r.steps;
       if (keep_traces) out.traces.push_back(std::move(t));
     }
     if (eigen) {

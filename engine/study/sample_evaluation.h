@@ -42,7 +42,9 @@ struct SampleOutcome {
   double unstable_frequency_Hz = NAN, unstable_growth_rate_per_s = NAN;
   int unstable_mode = 0;
   double wall_time_s = 0;
-  std::vector<Trace> traces;     // filled when asked for
+  long long ramp_steps = 0;      // samples of the main ramp (controlled, else passive)
+  std::string passive_outcome;   // held | failed_deflection | failed_nonfinite | "" (not run)
+  std::vector<Trace> traces;     // filled when asked for (passive first)
 };
 
 // The evaluation input of sample i (truth/design split of model.* values, ties applied).
