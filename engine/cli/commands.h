@@ -13,6 +13,7 @@ Handler add_simulate_command(CLI::App& app);
 Handler add_stability_command(CLI::App& app);
 Handler add_design_command(CLI::App& app);
 Handler add_run_command(CLI::App& app);
+Handler add_optimize_command(CLI::App& app);
 Handler add_check_results_command(CLI::App& app);
 
 }  // namespace buckle::cli

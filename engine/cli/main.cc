@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   add(&buckle::cli::add_design_command);
   add(&buckle::cli::add_stability_command);
   add(&buckle::cli::add_run_command);
+  add(&buckle::cli::add_optimize_command);
   add(&buckle::cli::add_check_results_command);
   try {
     app.parse(argc, argv);

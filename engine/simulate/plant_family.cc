@@ -48,14 +48,20 @@ DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int
     // The last Chebyshev coefficient c_(m-1) = (2/m) sum_j f(x_j) cos((m-1) theta_j) bounds the
     // interpolation error of a function whose coefficients decay geometrically (E(F) is entire):
     // the error is about |c_m| < |c_(m-1)|. Relative to the largest entry of [E G].
-    Eigen::MatrixXd last = Eigen::MatrixXd::Zero(states_, states_ + 3);
-    double scale = 0;
-    for (int j = 0; j < m; ++j) {
-      const double theta = (2.0 * j + 1.0) * std::numbers::pi / (2.0 * m);
-      last += (2.0 / m) * std::cos((m - 1) * theta) * nodes_[j].single;
-      scale = std::max(scale, nodes_[j].single.cwiseAbs().maxCoeff());
+    // Every map the family hands out is checked: the single step and both lifted blocks, whose
+    // entries (E^S, C E^i, ...) vary up to S times faster in F than E and need more nodes.
+    error_estimate_ = 0;
+    for (Eigen::MatrixXd Node::*map : {&Node::single, &Node::top, &Node::out}) {
+      const Eigen::MatrixXd& first = nodes_[0].*map;
+      Eigen::MatrixXd last = Eigen::MatrixXd::Zero(first.rows(), first.cols());
+      double scale = 0;
+      for (int j = 0; j < m; ++j) {
+        const double theta = (2.0 * j + 1.0) * std::numbers::pi / (2.0 * m);
+        last += (2.0 / m) * std::cos((m - 1) * theta) * (nodes_[j].*map);
+        scale = std::max(scale, (nodes_[j].*map).cwiseAbs().maxCoeff());
+      }
+      error_estimate_ = std::max(error_estimate_, last.cwiseAbs().maxCoeff() / scale);
     }
-    error_estimate_ = last.cwiseAbs().maxCoeff() / scale;
     if (error_estimate_ <= tolerance) return;
   }
   throw std::runtime_error("the plant interpolation in F does not converge (last Chebyshev coefficient " +

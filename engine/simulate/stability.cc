@@ -198,13 +198,15 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   };
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
+    if (std::isnan(b.F_crossing_N)) b.F_crossing_N = F_stable;
     if (b.status != BoundaryStatus::stable_to_end)
       b.mode = critical_mode(truth, schedule, c, F_unstable, o.domain);
     b.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return b;
   };
   double lo = o.F_start_N;
-  if (!(g(lo) < 0)) {
+  double g_lo = g(lo), g_hi = NAN;
+  if (!(g_lo < 0)) {
     b.status = BoundaryStatus::unstable_at_start;
     return finish(o.F_start_N, o.F_start_N);
   }
@@ -217,10 +219,13 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   double hi = NAN;
   for (double F : scan) {
     if (F <= lo) continue;
-    if (g(F) < 0) {
+    const double v = g(F);
+    if (v < 0) {
       lo = F;
+      g_lo = v;
     } else {
       hi = F;
+      g_hi = v;
       break;
     }
   }
@@ -233,8 +238,18 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // flat there and secant steps mislead.)
   while (hi - lo > o.tolerance_N) {
     const double mid = 0.5 * (lo + hi);
-    (g(mid) < 0 ? lo : hi) = mid;
+    const double v = g(mid);
+    if (v < 0) {
+      lo = mid;
+      g_lo = v;
+    } else {
+      hi = mid;
+      g_hi = v;
+    }
   }
+  // Continuous estimate inside the final bracket: g interpolated linearly. Where a bisection
+  // decision flips (g(mid) = 0) both brackets give mid, so this is continuous in the design.
+  b.F_crossing_N = std::clamp(lo + (-g_lo) / (g_hi - g_lo) * (hi - lo), lo, hi);
   return finish(lo, hi);
 }
 

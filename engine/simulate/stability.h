@@ -24,6 +24,7 @@
 // the controller's own states.
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <complex>
 #include <string>
 
@@ -68,6 +69,8 @@ const char* to_string(BoundaryStatus s);
 struct StabilityBoundary {
   BoundaryStatus status = BoundaryStatus::found;
   double F_max_eigen_N = 0;      // last stable load (within tolerance)
+  double F_crossing_N = NAN;     // g interpolated linearly in the final bracket: continuous in
+                                 // the design parameters (the optimizer's objective)
   CriticalMode mode;             // just above the boundary
   int evaluations = 0;
   double wall_time_s = 0;

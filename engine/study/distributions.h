@@ -6,12 +6,18 @@
 //   uniform(low, high)                 x = low + u (high - low)
 //   normal(mean, std)                  x = mean + std Phi^-1(u)
 //   truncated_normal(mean, std, a, b)  x = mean + std Phi^-1(Phi(alpha) + u (Phi(beta) - Phi(alpha))),
-//                                      alpha = (a - mean)/std, beta = (b - mean)/std
+//                                      alpha = (a - mean)/std, beta = (b - mean)/std; an interval
+//                                      above the mean (Phi(alpha) >= 1/2) is mirrored:
+//                                      x = mean - std Phi^-1(Phi(-beta) + (1 - u)(Phi(-alpha) - Phi(-beta)))
+//                                      (same distribution, increasing in u, no cancellation near
+//                                      Phi = 1); x is clamped to [a, b] against last-bit rounding
 //   lognormal(median, sigma_ln)        x = median exp(sigma_ln Phi^-1(u)); from a relative std
 //                                      r (std / mean): sigma_ln = sqrt(ln(1 + r^2)), median = mean / sqrt(1 + r^2)
 //
 // Phi^-1 is Acklam's rational approximation (relative error < 1.2e-9) refined by one Halley
-// step on erfc, which brings it to ~1e-15 in double precision.
+// step (residual through erfc in the tails, erf near the median; the upper half by symmetry,
+// Phi^-1(p) = -Phi^-1(1 - p) with 1 - p exact), which brings it to a few ulp in double
+// precision over the whole of (0, 1) (tests/study/distributions_test.cc).
 
 namespace buckle::study {
 
@@ -28,6 +34,10 @@ struct DistributionSpec {
 };
 
 double quantile(const DistributionSpec& d, double u);
+
+// Phi(beta) - Phi(alpha) for alpha <= beta, without cancellation when both are far above 0:
+// the probability mass of a truncated_normal's interval.
+double truncation_mass(double alpha, double beta);
 
 // Mean and standard deviation of the distribution (for tests and --dry-run).
 double distribution_mean(const DistributionSpec& d);

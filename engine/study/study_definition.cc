@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "engine/model/invalid_parameter.h"
+#include "engine/study/optimize_parser.h"
 #include "engine/study/sweep_parser.h"
 
 namespace buckle::study {
@@ -52,9 +53,11 @@ StudyDefinition parse_study_text(const std::string& text, const std::string& fil
   TomlReader reader(&root, "", file_name, s.positions);
   s.visit(reader);
   const toml::node* sweep = reader.take("sweep");
+  const toml::node* optimize = reader.take("optimize");
   reader.finish();
   s.validate();
   s.sweep = parse_sweep(sweep, s);  // after validate: tolerances refer to valid nominal values
+  s.optimize = parse_optimize(optimize, s);
   return s;
 }
 

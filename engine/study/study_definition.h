@@ -19,6 +19,7 @@
 #include "engine/model/invalid_parameter.h"
 #include "engine/simulate/load_ramp.h"
 #include "engine/simulate/simulation_parameters.h"
+#include "engine/study/optimize_definition.h"
 #include "engine/study/sweep_definition.h"
 #include "engine/study/toml_reader.h"
 
@@ -52,6 +53,7 @@ struct StudyDefinition {
   simulate::SimulationParameters simulation;
   EvaluateParameters evaluate;
   SweepDefinition sweep;  // [sweep]: parsed by sweep_parser.h, not through visit()
+  OptimizeDefinition optimize;  // [optimize]: parsed by optimize_parser.h
 
   template <class Visitor>
   void visit(Visitor& v) {

@@ -192,7 +192,7 @@ class ParameterReader {
         if (std::isnan(low) && std::isnan(high)) fail_table("truncated_normal needs low and/or high");
         if (!(d.low < d.high)) fail_table("truncation bounds inverted: low = " + fmt(d.low) + " >= high = " + fmt(d.high));
         if (!(d.std > 0)) fail_table("truncated_normal needs std > 0");
-        const double mass = normal_cdf((d.high - d.mean) / d.std) - normal_cdf((d.low - d.mean) / d.std);
+        const double mass = truncation_mass((d.low - d.mean) / d.std, (d.high - d.mean) / d.std);
         if (!(mass > 1e-12)) fail_table("the truncation interval holds no probability mass of the normal");
         p.description = "normal mean " + fmt(d.mean) + ", std " + fmt(d.std) + " truncated to " + fmt(d.low) +
                         " .. " + fmt(d.high);

@@ -1,0 +1,86 @@
+// buckle optimize STUDY [-o FILE.h5] [--threads N] [--force] [--quiet] [--json]: tune the
+// controller weights (or any design key of [optimize]) for the largest F_max with NLopt.
+
+#include <cstdio>
+#include <string>
+
+#include "buckle_version.h"
+#include "engine/cli/cli_common.h"
+#include "engine/cli/commands.h"
+#include "engine/study/optimizer.h"
+
+namespace buckle::cli {
+namespace {
+
+struct OptimizeCommandOptions {
+  std::string study_path;
+  bool json = false;
+  study::OptimizeOptions run;
+};
+
+int run(OptimizeCommandOptions& o) {
+  o.run.buckle_version = BUCKLE_VERSION;
+  o.run.git_commit = BUCKLE_GIT_COMMIT;
+  const study::StudyDefinition s = study::parse_study_file(o.study_path);
+  return study::with_study_positions(s, [&] {
+    const study::OptimizeReport r = study::run_optimization(s, o.run);
+    const study::EvaluationRecord& best = r.history[r.best];
+    const bool robust = s.optimize.robust != study::RobustMeasure::none;
+    nlohmann::json j;
+    j["output"] = r.output;
+    j["best_study"] = r.best_study;
+    j["evaluations"] = r.history.size();
+    j["result"] = r.nlopt_result;
+    j["start_objective_N"] = r.start_objective;
+    j["best_objective_N"] = best.objective;
+    j["F_max_confirmed_N"] = number_or_null(r.F_max_confirmed_N);
+    j["start_F_max_ramp_N"] = number_or_null(r.start_F_max_ramp_N);
+    nlohmann::json vars = nlohmann::json::object();
+    for (size_t k = 0; k < s.optimize.variables.size(); ++k) vars[s.optimize.variables[k].path] = best.variables[k];
+    j["best_variables"] = vars;
+    if (robust) {
+      j["fresh_start_N"] = r.fresh_start;
+      j["fresh_best_N"] = r.fresh_best;
+    }
+    j["interrupted"] = r.interrupted;
+    j["wall_time_s"] = r.wall_time_s;
+    if (o.json) {
+      print_json(j);
+    } else {
+      std::printf("buckle optimize: %s (%s, %zu evaluations, %s)\n", s.study.name.c_str(), s.optimize.algorithm.c_str(),
+                  r.history.size(), r.nlopt_result.c_str());
+      std::printf("  objective      start %.1f N  ->  best %.1f N\n", r.start_objective, best.objective);
+      std::printf("  ramp F_max     start %.1f N  ->  best %.1f N (confirming ramp, nominal truth model)\n",
+                  r.start_F_max_ramp_N, r.F_max_confirmed_N);
+      if (robust)
+        std::printf("  fresh samples  start %.1f N  ->  best %.1f N (the objective's statistic on new samples)\n",
+                    r.fresh_start, r.fresh_best);
+      for (size_t k = 0; k < s.optimize.variables.size(); ++k)
+        std::printf("  %-34s %.6g (start %.6g)\n", s.optimize.variables[k].path.c_str(), best.variables[k],
+                    s.optimize.variables[k].start);
+      std::printf("  results %s, best design %s, %.1f s\n", r.output.c_str(), r.best_study.c_str(), r.wall_time_s);
+    }
+    return r.interrupted ? int{kInterrupted} : int{kSuccess};
+  });
+}
+
+}  // namespace
+
+Handler add_optimize_command(CLI::App& app) {
+  auto o = std::make_shared<OptimizeCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "optimize",
+      "Tune design parameters ([optimize] table: variables, bounds, NLopt algorithm, nominal or\n"
+      "robust objective) for the largest F_max. Writes /optimization to the results file and\n"
+      "the best design as <results stem>_best.toml. Ctrl-C keeps the history and the best so far.\n"
+      "Example: buckle optimize studies/optimize_q.toml -o results/optimize_q.h5");
+  cmd->add_option("STUDY", o->study_path, "study file (TOML) with an [optimize] table")->required()->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", o->run.output, "results file (default results/<study name>_optimize.h5)");
+  cmd->add_option("--threads", o->run.threads, "threads for inner samples (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
+  cmd->add_flag("--quiet", o->run.quiet, "no progress line");
+  cmd->add_flag("--json", o->json, "print the outcome as JSON");
+  return [o] { return run(*o); };
+}
+
+}  // namespace buckle::cli

@@ -1,0 +1,403 @@
+#include "engine/study/optimizer.h"
+
+#include <nlopt.hpp>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "engine/io/results_file.h"
+#include "engine/io/summary.h"
+#include "engine/simulate/stability.h"
+#include "engine/study/batch_runner.h"
+#include "engine/study/interrupt.h"
+#include "engine/study/nominal.h"
+#include "engine/study/parameter_paths.h"
+#include "engine/study/progress.h"
+#include "engine/study/sample_evaluation.h"
+#include "engine/study/sampling.h"
+
+namespace buckle::study {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// F_max of one evaluation input by the objective's quantity.
+double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache) {
+  const auto truth = cache.truth(in);
+  const auto schedule = cache.schedule(in);  // throws control::DesignFailure
+  if (objective == OptimizeObjective::ramp) {
+    control::SampledController controller(in.controller, std::make_shared<control::GainSchedule>(*schedule));
+    return simulate::simulate_ramp(*truth, &controller, ramp_setup(in)).F_max_N;
+  }
+  control::GainSchedule own(*schedule);
+  simulate::BoundaryOptions bo;
+  bo.F_start_N = in.load.start_N;
+  bo.F_end_N = in.load.end_N;
+  return simulate::stability_boundary(*truth, &own, in.controller, bo).F_crossing_N;
+}
+
+double aggregate(std::vector<double> v, RobustMeasure m, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  switch (m) {
+    case RobustMeasure::none:
+    case RobustMeasure::mean: {
+      double s = 0;
+      for (double x : v) s += x;
+      return s / static_cast<double>(v.size());
+    }
+    case RobustMeasure::quantile: return io::quantile_linear(v, q);
+    case RobustMeasure::min: return v.front();
+  }
+  return NAN;
+}
+
+// The design objective with its caches: the inner Monte Carlo (drawn once: common random
+// numbers) and the truth plants of the inner samples, which do not change between evaluations.
+class DesignObjective {
+ public:
+  DesignObjective(const StudyDefinition& study, int threads)
+      : study_(study), threads_(threads),
+        cache_(static_cast<size_t>(std::max(4, study.optimize.robust == RobustMeasure::none
+                                                   ? 4 : study.optimize.inner_samples + 4))) {
+    if (study.optimize.robust != RobustMeasure::none)
+      inner_ = build_plan(study.sweep, static_cast<uint64_t>(study.optimize.seed), study.optimize.inner_samples);
+  }
+
+  EvaluationRecord operator()(const std::vector<double>& values) {
+    const auto t0 = Clock::now();
+    EvaluationRecord r;
+    r.variables = values;
+    const StudyDefinition s = with_design(study_, values);
+    const OptimizeDefinition& o = study_.optimize;
+    try {
+      if (o.robust == RobustMeasure::none) {
+        StudyDefinition single = s;
+        single.sweep = SweepDefinition{};
+        const SamplePlan plan = build_plan(single.sweep, 0);
+        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, cache_);
+      } else {
+        const long long n = inner_.samples;
+        std::vector<double> values_i(static_cast<size_t>(n), NAN);
+        std::vector<std::string> errors(static_cast<size_t>(n));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+        for (long long i = 0; i < n; ++i) {
+          try {
+            values_i[i] = design_quantity(sample_input(s, inner_, i), o.objective, cache_);
+          } catch (const std::exception& e) {
+            errors[i] = e.what();
+          }
+        }
+        // A failed inner sample counts as the start load (the design lost the beam at once).
+        for (long long i = 0; i < n; ++i)
+          if (!errors[i].empty()) {
+            values_i[i] = study_.load.start_N;
+            if (r.message.empty()) r.message = "inner sample " + std::to_string(i) + ": " + errors[i];
+          }
+        r.objective = aggregate(values_i, o.robust, o.quantile);
+      }
+      if (!std::isfinite(r.objective)) throw std::runtime_error("non-finite objective");
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.message = e.what();
+      r.objective = study_.load.start_N;
+    }
+    r.F_max_N = r.objective;
+    r.time_s = elapsed(t0);
+    return r;
+  }
+
+ private:
+  const StudyDefinition& study_;
+  int threads_;
+  PlantCache cache_;
+  SamplePlan inner_;
+};
+
+std::vector<std::string> variable_names(const OptimizeDefinition& o) {
+  std::vector<std::string> v;
+  for (const auto& x : o.variables) v.push_back(x.path);
+  return v;
+}
+
+double to_x(const OptimizeVariable& v, double value) { return v.log_scale ? std::log10(value) : value; }
+double from_x(const OptimizeVariable& v, double x) { return v.log_scale ? std::pow(10.0, x) : x; }
+
+void set_path(toml::table& root, const std::string& path, double value, bool integer) {
+  toml::table* t = &root;
+  size_t start = 0;
+  for (;;) {
+    const size_t dot = path.find('.', start);
+    if (dot == std::string::npos) break;
+    const std::string key = path.substr(start, dot - start);
+    toml::node* next = t->get(key);
+    if (!next || !next->is_table()) {
+      t->insert_or_assign(key, toml::table{});
+      next = t->get(key);
+    }
+    t = next->as_table();
+    start = dot + 1;
+  }
+  const std::string leaf = path.substr(start);
+  if (integer) t->insert_or_assign(leaf, static_cast<int64_t>(std::llround(value)));
+  else t->insert_or_assign(leaf, value);
+}
+
+}  // namespace
+
+StudyDefinition with_design(const StudyDefinition& study, const std::vector<double>& values) {
+  StudyDefinition s = study;
+  auto fields = numeric_fields(s);
+  for (size_t j = 0; j < study.optimize.variables.size(); ++j) {
+    const OptimizeVariable& v = study.optimize.variables[j];
+    fields.at(v.path).set(values[j]);
+    for (const auto& t : v.tied) fields.at(t).set(values[j]);
+  }
+  return s;
+}
+
+EvaluationRecord evaluate_design(const StudyDefinition& study, const std::vector<double>& values, int threads) {
+  DesignObjective objective(study, threads > 0 ? threads : omp_get_num_procs());
+  return objective(values);
+}
+
+std::string study_text_with(const StudyDefinition& study, const std::vector<double>& values,
+                            const std::string& comment) {
+  toml::table root = toml::parse(study.text, study.file);
+  StudyDefinition probe = study;
+  const auto fields = numeric_fields(probe);
+  for (size_t j = 0; j < study.optimize.variables.size(); ++j) {
+    const OptimizeVariable& v = study.optimize.variables[j];
+    std::vector<std::string> paths = v.tied;
+    paths.insert(paths.begin(), v.path);
+    for (const auto& p : paths) set_path(root, p, values[j], fields.at(p).is_integer);
+  }
+  std::ostringstream out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
+  out << "\n" << root << "\n";  // toml++ prints doubles so that they round-trip
+  return out.str();
+}
+
+OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOptions& o) {
+  const auto t0 = Clock::now();
+  const OptimizeDefinition& opt = study.optimize;
+  if (!opt.present) throw RunInputError(study.file + ": has no [optimize] table");
+  OptimizeReport report;
+  report.output = !o.output.empty() ? o.output : "results/" + study.study.name + "_optimize.h5";
+  const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+  const bool robust = opt.robust != RobustMeasure::none;
+  const size_t nv = opt.variables.size();
+
+  // The results file: /optimization (history, best) and /samples = confirmation rows.
+  SamplePlan fresh;
+  if (robust) fresh = build_plan(study.sweep, static_cast<uint64_t>(opt.seed) + 1000003, opt.fresh_samples);
+  const long long rows_per_design = robust ? fresh.samples : 1;
+  io::FileLayout layout;
+  layout.n_samples_in_file = 2 * rows_per_design;
+  layout.parameter_names = variable_names(opt);
+  for (const auto& v : opt.variables) layout.parameter_units.push_back(v.unit);
+  if (robust)
+    for (size_t j = 0; j < fresh.names.size(); ++j) {
+      layout.parameter_names.push_back(fresh.names[j]);
+      layout.parameter_units.push_back(fresh.units[j]);
+    }
+  layout.optimization_capacity = opt.max_evaluations;
+  layout.optimization_variable_names = variable_names(opt);
+  for (long long i = 0; i < layout.n_samples_in_file; ++i) layout.sample_indices.push_back(i);
+  io::RootInfo root;
+  root.buckle_version = o.buckle_version;
+  root.git_commit = o.git_commit;
+  root.study_name = study.study.name;
+  root.study_kind = "optimization";
+  root.study_file = study.file;
+  root.study_text = study.text;
+  root.seed = opt.seed;
+  root.evaluate = opt.objective == OptimizeObjective::eigen ? "eigen" : "ramp";
+  root.n_samples = layout.n_samples_in_file;
+  {
+    const std::filesystem::path parent = std::filesystem::path(report.output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  }
+  io::ResultsFile file = io::ResultsFile::create(report.output, layout, root, nominal_info(study), o.force);
+
+  DesignObjective objective(study, threads);
+  std::vector<double> start(nv), lower(nv), upper(nv), x(nv);
+  for (size_t j = 0; j < nv; ++j) {
+    const OptimizeVariable& v = opt.variables[j];
+    start[j] = v.start;
+    lower[j] = to_x(v, v.low);
+    upper[j] = to_x(v, v.high);
+    x[j] = to_x(v, v.start);
+  }
+  install_interrupt_handler();
+  Progress progress("evaluations", opt.max_evaluations, o.quiet);
+  auto record = [&](const EvaluationRecord& r) {
+    const int64_t k = static_cast<int64_t>(report.history.size());
+    report.history.push_back(r);
+    if (report.best < 0 || (r.ok && (!report.history[report.best].ok || r.objective > report.history[report.best].objective)))
+      report.best = static_cast<int>(k);
+    io::OptimizationEntry e;
+    e.variables = r.variables;
+    e.objective = r.objective;
+    e.F_max_N = r.F_max_N;
+    e.status = r.ok ? "ok" : "error";
+    e.time_s = r.time_s;
+    file.write_optimization_entry(k, e);
+    const EvaluationRecord& b = report.history[report.best];
+    io::OptimizationBest best;
+    best.variables = b.variables;
+    best.F_max_N = b.F_max_N;
+    best.objective = b.objective;
+    file.write_optimization_best(best);
+    if ((k + 1) % o.flush_every == 0) file.flush();
+    char tail[96];
+    std::snprintf(tail, sizeof tail, "best %.1f N = %.3f F_cr", b.objective, b.objective / file.nominal().F_cr_N);
+    progress.update(k + 1, tail);
+  };
+
+  nlopt::opt search(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(opt.algorithm.c_str())), static_cast<unsigned>(nv));
+  nlopt::srand(static_cast<unsigned long>(opt.seed));
+  search.set_lower_bounds(lower);
+  search.set_upper_bounds(upper);
+  search.set_maxeval(opt.max_evaluations);
+  if (opt.max_time_s > 0) search.set_maxtime(opt.max_time_s);
+  if (opt.x_tolerance > 0) search.set_xtol_rel(opt.x_tolerance);
+  const std::string name = opt.algorithm;
+  if (name.find("MLSL") != std::string::npos) {
+    nlopt::opt local(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(opt.local_algorithm.c_str())), static_cast<unsigned>(nv));
+    if (opt.x_tolerance > 0) local.set_xtol_rel(opt.x_tolerance);
+    local.set_maxeval(std::max(10, opt.max_evaluations / 10));
+    search.set_local_optimizer(local);
+  }
+  struct Context {
+    DesignObjective* objective;
+    const OptimizeDefinition* opt;
+    std::function<void(const EvaluationRecord&)>* record;
+    nlopt::opt* search;
+    int evaluations = 0;
+  };
+  std::function<void(const EvaluationRecord&)> record_fn = record;
+  Context ctx{&objective, &opt, &record_fn, &search};
+  auto f = [](unsigned n, const double* xs, double* grad, void* data) -> double {
+    (void)grad;  // derivative-free algorithms only
+    Context& c = *static_cast<Context*>(data);
+    std::vector<double> values(n);
+    for (unsigned j = 0; j < n; ++j) values[j] = from_x(c.opt->variables[j], xs[j]);
+    const EvaluationRecord r = (*c.objective)(values);
+    (*c.record)(r);
+    if (++c.evaluations >= c.opt->max_evaluations || interrupt_requested()) c.search->force_stop();
+    return r.objective;
+  };
+  search.set_max_objective(f, &ctx);
+  double best_value = 0;
+  try {
+    const nlopt::result result = search.optimize(x, best_value);
+    report.nlopt_result = nlopt_result_to_string(static_cast<nlopt_result>(result));
+  } catch (const nlopt::forced_stop&) {
+    report.nlopt_result = interrupt_requested() ? "interrupted" : "MAXEVAL_REACHED";
+  } catch (const nlopt::roundoff_limited&) {
+    report.nlopt_result = "ROUNDOFF_LIMITED";
+  } catch (const std::invalid_argument& e) {
+    throw RunInputError(study.file + ": optimize.algorithm = \"" + opt.algorithm +
+                        "\" cannot run this problem: " + e.what());
+  }
+  report.interrupted = interrupt_requested();
+  if (report.history.empty()) throw RunInputError("the optimizer made no evaluation");
+  report.start_objective = report.history.front().objective;
+  const EvaluationRecord& best = report.history[report.best];
+
+  // Confirmation: ramp simulation of the best (and the start) design on the nominal truth
+  // model; robust runs add a fresh Monte Carlo (new seed) for both designs.
+  auto confirm = [&](const std::vector<double>& values, long long first_row) {
+    StudyDefinition s = with_design(study, values);
+    s.evaluate.mode = opt.objective == OptimizeObjective::eigen ? EvaluateMode::both : EvaluateMode::ramp;
+    s.evaluate.passive = false;
+    std::vector<SampleOutcome> outcomes;
+    if (!robust) {
+      StudyDefinition single = s;
+      single.sweep = SweepDefinition{};
+      const SamplePlan plan = build_plan(single.sweep, 0);
+      outcomes.push_back(evaluate_sample(single, plan, 0, false));
+    } else {
+      outcomes.resize(static_cast<size_t>(fresh.samples));
+      PlantCache cache(8);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+      for (long long i = 0; i < fresh.samples; ++i) outcomes[i] = evaluate_sample(s, fresh, i, false, &cache);
+    }
+    std::vector<double> quantity;
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      SampleOutcome& so = outcomes[i];
+      std::vector<double> params = values;
+      params.insert(params.end(), so.parameters.begin(), so.parameters.end());
+      so.parameters = params;
+      so.index = first_row + static_cast<long long>(i);
+      io::SampleRow row;
+      row.index = so.index;
+      row.seed = so.seed;
+      row.parameters = so.parameters;
+      row.status = so.ok ? "ok" : "error";
+      row.message = so.message;
+      row.F_max_N = so.F_max_N;
+      row.F_max_over_F_cr = so.F_max_N / so.F_cr_N;
+      row.F_max_eigen_N = so.F_max_eigen_N;
+      row.F_cr_N = so.F_cr_N;
+      row.F_cr_reduced_N = so.F_cr_reduced_N;
+      row.ramp_outcome = so.ramp_outcome;
+      row.eigen_outcome = so.eigen_outcome;
+      row.unstable_frequency_Hz = so.unstable_frequency_Hz;
+      row.unstable_growth_rate_per_s = so.unstable_growth_rate_per_s;
+      row.unstable_mode = so.unstable_mode;
+      row.wall_time_s = so.wall_time_s;
+      file.write_row(so.index, row);
+      const double v = opt.objective == OptimizeObjective::eigen ? so.F_max_eigen_N : so.F_max_N;
+      quantity.push_back(so.ok && std::isfinite(v) ? v : study.load.start_N);
+    }
+    return std::make_pair(outcomes.front().F_max_N, aggregate(quantity, robust ? opt.robust : RobustMeasure::mean, opt.quantile));
+  };
+  const auto start_confirmation = confirm(start, 0);
+  const auto best_confirmation = confirm(best.variables, rows_per_design);
+  report.start_F_max_ramp_N = start_confirmation.first;
+  report.F_max_confirmed_N = best_confirmation.first;
+  report.fresh_start = start_confirmation.second;
+  report.fresh_best = best_confirmation.second;
+
+  io::OptimizationBest b;
+  b.variables = best.variables;
+  b.F_max_N = best.F_max_N;
+  b.objective = best.objective;
+  b.F_max_confirmed_N = report.F_max_confirmed_N;
+  file.write_optimization_best(b);
+  file.flush();
+  std::vector<io::SampleRow> committed;
+  for (long long i = 0; i < layout.n_samples_in_file; ++i) committed.push_back(file.read_row(i));
+  file.write_summary(io::summarize(committed, layout.parameter_names.size(), layout.quantile_levels));
+  file.close();
+
+  // The best design as a study file next to the results.
+  std::filesystem::path best_path(report.output);
+  best_path.replace_filename(best_path.stem().string() + "_best.toml");
+  report.best_study = best_path.string();
+  std::ostringstream comment;
+  comment << "Best design found by `buckle optimize " << study.file << "` (" << opt.algorithm << ", "
+          << report.history.size() << " evaluations, " << report.nlopt_result << ").\n"
+          << "Objective " << best.objective << " N (start " << report.start_objective << " N); "
+          << "confirming ramp F_max " << report.F_max_confirmed_N << " N.\n"
+          << "Re-run: buckle stability " << report.best_study << "   or   buckle simulate " << report.best_study;
+  std::ofstream(report.best_study) << study_text_with(study, best.variables, comment.str());
+  report.wall_time_s = elapsed(t0);
+  progress.finish(report.nlopt_result);
+  return report;
+}
+
+}  // namespace buckle::study
