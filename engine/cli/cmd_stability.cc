@@ -15,7 +15,7 @@ struct StabilityOptions {
   std::string study_path;
   bool json = false;
   bool continuous = false;
-  double scan_step_N = 250.0;
+  double scan_step_N = 500.0;
   double tolerance_N = 0.5;
 };
 

@@ -12,7 +12,7 @@
 // form, continuous filters) the same loop is stable iff the spectral abscissa is < 0.
 //
 // F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from the
-// ramp start (scan_step_N, default 250 N, with every design load added) brackets the first loss
+// ramp start (scan_step_N, default 500 N, with every design load added) brackets the first loss
 // of stability, and bisection narrows it to the tolerance (default 0.5 N).
 // A window of instability narrower than the scan step, with stable loads on both sides, can be
 // missed; the ramp simulation has no such blind spot.
@@ -79,7 +79,7 @@ struct StabilityBoundary {
 struct BoundaryOptions {
   double F_start_N = 0;
   double F_end_N = 0;
-  double scan_step_N = 250.0;
+  double scan_step_N = 500.0;
   double tolerance_N = 0.5;
   TimeDomain domain = TimeDomain::discrete;
 };

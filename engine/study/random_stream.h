@@ -3,9 +3,11 @@
 // (study seed, sample index) only, so a sample's values do not depend on thread count, order
 // of completion, sharding or resume.
 //
-// Generator: SplitMix64 (Steele, Lea & Flood 2014) used counter-based: draw k of stream s is
-// mix(s + (k + 1) * golden) with golden = 0x9E3779B97F4A7C15; the stream key s is
-// mix(mix(seed) ^ index). Uniform doubles take the top 53 bits: [0, 1) on the 2^-53 grid.
+// Generator: SplitMix64 (Steele, Lea & Flood 2014) used counter-based. With mix() its output
+// function and golden = 0x9E3779B97F4A7C15, splitmix64(z) = mix(z + golden) is the reference
+// generator's first output for seed z; draw k = 1, 2, ... of stream s is splitmix64(s + k golden)
+// = mix(s + (k + 1) golden) (the reference sequence of seed s from its second output on), and
+// the stream key is s = splitmix64(splitmix64(seed) ^ index). Uniform doubles take the top 53 bits: [0, 1) on the 2^-53 grid.
 // Hand-written on purpose: std::*_distribution are implementation-defined, and results files
 // must reproduce across compilers and standard libraries.
 

@@ -78,7 +78,7 @@ struct EvaluateParameters {
   bool passive = true;
   int traces = 0;
   TraceSelection trace_selection = TraceSelection::first;
-  double eigen_scan_step_N = 250.0;
+  double eigen_scan_step_N = 500.0;
   double eigen_tolerance_N = 0.5;
 
   void validate() const;

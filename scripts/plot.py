@@ -1,0 +1,1019 @@
+#!/usr/bin/env python3
+"""Plots of buckle results files (HDF5, layout results_schema/results.v1.json).
+
+    scripts/plot.py trajectory FILE [--sample I]   Fig. 4a/4b of the paper: |deflection| vs F_x, v vs w
+    scripts/plot.py fmax-vs FILE PARAM             F_max versus one varied parameter
+    scripts/plot.py fmax-map FILE P1 P2            heat map of F_max over a 2-D grid
+    scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
+    scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
+    scripts/plot.py history FILE                   optimisation objective versus evaluation
+    scripts/plot.py all FILE                       every plot that fits the file
+
+Common options: --out DIR (default: the results file's directory), --format png|pdf|svg,
+--quantity auto|ramp|eigen|both (which F_max: auto = F_max_N unless the study evaluated the
+eigenvalue boundary only, then F_max_eigen_N). Figures are named <results stem>_<plot>.<format>.
+
+Reads only what results_schema/README.md documents. A file that does not match the schema, or
+a parameter the file did not vary, is reported in one line with exit code 2.
+
+Interpreter: needs numpy, h5py and matplotlib (Debian: python3-numpy python3-h5py
+python3-matplotlib, installed by scripts/setup.sh). If the interpreter running this script
+lacks them (e.g. a pyenv `python3` first on PATH), the script re-executes itself once under
+$BUCKLE_PYTHON if set, else /usr/bin/python3.
+
+Output is deterministic: Agg backend, matplotlib's built-in defaults plus the explicit STYLE
+below (no matplotlibrc), fixed figure sizes and dpi, no timestamps or software metadata.
+To plot a file that a running study is still writing, set HDF5_USE_FILE_LOCKING=FALSE.
+"""
+
+import os
+import sys
+
+NEEDED_MODULES = ("numpy", "h5py", "matplotlib")
+REEXEC_GUARD = "BUCKLE_PLOT_REEXEC"
+
+
+def _ensure_interpreter():
+    """Re-exec under an interpreter with numpy/h5py/matplotlib if this one lacks them."""
+    missing = None
+    for name in NEEDED_MODULES:
+        try:
+            __import__(name)
+        except ImportError:
+            missing = name
+            break
+    if missing is None:
+        os.environ.pop(REEXEC_GUARD, None)   # not inherited by anything this process starts
+        return
+    if os.environ.get(REEXEC_GUARD) != "1":
+        for candidate in (os.environ.get("BUCKLE_PYTHON"), "/usr/bin/python3"):
+            if candidate and os.path.isfile(candidate) and os.access(candidate, os.X_OK):
+                os.environ[REEXEC_GUARD] = "1"
+                os.execv(candidate, [candidate, os.path.abspath(__file__), *sys.argv[1:]])
+    sys.stderr.write(
+        f"plot.py: error: Python module '{missing}' not found under {sys.executable or 'python'} "
+        "(nor under $BUCKLE_PYTHON or /usr/bin/python3); run scripts/setup.sh "
+        "(Debian packages python3-numpy python3-h5py python3-matplotlib)\n")
+    sys.exit(2)
+
+
+if __name__ == "__main__":
+    _ensure_interpreter()
+
+import argparse  # noqa: E402
+import contextlib  # noqa: E402
+import math  # noqa: E402
+
+import numpy as np  # noqa: E402
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import h5py  # noqa: E402
+from cycler import cycler  # noqa: E402  (a matplotlib dependency)
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
+
+SCHEMA_NAME = "buckle-results"
+SCHEMA_VERSION = 1
+DPI = 150
+# figure sizes in inches (at DPI): fixed per plot kind
+SIZE_WIDE = (11.0, 4.6)     # trajectory, fmax-hist: two panels side by side
+SIZE_SINGLE = (7.0, 4.6)    # fmax-vs, fmax-map, sensitivity
+SIZE_TALL = (7.0, 6.0)      # history: two panels stacked
+FORMATS = ("png", "pdf", "svg")
+METADATA = {
+    "png": {"Software": None},
+    "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+    "svg": {"Creator": None, "Date": None},
+}
+COLORS = {"passive": "#1f77b4", "controlled": "#d62728", "ramp": "#d62728", "eigen": "#ff7f0e",
+          "F_cr": "#555555", "F_adm": "#1f77b4", "F_max": "#d62728", "F_max_eigen": "#9467bd",
+          "failed": "#d62728", "no_value": "#7f7f7f", "admissible": "#2ca02c"}
+STYLE = {
+    "figure.dpi": DPI,
+    "savefig.dpi": DPI,
+    "figure.facecolor": "white",
+    "savefig.facecolor": "white",
+    "savefig.bbox": None,
+    "font.family": "sans-serif",
+    "font.sans-serif": ["DejaVu Sans"],
+    "font.size": 9.0,
+    "axes.titlesize": 9.5,
+    "axes.labelsize": 9.0,
+    "figure.titlesize": 10.5,
+    "legend.fontsize": 7.5,
+    "legend.framealpha": 0.85,
+    "xtick.labelsize": 8.0,
+    "ytick.labelsize": 8.0,
+    "lines.linewidth": 1.4,
+    "lines.markersize": 5.0,
+    "axes.grid": True,
+    "grid.alpha": 0.35,
+    "grid.linewidth": 0.6,
+    "axes.prop_cycle": cycler(color=["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                     "#8c564b", "#e377c2", "#7f7f7f"]),
+    "axes.formatter.useoffset": False,
+    "image.cmap": "viridis",
+    "pdf.fonttype": 42,
+    "svg.fonttype": "path",
+    "svg.hashsalt": "buckle",
+    "path.simplify": True,
+    "agg.path.chunksize": 0,
+}
+
+
+class PlotError(Exception):
+    """A problem with the input: reported in one line, exit code 2."""
+
+
+@contextlib.contextmanager
+def style():
+    """matplotlib's built-in defaults (not the user's matplotlibrc) plus STYLE."""
+    with matplotlib.rc_context():
+        matplotlib.rcdefaults()
+        matplotlib.rcParams.update(STYLE)
+        yield
+
+
+def _text(value):
+    if isinstance(value, (bytes, np.bytes_)):
+        return bytes(value).rstrip(b"\0").decode("utf-8", "replace")
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return _text(value[()])
+    return str(value)
+
+
+def _fmt_N(value):
+    return f"{value:.0f} N" if math.isfinite(value) else "n/a"
+
+
+# ----------------------------------------------------------------------------------- reading
+
+
+class Results:
+    """Read access to one results file, restricted to what results.v1.json documents."""
+
+    def __init__(self, path):
+        self.path = str(path)
+        try:
+            self.f = h5py.File(self.path, "r")
+        except FileNotFoundError:
+            raise PlotError(f"{self.path}: no such file") from None
+        except OSError as e:
+            text = " ".join(str(e).split())
+            hint = " (being written? set HDF5_USE_FILE_LOCKING=FALSE)" if "lock" in text.lower() else ""
+            raise PlotError(f"{self.path}: cannot open as HDF5: {text}{hint}") from None
+        name = self.root_attr("schema_name")
+        if name != SCHEMA_NAME:
+            raise PlotError(f"{self.path}: root attribute schema_name is '{name}', not '{SCHEMA_NAME}'")
+        if "schema_version" not in self.f.attrs:
+            raise PlotError(f"{self.path}: missing root attribute schema_version")
+        version = self.f.attrs["schema_version"]
+        try:
+            version = int(version)
+        except (TypeError, ValueError):
+            version = _text(version)
+        if version != SCHEMA_VERSION:
+            raise PlotError(f"{self.path}: schema_version {version} is not supported "
+                            f"(this script reads {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        self.study_name = self.root_attr("study_name")
+        self.study_kind = self.root_attr("study_kind")
+        self.evaluate = self.root_attr("evaluate")
+        self.stem = os.path.splitext(os.path.basename(self.path))[0]
+        self._cache = {}
+
+    def close(self):
+        self.f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def root_attr(self, name):
+        if name not in self.f.attrs:
+            raise PlotError(f"{self.path}: missing root attribute {name} "
+                            f"(not a {SCHEMA_NAME} v{SCHEMA_VERSION} file?)")
+        return _text(self.f.attrs[name])
+
+    def has(self, path):
+        return path in self.f
+
+    def dataset(self, path):
+        obj = self.f.get(path)
+        if not isinstance(obj, h5py.Dataset):
+            what = "a group, expected a dataset" if obj is not None else "missing"
+            raise PlotError(f"{self.path}: dataset {path} is {what} "
+                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        return obj
+
+    def read(self, path):
+        if path not in self._cache:
+            self._cache[path] = self.dataset(path)[()]
+        return self._cache[path]
+
+    def scalar(self, path):
+        return float(self.read(path))
+
+    def attr(self, path, name):
+        obj = self.f.get(path)
+        if obj is None:
+            raise PlotError(f"{self.path}: {path} is missing (required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        if name not in obj.attrs:
+            raise PlotError(f"{self.path}: attribute {name} of {path} is missing "
+                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        return obj.attrs[name]
+
+    # --- /nominal
+    @property
+    def F_cr(self):
+        return self.scalar("/nominal/F_cr_N")
+
+    @property
+    def admissible_deflection(self):
+        return self.scalar("/nominal/admissible_deflection_m")
+
+    # --- /samples
+    def completed(self):
+        return np.asarray(self.read("/samples/completed")) == 1
+
+    def status(self):
+        return np.asarray(self.read("/samples/status"))
+
+    def rows(self):
+        """Masks over /samples rows: completed, ok, error (completed rows only)."""
+        done = self.completed()
+        status = self.status()
+        return done, done & (status == b"ok"), done & (status == b"error")
+
+    def parameter_names(self):
+        return [_text(n) for n in self.read("/samples/parameter_names")]
+
+    def parameter_units(self):
+        return [_text(u) for u in self.read("/samples/parameter_units")]
+
+    def parameter(self, name):
+        """(values over all rows, unit) of a varied parameter; PlotError if not varied."""
+        names = self.parameter_names()
+        if name not in names:
+            varied = ", ".join(names) if names else "none"
+            raise PlotError(f"{self.path}: parameter '{name}' was not varied in this file "
+                            f"(varied parameters: {varied})")
+        j = names.index(name)
+        units = self.parameter_units()
+        values = np.asarray(self.read("/samples/parameters"), dtype=float)
+        if values.ndim != 2 or values.shape[1] != len(names):
+            raise PlotError(f"{self.path}: /samples/parameters has shape {values.shape}, "
+                            f"expected [n_rows, {len(names)}]")
+        return values[:, j], units[j] if j < len(units) else "?"
+
+    def sample_row(self, index):
+        """Row number of the completed row with global sample index `index`, or None."""
+        idx = np.asarray(self.read("/samples/index"))
+        hits = np.flatnonzero((idx == index) & self.completed())
+        return int(hits[0]) if hits.size else None
+
+    # --- /traces
+    def traces(self):
+        """Used trace slots: list of dicts (slot, sample_index, kind, F, v, w), in slot order."""
+        group = self.f.get("/traces")
+        if not isinstance(group, h5py.Group):
+            raise PlotError(f"{self.path}: group /traces is missing "
+                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        n_slots = int(self.attr("/traces", "n_slots"))
+        out = []
+        for k in range(n_slots):
+            slot = f"/traces/{k:03d}"
+            sample_index = int(self.attr(slot, "sample_index"))
+            if sample_index < 0:
+                continue
+            n = int(self.attr(slot, "length"))
+            kind = _text(self.attr(slot, "kind"))
+            out.append({
+                "slot": slot, "sample_index": sample_index, "kind": kind,
+                "F": np.asarray(self.dataset(slot + "/F_x_N")[:n], dtype=float),
+                "v": np.asarray(self.dataset(slot + "/v_c_m")[:n], dtype=float),
+                "w": np.asarray(self.dataset(slot + "/w_c_m")[:n], dtype=float),
+            })
+        return out
+
+
+QUANTITIES = {
+    # key: (samples dataset, summary group, short label, long label)
+    "ramp": ("F_max_N", "F_max_N", "F_max", "F_max (ramp)"),
+    "eigen": ("F_max_eigen_N", "F_max_eigen_N", "F_max,eigen", "F_max,eigen (frozen-load boundary)"),
+}
+EVALUATED = {"ramp": ("ramp", "both"), "eigen": ("eigen", "both")}
+
+
+def resolve_quantities(res, quantity, allow_both=True):
+    """Which F_max quantities to plot: 'auto' = ramp unless the study evaluated eigen only."""
+    if quantity in (None, "auto"):
+        return ["eigen"] if res.evaluate == "eigen" else ["ramp"]
+    if quantity == "both":
+        if not allow_both:
+            raise PlotError("--quantity both is not available for this plot; use ramp or eigen")
+        wanted = ["ramp", "eigen"]
+    else:
+        wanted = [quantity]
+    for q in wanted:
+        if res.evaluate not in EVALUATED[q]:
+            raise PlotError(f"{res.path}: /samples/{QUANTITIES[q][0]} was not evaluated "
+                            f"(root attribute evaluate = {res.evaluate})")
+    return wanted
+
+
+def _mathlabel(short):
+    return {"F_max": r"$F_\mathrm{max}$", "F_max,eigen": r"$F_\mathrm{max,eigen}$"}[short]
+
+
+def _unit_label(name, unit):
+    return f"{name} [{'-' if unit in ('1', '') else unit}]"
+
+
+def _is_logspaced(values):
+    """True for positive values that are geometrically (not arithmetically) spaced or span
+    more than two decades."""
+    v = np.unique(values[np.isfinite(values)])
+    if v.size < 2 or v[0] <= 0:
+        return False
+    if v.size >= 3:
+        ratios = v[1:] / v[:-1]
+        diffs = np.diff(v)
+        geometric = np.allclose(ratios, ratios[0], rtol=1e-6)
+        arithmetic = np.allclose(diffs, diffs[0], rtol=1e-6)
+        if geometric and not arithmetic:
+            return True
+        if arithmetic:
+            return False
+    return v[-1] / v[0] > 100.0
+
+
+def _tick_text(v, powers):
+    if powers and v > 0 and abs(math.log10(v) - round(math.log10(v))) < 1e-9:
+        return rf"$10^{{{int(round(math.log10(v)))}}}$"
+    return f"{v:g}"
+
+
+def _grid_ticks(axis, values, log, max_ticks=12):
+    """Ticks at the grid values (few distinct values), plain labels, no minor ticks."""
+    u = np.unique(values[np.isfinite(values)])
+    if u.size == 0 or u.size > max_ticks:
+        return
+    axis.set_ticks(u)
+    powers = log and u[0] > 0 and u[-1] / u[0] >= 100.0   # 10^k labels for wide log ranges
+    axis.set_ticklabels([_tick_text(v, powers) for v in u])
+    axis.set_minor_locator(NullLocator())
+
+
+def _extend_xlim(ax, xs):
+    """Make sure the x range covers xs (markers drawn in axes coordinates do not autoscale)."""
+    xs = np.asarray(xs, dtype=float)
+    xs = xs[np.isfinite(xs)]
+    if xs.size:
+        ax.update_datalim(np.column_stack([xs, np.zeros(xs.size)]), updatex=True, updatey=False)
+        ax.autoscale_view(scaley=False)
+
+
+def _new_figure(size, nrows=1, ncols=1, **kw):
+    fig = Figure(figsize=size, dpi=DPI, layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=False, **kw)
+    return fig, axes
+
+
+def _title(fig, res, what):
+    fig.suptitle(f"{res.study_name} ({res.study_kind}): {what}")
+
+
+def _bottom_markers(ax, x, label, color, marker, gid):
+    """Mark rows without a value at the bottom of the axes (x in data, y in axes coords)."""
+    x = np.asarray(x, dtype=float)
+    xs = x[np.isfinite(x)]
+    if ax.get_xscale() == "log":
+        xs = xs[xs > 0]
+    hidden = x.size - xs.size
+    if hidden:
+        label += f" ({hidden} without a plottable x)"
+    if xs.size:
+        ax.scatter(xs, np.full(xs.size, 0.03), transform=ax.get_xaxis_transform(), marker=marker,
+                   s=30, color=color, label=label, gid=gid, zorder=5, clip_on=False)
+        _extend_xlim(ax, xs)
+    else:  # no parameter value: counted in the legend only
+        ax.plot([], [], linestyle="none", marker=marker, color=color, label=label, gid=gid)
+
+
+def _proxy(ax, label, gid, marker="none", color="none"):
+    ax.plot([], [], linestyle="none", marker=marker, color=color, label=label, gid=gid)
+
+
+# ----------------------------------------------------------------------------------- plots
+
+
+def plot_trajectory(res, sample=None):
+    """The paper's Fig. 4: (a) |deflection| at midspan versus F_x, (b) v versus w."""
+    traces = res.traces()
+    if not traces:
+        raise PlotError(f"{res.path}: no trace slot is used (sample_index = -1 in every /traces slot)")
+    traced = sorted({t["sample_index"] for t in traces})
+    if sample is None:
+        sample = traces[0]["sample_index"]
+    elif sample not in traced:
+        raise PlotError(f"{res.path}: sample {sample} has no trace (traced samples: "
+                        f"{', '.join(map(str, traced))})")
+    mine = [t for t in traces if t["sample_index"] == sample]
+    row = res.sample_row(sample)
+
+    def row_value(name):
+        return float(res.read(f"/samples/{name}")[row]) if row is not None else float("nan")
+
+    F_cr = row_value("F_cr_N")
+    if not math.isfinite(F_cr):
+        F_cr = res.F_cr
+    F_adm = row_value("F_adm_passive_N")
+    F_max = row_value("F_max_N")
+    F_eig = row_value("F_max_eigen_N")
+    adm_mm = res.admissible_deflection * 1e3
+
+    with style():
+        fig, axes = _new_figure(SIZE_WIDE, 1, 2, gridspec_kw={"width_ratios": [1.5, 1.0]})
+        ax, bx = axes[0]
+        F_end = 0.0
+        for t in mine:
+            color = COLORS.get(t["kind"], "#333333")
+            d_mm = np.hypot(t["v"], t["w"]) * 1e3
+            ax.plot(t["F"], d_mm, color=color, label=t["kind"], gid=t["kind"])
+            bx.plot(t["v"] * 1e3, t["w"] * 1e3, color=color, label=t["kind"], gid=t["kind"])
+            if t["F"].size:
+                bx.plot(t["v"][-1] * 1e3, t["w"][-1] * 1e3, marker="o", color=color,
+                        linestyle="none", gid=t["kind"] + "_end")
+                F_end = max(F_end, float(np.nanmax(t["F"])))
+        ax.axhline(adm_mm, color=COLORS["admissible"], linestyle="--", linewidth=1.0,
+                   label=f"admissible deflection {adm_mm:.2f} mm", gid="admissible")
+        ax.axvline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.2,
+                   label=rf"$F_\mathrm{{cr}}$ = {F_cr:.0f} N" + (
+                       "" if res.study_kind == "single" else " (this sample's truth model)"), gid="F_cr")
+        if math.isfinite(F_adm):
+            ax.axvline(F_adm, color=COLORS["F_adm"], linestyle="-.", linewidth=1.0,
+                       label=rf"$F_\mathrm{{adm}}$ = {F_adm:.0f} N = {F_adm / F_cr:.3f} $F_\mathrm{{cr}}$"
+                             " (passive)", gid="F_adm")
+        if math.isfinite(F_max):
+            ax.axvline(F_max, color=COLORS["F_max"], linestyle="-.", linewidth=1.0,
+                       label=rf"$F_\mathrm{{max}}$ = {F_max:.0f} N = {F_max / F_cr:.3f} $F_\mathrm{{cr}}$"
+                             " (controlled)", gid="F_max")
+        if math.isfinite(F_eig):
+            ax.axvline(F_eig, color=COLORS["F_max_eigen"], linestyle=(0, (1, 2)), linewidth=1.0,
+                       label=rf"$F_\mathrm{{max,eigen}}$ = {F_eig:.0f} N (frozen-load boundary)",
+                       gid="F_max_eigen")
+        right = max(F_end, F_cr, *(x for x in (F_adm, F_max, F_eig) if math.isfinite(x)))
+        ax.set_xlim(0.0, right * 1.05)
+        ax.set_ylim(0.0, adm_mm * 1.15)
+        ax.set_xlabel(r"axial load $F_x$ [N]")
+        ax.set_ylabel(r"midspan deflection $\sqrt{v_c^2 + w_c^2}$ [mm]")
+        ax.set_title("(a) absolute midspan deflection versus axial load")
+        ax.legend(loc="upper left")
+
+        circle = Circle((0.0, 0.0), adm_mm, fill=False, color=COLORS["admissible"], linestyle="--",
+                        linewidth=1.0, label=f"admissible {adm_mm:.2f} mm", gid="admissible")
+        bx.add_patch(circle)
+        bx.set_xlim(-adm_mm * 1.5, adm_mm * 1.5)   # room for the legend outside the circle
+        bx.set_ylim(-adm_mm * 1.5, adm_mm * 1.5)
+        bx.set_aspect("equal", adjustable="box")
+        bx.axhline(0.0, color="#999999", linewidth=0.6)
+        bx.axvline(0.0, color="#999999", linewidth=0.6)
+        bx.set_xlabel(r"midspan deflection in y, $v_c$ [mm]")
+        bx.set_ylabel(r"midspan deflection in z, $w_c$ [mm]")
+        bx.set_title("(b) midspan deflection in the y-z plane (dot: end of ramp)")
+        bx.legend(loc="best")
+        what = "load-deflection traces (paper Fig. 4)"
+        if res.study_kind != "single":
+            what += f", sample {sample}"
+        _title(fig, res, what)
+    return fig
+
+
+def _bin_stats(x, y, discrete):
+    """Per-bin (x, median, 5 %, 95 %) of finite (x, y); bins = unique x values if discrete,
+    else equal-count bins."""
+    good = np.isfinite(x) & np.isfinite(y)
+    x, y = x[good], y[good]
+    if x.size == 0:
+        return np.empty((0, 4))
+    order = np.argsort(x, kind="stable")
+    x, y = x[order], y[order]
+    if discrete:
+        groups = [np.flatnonzero(x == u) for u in np.unique(x)]
+    else:
+        nbins = int(np.clip(round(math.sqrt(x.size)), 1, 12))
+        groups = [g for g in np.array_split(np.arange(x.size), nbins) if g.size]
+    out = []
+    for g in groups:
+        out.append((np.median(x[g]), np.median(y[g]), np.percentile(y[g], 5), np.percentile(y[g], 95)))
+    return np.array(out)
+
+
+def plot_fmax_vs(res, param, quantity="auto"):
+    """F_max versus one varied parameter: scatter, binned median, 5-95 % band, failures apart."""
+    x_all, unit = res.parameter(param)
+    quantities = resolve_quantities(res, quantity)
+    done, ok, err = res.rows()
+    F_cr = res.F_cr
+    discrete = res.study_kind == "grid"
+    log = _is_logspaced(x_all[done])
+    with style():
+        fig, axes = _new_figure(SIZE_SINGLE)
+        ax = axes[0][0]
+        if log:
+            ax.set_xscale("log")
+        for q in quantities:
+            ds, _, short, long = QUANTITIES[q]
+            y_all = np.asarray(res.read(f"/samples/{ds}"), dtype=float)
+            have = ok & np.isfinite(y_all) & np.isfinite(x_all)
+            color = COLORS[q]
+            ax.scatter(x_all[have], y_all[have], s=14, alpha=0.55, color=color, edgecolors="none",
+                       label=f"{long}: {int(have.sum())} samples", gid=f"samples_{q}")
+            stats = _bin_stats(x_all[have], y_all[have], discrete)
+            if stats.shape[0]:
+                ax.fill_between(stats[:, 0], stats[:, 2], stats[:, 3], color=color, alpha=0.18,
+                                linewidth=0, label="5-95 % band" + (" per value" if discrete else " per bin"),
+                                gid=f"band_{q}")
+                ax.plot(stats[:, 0], stats[:, 1], color=color, marker="o", markersize=3.5,
+                        label="median" + (" per value" if discrete else " per bin"), gid=f"median_{q}")
+            no_value = ok & ~np.isfinite(y_all)
+            if no_value.any():
+                _bottom_markers(ax, x_all[no_value], f"ok, no {short} value: {int(no_value.sum())}",
+                                COLORS["no_value"], "v", f"no_value_{q}")
+        # the passive beam's load at the admissible deflection, where the study simulated it
+        adm = np.asarray(res.read("/samples/F_adm_passive_N"), dtype=float)
+        adm_ok = ok & np.isfinite(adm) & np.isfinite(x_all)
+        passive = bool(adm_ok.any())
+        if passive:
+            stats = _bin_stats(x_all[adm_ok], adm[adm_ok], discrete)
+            ax.plot(stats[:, 0], stats[:, 1], color=COLORS["passive"], linestyle="--", marker="s",
+                    markersize=3, alpha=0.8, label=r"passive $F_\mathrm{adm}$ (load at the admissible "
+                    "deflection), median", gid="F_adm_passive")
+            ax.fill_between(stats[:, 0], stats[:, 2], stats[:, 3], color=COLORS["passive"], alpha=0.08,
+                            linewidth=0, gid="band_F_adm_passive")
+        if err.any():
+            _bottom_markers(ax, x_all[err], f"failed (status error): {int(err.sum())}",
+                            COLORS["failed"], "x", "failed")
+        pending = int((~done).sum())
+        if pending:
+            _proxy(ax, f"not completed (ignored): {pending} rows", "not_completed")
+        ax.axhline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.2,
+                   label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
+        if discrete:
+            _grid_ticks(ax.xaxis, x_all[done], log)
+        ax.margins(y=0.12)
+        ax.set_xlabel(_unit_label(param, unit))
+        names = " / ".join(_mathlabel(QUANTITIES[q][2]) for q in quantities)
+        if passive:
+            names += r", $F_\mathrm{adm}$"
+        ax.set_ylabel(f"{names} [N]")
+        sec = ax.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
+        sec.set_ylabel(rf"{names} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$)")
+        ax.legend(loc="best")
+        _title(fig, res, f"F_max versus {param}")
+    return fig
+
+
+def _cell_edges(u, log):
+    if u.size == 1:
+        return np.array([u[0] / 2, u[0] * 2]) if log else np.array([u[0] - 0.5, u[0] + 0.5])
+    if log:
+        lu = np.log10(u)
+        mid = (lu[1:] + lu[:-1]) / 2
+        return 10 ** np.concatenate([[lu[0] - (mid[0] - lu[0])], mid, [lu[-1] + (lu[-1] - mid[-1])]])
+    mid = (u[1:] + u[:-1]) / 2
+    return np.concatenate([[u[0] - (mid[0] - u[0])], mid, [u[-1] + (u[-1] - mid[-1])]])
+
+
+def plot_fmax_map(res, p1, p2, quantity="auto"):
+    """Heat map of F_max over two varied parameters (median over any others)."""
+    if p1 == p2:
+        raise PlotError(f"fmax-map needs two different parameters (got {p1} twice)")
+    x_all, ux_unit = res.parameter(p1)
+    y_all, uy_unit = res.parameter(p2)
+    (q,) = resolve_quantities(res, quantity, allow_both=False)
+    ds, _, short, long = QUANTITIES[q]
+    done, ok, err = res.rows()
+    z_all = np.asarray(res.read(f"/samples/{ds}"), dtype=float)
+    have = ok & np.isfinite(z_all)
+    F_cr = res.F_cr
+    xlog, ylog = _is_logspaced(x_all[done]), _is_logspaced(y_all[done])
+    n_other = len(res.parameter_names()) - 2
+    ux = np.unique(x_all[done & np.isfinite(x_all)])
+    uy = np.unique(y_all[done & np.isfinite(y_all)])
+    grid = res.study_kind == "grid" and ux.size * uy.size <= 10000
+    with style():
+        fig, axes = _new_figure(SIZE_SINGLE)
+        ax = axes[0][0]
+        ax.grid(False)
+        if grid:
+            Z = np.full((uy.size, ux.size), np.nan)
+            fails = np.zeros((uy.size, ux.size), dtype=int)
+            ix = np.searchsorted(ux, x_all)
+            iy = np.searchsorted(uy, y_all)
+            for j in range(uy.size):
+                for i in range(ux.size):
+                    cell = (ix == i) & (iy == j) & done
+                    vals = z_all[cell & have]
+                    if vals.size:
+                        Z[j, i] = np.median(vals)
+                    fails[j, i] = int((cell & err).sum())
+            mesh = ax.pcolormesh(_cell_edges(ux, xlog), _cell_edges(uy, ylog),
+                                 np.ma.masked_invalid(Z), shading="flat", gid="map")
+            mesh.cmap.set_bad("#d9d9d9")
+            if ux.size * uy.size <= 80:
+                finite = Z[np.isfinite(Z)]
+                mid = (finite.min() + finite.max()) / 2 if finite.size else 0.0
+                for j in range(uy.size):
+                    for i in range(ux.size):
+                        if np.isfinite(Z[j, i]):
+                            ax.text(ux[i], uy[j], f"{Z[j, i]:.0f}", ha="center", va="center",
+                                    fontsize=6.5, color="black" if Z[j, i] > mid else "white",
+                                    gid="cell_value")
+            fj, fi = np.nonzero(fails)
+            if fj.size:
+                ax.scatter(ux[fi], uy[fj], marker="x", s=40, color=COLORS["failed"],
+                           label=f"failed (status error): {int(err.sum())}", gid="failed")
+            if ok.any() and (ok & ~np.isfinite(z_all)).any():
+                _proxy(ax, f"ok, no {short} value: {int((ok & ~np.isfinite(z_all)).sum())} (grey)",
+                       "no_value", marker="s", color="#d9d9d9")
+        else:
+            mesh = ax.scatter(x_all[have], y_all[have], c=z_all[have], s=22, gid="map")
+            bad = err & np.isfinite(x_all) & np.isfinite(y_all)
+            if err.any():
+                ax.scatter(x_all[bad], y_all[bad], marker="x", s=30, color=COLORS["failed"],
+                           label=f"failed (status error): {int(err.sum())}", gid="failed")
+        pending = int((~done).sum())
+        if pending:
+            _proxy(ax, f"not completed (ignored): {pending} rows", "not_completed")
+        if xlog:
+            ax.set_xscale("log")
+        if ylog:
+            ax.set_yscale("log")
+        if grid:
+            _grid_ticks(ax.xaxis, ux, xlog)
+            _grid_ticks(ax.yaxis, uy, ylog)
+        ax.set_xlabel(_unit_label(p1, ux_unit))
+        ax.set_ylabel(_unit_label(p2, uy_unit))
+        cbar = fig.colorbar(mesh, ax=ax)
+        cbar.set_label(f"{_mathlabel(short)} [N]" + (f" (median over {n_other} other parameters)"
+                                                     if n_other > 0 and grid else ""))
+        cbar.ax.secondary_yaxis("left", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
+            rf"{_mathlabel(short)} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(loc="upper right")
+        _title(fig, res, f"{short} over {p1} x {p2}")
+    return fig
+
+
+def plot_fmax_hist(res, quantity="auto"):
+    """Histogram and empirical CDF of F_max with the quantiles of /summary."""
+    quantities = resolve_quantities(res, quantity)
+    done, ok, err = res.rows()
+    F_cr = res.F_cr
+    with style():
+        fig, axes = _new_figure(SIZE_WIDE, 1, 2)
+        hx, cx = axes[0]
+        all_vals = []
+        for q in quantities:
+            ds, summ, short, long = QUANTITIES[q]
+            y_all = np.asarray(res.read(f"/samples/{ds}"), dtype=float)
+            vals = np.sort(y_all[ok & np.isfinite(y_all)])
+            levels = np.asarray(res.read(f"/summary/{summ}/quantile_levels"), dtype=float)
+            qv = np.asarray(res.read(f"/summary/{summ}/quantiles"), dtype=float)
+            count = int(res.read(f"/summary/{summ}/count"))
+            color = COLORS[q]
+            all_vals.append(vals)
+            if vals.size:
+                bins = np.histogram_bin_edges(vals, bins="auto")
+                if bins.size > 41:
+                    bins = np.linspace(vals[0], vals[-1], 41)
+                hx.hist(vals, bins=bins, color=color, alpha=0.55 if len(quantities) > 1 else 0.7,
+                        label=f"{long}: {vals.size} ok samples", gid=f"hist_{q}")
+                ecdf_y = np.arange(1, vals.size + 1) / vals.size
+                cx.step(np.concatenate([[vals[0]], vals]), np.concatenate([[0.0], ecdf_y]),
+                        where="post", color=color, label=f"{long}: empirical CDF", gid=f"ecdf_{q}")
+            fin = np.isfinite(qv) & np.isfinite(levels)
+            for ax in (hx, cx):
+                for lev, val in zip(levels[fin], qv[fin]):
+                    ax.axvline(val, color=color, linestyle=":", linewidth=0.9, gid=f"quantile_{q}")
+            cx.plot(qv[fin], levels[fin], linestyle="none", marker="D", markersize=4, color="black",
+                    label=f"/summary quantiles (n = {count})", gid=f"summary_quantiles_{q}")
+            for lev, val in zip(levels[fin], qv[fin]):
+                right = lev > 0.5
+                cx.annotate(f"{100 * lev:g} %: {val:.0f} N", (val, lev), xytext=(-6 if right else 6, 0),
+                            textcoords="offset points", fontsize=7, va="center",
+                            ha="right" if right else "left", gid="quantile_text")
+            no_value = int((ok & ~np.isfinite(y_all)).sum())
+            if no_value:
+                _proxy(hx, f"ok, no {short} value: {no_value}", f"no_value_{q}", "v", COLORS["no_value"])
+        n_err = int(err.sum())
+        _proxy(hx, f"failed (status error, not in histogram): {n_err}", "failed", "x", COLORS["failed"])
+        pending = int((~done).sum())
+        if pending:
+            _proxy(hx, f"not completed (ignored): {pending} rows", "not_completed")
+        vals = np.concatenate(all_vals) if all_vals else np.empty(0)
+        if vals.size and vals.min() <= F_cr * 1.02 and vals.max() >= F_cr * 0.98:
+            for ax in (hx, cx):
+                ax.axvline(F_cr, color=COLORS["F_cr"], linestyle="--", linewidth=1.0,
+                           label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
+        names = " / ".join(_mathlabel(QUANTITIES[q][2]) for q in quantities)
+        for ax in (hx, cx):
+            ax.set_xlabel(f"{names} [N]")
+            sec = ax.secondary_xaxis("top", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
+            sec.set_xlabel(rf"{names} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
+        hx.set_ylabel("samples per bin [-]")
+        cx.set_ylabel("empirical CDF [-]")
+        cx.set_ylim(-0.02, 1.02)
+        hx.legend(loc="best")
+        cx.legend(loc="upper left")
+        _title(fig, res, "distribution of F_max")
+    return fig
+
+
+def plot_sensitivity(res, quantity="auto"):
+    """Ranked bars of the Spearman rank correlations of /summary."""
+    quantities = resolve_quantities(res, quantity)
+    names = res.parameter_names()
+    if not names:
+        raise PlotError(f"{res.path}: no varied parameters (/samples/parameter_names is empty)")
+    rho = {}
+    for q in quantities:
+        path = "/summary/spearman_F_max" + ("_eigen" if q == "eigen" else "")
+        r = np.asarray(res.read(path), dtype=float)
+        if r.shape != (len(names),):
+            raise PlotError(f"{res.path}: {path} has shape {r.shape}, expected [{len(names)}]")
+        rho[q] = r
+    primary = rho[quantities[0]]
+    key = np.where(np.isfinite(primary), -np.abs(primary), np.inf)
+    order = np.argsort(key, kind="stable")   # largest |rho| first, undefined last
+    n = len(names)
+    height = 0.8 / len(quantities)
+    with style():
+        fig, axes = _new_figure(SIZE_SINGLE)
+        ax = axes[0][0]
+        ypos = np.arange(n)
+        for k, q in enumerate(quantities):
+            r = rho[q][order]
+            offs = ypos + (k - (len(quantities) - 1) / 2) * height
+            count = int(res.read(f"/summary/{QUANTITIES[q][1]}/count"))
+            ax.barh(offs, np.nan_to_num(r, nan=0.0), height=height * 0.9, color=COLORS[q],
+                    label=f"{QUANTITIES[q][3]} (n = {count})", gid=f"bars_{q}")
+            for y, v in zip(offs, r):
+                ax.text(v + (0.02 if v >= 0 else -0.02) if np.isfinite(v) else 0.02, y,
+                        f"{v:+.2f}" if np.isfinite(v) else "undefined", va="center",
+                        ha="left" if (not np.isfinite(v) or v >= 0) else "right", fontsize=7,
+                        gid="bar_value")
+        ax.set_yticks(ypos)
+        ax.set_yticklabels([names[i] for i in order])
+        ax.invert_yaxis()
+        ax.axvline(0.0, color="black", linewidth=0.8)
+        ax.set_xlim(-1.15, 1.15)
+        ax.set_xlabel("Spearman rank correlation with F_max [-]")
+        ax.set_ylabel("varied parameter")
+        ax.legend(loc="lower right")
+        _title(fig, res, "sensitivity of F_max (/summary, ranked by |rho|)")
+    return fig
+
+
+def plot_history(res, direction="auto"):
+    """Optimisation objective and best-so-far versus evaluation (/optimization/history)."""
+    if not res.has("/optimization"):
+        raise PlotError(f"{res.path}: group /optimization is missing (only optimization studies have it)")
+    h = "/optimization/history"
+    n = int(res.attr(h, "length"))
+    if n <= 0:
+        raise PlotError(f"{res.path}: {h} has no evaluations yet (attribute length = 0)")
+    obj = np.asarray(res.read(h + "/objective"), dtype=float)[:n]
+    fmax = np.asarray(res.read(h + "/F_max_N"), dtype=float)[:n]
+    status = np.asarray(res.read(h + "/status"))[:n]
+    best_obj = res.scalar("/optimization/best/objective")
+    best_F = res.scalar("/optimization/best/F_max_N")
+    best_conf = res.scalar("/optimization/best/F_max_confirmed_N")
+    ok = (status == b"ok") & np.isfinite(obj)
+    err = status == b"error"
+    if direction == "auto":
+        # The schema does not say whether the objective is minimised or maximised: infer it from
+        # /optimization/best/objective (minimise if undecidable, NLopt's convention).
+        direction = "min"
+        if ok.any() and math.isfinite(best_obj):
+            lo, hi = obj[ok].min(), obj[ok].max()
+            if abs(best_obj - hi) < abs(best_obj - lo):
+                direction = "max"
+    evals = np.arange(1, n + 1)
+    best_so_far = np.full(n, np.nan)
+    best_idx = np.full(n, -1)
+    cur, cur_i = np.nan, -1
+    for i in range(n):
+        if ok[i] and (not np.isfinite(cur) or (obj[i] < cur if direction == "min" else obj[i] > cur)):
+            cur, cur_i = obj[i], i
+        best_so_far[i], best_idx[i] = cur, cur_i
+    names = [_text(v) for v in res.read(h + "/variable_names")]
+    F_cr = res.F_cr
+    with style():
+        fig, axes = _new_figure(SIZE_TALL, 2, 1, sharex=True)
+        ax, fx = axes[0][0], axes[1][0]
+        ax.plot(evals[ok], obj[ok], linestyle="none", marker="o", markersize=3.5, color="#1f77b4",
+                label=f"objective per evaluation ({int(ok.sum())} ok)", gid="objective")
+        ax.step(evals, best_so_far, where="post", color="#d62728",
+                label=f"best so far ({direction}imum)", gid="best_so_far")
+        if math.isfinite(best_obj):
+            ax.axhline(best_obj, color="#555555", linestyle=":", linewidth=1.0,
+                       label=f"/optimization/best objective = {best_obj:.6g}", gid="best")
+        if err.any():
+            _bottom_markers(ax, evals[err], f"failed (status error): {int(err.sum())}",
+                            COLORS["failed"], "x", "failed")
+        ax.margins(y=0.12)
+        ax.set_ylabel("objective [units: the study's optimization section]")
+        ax.legend(loc="best")
+        fok = (status == b"ok") & np.isfinite(fmax)
+        fx.plot(evals[fok], fmax[fok], linestyle="none", marker="o", markersize=3.5, color="#1f77b4",
+                label=r"$F_\mathrm{max}$ per evaluation", gid="F_max")
+        fb = np.where(best_idx >= 0, fmax[np.maximum(best_idx, 0)], np.nan)
+        fx.step(evals, fb, where="post", color="#d62728", label=r"$F_\mathrm{max}$ of the best so far",
+                gid="F_max_best_so_far")
+        if math.isfinite(best_conf):
+            fx.axhline(best_conf, color="#2ca02c", linestyle="--", linewidth=1.0,
+                       label=f"best design, confirmation run: {best_conf:.0f} N"
+                             + (f" (as found: {best_F:.0f} N)" if math.isfinite(best_F) else ""),
+                       gid="F_max_confirmed")
+        fx.axhline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.0,
+                   label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
+        if err.any():
+            _bottom_markers(fx, evals[err], f"failed (status error): {int(err.sum())}",
+                            COLORS["failed"], "x", "failed")
+        fx.margins(y=0.12)
+        fx.set_xlabel("evaluation [-]")
+        fx.set_ylabel(r"$F_\mathrm{max}$ [N]")
+        fx.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
+            r"$F_\mathrm{max}$ / $F_\mathrm{cr}$ [-]")
+        fx.legend(loc="best")
+        fx.xaxis.set_major_locator(MaxNLocator(integer=True))
+        _title(fig, res, f"optimisation history, {n} evaluations of {len(names)} design variables")
+    return fig
+
+
+# ----------------------------------------------------------------------------------- output
+
+
+def save(fig, path, fmt):
+    with style():
+        fig.savefig(path, format=fmt, dpi=DPI, metadata=METADATA[fmt])
+    return path
+
+
+def _safe(name):
+    return "".join(c if c.isalnum() or c in "._-" else "_" for c in name)
+
+
+def output_path(res, out_dir, plot, fmt, *parts):
+    directory = out_dir if out_dir is not None else (os.path.dirname(os.path.abspath(res.path)))
+    os.makedirs(directory, exist_ok=True)
+    name = "_".join([res.stem, plot, *(_safe(p) for p in parts if p)])
+    return os.path.join(directory, f"{name}.{fmt}")
+
+
+def _qsuffix(res, quantity):
+    """Non-default quantity choices get a suffix so they do not overwrite the default plot."""
+    if quantity in (None, "auto") or [quantity] == resolve_quantities(res, "auto"):
+        return ""
+    return quantity
+
+
+def _trajectory_name(res, sample):
+    """'' for a one-sample study, else sample<I>."""
+    n_samples = res.f.attrs.get("n_samples")
+    if n_samples is None:
+        raise PlotError(f"{res.path}: missing root attribute n_samples")
+    return "" if int(n_samples) == 1 else f"sample{sample}"
+
+
+def make_plots(res, command, args):
+    """Make the plots of one command; returns the list of (path, figure)."""
+    fmt = args.format
+    out = args.out
+    done = []
+
+    def emit(fig, plot, *parts):
+        path = output_path(res, out, plot, fmt, *parts)
+        save(fig, path, fmt)
+        done.append((path, fig))
+
+    if command == "trajectory":
+        sample = args.sample
+        if sample is None:
+            traces = res.traces()
+            sample = traces[0]["sample_index"] if traces else None
+        fig = plot_trajectory(res, sample)
+        emit(fig, "trajectory", _trajectory_name(res, sample))
+    elif command == "fmax-vs":
+        emit(plot_fmax_vs(res, args.param, args.quantity), "fmax-vs", args.param,
+             _qsuffix(res, args.quantity))
+    elif command == "fmax-map":
+        emit(plot_fmax_map(res, args.p1, args.p2, args.quantity), "fmax-map", args.p1, args.p2,
+             _qsuffix(res, args.quantity))
+    elif command == "fmax-hist":
+        emit(plot_fmax_hist(res, args.quantity), "fmax-hist", _qsuffix(res, args.quantity))
+    elif command == "sensitivity":
+        emit(plot_sensitivity(res, args.quantity), "sensitivity", _qsuffix(res, args.quantity))
+    elif command == "history":
+        emit(plot_history(res, args.direction), "history")
+    elif command == "all":
+        for cmd, extra in plan_all(res):
+            sub = argparse.Namespace(**vars(args))
+            for k, v in extra.items():
+                setattr(sub, k, v)
+            done.extend(make_plots(res, cmd, sub))
+    else:  # pragma: no cover
+        raise PlotError(f"unknown command {command}")
+    return done
+
+
+def plan_all(res):
+    """The plots that fit the file: [(command, extra arguments)]."""
+    plan = []
+    names = res.parameter_names()
+    kind = res.study_kind
+    if res.has("/optimization"):
+        h = res.f.get("/optimization/history")
+        if h is not None and int(h.attrs.get("length", 0)) > 0:
+            plan.append(("history", {"direction": "auto"}))
+    done, ok, err = res.rows()
+    if kind in ("grid", "monte_carlo", "latin_hypercube") and done.any():
+        if kind != "grid":
+            plan.append(("fmax-hist", {}))
+            if names:
+                plan.append(("sensitivity", {}))
+        for name in names:
+            plan.append(("fmax-vs", {"param": name}))
+        if kind == "grid" and 2 <= len(names) <= 3:
+            for i in range(len(names)):
+                for j in range(i + 1, len(names)):
+                    plan.append(("fmax-map", {"p1": names[i], "p2": names[j]}))
+    if res.has("/traces"):
+        for s in sorted({t["sample_index"] for t in res.traces()}):
+            plan.append(("trajectory", {"sample": s}))
+    if not plan:
+        raise PlotError(f"{res.path}: nothing to plot (study_kind {kind}, {int(done.sum())} completed "
+                        "rows, no traces, no optimization history)")
+    return plan
+
+
+def build_parser():
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--out", metavar="DIR", default=None,
+                        help="output directory (default: next to the results file)")
+    common.add_argument("--format", choices=FORMATS, default="png", help="image format (default png)")
+    quantity = argparse.ArgumentParser(add_help=False)
+    quantity.add_argument("--quantity", choices=("auto", "ramp", "eigen", "both"), default="auto",
+                          help="F_max_N (ramp), F_max_eigen_N (eigen) or both; auto: ramp unless "
+                               "the study evaluated eigen only")
+    p = argparse.ArgumentParser(prog="plot.py", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=__doc__.split("\n\n", 1)[1])
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    s = sub.add_parser("trajectory", parents=[common], help="paper Fig. 4a/4b from the traces")
+    s.add_argument("file")
+    s.add_argument("--sample", type=int, default=None, help="global sample index (default: first traced)")
+    s = sub.add_parser("fmax-vs", parents=[common, quantity], help="F_max versus one varied parameter")
+    s.add_argument("file")
+    s.add_argument("param")
+    s = sub.add_parser("fmax-map", parents=[common, quantity], help="heat map over two varied parameters")
+    s.add_argument("file")
+    s.add_argument("p1")
+    s.add_argument("p2")
+    s = sub.add_parser("fmax-hist", parents=[common, quantity], help="histogram and empirical CDF")
+    s.add_argument("file")
+    s = sub.add_parser("sensitivity", parents=[common, quantity], help="Spearman rank correlations")
+    s.add_argument("file")
+    s = sub.add_parser("history", parents=[common], help="optimisation history")
+    s.add_argument("file")
+    s.add_argument("--direction", choices=("auto", "min", "max"), default="auto",
+                   help="whether the objective is minimised or maximised (auto: from /optimization/best)")
+    s = sub.add_parser("all", parents=[common], help="every plot that fits the file")
+    s.add_argument("file")
+    return p
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    defaults = {"quantity": "auto", "sample": None, "direction": "auto"}
+    for k, v in defaults.items():
+        if not hasattr(args, k):
+            setattr(args, k, v)
+    try:
+        with Results(args.file) as res:
+            for path, _ in make_plots(res, args.command, args):
+                print(path)
+    except PlotError as e:
+        sys.stderr.write(f"plot.py: error: {' '.join(str(e).split())}\n")
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
