@@ -1,0 +1,61 @@
+#pragma once
+// Shared fixtures of the controller tests (tests/control/*_test.cc): the paper's design model
+// (Table 1 defaults, N = 35), built once per test binary, and small helpers.
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+#include <memory>
+
+#include "engine/control/controller_parameters.h"
+#include "engine/control/modal_model.h"
+#include "engine/model/beam_column_parameters.h"
+#include "engine/model/structural_model.h"
+
+namespace buckle::control::test_support {
+
+// The paper model with every default (what `buckle design` uses without a study file).
+inline std::shared_ptr<const DesignPlant> paper_plant() {
+  static const std::shared_ptr<const DesignPlant> plant =
+      std::make_shared<const DesignPlant>(model::build_structural_model(model::BeamColumnParameters{}));
+  return plant;
+}
+
+// Plane of modal coordinate / state j (eq. 17 order: q1y q1z q2y q2z, rates, integrals) and of
+// input i (eq. 4 order: F_yA F_zA F_yB F_zB): 0 = y, 1 = z.
+inline int plane_of_state(int j) { return j % 2; }
+inline int plane_of_input(int i) { return i % 2; }
+
+// Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations, as in
+// care_test.cc), so that Eigen's non-balancing eigenvalue solver is accurate on the closed-loop
+// matrices, whose entries span 1 .. 1e7.
+inline Eigen::MatrixXd balanced(Eigen::MatrixXd X) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      double c = X.col(i).cwiseAbs().sum() - std::abs(X(i, i));
+      double r = X.row(i).cwiseAbs().sum() - std::abs(X(i, i));
+      if (c == 0.0 || r == 0.0) continue;
+      const double s = c + r;
+      double f = 1.0;
+      while (c < r / 2) c *= 2, r /= 2, f *= 2;
+      while (c >= r * 2) c /= 2, r *= 2, f /= 2;
+      if (c + r < 0.95 * s) {
+        X.col(i) *= f;
+        X.row(i) /= f;
+        changed = true;
+      }
+    }
+  }
+  return X;
+}
+
+// Eigenvalues of a real square matrix (balanced first).
+inline Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& X) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(balanced(X), false);
+  return es.eigenvalues();
+}
+
+inline double max_real_part(const Eigen::VectorXcd& v) { return v.real().maxCoeff(); }
+
+}  // namespace buckle::control::test_support
