@@ -78,6 +78,14 @@ RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* co
     w[p].setZero(3 * S);
   }
   SegmentPlant plant(truth, sim);
+  // The beam has been at rest under F_imp for all time: the controller starts from that
+  // constant measurement (differentiator at its steady state, zero output), not from zero
+  // filter states, which would read the initial strain as a step and kick the beam.
+  if (controller) {
+    Eigen::Vector3d o0[2];
+    for (int p = 0; p < 2; ++p) o0[p] = truth.planes[p].C_out * x[p];
+    controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
+  }
 
   RampResult r;
   Eigen::Vector4d y, u = Eigen::Vector4d::Zero();

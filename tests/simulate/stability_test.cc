@@ -1,0 +1,226 @@
+// Tests of engine/simulate/stability: the closed loop at frozen loads, its stability boundary
+// F_max_eigen and the mode that goes unstable there.
+//
+// Oracles: F_cr of the truth model (sparse Lanczos, engine/model) for the passive beam and the
+// slow real root of its buckling mode just above F_cr (the loaded dense pencil, computed here);
+// loop_stability / critical_mode on both sides of the reported boundary; the DC-gain identity
+// between the sampled and the continuous loop (zero-order hold and Tustin filters keep the
+// static gains, so a divergence through z = 1 happens at the load where the continuous loop
+// crosses s = 0); the continuous analysis for a design without spillover.
+
+#include "engine/simulate/stability.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tests/simulate/simulate_test_support.h"
+
+namespace buckle::simulate {
+namespace {
+
+using test_support::boundary;
+using test_support::controlled_case;
+using test_support::paper_model;
+using test_support::passive_case;
+using test_support::RampCase;
+using test_support::truth_plant;
+
+constexpr double kTolerance = 0.5;  // bisection tolerance of the boundary [N] (the default)
+
+// The analyses run over the default ramp's loads.
+RampCase on_ramp(RampCase c) {
+  c.load = {0, 4500, 1000};
+  return c;
+}
+
+CriticalMode mode_at(const RampCase& c, double F, TimeDomain domain = TimeDomain::discrete) {
+  auto gains = test_support::schedule(c);
+  return critical_mode(truth_plant(c), gains.get(), c.controller, F, domain);
+}
+
+bool stable_at(const RampCase& c, double F, TimeDomain domain = TimeDomain::discrete) {
+  auto gains = test_support::schedule(c);
+  return loop_stability(truth_plant(c), gains.get(), c.controller, F, domain).stable;
+}
+
+TEST(Stability, PassiveBoundaryIsTheCriticalLoad) {
+  // Controller kind none: the loop is the sampled truth plant alone, stable iff
+  // K_e - F K_g > 0, so F_max_eigen = F_cr within the bisection tolerance (the bracket
+  // [F_max_eigen, F_max_eigen + 0.5 N] holds F_cr). Just above F_cr the buckling mode diverges
+  // without oscillating: a real eigenvalue z > 1 (0 Hz), "controlled mode 1". Its rate is the
+  // slow root of q'' + d q' + mu q = 0 with mu < 0 the lowest eigenvalue of the loaded pencil
+  // (K_e - F K_g, M) (dense, here) and d = 2 zeta_1 omega_1 the modal damping of mode 1
+  // (modal damping, unloaded modes; the buckling mode is mode 1 to within a few %, so 10 %).
+  const RampCase c = on_ramp(passive_case());
+  const StabilityBoundary b = boundary(c, truth_plant(c));
+  const double F_cr = paper_model()->F_cr_N;
+  std::printf("F_max_eigen = %.3f N, F_cr = %.3f N; %s at %.3f N: %.3g Hz, growth %.3f 1/s (%.0f %% of the energy)\n",
+              b.F_max_eigen_N, F_cr, b.mode.kind().c_str(), b.mode.load_N, b.mode.frequency_Hz,
+              b.mode.growth_rate_per_s, 100 * b.mode.structural_fraction);
+  EXPECT_EQ(b.status, BoundaryStatus::found);
+  EXPECT_LE(b.F_max_eigen_N, F_cr);
+  EXPECT_GE(b.F_max_eigen_N, F_cr - kTolerance);
+  EXPECT_GT(b.mode.load_N, F_cr);
+  EXPECT_LE(b.mode.load_N, b.F_max_eigen_N + kTolerance);
+  EXPECT_EQ(b.mode.kind(), "controlled mode 1");
+  EXPECT_EQ(b.mode.structural_mode, 1);
+  EXPECT_GT(b.mode.structural_fraction, 0.9);
+  EXPECT_EQ(b.mode.frequency_Hz, 0.0);
+  EXPECT_EQ(b.mode.eigenvalue.imag(), 0.0);
+  EXPECT_GT(b.mode.growth_rate_per_s, 0.0);
+  // The divergence rate 10 N above F_cr against the one-mode closed form.
+  const double F = F_cr + 10;
+  const model::PlaneModel& plane = paper_model()->planes[0];
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> pencil(
+      Eigen::MatrixXd(plane.K_e) - F * Eigen::MatrixXd(plane.K_g), Eigen::MatrixXd(plane.M));
+  const double mu = pencil.eigenvalues()(0);
+  const double omega_1 = std::sqrt(
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(plane.K_e), Eigen::MatrixXd(plane.M))
+          .eigenvalues()(0));
+  const double d = 2 * 0.015 * omega_1;
+  const double expected = 0.5 * (-d + std::sqrt(d * d - 4 * mu));
+  const CriticalMode m = mode_at(c, F);
+  std::printf("10 N above F_cr: growth %.3f 1/s, one-mode estimate %.3f 1/s (mu = %.1f 1/s^2)\n", m.growth_rate_per_s,
+              expected, mu);
+  ASSERT_LT(mu, 0.0);
+  EXPECT_NEAR(m.growth_rate_per_s, expected, 0.1 * expected);
+}
+
+TEST(Stability, DefaultDesignBoundaryIsASlowControlledMode) {
+  // The default integral LQR: the first frozen load at which the sampled loop is unstable is
+  // 3710 N = 1.157 F_cr (README), where an oscillation of ~19 Hz built from mode 1 and the
+  // integral states grows: mode 1 has almost no stiffness left there (F well above F_cr), so
+  // what oscillates is the integral loop, far below mode 1's own 200 Hz. Plausibility checks:
+  // stable just below (loop_stability and a negative growth rate 5 N below), unstable with a
+  // positive, small growth rate just above (a weak instability: below 20 1/s 20 N above;
+  // measured 0.35 1/s at +1 N, 8.8 1/s at +20 N), frequency between 10 and 30 Hz, and the
+  // eigenvector dominated by structural mode 1 (measured 65 % of its energy).
+  const RampCase c = on_ramp(controlled_case());
+  const StabilityBoundary b = boundary(c, truth_plant(c));
+  const double F_e = b.F_max_eigen_N;
+  std::printf("F_max_eigen = %.2f N = %.4f F_cr; %s at %.2f N: %.2f Hz, growth %.3f 1/s, %.0f %% of the energy\n", F_e,
+              F_e / paper_model()->F_cr_N, b.mode.kind().c_str(), b.mode.load_N, b.mode.frequency_Hz,
+              b.mode.growth_rate_per_s, 100 * b.mode.structural_fraction);
+  EXPECT_EQ(b.status, BoundaryStatus::found);
+  EXPECT_NEAR(F_e, 3710, 5);  // README table (design regression: the design is the default)
+  EXPECT_TRUE(stable_at(c, F_e));
+  EXPECT_FALSE(stable_at(c, b.mode.load_N));
+  EXPECT_LE(b.mode.load_N - F_e, kTolerance);
+  EXPECT_EQ(b.mode.kind(), "controlled mode 1");
+  EXPECT_GT(b.mode.structural_fraction, 0.5);
+  EXPECT_GT(b.mode.frequency_Hz, 10);
+  EXPECT_LT(b.mode.frequency_Hz, 30);
+  EXPECT_GT(b.mode.growth_rate_per_s, 0);
+  const CriticalMode below = mode_at(c, F_e - 5), above = mode_at(c, F_e + 20);
+  std::printf("growth 5 N below %.3f 1/s (%s), 20 N above %.3f 1/s (%s, %.2f Hz)\n", below.growth_rate_per_s,
+              below.kind().c_str(), above.growth_rate_per_s, above.kind().c_str(), above.frequency_Hz);
+  EXPECT_LT(below.growth_rate_per_s, 0);
+  EXPECT_GT(above.growth_rate_per_s, b.mode.growth_rate_per_s);
+  EXPECT_LT(above.growth_rate_per_s, 20);
+  EXPECT_EQ(above.kind(), "controlled mode 1");
+}
+
+TEST(Stability, WithoutCommandLowPassModeSevenIsUnstableAtTheNyquistFrequency) {
+  // Spillover: without the command low-pass (the paper-literal controller) the sampled loop is
+  // unstable already at F = 0 (README table): structural mode 7 (~5 kHz) at the Nyquist
+  // frequency of the 10 kHz controller, which the reduced model does not contain. The mode is
+  // reported as "higher mode 7" within 5 % of 5 kHz, growing (measured 4865 Hz, 26 1/s).
+  RampCase c = on_ramp(controlled_case());
+  c.controller.command_lowpass_Hz = 0;
+  const StabilityBoundary b = boundary(c, truth_plant(c));
+  std::printf("no low-pass: %s at %.1f N; %s, %.1f Hz, growth %.2f 1/s\n", to_string(b.status), b.mode.load_N,
+              b.mode.kind().c_str(), b.mode.frequency_Hz, b.mode.growth_rate_per_s);
+  EXPECT_EQ(b.status, BoundaryStatus::unstable_at_start);
+  EXPECT_EQ(b.mode.kind(), "higher mode 7");
+  EXPECT_NEAR(b.mode.frequency_Hz, 0.5 * c.controller.sample_rate_Hz, 0.05 * 0.5 * c.controller.sample_rate_Hz);
+  EXPECT_GT(b.mode.growth_rate_per_s, 0);
+}
+
+TEST(Stability, ContinuousAnalysisAgreesWhereTheBoundaryIsNotASamplingEffect) {
+  // TimeDomain::continuous analyses the analysis form of the loop (continuous plant and
+  // filters, no sampling). It must agree with the sampled loop where the boundary has nothing
+  // to do with the sample rate, and may differ where it has.
+  //
+  // (1) Passive beam: no controller, the boundary is K_e - F K_g losing definiteness in both
+  //     forms: the same load within the bisection tolerance.
+  // (2) kind lqr with f_u = 100 Hz: the boundary is a static divergence (a real eigenvalue
+  //     through z = 1, resp. s = 0). The zero-order hold keeps the plant's DC gain, the Tustin
+  //     differentiator is 0 and the low-pass 1 at DC like their continuous forms, so the sampled
+  //     loop is singular at z = 1 exactly where the continuous one is at s = 0: same load within
+  //     the bisection tolerance.
+  // (3) The default design with a 2 kHz stack lag: the boundary is the 19 Hz integral-loop
+  //     mode; at 19 Hz sampling adds a phase lag of ~pi f T = 0.35 deg (ZOH) and Tustin's
+  //     warping is 1e-4, which moves the weakly growing mode's boundary by an estimated ~1 N
+  //     (growth change ~ omega x phase x loop share ~0.7 1/s over d growth / dF = 0.44 1/(s N));
+  //     tolerance 5 N, one gain-switch step (measured: the same load).
+  // (4) The default design as it is (ideal stacks): the continuous loop loses structural mode 7
+  //     (~5 kHz) at ~3085 N, far below the sampled loop's 3710 N: the continuous differentiator
+  //     keeps its gain omega_c up to any frequency and, through the 300 Hz low-pass, still pushes
+  //     the lightly damped mode 7, whereas in the sampled loop mode 7 sits at the Nyquist
+  //     frequency where the hold and the discrete filters shape the loop differently. That is a
+  //     sampling effect (the lag in (3) removes it): continuous is not the limit of the sampled
+  //     loop for modes at or above the Nyquist frequency. Asserted: the continuous boundary is
+  //     mode 7 within 5 % of 5 kHz and at least 500 N below the sampled one.
+  struct Case {
+    const char* name;
+    RampCase c;
+    double tolerance;
+  };
+  RampCase lqr = on_ramp(controlled_case());
+  lqr.controller.kind = control::ControllerKind::lqr;
+  lqr.controller.command_lowpass_Hz = 100;
+  RampCase lagged = on_ramp(controlled_case());
+  lagged.controller.actuator.bandwidth_Hz = 2000;
+  for (const Case& k : {Case{"passive", on_ramp(passive_case()), kTolerance}, Case{"lqr, f_u = 100 Hz", lqr, kTolerance},
+                        Case{"default, 2 kHz stacks", lagged, 5.0}}) {
+    const TruthPlant& truth = truth_plant(k.c);
+    const StabilityBoundary d = boundary(k.c, truth), s = boundary(k.c, truth, TimeDomain::continuous);
+    std::printf("%-22s discrete %.2f N (%s, %.1f Hz), continuous %.2f N (%s, %.1f Hz)\n", k.name, d.F_max_eigen_N,
+                d.mode.kind().c_str(), d.mode.frequency_Hz, s.F_max_eigen_N, s.mode.kind().c_str(), s.mode.frequency_Hz);
+    EXPECT_EQ(d.status, BoundaryStatus::found) << k.name;
+    EXPECT_EQ(s.status, BoundaryStatus::found) << k.name;
+    EXPECT_NEAR(s.F_max_eigen_N, d.F_max_eigen_N, k.tolerance) << k.name;
+    EXPECT_EQ(s.mode.kind(), d.mode.kind()) << k.name;
+  }
+  const RampCase c = on_ramp(controlled_case());
+  const StabilityBoundary d = boundary(c, truth_plant(c)), s = boundary(c, truth_plant(c), TimeDomain::continuous);
+  std::printf("default                discrete %.2f N (%s, %.1f Hz), continuous %.2f N (%s, %.1f Hz)\n",
+              d.F_max_eigen_N, d.mode.kind().c_str(), d.mode.frequency_Hz, s.F_max_eigen_N, s.mode.kind().c_str(),
+              s.mode.frequency_Hz);
+  EXPECT_EQ(s.mode.kind(), "higher mode 7");
+  EXPECT_NEAR(s.mode.frequency_Hz, 5000, 250);
+  EXPECT_LT(s.F_max_eigen_N, d.F_max_eigen_N - 500);
+}
+
+TEST(Stability, FinerScanFindsAWindowOfInstability) {
+  // stability.h: "a window of instability narrower than the scan step, with stable loads on
+  // both sides, can be missed". Switching rule `below` holds the gain designed at 3000 N from
+  // 3000 to 3500 N; just above F_cr (3206 N) that gain no longer holds the beam (README: 3214 N,
+  // controlled mode 1), and at 3500 N the next design point restores stability. A scan in
+  // 250 N steps puts a point (3250 N) into that window and bisects to its lower edge. (The
+  // default 500 N scan only visits the design loads 3000 and 3500 N there and misses the window;
+  // printed, not asserted: it is the documented limitation.)
+  RampCase c = on_ramp(controlled_case());
+  c.controller.schedule.rule = control::SwitchingRule::below;
+  const TruthPlant& truth = truth_plant(c);
+  auto gains = test_support::schedule(c);
+  BoundaryOptions o;
+  o.F_start_N = c.load.start_N;
+  o.F_end_N = c.load.end_N;
+  o.scan_step_N = 250;
+  const StabilityBoundary fine = stability_boundary(truth, gains.get(), c.controller, o);
+  const StabilityBoundary coarse = boundary(c, truth);
+  std::printf("rule below: 250 N scan %.2f N (%s, %.1f Hz); default scan %.2f N (%s)\n", fine.F_max_eigen_N,
+              fine.mode.kind().c_str(), fine.mode.frequency_Hz, coarse.F_max_eigen_N, coarse.mode.kind().c_str());
+  const double F_cr = paper_model()->F_cr_N;
+  EXPECT_EQ(fine.status, BoundaryStatus::found);
+  EXPECT_GT(fine.F_max_eigen_N, F_cr);
+  EXPECT_LT(fine.F_max_eigen_N, 3250);
+  EXPECT_EQ(fine.mode.kind(), "controlled mode 1");
+  EXPECT_TRUE(stable_at(c, 3500));  // the window closes at the next design load
+}
+
+}  // namespace
+}  // namespace buckle::simulate
