@@ -31,6 +31,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(spectra REQUIRED)
 find_package(LAPACK REQUIRED)
 include(cmake/FindCholmod.cmake)
+# MPI (Debian: libopenmpi-dev openmpi-bin; scripts/setup.sh with BUCKLE_WITH_MPI=1). The code
+# paths are compiled in with BUCKLE_WITH_MPI defined (engine/parallel/CMakeLists.txt).
+if(BUCKLE_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Eigen must never start its own OpenMP threads: buckle parallelises over samples, and a
 # nested parallel GEMM would oversubscribe the cores and make timings (not results) erratic.

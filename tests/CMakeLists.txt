@@ -8,3 +8,8 @@ buckle_test_folder(NAME simulate DEPS buckle_simulate)
 buckle_test_folder(NAME study DEPS buckle_study)
 buckle_test_folder(NAME io DEPS buckle_io)
 buckle_test_folder(NAME cli DEPS buckle_study)
+# tests/parallel: buckle merge, the MPI wire format and (MPI builds) mpirun runs.
+buckle_test_folder(NAME parallel DEPS buckle_study)
+if(BUCKLE_WITH_MPI AND TARGET parallel_tests)
+  target_compile_definitions(parallel_tests PRIVATE BUCKLE_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

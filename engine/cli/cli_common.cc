@@ -1,5 +1,6 @@
 #include "engine/cli/cli_common.h"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
 
@@ -32,6 +33,10 @@ int run_guarded(const std::function<int()>& body) {
     // The study's controller cannot be designed (CARE refuses the weights, singular modal
     // filter): a property of the input, reported as such.
     std::cerr << "buckle: error: controller design: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const CLI::Error& e) {
+    // Arguments checked in a command body after parsing (e.g. --shard K/N): bad input too.
+    std::cerr << "buckle: error: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "buckle: internal error: " << e.what() << "\n";

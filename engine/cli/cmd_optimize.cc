@@ -7,6 +7,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/parallel/mpi_session.h"
 #include "engine/study/optimizer.h"
 
 namespace buckle::cli {
@@ -24,6 +25,7 @@ int run(OptimizeCommandOptions& o) {
   const study::StudyDefinition s = study::parse_study_file(o.study_path);
   return study::with_study_positions(s, [&] {
     const study::OptimizeReport r = study::run_optimization(s, o.run);
+    if (parallel::rank() != 0) return int{kSuccess};  // MPI: rank 0 reports (main agrees the code)
     const study::EvaluationRecord& best = r.history[r.best];
     const bool robust = s.optimize.robust != study::RobustMeasure::none;
     nlohmann::json j;

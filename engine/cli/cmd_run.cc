@@ -8,6 +8,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/parallel/mpi_session.h"
 #include "engine/study/batch_runner.h"
 
 namespace buckle::cli {
@@ -38,10 +39,12 @@ int run(RunCommandOptions& o) {
   const study::StudyDefinition s = study::parse_study_file(o.study_path);
   return study::with_study_positions(s, [&] {
     if (o.dry_run) {
+      if (parallel::rank() != 0) return int{kSuccess};  // under mpirun: rank 0 prints the plan
       std::printf("%s", study::describe_plan(s, o.run, true).c_str());
       return int{kSuccess};
     }
     const study::RunReport r = study::run_study(s, o.run);
+    if (parallel::rank() != 0) return int{kSuccess};  // MPI: rank 0 reports (main agrees the code)
     if (!o.run.quiet)
       std::fprintf(stderr, "results: %s (%lld samples, %lld failed)%s\n", r.output.c_str(), r.samples_in_file,
                    r.failed, r.interrupted ? "; interrupted: continue with --resume" : "");

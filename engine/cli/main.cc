@@ -7,8 +7,11 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/parallel/mpi_session.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_main(int argc, char** argv) {
   CLI::App app{
       "buckle - parametric studies of active buckling control of an imperfect beam-column\n"
       "with piezo-elastic supports and integral LQR control (Schaeffner & Platz 2016).\n\n"
@@ -33,6 +36,7 @@ int main(int argc, char** argv) {
   add(&buckle::cli::add_run_command);
   add(&buckle::cli::add_optimize_command);
   add(&buckle::cli::add_check_results_command);
+  add(&buckle::cli::add_merge_command);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -43,7 +47,30 @@ int main(int argc, char** argv) {
     app.exit(e);
     return buckle::cli::kBadInput;
   }
-  for (const CLI::App* sub : app.get_subcommands())
-    return buckle::cli::run_guarded(handlers.at(sub));
+  for (const CLI::App* sub : app.get_subcommands()) {
+    const buckle::cli::Handler& handler = handlers.at(sub);
+    // Under MPI a rank whose peer failed (rank 0 reports the error) exits quietly; the job's
+    // exit code is agreed in parallel::finalize().
+    return buckle::cli::run_guarded([&] {
+      try {
+        return handler();
+      } catch (const buckle::parallel::PeerFailed&) {
+        return int{buckle::cli::kSuccess};
+      }
+    });
+  }
   return buckle::cli::kBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // MPI_Init only in an MPI build started by an MPI launcher with several processes
+  // (engine/parallel/mpi_session.h); otherwise nothing happens here.
+  const std::string problem = buckle::parallel::initialize(&argc, &argv);
+  if (!problem.empty()) {
+    std::cerr << "buckle: error: " << problem << "\n";
+    return buckle::parallel::finalize(buckle::cli::kBadInput);
+  }
+  return buckle::parallel::finalize(run_main(argc, argv));
 }

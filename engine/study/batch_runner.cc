@@ -25,6 +25,11 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
 
+#ifdef BUCKLE_WITH_MPI
+#include "engine/parallel/mpi_session.h"
+#include "engine/study/mpi_sample_pool.h"
+#endif
+
 namespace buckle::study {
 namespace {
 
@@ -78,13 +83,21 @@ struct TracePlan {
   int64_t capacity = 0;     // rows per slot
 };
 
-TracePlan trace_plan(const StudyDefinition& s, size_t samples_in_file) {
+// Traced samples: selection "first" = the samples with plan index < traces (so that the shards
+// of a run trace exactly what a single run traces; positions 0.. of the file as indices are
+// ascending), "worst" = up to `traces` samples of this file chosen after the sweep.
+TracePlan trace_plan(const StudyDefinition& s, const std::vector<int64_t>& indices) {
+  const size_t samples_in_file = indices.size();
   TracePlan t;
   const bool ramp = s.evaluate.mode != EvaluateMode::eigen;
   const bool controlled = s.controller.kind != control::ControllerKind::none;
   if (!ramp) return t;
   t.per_sample = (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
-  t.samples = static_cast<int>(std::min<size_t>(s.evaluate.traces, samples_in_file));
+  if (s.evaluate.trace_selection == TraceSelection::first)
+    t.samples = static_cast<int>(std::count_if(indices.begin(), indices.end(),
+                                               [&](int64_t i) { return i < s.evaluate.traces; }));
+  else
+    t.samples = static_cast<int>(std::min<size_t>(s.evaluate.traces, samples_in_file));
   const double samples = s.load.duration_s() * s.controller.sample_rate_Hz;
   t.capacity = static_cast<int64_t>(std::ceil(samples / s.simulation.decimation)) + 3;
   return t;
@@ -118,6 +131,20 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
 }
 
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
+#ifdef BUCKLE_WITH_MPI
+// Ranks > 0 of an MPI run (mpi_sample_pool.h): wait until rank 0 has the file ready, then
+// evaluate the samples it hands out. They touch no file.
+RunReport serve_run(const StudyDefinition& study, const SamplePlan& plan, const RunOptions& o, RunReport report) {
+  parallel::wait_for_setup();
+  install_interrupt_handler();
+  const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+  PlantCache cache;
+  mpi::serve_samples(threads, [&](int64_t i, bool keep) { return evaluate_sample(study, plan, i, keep, &cache); });
+  report.samples_in_file = 0;
+  return report;
+}
+#endif
 
 io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePlan& plan,
                                     const std::vector<int64_t>& indices, const TracePlan& traces,
@@ -172,8 +199,16 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   const std::vector<int64_t> indices = shard_indices(plan.samples, o.shard_index, o.shard_count);
   const size_t rows = indices.size();
   report.samples_in_file = static_cast<long long>(rows);
-  const TracePlan traces = trace_plan(study, rows);
+  const TracePlan traces = trace_plan(study, indices);
   const bool worst = study.evaluate.trace_selection == TraceSelection::worst;
+#ifdef BUCKLE_WITH_MPI
+  // MPI (mpi_sample_pool.h): rank 0 runs this function with the file, the writer and its own
+  // threads, and hands samples to the other ranks; they only evaluate (serve_run).
+  const bool distributed = parallel::active();
+  if (distributed && parallel::rank() != 0) return serve_run(study, plan, o, report);
+  std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
+  if (distributed) gate.emplace();
+#endif
 
   std::optional<io::ResultsFile> file;
   if (o.resume)
@@ -206,6 +241,13 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
   Progress progress("samples", static_cast<long long>(rows), o.quiet);
   PlantCache cache;
+#ifdef BUCKLE_WITH_MPI
+  std::optional<mpi::SampleCoordinator> coordinator;  // its destructor releases the other ranks
+  if (distributed) {
+    gate->open();
+    coordinator.emplace(threads, [&](int64_t i, bool keep) { return evaluate_sample(study, plan, i, keep, &cache); });
+  }
+#endif
 
   std::mutex mutex;
   std::condition_variable ready;
@@ -260,6 +302,24 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 
   progress.update(written);
   const long long n_pending = static_cast<long long>(pending.size());
+#ifdef BUCKLE_WITH_MPI
+  if (coordinator) {
+    std::vector<mpi::WorkItem> items;
+    for (const int64_t p : pending) items.push_back({indices[p], !worst && p < traces.samples, p});
+    const long long left = coordinator->run(
+        items,
+        [&](const mpi::WorkItem& w, SampleOutcome&& outcome) {
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            queue.emplace_back(w.slot, std::move(outcome));
+          }
+          ready.notify_one();
+        },
+        [&] { return stop.load(std::memory_order_relaxed) || interrupt_requested(); });
+    if (left > 0) stop = true;  // samples left pending (stop, or a rank interrupted): resume
+  } else
+#endif
+  {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long long j = 0; j < n_pending; ++j) {
     if (stop.load(std::memory_order_relaxed) || interrupt_requested()) continue;
@@ -271,6 +331,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
       queue.emplace_back(p, std::move(outcome));
     }
     ready.notify_one();
+  }
   }
   {
     std::lock_guard<std::mutex> lock(mutex);
@@ -294,9 +355,20 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
     order.resize(std::min<size_t>(order.size(), traces.samples));
     std::vector<SampleOutcome> traced(order.size());
+#ifdef BUCKLE_WITH_MPI
+    if (coordinator) {
+      std::vector<mpi::WorkItem> items;
+      for (size_t j = 0; j < order.size(); ++j) items.push_back({indices[order[j]], true, static_cast<int64_t>(j)});
+      coordinator->run(
+          items, [&](const mpi::WorkItem& w, SampleOutcome&& outcome) { traced[w.slot] = std::move(outcome); },
+          [] { return false; });
+    } else
+#endif
+    {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long long j = 0; j < static_cast<long long>(order.size()); ++j)
       traced[j] = evaluate_sample(study, plan, indices[order[j]], true, &cache);
+    }
     for (size_t j = 0; j < traced.size(); ++j)
       for (size_t k = 0; k < traced[j].traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
         file->write_trace(slot_of(traces, static_cast<int>(j), static_cast<int>(k)),
@@ -318,7 +390,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 
 void write_single_result(const StudyDefinition& study, const SampleOutcome& outcome, const RunOptions& o) {
   const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), 1);
-  TracePlan traces = trace_plan(study, 1);
+  TracePlan traces = trace_plan(study, {outcome.index});
   traces.samples = outcome.traces.empty() ? 0 : 1;
   traces.per_sample = static_cast<int>(outcome.traces.size());
   io::ResultsFile file = create_results_file(study, plan, {outcome.index}, traces, o,

@@ -23,6 +23,14 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
 
+#ifdef BUCKLE_WITH_MPI
+#include <optional>
+
+#include "engine/parallel/mpi_session.h"
+#include "engine/study/mpi_design_group.h"
+#include "engine/study/mpi_wire.h"
+#endif
+
 namespace buckle::study {
 namespace {
 
@@ -89,6 +97,12 @@ class DesignObjective {
         const long long n = inner_.samples;
         std::vector<double> values_i(static_cast<size_t>(n), NAN);
         std::vector<std::string> errors(static_cast<size_t>(n));
+#ifdef BUCKLE_WITH_MPI
+        if (distributed_) {
+          inner_on_ranks(s, values, values_i, errors);
+        } else
+#endif
+        {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
         for (long long i = 0; i < n; ++i) {
           try {
@@ -96,6 +110,7 @@ class DesignObjective {
           } catch (const std::exception& e) {
             errors[i] = e.what();
           }
+        }
         }
         // A failed inner sample counts as the start load (the design lost the beam at once).
         for (long long i = 0; i < n; ++i)
@@ -116,12 +131,110 @@ class DesignObjective {
     return r;
   }
 
+#ifdef BUCKLE_WITH_MPI
+  // Robust objectives split their inner Monte Carlo over the MPI ranks (mpi_design_group.h).
+  void distribute() { distributed_ = true; }
+
+ private:
+  // Rank 0 announces the design; every rank evaluates its share; rank 0 collects the values
+  // and errors of all (the other ranks' vectors keep only their own share).
+  void inner_on_ranks(const StudyDefinition& s, const std::vector<double>& design, std::vector<double>& values_i,
+                      std::vector<std::string>& errors) {
+    if (parallel::rank() == 0) mpi::send_design_command(mpi::DesignCommand::evaluate, design);
+    const std::vector<long long> mine = mpi::share_of_rank(inner_.samples);
+    const long long m = static_cast<long long>(mine.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+    for (long long k = 0; k < m; ++k) {
+      const long long i = mine[k];
+      try {
+        values_i[i] = design_quantity(sample_input(s, inner_, i), study_.optimize.objective, cache_);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+    parallel::ByteWriter w;
+    for (const long long i : mine) {
+      w.put<int64_t>(i);
+      w.put<double>(values_i[i]);
+      w.put_string(errors[i]);
+    }
+    const std::vector<parallel::Bytes> parts = mpi::gather_bytes(w.take());
+    for (size_t r = 1; r < parts.size(); ++r) {
+      parallel::ByteReader in(parts[r]);
+      while (!in.at_end()) {
+        const int64_t i = in.get<int64_t>();
+        values_i.at(static_cast<size_t>(i)) = in.get<double>();
+        errors.at(static_cast<size_t>(i)) = in.get_string();
+      }
+    }
+  }
+  bool distributed_ = false;
+#endif
+
  private:
   const StudyDefinition& study_;
   int threads_;
   PlantCache cache_;
   SamplePlan inner_;
 };
+
+// The design as the confirmation runs it: ramp (and eigen for an eigen objective), no passive.
+StudyDefinition confirmation_study(const StudyDefinition& study, const std::vector<double>& values) {
+  StudyDefinition s = with_design(study, values);
+  s.evaluate.mode = study.optimize.objective == OptimizeObjective::eigen ? EvaluateMode::both : EvaluateMode::ramp;
+  s.evaluate.passive = false;
+  return s;
+}
+
+#ifdef BUCKLE_WITH_MPI
+// The fresh-sample confirmation of a robust run split over the ranks: rank r evaluates the
+// samples i = r, r + P, ...; rank 0 receives every outcome (bit for bit, mpi_wire.h).
+void fresh_on_ranks(const StudyDefinition& s, const SamplePlan& fresh, int threads, std::vector<SampleOutcome>& outcomes) {
+  const std::vector<long long> mine = mpi::share_of_rank(fresh.samples);
+  const long long m = static_cast<long long>(mine.size());
+  PlantCache cache(8);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long long k = 0; k < m; ++k) outcomes[mine[k]] = evaluate_sample(s, fresh, mine[k], false, &cache);
+  parallel::ByteWriter w;
+  for (const long long i : mine) {
+    w.put<int64_t>(i);
+    encode_outcome(w, outcomes[i]);
+  }
+  const std::vector<parallel::Bytes> parts = mpi::gather_bytes(w.take());
+  for (size_t r = 1; r < parts.size(); ++r) {
+    parallel::ByteReader in(parts[r]);
+    while (!in.at_end()) {
+      const int64_t i = in.get<int64_t>();
+      outcomes.at(static_cast<size_t>(i)) = decode_outcome(in);
+    }
+  }
+}
+
+// Ranks > 0 of `mpirun buckle optimize`: evaluate shares until rank 0 says stop.
+OptimizeReport serve_design(const StudyDefinition& study, const SamplePlan& fresh, int threads) {
+  parallel::wait_for_setup();
+  DesignObjective objective(study, threads);
+  objective.distribute();
+  for (;;) {
+    std::vector<double> values;
+    const mpi::DesignCommand command = mpi::receive_design_command(values);
+    if (command == mpi::DesignCommand::evaluate) {
+      objective(values);  // this rank's share; rank 0 keeps the record
+    } else if (command == mpi::DesignCommand::confirm) {
+      std::vector<SampleOutcome> outcomes(static_cast<size_t>(fresh.samples));
+      fresh_on_ranks(confirmation_study(study, values), fresh, threads, outcomes);
+    } else {
+      break;
+    }
+  }
+  return OptimizeReport{};
+}
+
+// Rank 0: tells the other ranks to stop when the optimisation ends (also by an exception).
+struct StopDesignGroup {
+  ~StopDesignGroup() { mpi::send_design_command(mpi::DesignCommand::stop, {}); }
+};
+#endif
 
 std::vector<std::string> variable_names(const OptimizeDefinition& o) {
   std::vector<std::string> v;
@@ -201,6 +314,13 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   // The results file: /optimization (history, best) and /samples = confirmation rows.
   SamplePlan fresh;
   if (robust) fresh = build_plan(study.sweep, static_cast<uint64_t>(opt.seed) + 1000003, opt.fresh_samples);
+#ifdef BUCKLE_WITH_MPI
+  // MPI (mpi_design_group.h): rank 0 goes on below; the others serve inner samples.
+  const bool distributed = parallel::active();
+  if (distributed && parallel::rank() != 0) return serve_design(study, fresh, threads);
+  std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
+  if (distributed) gate.emplace();
+#endif
   const long long rows_per_design = robust ? fresh.samples : 1;
   io::FileLayout layout;
   layout.n_samples_in_file = 2 * rows_per_design;
@@ -232,6 +352,14 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   io::ResultsFile file = io::ResultsFile::create(report.output, layout, root, nominal_info(study), o.force);
 
   DesignObjective objective(study, threads);
+#ifdef BUCKLE_WITH_MPI
+  std::optional<StopDesignGroup> stop_group;
+  if (distributed) {
+    gate->open();
+    stop_group.emplace();
+    if (robust) objective.distribute();
+  }
+#endif
   std::vector<double> start(nv), lower(nv), upper(nv), x(nv);
   for (size_t j = 0; j < nv; ++j) {
     const OptimizeVariable& v = opt.variables[j];
@@ -320,9 +448,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   // Confirmation: ramp simulation of the best (and the start) design on the nominal truth
   // model; robust runs add a fresh Monte Carlo (new seed) for both designs.
   auto confirm = [&](const std::vector<double>& values, long long first_row) {
-    StudyDefinition s = with_design(study, values);
-    s.evaluate.mode = opt.objective == OptimizeObjective::eigen ? EvaluateMode::both : EvaluateMode::ramp;
-    s.evaluate.passive = false;
+    StudyDefinition s = confirmation_study(study, values);
     std::vector<SampleOutcome> outcomes;
     if (!robust) {
       StudyDefinition single = s;
@@ -331,9 +457,17 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
       outcomes.push_back(evaluate_sample(single, plan, 0, false));
     } else {
       outcomes.resize(static_cast<size_t>(fresh.samples));
+#ifdef BUCKLE_WITH_MPI
+      if (distributed) {
+        mpi::send_design_command(mpi::DesignCommand::confirm, values);
+        fresh_on_ranks(s, fresh, threads, outcomes);
+      } else
+#endif
+      {
       PlantCache cache(8);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
       for (long long i = 0; i < fresh.samples; ++i) outcomes[i] = evaluate_sample(s, fresh, i, false, &cache);
+      }
     }
     std::vector<double> quantity;
     for (size_t i = 0; i < outcomes.size(); ++i) {

@@ -19,37 +19,17 @@
 #include "engine/control/integral_lqr.h"
 #include "engine/model/structural_model.h"
 #include "tests/support/paths.h"
+#include "tests/support/temp_dir.h"
 
 namespace buckle {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "buckle_design_cli_test_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 test::CommandResult run_design(const std::string& args, bool merge_stderr = true) {
-  return test::run_command(quoted(test::buckle_binary()) + " design " + args, merge_stderr);
+  return test::run_command(test::shell_quoted(test::buckle_binary()) + " design " + args, merge_stderr);
 }
 
 nlohmann::json design_json(const std::string& args) {
@@ -162,7 +142,7 @@ TEST(DesignCli, MatricesFlagExportsTheCareData) {
 TEST(DesignCli, LqrStudyGivesTheEightStateDesign) {
   const TempDir dir;
   const std::string f = dir.write("lqr.toml", "[controller]\nkind = \"lqr\"\n");
-  const nlohmann::json j = design_json(quoted(f) + " --matrices");
+  const nlohmann::json j = design_json(test::shell_quoted(f) + " --matrices");
   EXPECT_EQ(j["kind"], "lqr");
   for (const nlohmann::json& pt : j["schedule"]) {
     const Eigen::MatrixXd K = matrix_of(pt["K"]);
@@ -203,7 +183,7 @@ TEST_P(DesignCliBadInput, ExitsTwoWithFileLineColumnAndKey) {
   const BadInput& c = GetParam();
   const TempDir dir;
   const std::string file = dir.write(std::string(c.name) + ".toml", c.text);
-  const test::CommandResult r = run_design(quoted(file));
+  const test::CommandResult r = run_design(test::shell_quoted(file));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
   const std::string head = "buckle: error: " + file + ":" + c.where + ": ";
@@ -280,7 +260,7 @@ TEST(DesignCli, SingularModalFilterIsBadInputNamingTheGauges) {
                 0.4 - x);
   const TempDir dir;
   const std::string file = dir.write("singular.toml", text);
-  const test::CommandResult r = run_design(quoted(file));
+  const test::CommandResult r = run_design(test::shell_quoted(file));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(r.output.rfind("buckle: error: " + file + ": controller design failed: ", 0), 0u) << r.output;
   EXPECT_NE(r.output.find("gauge_1_position_m"), std::string::npos) << r.output;

@@ -16,43 +16,23 @@
 #include "engine/model/buckling.h"
 #include "engine/model/fe_model.h"
 #include "tests/support/paths.h"
+#include "tests/support/temp_dir.h"
 
 namespace buckle {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "buckle_cli_test_XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 test::CommandResult run_model(const std::string& args) {
-  return test::run_command(quoted(test::buckle_binary()) + " model " + args);
+  return test::run_command(test::shell_quoted(test::buckle_binary()) + " model " + args);
 }
 
 // ---- JSON interface ----------------------------------------------------------------------
 
 TEST(ModelCli, JsonHasExactlyTheDocumentedKeys) {
-  const test::CommandResult r = test::run_command(quoted(test::buckle_binary()) + " model --json", false);
+  const test::CommandResult r = test::run_command(test::shell_quoted(test::buckle_binary()) + " model --json", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   std::set<std::string> keys;
@@ -93,7 +73,7 @@ TEST(ModelCli, JsonHasExactlyTheDocumentedKeys) {
 TEST(ModelCli, StudyFileChangesTheModel) {
   const TempDir dir;
   const std::string f = dir.write("n67.toml", "[model]\nnodes = 67\n");
-  const test::CommandResult r = test::run_command(quoted(test::buckle_binary()) + " model " + quoted(f) + " --json", false);
+  const test::CommandResult r = test::run_command(test::shell_quoted(test::buckle_binary()) + " model " + test::shell_quoted(f) + " --json", false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["nodes"], 67);
@@ -103,7 +83,7 @@ TEST(ModelCli, StudyFileChangesTheModel) {
   // An empty study file is valid and gives the paper defaults (the positive control for the
   // bad-input cases below).
   const std::string empty = dir.write("empty.toml", "# nothing\n");
-  const test::CommandResult e = run_model(quoted(empty));
+  const test::CommandResult e = run_model(test::shell_quoted(empty));
   EXPECT_EQ(e.exit_code, 0) << e.output;
   EXPECT_NE(e.output.find("F_cr"), std::string::npos) << e.output;
 }
@@ -129,7 +109,7 @@ TEST_P(ModelCliBadInput, ExitsTwoWithFileLineColumnAndKey) {
   // Address space capped at 2 GB: a study that tried to allocate for an absurd node count would
   // die with bad_alloc (exit 3) instead of being refused up front (the paper model needs < 100 MB).
   const test::CommandResult r =
-      test::run_command("ulimit -v 2000000; " + quoted(test::buckle_binary()) + " model " + quoted(file));
+      test::run_command("ulimit -v 2000000; " + test::shell_quoted(test::buckle_binary()) + " model " + test::shell_quoted(file));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_GE(r.exit_code, 0) << "killed by a signal";
   EXPECT_LT(r.exit_code, 128) << r.output;

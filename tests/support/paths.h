@@ -16,4 +16,7 @@ struct CommandResult {
 };
 CommandResult run_command(const std::string& command, bool merge_stderr = true);
 
+// `s` in single quotes for the shell (the test paths contain no single quote).
+inline std::string shell_quoted(const std::string& s) { return "'" + s + "'"; }
+
 }  // namespace buckle::test

@@ -1,0 +1,109 @@
+// Throughput of the batch runner's single HDF5 writer (engine/io/results_file.h), for the
+// "how many ranks before the writer is the limit" estimate in the README (Running a study on a
+// cluster). What the writer thread does per finished sample: write_row; per flush (every
+// 64 rows or 10 s): write_summary(summarize(all completed rows)) and flush (H5Fflush, commit
+// flags, H5Fflush). The layout is stiffness_tolerance_mc.toml's: 14 parameters, 100,000 rows.
+//   build/bin/writer_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/io/results_file.h"
+#include "engine/io/summary.h"
+
+namespace {
+
+using namespace buckle::io;
+
+constexpr int64_t kRows = 100'000;
+constexpr int kParameters = 14;
+
+std::string temp_path() {
+  return (std::filesystem::temp_directory_path() / ("buckle_writer_bench_" + std::to_string(::getpid()) + ".h5"))
+      .string();
+}
+
+ResultsFile make_file(const std::string& path) {
+  FileLayout l;
+  l.n_samples_in_file = kRows;
+  for (int j = 0; j < kParameters; ++j) {
+    l.parameter_names.push_back("model.parameter_" + std::to_string(j));
+    l.parameter_units.push_back("1");
+  }
+  RootInfo root;
+  root.study_name = "writer_bench";
+  root.study_kind = "monte_carlo";
+  root.study_text = "# bench\n";
+  root.n_samples = kRows;
+  NominalInfo nominal;
+  nominal.F_cr_N = 3206.2;
+  return ResultsFile::create(path, l, root, nominal, true);
+}
+
+SampleRow row(int64_t i) {
+  SampleRow r;
+  r.index = i;
+  r.seed = static_cast<uint64_t>(i) * 2654435761u;
+  for (int j = 0; j < kParameters; ++j) r.parameters.push_back(1.0 + 1e-3 * std::sin(double(i * 31 + j)));
+  r.status = "ok";
+  r.F_max_N = 3700 + 100 * std::sin(double(i));
+  r.F_max_over_F_cr = r.F_max_N / 3206.2;
+  r.F_cr_N = 3206.2;
+  r.F_cr_reduced_N = 3291.5;
+  r.ramp_outcome = "failed_deflection";
+  r.wall_time_s = 0.1;
+  return r;
+}
+
+// write_row + flush every range(0) rows (no summary): the raw row rate.
+void BM_WriteRows(benchmark::State& state) {
+  const std::string path = temp_path();
+  {
+    ResultsFile f = make_file(path);
+    const int every = static_cast<int>(state.range(0));
+    int64_t i = 0;
+    const std::vector<SampleRow> rows = [] {
+      std::vector<SampleRow> v;
+      for (int64_t k = 0; k < 4096; ++k) v.push_back(row(k));
+      return v;
+    }();
+    for (auto _ : state) {
+      const int64_t p = i % kRows;
+      SampleRow r = rows[static_cast<size_t>(i % 4096)];
+      r.index = p;
+      f.write_row(p, r);
+      if (++i % every == 0) f.flush();
+    }
+    state.SetItemsProcessed(state.iterations());
+  }
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_WriteRows)->Arg(1)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
+
+// One flush of 64 new rows with the summary of range(0) completed rows, as the writer does it
+// (the summary is recomputed from every completed row at each flush).
+void BM_SummaryAndFlush(benchmark::State& state) {
+  const std::string path = temp_path();
+  {
+    ResultsFile f = make_file(path);
+    const int64_t done = state.range(0);
+    std::vector<SampleRow> rows;
+    for (int64_t k = 0; k < done; ++k) rows.push_back(row(k));
+    for (auto _ : state) {
+      std::vector<SampleRow> copy = rows;  // the writer's summary() copies the completed rows
+      f.write_summary(summarize(copy, kParameters, f.layout().quantile_levels));
+      f.flush();
+    }
+  }
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_SummaryAndFlush)->Arg(1000)->Arg(10'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

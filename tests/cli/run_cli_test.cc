@@ -1,0 +1,421 @@
+// `buckle run` through the binary (engine/cli/cmd_run.cc): a run killed with SIGKILL (or
+// interrupted with SIGINT) at several points and continued with --resume gives the same bytes
+// as an uninterrupted run; failed samples make exit code 1; bad input exits 2 with file:line:col,
+// key and value and leaves the output untouched; every example study runs scaled down and passes
+// check-results; --dry-run and the progress line.
+//
+// Determinism is checked on the stored bytes of every dataset and attribute
+// (tests/support/results_compare.h), except /samples/wall_time_s and the root attribute
+// created_utc (wall-clock measurements). Study files are written into a fresh temporary
+// directory; the small studies use 7 nodes and short ramps so that a sample takes ~20-40 ms.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/io/check_results.h"
+#include "engine/io/results_file.h"
+#include "tests/support/results_compare.h"
+#include "tests/support/paths.h"
+#include "tests/support/temp_dir.h"
+
+namespace buckle {
+namespace {
+
+namespace fs = std::filesystem;
+using test::TempDir;
+
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// `buckle run ARGS` with stdout and stderr captured separately (stderr through a file).
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+RunResult buckle_run(const std::string& args, const TempDir& dir) {
+  const std::string err_file = dir.file("stderr.txt");
+  const test::CommandResult r =
+      test::run_command(test::shell_quoted(test::buckle_binary()) + " run " + args + " 2>" + test::shell_quoted(err_file), false);
+  RunResult out{r.exit_code, r.output, read_bytes(err_file)};
+  fs::remove(err_file);
+  return out;
+}
+
+int check_results(const std::string& path) {
+  return test::run_command(test::shell_quoted(test::buckle_binary()) + " check-results " + test::shell_quoted(path)).exit_code;
+}
+
+// A small, cheap Monte Carlo study: about one sample in ten draws a negative rotational
+// stiffness (an error row); ramp + frozen-load boundary, traces of the first two samples.
+std::string small_study(int samples, int seed = 11) {
+  return "[study]\nname = \"run_cli\"\nseed = " + std::to_string(seed) +
+         "\n[model]\nnodes = 7\n"
+         "[load]\nstart_N = 2000.0\nend_N = 4000.0\nramp_rate_N_per_s = 4000.0\n"
+         "[sweep]\nmethod = \"monte_carlo\"\nsamples = " + std::to_string(samples) + "\n"
+         "[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\ndistribution = \"normal\"\nrelative_std = 0.8\n"
+         "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"lognormal\"\nrelative_std = 0.5\n"
+         "[evaluate]\nmode = \"both\"\npassive = true\ntraces = 2\n";
+}
+
+// ---- kill -9 / Ctrl-C and --resume ------------------------------------------------------------
+
+// Starts `buckle run ARGS` with stderr on a pipe, reads its progress lines ("samples D/T ...",
+// one per 10 % without a terminal) and sends `sig` as soon as D >= threshold. Returns the wait
+// status and the last count seen. Driving the kill by the child's own progress (not by a timer)
+// makes the moment independent of the machine's speed: the batch runner flushes (commits) every
+// 64 rows before it reports them, so a kill after a line with D >= 64 leaves committed rows.
+struct Interrupted {
+  int status = 0;
+  long long seen = -1;
+};
+
+Interrupted run_and_signal(const std::vector<std::string>& args, long long threshold, int sig) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    dup2(fds[1], STDERR_FILENO);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    std::vector<std::string> all = {test::buckle_binary(), "run"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(fds[1]);
+  FILE* in = fdopen(fds[0], "r");
+  Interrupted r;
+  const std::regex progress(R"(^samples (\d+)/(\d+))");
+  char* line = nullptr;
+  size_t capacity = 0;
+  bool sent = false;
+  while (getline(&line, &capacity, in) > 0) {
+    std::cmatch m;
+    if (!sent && std::regex_search(line, m, progress)) {
+      r.seen = std::stoll(m[1]);
+      if (r.seen >= threshold) {
+        kill(pid, sig);
+        sent = true;
+      }
+    }
+  }
+  free(line);
+  fclose(in);
+  waitpid(pid, &r.status, 0);
+  return r;
+}
+
+long long committed_rows(const std::string& path) {
+  const io::ResultsFile f = io::ResultsFile::open_existing(path, false);
+  long long n = 0;
+  for (uint8_t c : f.completed()) n += c;
+  return n;
+}
+
+TEST(RunCli, KilledOrInterruptedRunsResumeToTheSameBytes) {
+  const TempDir dir;
+  constexpr long long kSamples = 160;  // flushes at 64 and 128 rows, then at the end
+  const std::string study = dir.write("kill.toml", small_study(static_cast<int>(kSamples)));
+  const std::string reference = dir.file("reference.h5");
+  const RunResult ref = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(reference) + " --threads 2 --quiet", dir);
+  ASSERT_EQ(ref.exit_code, 1) << ref.err;  // the study has error rows by design
+  ASSERT_EQ(check_results(reference), 0);
+
+  const struct {
+    long long threshold;
+    int signal;
+    long long min_committed;  // rows the kill cannot have lost (flushed before the line)
+  } trials[] = {{16, SIGKILL, 0}, {80, SIGKILL, 64}, {130, SIGKILL, 128}, {100, SIGINT, 96}};
+  for (const auto& t : trials) {
+    SCOPED_TRACE("signal " + std::to_string(t.signal) + " after " + std::to_string(t.threshold) + " samples");
+    const std::string path = dir.file("interrupted.h5");
+    fs::remove(path);
+    const Interrupted r = run_and_signal({study, "-o", path, "--threads", "2"}, t.threshold, t.signal);
+    ASSERT_GE(r.seen, t.threshold) << "no progress line reached the threshold";
+    if (t.signal == SIGKILL) {
+      ASSERT_TRUE(WIFSIGNALED(r.status) && WTERMSIG(r.status) == SIGKILL) << "status " << r.status;
+    } else {
+      // Ctrl-C: the samples in progress finish, everything is flushed, exit code 130.
+      ASSERT_TRUE(WIFEXITED(r.status)) << "status " << r.status;
+      EXPECT_EQ(WEXITSTATUS(r.status), 130);
+    }
+    // The interrupted file is valid as it is, before any resume.
+    EXPECT_EQ(check_results(path), 0);
+    const long long committed = committed_rows(path);
+    std::printf("  signal %d after a progress line of %lld/%lld: %lld rows committed\n", t.signal, r.seen, kSamples,
+                committed);
+    EXPECT_GE(committed, t.min_committed);
+    EXPECT_LT(committed, kSamples);
+    // Resume serially (the reference ran on two threads).
+    const RunResult resumed = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(path) + " --resume --threads 1 --quiet", dir);
+    EXPECT_EQ(resumed.exit_code, 1) << resumed.err;
+    EXPECT_EQ(committed_rows(path), kSamples);
+    EXPECT_EQ(test::differences_text(reference, path), "");
+  }
+}
+
+// ---- exit codes of failed samples ------------------------------------------------------------
+
+TEST(RunCli, InvalidSamplesAreErrorRowsAndExitCodeOne) {
+  const TempDir dir;
+  const std::string study = dir.write(
+      "grid.toml",
+      "[model]\nnodes = 7\n[load]\nstart_N = 2000.0\nend_N = 2500.0\n[controller]\nkind = \"none\"\n"
+      "[evaluate]\nmode = \"eigen\"\n[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\n"
+      "path = \"model.support_A.k_l_y\"\nvalues = [30e6, -2e6, 25e6]\n");
+  const std::string out = dir.file("grid.h5");
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out), dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 failed"), std::string::npos) << r.err;
+  EXPECT_EQ(check_results(out), 0);
+  const io::ResultsFile f = io::ResultsFile::open_existing(out, false);
+  EXPECT_EQ(f.read_row(0).status, "ok");
+  EXPECT_EQ(f.read_row(2).status, "ok");
+  const io::SampleRow bad = f.read_row(1);
+  EXPECT_EQ(bad.status, "error");
+  EXPECT_NE(bad.message.find("model.support_A.k_l_y = -2e+06"), std::string::npos) << bad.message;
+}
+
+// ---- bad input -------------------------------------------------------------------------------
+
+struct BadRun {
+  const char* name;
+  std::string study;  // study text ("" = the valid small study)
+  std::string args;   // after STUDY (and -o OUT unless args has its own -o); {FILE} = the study path
+  std::vector<std::string> fragments;  // all must appear in the message; {FILE} as above
+  bool cli_parse_error = false;  // CLI11's own message: the error line + "Run with --help ..."
+};
+
+std::string with_file(std::string s, const std::string& file) {
+  for (auto at = s.find("{FILE}"); at != std::string::npos; at = s.find("{FILE}")) s.replace(at, 6, file);
+  return s;
+}
+
+void PrintTo(const BadRun& b, std::ostream* os) { *os << b.name; }
+
+class BadRunInput : public ::testing::TestWithParam<BadRun> {};
+
+const std::string kMc = "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\n[[sweep.parameter]]\n";  // entry at line 4
+
+// Exit 2, one message naming what is wrong, and no output file (nor a temporary one) created.
+TEST_P(BadRunInput, ExitsTwoAndCreatesNoFile) {
+  const BadRun& b = GetParam();
+  const TempDir dir;
+  const std::string study = dir.write("t.toml", b.study.empty() ? small_study(4) : b.study);
+  const std::string args = with_file(b.args, study);
+  const bool own_output = args.rfind("-o ", 0) == 0;
+  const RunResult r =
+      buckle_run(test::shell_quoted(study) + (own_output ? "" : " -o " + test::shell_quoted(dir.file("out.h5"))) + " " + args, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  for (const std::string& f : b.fragments) {
+    const std::string text = with_file(f, study);
+    EXPECT_NE(r.err.find(text), std::string::npos) << "missing '" << text << "' in: " << r.err;
+  }
+  if (b.cli_parse_error) {
+    EXPECT_NE(r.err.find("Run with --help for more information."), std::string::npos) << r.err;
+  } else {
+    EXPECT_EQ(r.err.rfind("buckle: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+  }
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"t.toml"});
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadRunInput,
+    ::testing::Values(
+        BadRun{"unknown_path", kMc + "path = \"model.support_A.k_r_yy\"\ntolerance = \"± 5 %\"\n", "",
+               {"{FILE}:5:8: ", "sweep.parameter[0].path = \"model.support_A.k_r_yy\"",
+                "did you mean 'model.support_A.k_r_y'"}},
+        BadRun{"not_numeric", kMc + "path = \"controller.kind\"\ntolerance = \"± 5 %\"\n", "",
+               {"{FILE}:5:8: ", "sweep.parameter[0].path = \"controller.kind\"", "not a numeric key"}},
+        BadRun{"low_above_high", kMc + "path = \"imperfection.force_N\"\nlow = 3.0\nhigh = 1.0\n", "",
+               {"{FILE}:4:1: ", "sweep.parameter[0]", "low = 3 > high = 1"}},
+        BadRun{"negative_std", kMc + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\nstd = -0.5\n", "",
+               {"{FILE}:7:7: ", "sweep.parameter[0].std = -0.5", "must be >= 0"}},
+        BadRun{"truncation_without_mass",
+               kMc + "path = \"imperfection.force_N\"\ndistribution = \"truncated_normal\"\nstd = 0.1\nlow = 4.0\n"
+                     "high = 5.0\n",
+               "", {"{FILE}:4:1: ", "sweep.parameter[0]", "no probability mass"}},
+        BadRun{"lognormal_nonpositive_nominal",
+               kMc + "path = \"imperfection.force_N\"\ndistribution = \"lognormal\"\nstd = 0.5\nnominal = -1.0\n", "",
+               {"{FILE}:4:1: ", "sweep.parameter[0]", "positive nominal", "-1"}},
+        BadRun{"zero_samples", "[sweep]\nmethod = \"latin_hypercube\"\nsamples = 0\n", "",
+               {"{FILE}:3:11: ", "sweep.samples = 0", "must be >= 1"}},
+        BadRun{"samples_above_limit", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 20000000\n", "",
+               {"{FILE}:3:11: ", "sweep.samples = 20000000", "above the limit of 10000000"}},
+        BadRun{"grid_without_values",
+               "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n", "",
+               {"{FILE}:3:1: ", "sweep.parameter[0]", "exactly one of values, linspace, logspace"}},
+        // The output's directory is a regular file (root may write anywhere else).
+        BadRun{"unwritable_output", "", "-o '{FILE}/x.h5'", {"cannot create results file '{FILE}/x.h5'"}},
+        BadRun{"resume_without_file", "", "--resume", {"--resume needs an existing results file"}},
+        BadRun{"samples_zero_option", "", "--samples 0", {"--samples: Value 0 not in range"}, true},
+        BadRun{"threads_zero", "", "--threads 0", {"--threads: Value 0 not in range"}, true},
+        BadRun{"shard_no_slash", "", "--shard 2", {"--shard", "'2'"}},
+        BadRun{"shard_zero", "", "--shard 0/2", {"--shard", "'0/2'"}},
+        BadRun{"shard_above", "", "--shard 3/2", {"--shard", "'3/2'"}},
+        BadRun{"shard_letters", "", "--shard a/b", {"--shard", "'a/b'"}},
+        BadRun{"shard_three_parts", "", "--shard 1/2/3", {"--shard", "'1/2/3'"}}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// Bad arguments against an existing results file: exit 2 and the file byte-identical.
+TEST(RunCli, BadRunsAgainstAnExistingFileLeaveItUntouched) {
+  const TempDir dir;
+  const std::string study = dir.write("a.toml", small_study(4));
+  const std::string other = dir.write("b.toml", small_study(4, 12));
+  const std::string out = dir.file("a.h5");
+  ASSERT_EQ(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --quiet", dir).exit_code, 1);
+  const std::string before = read_bytes(out);
+  ASSERT_FALSE(before.empty());
+  const struct {
+    std::string args;
+    const char* fragment;
+  } cases[] = {
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out), "already exists; use --force"},
+      {test::shell_quoted(other) + " -o " + test::shell_quoted(out) + " --resume", "was written by a different study"},
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --samples 3", "--samples must match"},
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --shard 1/2", "is shard 1/1"},
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --force --shard 1/x", "--shard"},
+  };
+  for (const auto& c : cases) {
+    const RunResult r = buckle_run(c.args + " --quiet", dir);
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+    EXPECT_EQ(read_bytes(out), before) << c.args;
+  }
+  EXPECT_EQ(dir.entries(), (std::set<std::string>{"a.toml", "b.toml", "a.h5"}));
+  // --force replaces it (the file changes: a different study; 0 or 1 failed samples).
+  EXPECT_LE(buckle_run(test::shell_quoted(other) + " -o " + test::shell_quoted(out) + " --force --quiet", dir).exit_code, 1);
+  EXPECT_NE(read_bytes(out), before);
+}
+
+// ---- the example studies ----------------------------------------------------------------------
+
+const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "optimize_q",
+                                       "optimize_q_robust", "paper_baseline",   "qr_weights_grid",
+                                       "stiffness_tolerance_mc"};
+
+TEST(ExampleStudies, ListCoversEveryStudyFile) {
+  std::set<std::string> files, listed(std::begin(kExampleStudies), std::end(kExampleStudies));
+  for (const auto& e : fs::directory_iterator(fs::path(test::source_dir()) / "studies"))
+    if (e.path().extension() == ".toml") files.insert(e.path().stem().string());
+  EXPECT_EQ(files, listed) << "update kExampleStudies";
+}
+
+class ExampleStudy : public ::testing::TestWithParam<const char*> {};
+
+// Scaled down with --samples 2 (grids: their first 2 points; a single study: its one sample):
+// exit 0 (every sample ok) and a file that passes check-results.
+TEST_P(ExampleStudy, RunsScaledDownAndPassesCheckResults) {
+  const TempDir dir;
+  const std::string study = (fs::path(test::source_dir()) / "studies" / (std::string(GetParam()) + ".toml")).string();
+  const std::string out = dir.file("out.h5");
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --samples 2 --threads 2 --quiet", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(check_results(out), 0);
+  const io::ResultsFile f = io::ResultsFile::open_existing(out, false);
+  const long long rows = f.layout().n_samples_in_file;
+  // Studies without a sweep (the paper's case; the nominal optimisation run as a study) have
+  // one sample, whatever --samples says.
+  const bool single = std::string(GetParam()) == "paper_baseline" || std::string(GetParam()) == "optimize_q";
+  EXPECT_EQ(rows, single ? 1 : 2);
+  for (long long p = 0; p < rows; ++p) EXPECT_EQ(f.read_row(p).status, "ok") << f.read_row(p).message;
+  if (std::string(GetParam()) == "paper_baseline") {
+    // traces = 1: the single sample keeps its passive and controlled load-deflection traces.
+    int used = 0;
+    for (int slot = 0; slot < f.layout().n_trace_slots; ++slot) {
+      const io::TraceData t = f.read_trace(slot);
+      if (t.sample_index != 0) continue;
+      ++used;
+      EXPECT_GT(t.t_s.size(), 0u) << t.kind;
+      EXPECT_EQ(t.t_s.size(), t.v_c_m.size());
+    }
+    EXPECT_EQ(used, 2);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Studies, ExampleStudy, ::testing::ValuesIn(kExampleStudies),
+                         [](const auto& info) { return std::string(info.param); });
+
+// ---- --dry-run and the progress line ---------------------------------------------------------
+
+TEST(RunCli, DryRunPrintsThePlanAndCreatesNoFile) {
+  const TempDir dir;
+  const std::string study = dir.write("dry.toml", small_study(14));
+  const std::string out = dir.file("never.h5");
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --dry-run --threads 2", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"study      run_cli (", "method     monte_carlo, 14 samples",
+                        "evaluate   both + passive ramp, traces of 2 sample(s)",
+                        "parameter  model.support_A.k_r_y [N m/rad]: normal mean 192.4, std 153.92 (truth model; "
+                        "controller on nominal)",
+                        "parameter  imperfection.force_N [N]: lognormal mean 2, std 1", "estimate   ", " on 2 thread(s)"})
+    EXPECT_NE(r.out.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.out;
+  EXPECT_NE(r.out.find("output     " + out), std::string::npos) << r.out;
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"dry.toml"});
+  // --samples and --shard change the plan it prints.
+  const RunResult s = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --dry-run --samples 5 --shard 2/3", dir);
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_NE(s.out.find("monte_carlo, 5 samples, shard 2/3: 2"), std::string::npos) << s.out;
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"dry.toml"});
+}
+
+TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
+  const TempDir dir;
+  const std::string study = dir.write("p.toml", small_study(40));
+  // stderr is a file: at most one line per 10 % (11 with the 0 % line) plus the final two.
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("p.h5")) + " --threads 2", dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  int progress = 0, lines = 0;
+  const std::regex line(R"(^samples \d+/40 \(\d+ %\), [0-9.]+/s, ETA .*$)");
+  std::istringstream in(r.err);
+  for (std::string l; std::getline(in, l);) {
+    ++lines;
+    progress += std::regex_match(l, line);
+  }
+  EXPECT_GE(progress, 2) << r.err;  // at least the start and 100 %
+  EXPECT_LE(progress, 11) << r.err;
+  EXPECT_EQ(lines, progress + 2) << r.err;  // + "samples done in ..." and "results: ..."
+  EXPECT_NE(r.err.find("samples 40/40 (100 %)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("results: " + dir.file("p.h5") + " (40 samples, "), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  // --quiet: nothing at all on stderr (the failed samples are in the file, exit code 1) ...
+  const RunResult q = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("q.h5")) + " --threads 2 --quiet", dir);
+  EXPECT_EQ(q.exit_code, 1);
+  EXPECT_EQ(q.err, "");
+  EXPECT_EQ(q.out, "");
+  // ... except errors.
+  const RunResult e = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("q.h5")) + " --quiet", dir);
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("already exists"), std::string::npos) << e.err;
+}
+
+}  // namespace
+}  // namespace buckle

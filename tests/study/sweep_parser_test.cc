@@ -1,0 +1,368 @@
+// Tests of engine/study/sweep_parser and the truth/design split of sample_evaluation
+// (sample_input): tolerance strings, grids (values, linspace, logspace), distributions resolved
+// against the study's nominal values, tie, applies_to, and bad [sweep] input reported as
+// StudyFileError with file, line:column, key and value.
+
+#include "engine/study/sweep_parser.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "engine/model/invalid_parameter.h"
+#include "engine/study/sample_evaluation.h"
+#include "engine/study/sampling.h"
+#include "engine/study/study_definition.h"
+
+namespace buckle::study {
+namespace {
+
+// ---- parse_tolerance -------------------------------------------------------------------------
+
+TEST(ParseTolerance, AcceptsTheDocumentedForms) {
+  const struct {
+    const char* text;
+    double value;
+    bool percent;
+  } good[] = {
+      {"± 5 %", 5, true},         {"±5%", 5, true},           {"+-5%", 5, true},
+      {"+- 5 %", 5, true},        {"+/- 0.3", 0.3, false},    {"+/-0.3", 0.3, false},
+      {"nominal ± 2 %", 2, true}, {"nominal +- 1e-3", 1e-3, false}, {"  ± 10 %  ", 10, true},
+      {"± 0.5 %", 0.5, true},     {"± 0", 0, false},
+  };
+  for (const auto& g : good) {
+    Tolerance t;
+    t.value = -99;
+    ASSERT_TRUE(parse_tolerance(g.text, t)) << g.text;
+    EXPECT_EQ(t.value, g.value) << g.text;  // strtod of the same digits: exact
+    EXPECT_EQ(t.percent, g.percent) << g.text;
+  }
+}
+
+TEST(ParseTolerance, RefusesMalformedText) {
+  for (const char* bad : {"", "5 %", "5", "±", "± %", "± five %", "± 5 %%", "± 5 % more", "± 5 percent",
+                          "+ 5 %", "- 5 %", "nominal", "nominal 5 %", "± nan", "± inf %", "±± 5 %",
+                          "~ 5 %", "± 5 N"}) {
+    Tolerance t;
+    EXPECT_FALSE(parse_tolerance(bad, t)) << "'" << bad << "'";
+  }
+}
+
+// ---- grids and distributions resolved against the nominal study --------------------------------
+
+StudyDefinition parse(const std::string& text) { return parse_study_text(text, "s.toml"); }
+
+TEST(SweepParser, GridValuesLinspaceAndLogspace) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"grid\"\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\nvalues = [0.5, 1, 2]\n"
+      "[[sweep.parameter]]\npath = \"imperfection.angle_deg\"\nlinspace = [0.0, 315.0, 8]\n"
+      "[[sweep.parameter]]\npath = \"controller.q.q1_y\"\nlogspace = [1e10, 1e14, 5]\n");
+  ASSERT_EQ(s.sweep.method, SweepMethod::grid);
+  ASSERT_EQ(s.sweep.parameters.size(), 3u);
+  EXPECT_EQ(s.sweep.parameters[0].values, (std::vector<double>{0.5, 1, 2}));
+  EXPECT_EQ(s.sweep.parameters[0].unit, "N");
+  const std::vector<double>& lin = s.sweep.parameters[1].values;
+  ASSERT_EQ(lin.size(), 8u);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(lin[i], 45.0 * i, 1e-13 * 315) << i;  // start + t (stop - start)
+  EXPECT_EQ(lin.front(), 0.0);
+  EXPECT_EQ(lin.back(), 315.0);
+  const std::vector<double>& lg = s.sweep.parameters[2].values;
+  ASSERT_EQ(lg.size(), 5u);
+  // exp(log(start) + t (log(stop) - log(start))): a few ulp of exp/log, times the exponent
+  // ~32: 1e-13 relative.
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(lg[i], std::pow(10.0, 10 + i), 1e-13 * std::pow(10.0, 10 + i)) << i;
+  EXPECT_EQ(s.sweep.sample_count(), 3 * 8 * 5);
+}
+
+TEST(SweepParser, DistributionsAroundTheNominal) {
+  const StudyDefinition s = parse(
+      "[model.support_B]\nk_r_z = 200.0\n"
+      "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10\n"
+      "[[sweep.parameter]]\npath = \"model.support_B.k_r_z\"\ntolerance = \"± 5 %\"\n"  // uniform default
+      "[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\ndistribution = \"uniform\"\n"
+      "tolerance = \"+/- 0.3\"\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"uniform\"\n"
+      "tolerance = \"nominal ± 10 %\"\nnominal = 3.0\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\nstd = 1e5\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_l_y\"\ndistribution = \"truncated_normal\"\n"
+      "relative_std = 0.1\nlow = 27e6\n"
+      "[[sweep.parameter]]\npath = \"imperfection.angle_deg\"\ndistribution = \"uniform\"\n"
+      "low = 0.0\nhigh = 360\n"
+      "[[sweep.parameter]]\npath = \"model.support_B.k_l_y\"\ndistribution = \"lognormal\"\n"
+      "relative_std = 0.5\n");
+  const auto& p = s.sweep.parameters;
+  ASSERT_EQ(p.size(), 7u);
+  // ± 5 % of the FILE's value (200), not of the paper default: 190 .. 210 (1e-13: two roundings).
+  EXPECT_EQ(p[0].distribution.kind, Distribution::uniform);
+  EXPECT_NEAR(p[0].distribution.low, 190.0, 1e-13 * 200);
+  EXPECT_NEAR(p[0].distribution.high, 210.0, 1e-13 * 200);
+  EXPECT_EQ(p[0].nominal, 200.0);
+  EXPECT_NEAR(p[1].distribution.low, 192.1, 1e-13 * 192);  // absolute ± 0.3 in N m/rad
+  EXPECT_NEAR(p[1].distribution.high, 192.7, 1e-13 * 192);
+  EXPECT_NEAR(p[2].distribution.low, 2.7, 1e-13 * 3);      // nominal = 3.0 overrides the study's 2 N
+  EXPECT_NEAR(p[2].distribution.high, 3.3, 1e-13 * 3);
+  EXPECT_EQ(p[3].distribution.kind, Distribution::normal);
+  EXPECT_EQ(p[3].distribution.mean, 22e6);
+  EXPECT_EQ(p[3].distribution.std, 1e5);
+  EXPECT_EQ(p[4].distribution.kind, Distribution::truncated_normal);
+  EXPECT_EQ(p[4].distribution.mean, 30e6);
+  EXPECT_NEAR(p[4].distribution.std, 3e6, 1e-13 * 3e6);
+  EXPECT_EQ(p[4].distribution.low, 27e6);
+  EXPECT_EQ(p[4].distribution.high, INFINITY);  // one-sided truncation
+  EXPECT_EQ(p[5].distribution.low, 0.0);
+  EXPECT_EQ(p[5].distribution.high, 360.0);
+  // Lognormal from mean 30e6 and relative std 0.5 (closed form, 1e-13 relative).
+  EXPECT_NEAR(p[6].distribution.sigma_ln, std::sqrt(std::log(1.25)), 1e-13);
+  EXPECT_NEAR(p[6].distribution.median, 30e6 / std::sqrt(1.25), 1e-13 * 30e6);
+  EXPECT_NEAR(distribution_mean(p[6].distribution), 30e6, 1e-13 * 30e6);
+  EXPECT_NEAR(distribution_std(p[6].distribution), 15e6, 1e-13 * 15e6);
+  // Descriptions for --dry-run name the range.
+  EXPECT_NE(p[0].description.find("190 .. 210"), std::string::npos) << p[0].description;
+}
+
+// ---- tie and applies_to: what a sample changes ------------------------------------------------
+
+EvaluationInput first_sample(const StudyDefinition& s) {
+  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  return sample_input(s, plan, 0);
+}
+
+std::string one_value_grid(const std::string& path, double value, const std::string& extra = "") {
+  return "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"" + path + "\"\nvalues = [" +
+         std::to_string(value) + "]\n" + extra;
+}
+
+TEST(TruthDesignSplit, TieGivesEveryTiedPathTheSameValue) {
+  const StudyDefinition s = parse(one_value_grid(
+      "model.support_A.k_r_y", 150.0, "tie = [\"model.support_A.k_r_z\", \"model.support_B.k_r_y\"]\n"));
+  const EvaluationInput in = first_sample(s);
+  EXPECT_EQ(in.truth.support_A.k_r_y, 150.0);
+  EXPECT_EQ(in.truth.support_A.k_r_z, 150.0);
+  EXPECT_EQ(in.truth.support_B.k_r_y, 150.0);
+  EXPECT_EQ(in.truth.support_B.k_r_z, 192.4);  // not tied: nominal
+  // Tied keys are not extra columns.
+  EXPECT_EQ(build_plan(s.sweep, 1).names, std::vector<std::string>{"model.support_A.k_r_y"});
+}
+
+TEST(TruthDesignSplit, AppliesToSelectsTruthDesignOrBoth) {
+  const model::BeamColumnParameters nominal;
+  {  // default: truth only, the controller stays designed on the nominal model
+    const EvaluationInput in = first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6)));
+    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
+    EXPECT_EQ(in.design.support_A.k_p_y, nominal.support_A.k_p_y);
+  }
+  {
+    const EvaluationInput in =
+        first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6, "applies_to = \"truth\"\n")));
+    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
+    EXPECT_EQ(in.design.support_A.k_p_y, nominal.support_A.k_p_y);
+  }
+  {
+    const EvaluationInput in =
+        first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6, "applies_to = \"design\"\n")));
+    EXPECT_EQ(in.truth.support_A.k_p_y, nominal.support_A.k_p_y);
+    EXPECT_EQ(in.design.support_A.k_p_y, 25e6);
+  }
+  {
+    const EvaluationInput in = first_sample(parse(one_value_grid(
+        "model.support_A.k_p_y", 25e6, "applies_to = \"both\"\ntie = [\"model.support_A.k_p_z\"]\n")));
+    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
+    EXPECT_EQ(in.design.support_A.k_p_y, 25e6);
+    EXPECT_EQ(in.truth.support_A.k_p_z, 25e6);  // ties follow applies_to
+    EXPECT_EQ(in.design.support_A.k_p_z, 25e6);
+  }
+  {  // everything else of the truth and design models stays the file's
+    const EvaluationInput in = first_sample(parse("[model]\nbeam_radius_m = 4.1e-3\n" +
+                                                  one_value_grid("model.support_A.k_p_y", 25e6)));
+    EXPECT_EQ(in.truth.beam_radius_m, 4.1e-3);
+    EXPECT_EQ(in.design.beam_radius_m, 4.1e-3);
+  }
+}
+
+TEST(TruthDesignSplit, KeysOutsideTheModelApplyToTheirEvaluation) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"grid\"\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\nvalues = [4.5]\n"
+      "[[sweep.parameter]]\npath = \"load.end_N\"\nvalues = [4200.0]\n"
+      "[[sweep.parameter]]\npath = \"controller.q.q1_y\"\nvalues = [3e11]\n"
+      "[[sweep.parameter]]\npath = \"controller.sample_rate_Hz\"\nvalues = [8000.0]\n"
+      "[[sweep.parameter]]\npath = \"simulation.decimation\"\nvalues = [7]\n");
+  const EvaluationInput in = first_sample(s);
+  EXPECT_EQ(in.imperfection.force_N, 4.5);
+  EXPECT_EQ(in.load.end_N, 4200.0);
+  EXPECT_EQ(in.controller.q.q1_y, 3e11);
+  EXPECT_EQ(in.controller.sample_rate_Hz, 8000.0);
+  EXPECT_EQ(in.simulation.decimation, 7);
+  const model::BeamColumnParameters nominal;
+  EXPECT_EQ(in.truth.support_A.k_r_y, nominal.support_A.k_r_y);
+}
+
+TEST(TruthDesignSplit, InvalidSampleValuesThrowInvalidParameterNamingTheKey) {
+  // A grid value the model refuses (negative stiffness) and a non-integral value of an integer
+  // key: sample_input throws (evaluate_sample turns it into an error row).
+  {
+    const StudyDefinition s = parse(one_value_grid("model.support_A.k_r_y", -5.0));
+    try {
+      first_sample(s);
+      FAIL() << "no InvalidParameter";
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.field(), "model.support_A.k_r_y");
+      EXPECT_NE(e.reason().find(">= 0"), std::string::npos) << e.what();
+    }
+  }
+  {
+    const StudyDefinition s = parse(one_value_grid("model.nodes", 36.5));
+    try {
+      first_sample(s);
+      FAIL() << "no InvalidParameter";
+    } catch (const InvalidParameter& e) {
+      EXPECT_EQ(e.field(), "model.nodes");
+      EXPECT_NE(e.reason().find("integer"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// ---- bad [sweep] input -------------------------------------------------------------------------
+
+struct BadSweep {
+  const char* name;
+  std::string text;
+  int line, column;
+  const char* key;
+  const char* value;  // "" where the error is about a table
+  const char* reason_fragment;
+};
+
+void PrintTo(const BadSweep& b, std::ostream* os) { *os << b.name; }
+
+class BadSweepText : public ::testing::TestWithParam<BadSweep> {};
+
+TEST_P(BadSweepText, IsReportedWithPositionKeyValueAndReason) {
+  const BadSweep& b = GetParam();
+  try {
+    parse_study_text(b.text, "t.toml");
+    FAIL() << "no StudyFileError for:\n" << b.text;
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.file(), "t.toml");
+    EXPECT_EQ(e.position().line, b.line) << e.what();
+    EXPECT_EQ(e.position().column, b.column) << e.what();
+    EXPECT_EQ(e.key(), b.key) << e.what();
+    EXPECT_EQ(e.value(), b.value) << e.what();
+    EXPECT_NE(e.reason().find(b.reason_fragment), std::string::npos) << e.what();
+    const std::string where = "t.toml:" + std::to_string(b.line) + ":" + std::to_string(b.column) + ": ";
+    EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
+  }
+}
+
+const std::string kMc = "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10\n[[sweep.parameter]]\n";  // entry at line 4
+const std::string kGrid = "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\n";                     // entry at line 3
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadSweepText,
+    ::testing::Values(
+        BadSweep{"unknown_path", kGrid + "path = \"model.support_A.k_r_yy\"\nvalues = [1.0]\n", 4, 8,
+                 "sweep.parameter[0].path", "\"model.support_A.k_r_yy\"", "did you mean 'model.support_A.k_r_y'"},
+        BadSweep{"not_numeric", kGrid + "path = \"controller.kind\"\nvalues = [1.0]\n", 4, 8,
+                 "sweep.parameter[0].path", "\"controller.kind\"", "not a numeric key"},
+        BadSweep{"study_key", kGrid + "path = \"study.seed\"\nvalues = [1.0]\n", 4, 8, "sweep.parameter[0].path",
+                 "\"study.seed\"", "cannot be swept"},
+        BadSweep{"missing_path", kGrid + "values = [1.0]\n", 3, 1, "sweep.parameter[0]", "", "needs `path"},
+        BadSweep{"grid_without_values", kGrid + "path = \"imperfection.force_N\"\n", 3, 1, "sweep.parameter[0]",
+                 "", "exactly one of values, linspace, logspace"},
+        BadSweep{"grid_two_kinds", kGrid + "path = \"imperfection.force_N\"\nvalues = [1.0]\nlinspace = [1, 2, 3]\n",
+                 3, 1, "sweep.parameter[0]", "", "exactly one of"},
+        BadSweep{"grid_empty_values", kGrid + "path = \"imperfection.force_N\"\nvalues = []\n", 3, 1,
+                 "sweep.parameter[0]", "", "exactly one of"},
+        BadSweep{"linspace_count", kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 2.5]\n", 5, 12,
+                 "sweep.parameter[0].linspace", "[ 1, 2, 2.5 ]", "integer count >= 1"},
+        BadSweep{"logspace_negative", kGrid + "path = \"imperfection.force_N\"\nlogspace = [-1, 2, 3]\n", 5, 12,
+                 "sweep.parameter[0].logspace", "[ -1, 2, 3 ]", "must be > 0"},
+        BadSweep{"distribution_in_grid", kGrid + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\n", 5, 16,
+                 "sweep.parameter[0].distribution", "\"normal\"", "belongs to monte_carlo"},
+        BadSweep{"values_in_mc", kMc + "path = \"imperfection.force_N\"\nvalues = [1.0]\n", 6, 10,
+                 "sweep.parameter[0].values", "[ 1.0 ]", "belongs to grid"},
+        BadSweep{"uniform_inverted", kMc + "path = \"imperfection.force_N\"\nlow = 3.0\nhigh = 1.0\n", 4, 1,
+                 "sweep.parameter[0]", "", "low = 3 > high = 1"},
+        BadSweep{"uniform_without_range", kMc + "path = \"imperfection.force_N\"\n", 4, 1, "sweep.parameter[0]", "",
+                 "tolerance = "},
+        BadSweep{"bad_tolerance", kMc + "path = \"imperfection.force_N\"\ntolerance = \"5 %\"\n", 6, 13,
+                 "sweep.parameter[0].tolerance", "\"5 %\"", "must read like"},
+        BadSweep{"negative_tolerance", kMc + "path = \"imperfection.force_N\"\ntolerance = \"± -5 %\"\n", 6, 13,
+                 "sweep.parameter[0].tolerance", "\"± -5 %\"", "must be >= 0"},
+        BadSweep{"negative_std", kMc + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\nstd = -0.1\n", 7,
+                 7, "sweep.parameter[0].std", "-0.1", "must be >= 0"},
+        BadSweep{"negative_relative_std",
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\nrelative_std = -0.1\n", 7, 16,
+                 "sweep.parameter[0].relative_std", "-0.1", "must be >= 0"},
+        BadSweep{"std_and_relative_std",
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\nstd = 1.0\nrelative_std = 0.1\n",
+                 8, 16, "sweep.parameter[0].relative_std", "0.1", "not both"},
+        BadSweep{"normal_without_std", kMc + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\n", 4, 1,
+                 "sweep.parameter[0]", "", "needs std or relative_std"},
+        BadSweep{"truncation_without_bounds",
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"truncated_normal\"\nstd = 0.1\n", 4, 1,
+                 "sweep.parameter[0]", "", "needs low and/or high"},
+        BadSweep{"truncation_inverted",
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"truncated_normal\"\nstd = 0.1\n"
+                       "low = 3.0\nhigh = 2.0\n",
+                 4, 1, "sweep.parameter[0]", "", "bounds inverted"},
+        BadSweep{"truncation_without_mass",  // 2 N +- 0.1 N truncated to [4, 5]: 20 std away
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"truncated_normal\"\nstd = 0.1\n"
+                       "low = 4.0\nhigh = 5.0\n",
+                 4, 1, "sweep.parameter[0]", "", "no probability mass"},
+        BadSweep{"truncation_with_zero_std",
+                 kMc + "path = \"imperfection.force_N\"\ndistribution = \"truncated_normal\"\nstd = 0.0\nlow = 1.0\n",
+                 4, 1, "sweep.parameter[0]", "", "std > 0"},
+        BadSweep{"lognormal_zero_nominal",
+                 kMc + "path = \"imperfection.angle_deg\"\ndistribution = \"lognormal\"\nrelative_std = 0.1\n"
+                       "nominal = 0.0\n",
+                 4, 1, "sweep.parameter[0]", "", "positive nominal"},
+        BadSweep{"lognormal_negative_mean",
+                 kMc + "path = \"imperfection.angle_deg\"\ndistribution = \"lognormal\"\nstd = 0.1\nmean = -3.0\n",
+                 4, 1, "sweep.parameter[0]", "", "positive nominal"},
+        BadSweep{"distribution_typo", kMc + "path = \"imperfection.force_N\"\ndistribution = \"normall\"\n", 6, 16,
+                 "sweep.parameter[0].distribution", "\"normall\"", "did you mean 'normal'"},
+        BadSweep{"zero_samples", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 0\n", 3, 11, "sweep.samples", "0",
+                 "must be >= 1"},
+        BadSweep{"too_many_samples", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10000001\n", 3, 11,
+                 "sweep.samples", "10000001", "above the limit of 10000000"},
+        BadSweep{"samples_not_integer", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10.5\n", 3, 11, "sweep.samples",
+                 "10.5", "must be an integer"},
+        BadSweep{"mc_without_samples",
+                 "[sweep]\nmethod = \"monte_carlo\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+                 "tolerance = \"± 5 %\"\n",
+                 1, 1, "sweep.samples", "", "need samples"},
+        BadSweep{"samples_in_grid", "[sweep]\nmethod = \"grid\"\nsamples = 4\n", 3, 11, "sweep.samples", "4",
+                 "monte_carlo and latin_hypercube only"},
+        BadSweep{"grid_without_parameters", "[sweep]\nmethod = \"grid\"\n", 1, 1, "sweep", "",
+                 "without [[sweep.parameter]]"},
+        BadSweep{"method_typo", "[sweep]\nmethod = \"gird\"\n", 2, 10, "sweep.method", "\"gird\"",
+                 "did you mean 'grid'"},
+        BadSweep{"varied_twice",
+                 kGrid + "path = \"imperfection.force_N\"\nvalues = [1.0]\n[[sweep.parameter]]\n"
+                         "path = \"load.end_N\"\nvalues = [4000.0]\ntie = [\"imperfection.force_N\"]\n",
+                 6, 1, "sweep.parameter", "\"imperfection.force_N\"", "varied twice"},
+        BadSweep{"tie_unit_mismatch",
+                 kGrid + "path = \"model.support_A.k_r_y\"\nvalues = [1.0]\ntie = [\"model.support_A.k_l_y\"]\n", 6, 8,
+                 "sweep.parameter[0].tie", "\"model.support_A.k_l_y\"", "has unit N/m"},
+        BadSweep{"tie_unknown",
+                 kGrid + "path = \"model.support_A.k_r_y\"\nvalues = [1.0]\ntie = [\"model.support_A.k_r_q\"]\n", 6,
+                 8, "sweep.parameter[0].path", "\"model.support_A.k_r_q\"", "unknown study key"},
+        BadSweep{"applies_to_outside_model",
+                 kGrid + "path = \"imperfection.force_N\"\nvalues = [1.0]\napplies_to = \"both\"\n", 6, 14,
+                 "sweep.parameter[0].applies_to", "\"both\"", "only model.* keys"},
+        BadSweep{"applies_to_bad", kGrid + "path = \"model.support_A.k_r_y\"\nvalues = [1.0]\napplies_to = \"all\"\n",
+                 6, 14, "sweep.parameter[0].applies_to", "\"all\"", "truth, design, both"},
+        BadSweep{"unknown_parameter_key", kGrid + "path = \"imperfection.force_N\"\nvalues = [1.0]\nvalue = 3\n", 6,
+                 1, "sweep.parameter[0].value", "3", "did you mean 'values'"},
+        BadSweep{"grid_above_limit",
+                 kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 1000]\n[[sweep.parameter]]\n"
+                         "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 1000]\n[[sweep.parameter]]\n"
+                         "path = \"load.end_N\"\nlinspace = [4000, 5000, 11]\n",
+                 1, 1, "sweep", "", "above the limit of 10000000"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace buckle::study
