@@ -56,6 +56,23 @@ double GainSchedule::switch_load(double F) const {
   return step * std::floor(F / step + 1e-9);
 }
 
+std::vector<double> loads_before_gain_jumps(const ScheduleParameters& schedule) {
+  std::vector<double> loads = schedule.design_loads_N;
+  std::sort(loads.begin(), loads.end());
+  const double step = schedule.switch_step_N;
+  std::vector<double> out;
+  for (size_t i = 1; i < loads.size(); ++i) {
+    if (schedule.rule == SwitchingRule::below) {
+      // F_s = loads[i] is the first switch load on the new gain.
+      out.push_back(step * std::ceil(loads[i] / step - 1e-9) - step);
+    } else if (schedule.rule == SwitchingRule::nearest) {
+      // A tie (F_s half way) keeps the lower design load: the last old F_s is at or below it.
+      out.push_back(step * std::floor(0.5 * (loads[i - 1] + loads[i]) / step + 1e-9));
+    }
+  }
+  return out;
+}
+
 const Gain& GainSchedule::strain_gain(double measured_load_N) {
   const double step = parameters_.schedule.switch_step_N;
   const long long index = static_cast<long long>(std::floor(measured_load_N / step + 1e-9));

@@ -51,6 +51,14 @@ double basis_load_for(const ModalBasisParameters& basis, double design_load_N, d
 SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters& parameters,
                            double load_N);
 
+// Where the gain in force jumps: for the rules with a piecewise-constant gain (`below`:
+// at every design load after the first; `nearest`: half way between neighbouring design
+// loads) the last switch load F_s that still uses the old gain, ascending. Empty for
+// `interpolate` and `recompute`, whose gain is continuous in F up to the switch-step
+// quantisation. The stability scan visits these loads: with a constant gain the loop
+// degrades as F grows, so the end of each constant-gain interval is where it fails first.
+std::vector<double> loads_before_gain_jumps(const ScheduleParameters& schedule);
+
 class GainSchedule {
  public:
   // Designs every point of parameters.schedule.design_loads_N (throws DesignFailure).

@@ -236,6 +236,9 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   for (double F = o.F_start_N + o.scan_step_N; F < o.F_end_N; F += o.scan_step_N) scan.push_back(F);
   for (double F : c.schedule.design_loads_N)
     if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
+  if (c.kind != control::ControllerKind::none)
+    for (double F : control::loads_before_gain_jumps(c.schedule))
+      if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
   scan.push_back(o.F_end_N);
   std::sort(scan.begin(), scan.end());
   double hi = NAN;

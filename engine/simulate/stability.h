@@ -12,10 +12,11 @@
 // form, continuous filters) the same loop is stable iff the spectral abscissa is < 0.
 //
 // F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from the
-// ramp start (scan_step_N, default 500 N, with every design load added) brackets the first loss
-// of stability, and bisection narrows it to the tolerance (default 0.5 N).
-// A window of instability narrower than the scan step, with stable loads on both sides, can be
-// missed; the ramp simulation has no such blind spot.
+// ramp start (scan_step_N, default 500 N, with every design load added, and for the rules with
+// a piecewise-constant gain the last load before every gain jump, loads_before_gain_jumps in
+// gain_schedule.h) brackets the first loss of stability, and bisection narrows it to the
+// tolerance (default 0.5 N). A window of instability narrower than the scan step, with stable
+// loads on both sides, can still be missed; the ramp simulation has no such blind spot.
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the

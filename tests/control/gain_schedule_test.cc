@@ -87,6 +87,29 @@ TEST(GainSchedule, NearestUsesTheDesignLoadNearestToTheSwitchLoad) {
   EXPECT_TRUE(same_gain(late.strain_gain(100.0), late.points()[0].strain_gain));
 }
 
+// loads_before_gain_jumps: checked against the schedule itself. At each returned load the gain
+// in force still equals the one a switch step below, and a switch step above it is a different
+// design point's; interpolate and recompute have no jumps. Design loads {0, 1000, 1503} with
+// 5 N steps: below jumps at 1000 and at 1505 (the first switch load >= 1503), so 995 and 1500;
+// nearest at the midpoints 500 (a tie keeps 0 N: last old load 500) and 1251.5 (1250).
+TEST(GainSchedule, LoadsBeforeGainJumpsAreTheLastLoadsOnTheOldGain) {
+  const std::vector<double> loads = {0, 1000, 1503};
+  for (const auto& [rule, expected] : {std::pair{SwitchingRule::below, std::vector<double>{995, 1500}},
+                                       std::pair{SwitchingRule::nearest, std::vector<double>{500, 1250}}}) {
+    const ControllerParameters p = with_rule(rule, loads);
+    const std::vector<double> jumps = loads_before_gain_jumps(p.schedule);
+    EXPECT_EQ(jumps, expected);
+    GainSchedule s(paper_plant(), p);
+    for (const double F : jumps) {
+      const Gain before = s.strain_gain(F);
+      EXPECT_TRUE(same_gain(s.strain_gain(F - p.schedule.switch_step_N), before)) << F;
+      EXPECT_FALSE(same_gain(s.strain_gain(F + p.schedule.switch_step_N), before)) << F;
+    }
+  }
+  EXPECT_TRUE(loads_before_gain_jumps(with_rule(SwitchingRule::interpolate).schedule).empty());
+  EXPECT_TRUE(loads_before_gain_jumps(with_rule(SwitchingRule::recompute).schedule).empty());
+}
+
 // interpolate: linear between the neighbouring design loads at F_s, clamped at both ends.
 // F = 1234.9 -> F_s = 1230 -> weight (1230 - 1000) / 500 = 0.46 on the 1500 N gain. Same
 // formula as the schedule, so only rounding (1e-15 of max |G|); and it must differ from the

@@ -194,32 +194,40 @@ TEST(Stability, ContinuousAnalysisAgreesWhereTheBoundaryIsNotASamplingEffect) {
   EXPECT_LT(s.F_max_eigen_N, d.F_max_eigen_N - 500);
 }
 
-TEST(Stability, FinerScanFindsAWindowOfInstability) {
-  // stability.h: "a window of instability narrower than the scan step, with stable loads on
-  // both sides, can be missed". Switching rule `below` holds the gain designed at 3000 N from
-  // 3000 to 3500 N; just above F_cr (3206 N) that gain no longer holds the beam (README: 3214 N,
-  // controlled mode 1), and at 3500 N the next design point restores stability. A scan in
-  // 250 N steps puts a point (3250 N) into that window and bisects to its lower edge. (The
-  // default 500 N scan only visits the design loads 3000 and 3500 N there and misses the window;
-  // printed, not asserted: it is the documented limitation.)
-  RampCase c = on_ramp(controlled_case());
-  c.controller.schedule.rule = control::SwitchingRule::below;
-  const TruthPlant& truth = truth_plant(c);
-  auto gains = test_support::schedule(c);
-  BoundaryOptions o;
-  o.F_start_N = c.load.start_N;
-  o.F_end_N = c.load.end_N;
-  o.scan_step_N = 250;
-  const StabilityBoundary fine = stability_boundary(truth, gains.get(), c.controller, o);
-  const StabilityBoundary coarse = boundary(c, truth);
-  std::printf("rule below: 250 N scan %.2f N (%s, %.1f Hz); default scan %.2f N (%s)\n", fine.F_max_eigen_N,
-              fine.mode.kind().c_str(), fine.mode.frequency_Hz, coarse.F_max_eigen_N, coarse.mode.kind().c_str());
+// The first unstable load on a uniform grid from `from` in `step` steps (NaN if none up to
+// `to`): an independent, brute-force boundary.
+double first_unstable_on_grid(const RampCase& c, double from, double to, double step) {
+  for (double F = from; F <= to; F += step)
+    if (!stable_at(c, F)) return F;
+  return NAN;
+}
+
+TEST(Stability, WindowsOfInstabilityBetweenGainJumpsAreFound) {
+  // Rules `below` and `nearest` hold a constant gain between jumps. Rule `below` holds the
+  // gain designed at 3000 N from 3000 to 3500 N; just above F_cr (3206 N) that gain no longer
+  // holds the beam, and at 3500 N the next design point restores stability: a window that a
+  // scan of the 500 N grid and the design loads alone would miss. The scan visits the last
+  // load before every gain jump (loads_before_gain_jumps), so the default boundary lies in the
+  // window, within one grid step below the first unstable load of a brute-force 20 N grid.
   const double F_cr = paper_model()->F_cr_N;
-  EXPECT_EQ(fine.status, BoundaryStatus::found);
-  EXPECT_GT(fine.F_max_eigen_N, F_cr);
-  EXPECT_LT(fine.F_max_eigen_N, 3250);
-  EXPECT_EQ(fine.mode.kind(), "controlled mode 1");
-  EXPECT_TRUE(stable_at(c, 3500));  // the window closes at the next design load
+  for (const control::SwitchingRule rule : {control::SwitchingRule::below, control::SwitchingRule::nearest}) {
+    RampCase c = on_ramp(controlled_case());
+    c.controller.schedule.rule = rule;
+    const StabilityBoundary b = boundary(c, truth_plant(c));
+    const double brute = first_unstable_on_grid(c, 2500, 4000, 20);
+    std::printf("rule %d: boundary %.2f N (%s, %.1f Hz), first unstable on the 20 N grid %.0f N\n",
+                static_cast<int>(rule), b.F_max_eigen_N, b.mode.kind().c_str(), b.mode.frequency_Hz, brute);
+    ASSERT_EQ(b.status, BoundaryStatus::found);
+    ASSERT_FALSE(std::isnan(brute));
+    EXPECT_LE(b.F_max_eigen_N, brute);
+    EXPECT_GT(b.F_max_eigen_N, brute - 20 - kTolerance);
+    EXPECT_GT(b.F_max_eigen_N, F_cr);
+    EXPECT_EQ(b.mode.kind(), "controlled mode 1");
+    if (rule == control::SwitchingRule::below) {
+      EXPECT_LT(b.F_max_eigen_N, 3250);
+      EXPECT_TRUE(stable_at(c, 3500));  // the window closes at the next design load
+    }
+  }
 }
 
 }  // namespace
