@@ -23,6 +23,7 @@
 #include "engine/study/nominal.h"
 #include "engine/study/progress.h"
 #include "engine/study/sample_evaluation.h"
+#include "engine/study/sample_row.h"
 #include "engine/study/sampling.h"
 
 #ifdef BUCKLE_WITH_MPI
@@ -40,28 +41,6 @@ const char* evaluate_name(EvaluateMode m) {
     case EvaluateMode::both: return "both";
   }
   return "?";
-}
-
-io::SampleRow to_row(const SampleOutcome& o) {
-  io::SampleRow r;
-  r.index = o.index;
-  r.seed = o.seed;
-  r.parameters = o.parameters;
-  r.status = o.ok ? "ok" : "error";
-  r.message = o.message;
-  r.F_max_N = o.F_max_N;
-  r.F_max_over_F_cr = o.F_max_N / o.F_cr_N;
-  r.F_max_eigen_N = o.F_max_eigen_N;
-  r.F_adm_passive_N = o.F_adm_passive_N;
-  r.F_cr_N = o.F_cr_N;
-  r.F_cr_reduced_N = o.F_cr_reduced_N;
-  r.ramp_outcome = o.ramp_outcome;
-  r.eigen_outcome = o.eigen_outcome;
-  r.unstable_frequency_Hz = o.unstable_frequency_Hz;
-  r.unstable_growth_rate_per_s = o.unstable_growth_rate_per_s;
-  r.unstable_mode = o.unstable_mode;
-  r.wall_time_s = o.wall_time_s;
-  return r;
 }
 
 io::TraceData to_trace(const Trace& t, int64_t index) {
@@ -270,7 +249,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
           batch.swap(queue);
         }
         for (auto& [p, outcome] : batch) {
-          io::SampleRow row = to_row(outcome);
+          io::SampleRow row = to_sample_row(outcome);
           file->write_row(p, row);
           if (!worst && p < traces.samples)
             for (size_t k = 0; k < outcome.traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
@@ -395,7 +374,7 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
   traces.per_sample = static_cast<int>(outcome.traces.size());
   io::ResultsFile file = create_results_file(study, plan, {outcome.index}, traces, o,
                                              o.output.empty() ? default_output_path(study) : o.output);
-  const io::SampleRow row = to_row(outcome);
+  const io::SampleRow row = to_sample_row(outcome);
   file.write_row(0, row);
   for (size_t k = 0; k < outcome.traces.size(); ++k)
     file.write_trace(static_cast<int>(k), to_trace(outcome.traces[k], outcome.index));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "engine/study/parameter_paths.h"
 #include "engine/study/suggestion.h"
@@ -14,6 +15,11 @@ namespace {
 bool default_log(const std::string& path) {
   return path.rfind("controller.q.", 0) == 0 || path.rfind("controller.r.", 0) == 0 ||
          (path.size() > 3 && path.compare(path.size() - 3, 3, "_Hz") == 0);
+}
+
+// Keys of the structure and the test (model.*, imperfection.*, load.*) are not design choices.
+bool design_key(const std::string& path) {
+  return path.rfind("model.", 0) != 0 && path.rfind("imperfection.", 0) != 0 && path.rfind("load.", 0) != 0;
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -87,6 +93,7 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
   std::vector<std::string> numeric;
   for (const auto& [k, f] : fields) numeric.push_back(k);
   const std::vector<std::string> every = all_paths();
+  std::set<std::string> used;  // paths set by the variables so far (with their ties)
   int i = 0;
   for (const toml::node& e : *a) {
     const toml::table* vt = e.as_table();
@@ -101,33 +108,42 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
     vr.number("low", low, "", "");
     vr.number("high", high, "", "");
     vr.text("scale", scale, "");
-    auto resolve = [&](const std::string& p, const toml::node& where) {
+    auto resolve = [&](const std::string& p, const toml::node& where, const char* key) {
       if (fields.count(p)) return p;
       const bool exists = std::find(every.begin(), every.end(), p) != every.end();
-      throw StudyFileError(study.file, position_of(where), prefix + "path", "\"" + p + "\"",
+      throw StudyFileError(study.file, position_of(where), prefix + key, "\"" + p + "\"",
                            exists ? "is not a numeric key (only numbers can be optimised)"
                                   : "unknown study key" + did_you_mean(p, numeric));
     };
     if (v.path.empty()) throw StudyFileError(study.file, v.position, prefix + "path", "", "is required");
-    v.path = resolve(v.path, *vt->get("path"));
-    if (v.path.rfind("model.", 0) == 0 || v.path.rfind("imperfection.", 0) == 0 || v.path.rfind("load.", 0) == 0)
+    v.path = resolve(v.path, *vt->get("path"), "path");
+    if (used.count(v.path)) vr.fail(*vt->get("path"), "path", "is already optimised (or tied) by an earlier variable");
+    if (!design_key(v.path))
       vr.fail(*vt->get("path"), "path",
               "is a property of the structure or the test, not of the design; optimise controller.* keys");
+    used.insert(v.path);
     if (const toml::node* tie = vr.take("tie")) {
       const toml::array* ta = tie->as_array();
       if (!ta) vr.fail(*tie, "tie", "must be an array of study keys");
       for (const toml::node& te : *ta) {
         const auto s = te.value<std::string>();
         if (!s) vr.fail(te, "tie", "must contain study keys (strings)");
-        v.tied.push_back(resolve(*s, te));
+        v.tied.push_back(resolve(*s, te, "tie"));
+        if (!design_key(v.tied.back()))
+          vr.fail(te, "tie", "is a property of the structure or the test, not of the design; tie controller.* keys");
       }
     }
+    // Each key is set by one variable only (else the later one silently wins).
+    for (const std::string& p : v.tied)
+      if (!used.insert(p).second) vr.fail(*vt->get("tie"), "tie", "\"" + p + "\" is already optimised");
     v.unit = fields.at(v.path).unit;
     v.start = fields.at(v.path).get();
     v.log_scale = scale.empty() ? default_log(v.path) : scale == "log";
     if (!scale.empty() && scale != "log" && scale != "linear") vr.fail(*vt->get("scale"), "scale", "must be log or linear");
     if (std::isnan(low) || std::isnan(high))
       throw StudyFileError(study.file, v.position, prefix + "low", "", "low and high bounds are required");
+    if (!std::isfinite(low)) vr.fail(*vt->get("low"), "low", "must be finite");
+    if (!std::isfinite(high)) vr.fail(*vt->get("high"), "high", "must be finite");
     if (!(low < high)) vr.fail(*vt->get("high"), "high", "must be greater than low = " + std::to_string(low) + " (bounds inverted)");
     if (v.log_scale && !(low > 0)) vr.fail(*vt->get("low"), "low", "must be > 0 on a log scale");
     v.low = low;

@@ -1,6 +1,5 @@
 #include "engine/study/optimizer.h"
 
-#include <nlopt.hpp>
 #include <omp.h>
 
 #include <algorithm>
@@ -17,10 +16,12 @@
 #include "engine/simulate/stability.h"
 #include "engine/study/batch_runner.h"
 #include "engine/study/interrupt.h"
+#include "engine/study/nlopt_driver.h"
 #include "engine/study/nominal.h"
 #include "engine/study/parameter_paths.h"
 #include "engine/study/progress.h"
 #include "engine/study/sample_evaluation.h"
+#include "engine/study/sample_row.h"
 #include "engine/study/sampling.h"
 
 #ifdef BUCKLE_WITH_MPI
@@ -242,9 +243,6 @@ std::vector<std::string> variable_names(const OptimizeDefinition& o) {
   return v;
 }
 
-double to_x(const OptimizeVariable& v, double value) { return v.log_scale ? std::log10(value) : value; }
-double from_x(const OptimizeVariable& v, double x) { return v.log_scale ? std::pow(10.0, x) : x; }
-
 void set_path(toml::table& root, const std::string& path, double value, bool integer) {
   toml::table* t = &root;
   size_t start = 0;
@@ -360,13 +358,18 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     if (robust) objective.distribute();
   }
 #endif
-  std::vector<double> start(nv), lower(nv), upper(nv), x(nv);
+  std::vector<double> start(nv);
+  NloptProblem problem;
+  problem.algorithm = opt.algorithm;
+  problem.local_algorithm = opt.local_algorithm;
+  problem.max_evaluations = opt.max_evaluations;
+  problem.max_time_s = opt.max_time_s;
+  problem.x_tolerance = opt.x_tolerance;
+  problem.seed = static_cast<unsigned long>(opt.seed);
   for (size_t j = 0; j < nv; ++j) {
     const OptimizeVariable& v = opt.variables[j];
     start[j] = v.start;
-    lower[j] = to_x(v, v.low);
-    upper[j] = to_x(v, v.high);
-    x[j] = to_x(v, v.start);
+    problem.variables.push_back(NloptVariable{v.low, v.high, v.start, v.log_scale});
   }
   install_interrupt_handler();
   Progress progress("evaluations", opt.max_evaluations, o.quiet);
@@ -394,51 +397,20 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     progress.update(k + 1, tail);
   };
 
-  nlopt::opt search(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(opt.algorithm.c_str())), static_cast<unsigned>(nv));
-  nlopt::srand(static_cast<unsigned long>(opt.seed));
-  search.set_lower_bounds(lower);
-  search.set_upper_bounds(upper);
-  search.set_maxeval(opt.max_evaluations);
-  if (opt.max_time_s > 0) search.set_maxtime(opt.max_time_s);
-  if (opt.x_tolerance > 0) search.set_xtol_rel(opt.x_tolerance);
-  const std::string name = opt.algorithm;
-  if (name.find("MLSL") != std::string::npos) {
-    nlopt::opt local(static_cast<nlopt::algorithm>(nlopt_algorithm_from_string(opt.local_algorithm.c_str())), static_cast<unsigned>(nv));
-    if (opt.x_tolerance > 0) local.set_xtol_rel(opt.x_tolerance);
-    local.set_maxeval(std::max(10, opt.max_evaluations / 10));
-    search.set_local_optimizer(local);
-  }
-  struct Context {
-    DesignObjective* objective;
-    const OptimizeDefinition* opt;
-    std::function<void(const EvaluationRecord&)>* record;
-    nlopt::opt* search;
-    int evaluations = 0;
-  };
-  std::function<void(const EvaluationRecord&)> record_fn = record;
-  Context ctx{&objective, &opt, &record_fn, &search};
-  auto f = [](unsigned n, const double* xs, double* grad, void* data) -> double {
-    (void)grad;  // derivative-free algorithms only
-    Context& c = *static_cast<Context*>(data);
-    std::vector<double> values(n);
-    for (unsigned j = 0; j < n; ++j) values[j] = from_x(c.opt->variables[j], xs[j]);
-    const EvaluationRecord r = (*c.objective)(values);
-    (*c.record)(r);
-    if (++c.evaluations >= c.opt->max_evaluations || interrupt_requested()) c.search->force_stop();
-    return r.objective;
-  };
-  search.set_max_objective(f, &ctx);
-  double best_value = 0;
   try {
-    const nlopt::result result = search.optimize(x, best_value);
-    report.nlopt_result = nlopt_result_to_string(static_cast<nlopt_result>(result));
-  } catch (const nlopt::forced_stop&) {
-    report.nlopt_result = interrupt_requested() ? "interrupted" : "MAXEVAL_REACHED";
-  } catch (const nlopt::roundoff_limited&) {
-    report.nlopt_result = "ROUNDOFF_LIMITED";
+    report.nlopt_result =
+        maximize(problem, [&](const std::vector<double>& values) {
+          const EvaluationRecord r = objective(values);
+          record(r);
+          return r.objective;
+        }, interrupt_requested).result;
   } catch (const std::invalid_argument& e) {
-    throw RunInputError(study.file + ": optimize.algorithm = \"" + opt.algorithm +
-                        "\" cannot run this problem: " + e.what());
+    std::string m = study.file;
+    m += ": optimize.algorithm = \"";
+    m += opt.algorithm;
+    m += "\" cannot run this problem: ";
+    m += e.what();
+    throw RunInputError(m);
   }
   report.interrupted = interrupt_requested();
   if (report.history.empty()) throw RunInputError("the optimizer made no evaluation");
@@ -476,23 +448,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
       params.insert(params.end(), so.parameters.begin(), so.parameters.end());
       so.parameters = params;
       so.index = first_row + static_cast<long long>(i);
-      io::SampleRow row;
-      row.index = so.index;
-      row.seed = so.seed;
-      row.parameters = so.parameters;
-      row.status = so.ok ? "ok" : "error";
-      row.message = so.message;
-      row.F_max_N = so.F_max_N;
-      row.F_max_over_F_cr = so.F_max_N / so.F_cr_N;
-      row.F_max_eigen_N = so.F_max_eigen_N;
-      row.F_cr_N = so.F_cr_N;
-      row.F_cr_reduced_N = so.F_cr_reduced_N;
-      row.ramp_outcome = so.ramp_outcome;
-      row.eigen_outcome = so.eigen_outcome;
-      row.unstable_frequency_Hz = so.unstable_frequency_Hz;
-      row.unstable_growth_rate_per_s = so.unstable_growth_rate_per_s;
-      row.unstable_mode = so.unstable_mode;
-      row.wall_time_s = so.wall_time_s;
+      const io::SampleRow row = to_sample_row(so);
       file.write_row(so.index, row);
       const double v = opt.objective == OptimizeObjective::eigen ? so.F_max_eigen_N : so.F_max_N;
       quantity.push_back(so.ok && std::isfinite(v) ? v : study.load.start_N);
