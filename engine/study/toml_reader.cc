@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/suggestion.h"
@@ -21,10 +20,17 @@ std::string node_text(const toml::node& node) {
   if (auto b = node.as_boolean()) return b->get() ? "true" : "false";
   if (node.is_table()) return "{table}";
   if (auto a = node.as_array()) {
-    std::ostringstream o;
-    o << *a;
-    return o.str();
+    // Element by element, not toml++'s printer: its column estimate for floats below 1 is
+    // log10 of the value cast to size_t (undefined behaviour; toml++ 3.3.0, found by
+    // tests/fuzz).
+    std::string text = "[";
+    for (size_t k = 0; k < a->size(); ++k) {
+      if (k > 0) text += ", ";
+      text += node_text(*a->get(k));
+    }
+    return text + "]";
   }
+  if (node.is_date() || node.is_time() || node.is_date_time()) return "{date/time}";
   return "?";
 }
 

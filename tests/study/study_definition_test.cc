@@ -33,6 +33,15 @@ TEST(StudyDefinition, EmptyFileKeepsThePaperDefaults) {
   EXPECT_EQ(d.model.nodes, 35);
 }
 
+// An array in an error message is printed element by element with the shortest exact
+// numbers (toml++'s own printer has undefined behaviour for floats below 1: tests/fuzz).
+TEST(StudyDefinition, ArrayValuesInMessagesArePrintedExactly) {
+  const StudyFileError e = parse_error("[study]\nname = \"t\"\n[model]\nnodes = [0.03, -1e-300, 2, \"x\", [true]]\n");
+  EXPECT_EQ(e.key(), "model.nodes");
+  EXPECT_EQ(e.value(), "[0.03, -1e-300, 2, \"x\", [true]]");
+  EXPECT_EQ(e.position().line, 4);
+}
+
 TEST(StudyDefinition, ReadsModelTablesAndRecordsPositions) {
   const std::string text =
       "[study]\n"
