@@ -1,26 +1,33 @@
 #!/usr/bin/env bash
 # The test command of the README: installs what is missing, configures, builds (warnings are
 # errors), and runs every test: the C++ tests with CTest, then the plot script's with pytest,
-# then the MPI tests (tests/parallel/mpi_run_test.cc) in a second build with
-# -DBUCKLE_WITH_MPI=ON (build-mpi/: only the buckle binary and tests/parallel are built;
-# BUCKLE_TEST_MPI=0 skips this part and the OpenMPI packages), and last the study-file parser
-# under libFuzzer with ASan + UBSan (tests/fuzz, a clang build in build-fuzz/) for
-# BUCKLE_FUZZ_SECONDS (default 30; 0 skips) on the example studies and tests/fuzz/corpus.
+# then the study-file parser under libFuzzer with ASan + UBSan (tests/fuzz, a clang build in
+# build-fuzz/) for BUCKLE_FUZZ_SECONDS (default 30; 0 skips) on the example studies and
+# tests/fuzz/corpus.
+#
+# MPI: the CI build (build-ci/) has -DBUCKLE_WITH_MPI=ON, so CTest also runs the mpirun tests
+# of tests/parallel (2 ranks equal the single-process file, a killed rank resumes, robust
+# optimize); without mpirun the same binary behaves exactly as a build without MPI (every
+# other test runs through that path). The #ifdef'd translation units are then also compiled
+# without MPI (build-nompi/, objects only) so that the default build stays warning-free.
+# BUCKLE_TEST_MPI=0 builds and tests without MPI and skips the OpenMPI packages.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 test_mpi=${BUCKLE_TEST_MPI:-1}
 BUCKLE_WITH_MPI=$test_mpi scripts/setup.sh
-cmake --preset ci >/dev/null
+if [[ "$test_mpi" == "1" ]]; then mpi=ON; else mpi=OFF; fi
+cmake --preset ci -DBUCKLE_WITH_MPI=$mpi >/dev/null
 cmake --build --preset ci
 ctest --preset ci "$@"
 # plot script tests (Debian's python3 with h5py/matplotlib/pytest; the binary just built)
 BUCKLE_BIN="$PWD/build-ci/bin/buckle" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/scripts
-# MPI: mpirun -n 2 runs equal the single-process file, a killed rank resumes, robust optimize.
-if [[ "$test_mpi" == "1" ]]; then
-  cmake -S . -B build-mpi -DCMAKE_BUILD_TYPE=Release -DBUCKLE_WARNINGS_AS_ERRORS=ON -DBUCKLE_WITH_MPI=ON \
-    -DBUCKLE_BUILD_BENCH=OFF >/dev/null
-  cmake --build build-mpi -j 2 --target buckle parallel_tests
-  ctest --test-dir build-mpi -R '^Mpi(Run|Optimize)\.' --output-on-failure -j 2
+if [[ "$mpi" == "ON" ]]; then
+  cmake -S . -B build-nompi -DCMAKE_BUILD_TYPE=Release -DBUCKLE_WARNINGS_AS_ERRORS=ON -DBUCKLE_WITH_MPI=OFF \
+    -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF >/dev/null
+  for src in $(grep -l BUCKLE_WITH_MPI engine/*/*.cc); do
+    echo "compiling $src without MPI"
+    make -s -C "build-nompi/$(dirname "$src")" "$(basename "$src").o"
+  done
 fi
 # Fuzzing: new inputs go to a scratch corpus (the repository is not touched); a crash, sanitizer
 # report or hang fails the run and leaves the input in build-fuzz/ (add it to tests/fuzz/corpus

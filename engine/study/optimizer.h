@@ -16,7 +16,9 @@
 //
 // Variables are optimised in log10 space for weights and frequencies (scale = "log"), linearly
 // otherwise; the starting point is the study's own design. A design that cannot be evaluated
-// (CARE refuses it, unstable at the start load) scores F_start with status "error".
+// (CARE refuses it, a singular modal filter) scores F_start with status "error"; a design whose
+// loop is unstable already at the start load is a valid evaluation with objective F_start
+// (status "ok": the boundary is the start load).
 //
 // Results: every evaluation goes to /optimization/history (flushed every few evaluations and
 // on Ctrl-C, which stops the search and keeps the history and the best design so far), the
