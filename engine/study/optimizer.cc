@@ -421,12 +421,13 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   // model; robust runs add a fresh Monte Carlo (new seed) for both designs.
   auto confirm = [&](const std::vector<double>& values, long long first_row) {
     StudyDefinition s = confirmation_study(study, values);
+    // The ramp on the nominal truth model (robust runs too: F_max_confirmed_N is nominal).
+    StudyDefinition single = s;
+    single.sweep = SweepDefinition{};
+    const SampleOutcome nominal = evaluate_sample(single, build_plan(single.sweep, 0), 0, false);
     std::vector<SampleOutcome> outcomes;
     if (!robust) {
-      StudyDefinition single = s;
-      single.sweep = SweepDefinition{};
-      const SamplePlan plan = build_plan(single.sweep, 0);
-      outcomes.push_back(evaluate_sample(single, plan, 0, false));
+      outcomes.push_back(nominal);
     } else {
       outcomes.resize(static_cast<size_t>(fresh.samples));
 #ifdef BUCKLE_WITH_MPI
@@ -453,7 +454,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
       const double v = opt.objective == OptimizeObjective::eigen ? so.F_max_eigen_N : so.F_max_N;
       quantity.push_back(so.ok && std::isfinite(v) ? v : study.load.start_N);
     }
-    return std::make_pair(outcomes.front().F_max_N, aggregate(quantity, robust ? opt.robust : RobustMeasure::mean, opt.quantile));
+    return std::make_pair(nominal.F_max_N, aggregate(quantity, robust ? opt.robust : RobustMeasure::mean, opt.quantile));
   };
   const auto start_confirmation = confirm(start, 0);
   const auto best_confirmation = confirm(best.variables, rows_per_design);

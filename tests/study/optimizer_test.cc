@@ -313,6 +313,14 @@ TEST_F(Optimizer, RobustRunConfirmsOnFreshSamples) {
   EXPECT_TRUE(std::isfinite(robust_.fresh_start));
   EXPECT_TRUE(std::isfinite(robust_.fresh_best));
   EXPECT_TRUE(std::isfinite(robust_.F_max_confirmed_N));
+  // F_max_confirmed_N is the ramp on the NOMINAL truth model, not on a fresh sample.
+  const StudyDefinition best_study = single(parse_study_file(robust_.best_study), EvaluateMode::ramp);
+  const SampleOutcome ramp = evaluate_sample(best_study, build_plan(best_study.sweep, 0), 0, false);
+  ASSERT_TRUE(ramp.ok) << ramp.message;
+  EXPECT_EQ(bits(ramp.F_max_N), bits(robust_.F_max_confirmed_N)) << ramp.F_max_N << " vs " << robust_.F_max_confirmed_N;
+  const StudyDefinition start_study = single(*robust_study_, EvaluateMode::ramp);
+  const SampleOutcome start_ramp = evaluate_sample(start_study, build_plan(start_study.sweep, 0), 0, false);
+  EXPECT_EQ(bits(start_ramp.F_max_N), bits(robust_.start_F_max_ramp_N));
   const io::ResultsFile f = io::ResultsFile::open_existing(robust_.output, false);
   ASSERT_EQ(f.layout().n_samples_in_file, 6);  // 3 fresh samples for the start, 3 for the best
   // Rows carry the design variables then the drawn tolerances: rows 0-2 the study's own design
