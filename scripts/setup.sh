@@ -10,7 +10,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-dev   # the fuzz build (tests/fuzz): libFuzzer, sanitizers, OpenMP for clang
 )
 if [[ "${BUCKLE_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)
