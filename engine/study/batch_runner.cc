@@ -25,6 +25,7 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sample_row.h"
 #include "engine/study/sampling.h"
+#include "engine/study/worst_rows.h"
 
 #ifdef BUCKLE_WITH_MPI
 #include "engine/parallel/mpi_session.h"
@@ -323,16 +324,8 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 
   bool all_done = std::all_of(have.begin(), have.end(), [](uint8_t h) { return h != 0; });
   if (worst && all_done && traces.samples > 0) {
-    // Lowest F_max (ramp, else eigen) among ok rows, ties by position: simulate again with traces.
-    std::vector<int64_t> order;
-    for (size_t p = 0; p < rows; ++p)
-      if (all_rows[p].status == "ok") order.push_back(static_cast<int64_t>(p));
-    auto key = [&](int64_t p) {
-      const double f = all_rows[p].F_max_N;
-      return std::isfinite(f) ? f : all_rows[p].F_max_eigen_N;
-    };
-    std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
-    order.resize(std::min<size_t>(order.size(), traces.samples));
+    // The worst rows (worst_rows.h): simulate them again with traces.
+    const std::vector<int64_t> order = worst_rows(all_rows, traces.samples);
     std::vector<SampleOutcome> traced(order.size());
 #ifdef BUCKLE_WITH_MPI
     if (coordinator) {

@@ -13,6 +13,7 @@
 #include "engine/io/summary.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/worst_rows.h"
 
 namespace buckle::study {
 namespace {
@@ -48,20 +49,6 @@ int traces_per_sample(const StudyDefinition& s) {
   if (s.evaluate.mode == EvaluateMode::eigen) return 0;
   const bool controlled = s.controller.kind != control::ControllerKind::none;
   return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
-}
-
-// Lowest F_max first (ramp, else eigen) among ok rows, ties by index: batch_runner.cc's rule.
-std::vector<int64_t> worst_samples(const std::vector<io::SampleRow>& rows, int traces) {
-  std::vector<int64_t> order;
-  for (size_t i = 0; i < rows.size(); ++i)
-    if (rows[i].status == "ok") order.push_back(static_cast<int64_t>(i));
-  auto key = [&](int64_t i) {
-    const double f = rows[i].F_max_N;
-    return std::isfinite(f) ? f : rows[i].F_max_eigen_N;
-  };
-  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
-  order.resize(std::min<size_t>(order.size(), static_cast<size_t>(std::max(0, traces))));
-  return order;
 }
 
 }  // namespace
@@ -216,7 +203,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   std::vector<int64_t> chosen;  // slot group j -> sample index
   if (traced_samples > 0) {
     if (worst) {
-      chosen = worst_samples(rows, traces);
+      chosen = worst_rows(rows, traces);
     } else {
       for (int64_t i = 0; i < traced_samples; ++i) chosen.push_back(i);
     }
