@@ -114,29 +114,21 @@ std::vector<double> start(const study::StudyDefinition& s) {
   return v;
 }
 
-void BM_NominalEigenObjective(benchmark::State& state) {
-  const study::StudyDefinition s = nominal_study();
+// One evaluate_design of the study's start design per iteration, on `threads` threads.
+void run_objective(benchmark::State& state, const study::StudyDefinition& s, int threads) {
   const std::vector<double> x = start(s);
   study::EvaluationRecord r;
   for (auto _ : state) {
-    r = study::evaluate_design(s, x, 1);
+    r = study::evaluate_design(s, x, threads);
     keep(r.objective);
   }
   if (!r.ok) state.SkipWithError(r.message.c_str());
   state.counters["objective_N"] = r.objective;
 }
 
-void BM_RobustEigenObjective8(benchmark::State& state) {
-  const study::StudyDefinition s = robust_study();
-  const std::vector<double> x = start(s);
-  study::EvaluationRecord r;
-  for (auto _ : state) {
-    r = study::evaluate_design(s, x, 2);
-    keep(r.objective);
-  }
-  if (!r.ok) state.SkipWithError(r.message.c_str());
-  state.counters["objective_N"] = r.objective;
-}
+void BM_NominalEigenObjective(benchmark::State& state) { run_objective(state, nominal_study(), 1); }
+
+void BM_RobustEigenObjective8(benchmark::State& state) { run_objective(state, robust_study(), 2); }
 
 void BM_TruthPlantBuild(benchmark::State& state) {
   study::StudyDefinition s = nominal_study();

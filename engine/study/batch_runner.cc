@@ -25,7 +25,7 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sample_row.h"
 #include "engine/study/sampling.h"
-#include "engine/study/worst_rows.h"
+#include "engine/study/trace_selection.h"
 
 #ifdef BUCKLE_WITH_MPI
 #include "engine/parallel/mpi_session.h"
@@ -69,10 +69,8 @@ struct TracePlan {
 TracePlan trace_plan(const StudyDefinition& s, const std::vector<int64_t>& indices) {
   const size_t samples_in_file = indices.size();
   TracePlan t;
-  const bool ramp = s.evaluate.mode != EvaluateMode::eigen;
-  const bool controlled = s.controller.kind != control::ControllerKind::none;
-  if (!ramp) return t;
-  t.per_sample = (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
+  t.per_sample = traces_per_sample(s);
+  if (t.per_sample == 0) return t;
   if (s.evaluate.trace_selection == TraceSelection::first)
     t.samples = static_cast<int>(std::count_if(indices.begin(), indices.end(),
                                                [&](int64_t i) { return i < s.evaluate.traces; }));
@@ -324,7 +322,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 
   bool all_done = std::all_of(have.begin(), have.end(), [](uint8_t h) { return h != 0; });
   if (worst && all_done && traces.samples > 0) {
-    // The worst rows (worst_rows.h): simulate them again with traces.
+    // The worst rows (trace_selection.h): simulate them again with traces.
     const std::vector<int64_t> order = worst_rows(all_rows, traces.samples);
     std::vector<SampleOutcome> traced(order.size());
 #ifdef BUCKLE_WITH_MPI

@@ -13,7 +13,7 @@
 #include "engine/io/summary.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
-#include "engine/study/worst_rows.h"
+#include "engine/study/trace_selection.h"
 
 namespace buckle::study {
 namespace {
@@ -43,13 +43,6 @@ struct Part {
   std::string path;
   io::ResultsFile file;
 };
-
-// Trace slots per traced sample (passive and/or controlled), as batch_runner.cc's trace_plan.
-int traces_per_sample(const StudyDefinition& s) {
-  if (s.evaluate.mode == EvaluateMode::eigen) return 0;
-  const bool controlled = s.controller.kind != control::ControllerKind::none;
-  return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
-}
 
 }  // namespace
 

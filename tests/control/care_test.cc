@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "tests/control/control_test_support.h"
+#include "tests/control/paper_like_care.h"
 #include "tests/support/matrix_compare.h"
 #include "tests/support/paths.h"
 
@@ -57,28 +59,7 @@ double residual_of(const System& s, const MatrixXd& P) {
          (s.Q.norm() + 2.0 * AtP.norm() + PGP.norm());
 }
 
-// Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations), so
-// that Eigen's eigenvalue solver, which does not balance, is accurate on badly scaled plants.
-MatrixXd balanced(MatrixXd X) {
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) {
-      double c = X.col(i).cwiseAbs().sum() - std::abs(X(i, i));
-      double r = X.row(i).cwiseAbs().sum() - std::abs(X(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      const double s = c + r;
-      double f = 1.0;
-      while (c < r / 2) c *= 2, r /= 2, f *= 2;
-      while (c >= r * 2) c /= 2, r *= 2, f /= 2;
-      if (c + r < 0.95 * s) {
-        X.col(i) *= f;
-        X.row(i) /= f;
-        changed = true;
-      }
-    }
-  }
-  return X;
-}
+using test_support::balanced;  // Parlett-Reinsch balancing for Eigen's eigenvalue solver
 
 // Everything status == ok promises (care.h), checked from the outside. The closed-loop poles
 // are compared with Eigen's eigenvalues of the balanced A - B K to pole_tol times the spectral
@@ -139,32 +120,10 @@ System random_stabilisable(int n, int m, std::uint64_t seed) {
   return s;
 }
 
-// Integral-LQR design model resembling the paper's eq. (14)-(19), identical to paper_like() in
-// tests/control/octave/care_reference.m: modal coordinates [q1y q1z q2y q2z] at 200 / 557 Hz,
-// modal damping 2 zeta omega (zeta = 0.015 / 0.0045), geometric stiffness with the first mode
-// buckling at 3206 N, 4 integral states.
+// Integral-LQR design model resembling the paper's eq. (14)-(19) (paper_like_care.h).
 System paper_like(double F_N) {
-  const double w1s = 1.586e6, w2s = 1.227e7;
-  const double d1 = 2 * 0.015 * std::sqrt(w1s), d2 = 2 * 0.0045 * std::sqrt(w2s);
-  const double kg1 = w1s / 3206, kg2 = w2s / 12000, c = 40;
-  MatrixXd Kg(4, 4);
-  Kg << kg1, 0, c, 0, 0, kg1, 0, c, c, 0, kg2, 0, 0, c, 0, kg2;
-  System s;
-  s.A = MatrixXd::Zero(12, 12);
-  s.A.block(0, 4, 4, 4).setIdentity();
-  const VectorXd omega_squared = (VectorXd(4) << w1s, w1s, w2s, w2s).finished();
-  const VectorXd damping = (VectorXd(4) << d1, d1, d2, d2).finished();
-  s.A.block(4, 0, 4, 4) = -MatrixXd(omega_squared.asDiagonal()) + F_N * Kg;
-  s.A.block(4, 4, 4, 4) = -MatrixXd(damping.asDiagonal());
-  s.A.block(8, 0, 4, 4).setIdentity();
-  MatrixXd Bq(4, 4);
-  Bq << 0.14, -0.12, 0, 0, 0, 0, 0.13, -0.11, 0.06, 0.09, 0, 0, 0, 0, 0.08, 0.07;
-  s.B = MatrixXd::Zero(12, 4);
-  s.B.block(4, 0, 4, 4) = Bq;
-  s.Q = MatrixXd::Zero(12, 12);
-  s.Q.diagonal() << 1e10, 1e10, 1e8, 1e8, 1, 1, 1, 1, 1e12, 1e12, 1e10, 1e10;
-  s.R = MatrixXd::Identity(4, 4);
-  return s;
+  const test_support::CareProblem p = test_support::paper_like_care(F_N);
+  return System{p.A, p.B, p.Q, p.R};
 }
 
 MatrixXd scalar(double x) { return MatrixXd::Constant(1, 1, x); }

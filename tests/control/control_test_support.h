@@ -26,8 +26,7 @@ inline std::shared_ptr<const DesignPlant> paper_plant() {
 inline int plane_of_state(int j) { return j % 2; }
 inline int plane_of_input(int i) { return i % 2; }
 
-// Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations, as in
-// care_test.cc), so that Eigen's non-balancing eigenvalue solver is accurate on the closed-loop
+// Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations), so that Eigen's non-balancing eigenvalue solver is accurate on the closed-loop
 // matrices, whose entries span 1 .. 1e7.
 inline Eigen::MatrixXd balanced(Eigen::MatrixXd X) {
   for (bool changed = true; changed;) {

@@ -20,6 +20,7 @@
 1;  # script file, not a function file
 
 pkg load control
+addpath (fileparts (mfilename ("fullpath")));   # care_refined.m, care_relres.m, write_matrix.m
 
 function X = pseudo_random (r, c, seed)
   ## Deterministic entries in [-1, 1) from the Park-Miller generator (exact in double
@@ -34,49 +35,8 @@ function X = pseudo_random (r, c, seed)
   endfor
 endfunction
 
-function rr = relres (A, B, Q, R, X)
-  G = B * (R \ B');
-  rr = norm (A' * X + X * A - X * G * X + Q, "fro") / ...
-       (norm (Q, "fro") + 2 * norm (A' * X, "fro") + norm (X * G * X, "fro"));
-endfunction
-
-function [X, K, rr0, rr, steps] = reference (A, B, Q, R, scaled)
-  n = rows (A);
-  if (scaled)
-    t = diag (Q) .^ (-1/4);
-  else
-    t = ones (n, 1);
-  endif
-  T = diag (t);
-  Xs = care (T \ A * T, T \ B, T * Q * T, R);
-  X = T \ Xs / T;
-  X = (X + X') / 2;
-  rr0 = relres (A, B, Q, R, X);
-  rr = rr0;
-  G = B * (R \ B');
-  steps = 0;
-  for k = 1:5
-    Res = A' * X + X * A - X * G * X + Q;
-    dX = lyap ((A - G * X)', (Res + Res') / 2);   # (A - G X)' dX + dX (A - G X) + Res = 0
-    X1 = X + (dX + dX') / 2;
-    r1 = relres (A, B, Q, R, X1);
-    if (! (r1 < rr))
-      break;
-    endif
-    X = X1;
-    rr = r1;
-    steps = k;
-  endfor
-  K = R \ (B' * X);
-endfunction
-
-function write_matrix (fid, name, M)
-  fprintf (fid, "%s\n", name);
-  fprintf (fid, [repmat(" %.17g", 1, columns(M)) "\n"], M.');
-endfunction
-
 function write_case (fid, name, A, B, Q, R, scaled, note)
-  [X, K, rr0, rr, steps] = reference (A, B, Q, R, scaled);
+  [X, K, rr0, rr, steps] = care_refined (A, B, Q, R, scaled);
   n = rows (A); m = columns (B);
   fprintf (fid, "\n# %s\n", note);
   fprintf (fid, "# care() residual %.3g, after %d Newton step(s) %.3g; state scaling: %s\n", ...

@@ -21,43 +21,7 @@
 1;  # script file, not a function file
 
 pkg load control
-
-function rr = relres (A, B, Q, R, X)
-  G = B * (R \ B');
-  rr = norm (A' * X + X * A - X * G * X + Q, "fro") / ...
-       (norm (Q, "fro") + 2 * norm (A' * X, "fro") + norm (X * G * X, "fro"));
-endfunction
-
-function [X, K, rr0, rr, steps] = reference (A, B, Q, R)
-  t = diag (Q) .^ (-1/4);
-  t(! isfinite (t)) = 1;   # a zero weight: leave that state unscaled
-  T = diag (t);
-  Xs = care (T \ A * T, T \ B, T * Q * T, R);
-  X = T \ Xs / T;
-  X = (X + X') / 2;
-  rr0 = relres (A, B, Q, R, X);
-  rr = rr0;
-  G = B * (R \ B');
-  steps = 0;
-  for k = 1:5
-    Res = A' * X + X * A - X * G * X + Q;
-    dX = lyap ((A - G * X)', (Res + Res') / 2);   # (A - G X)' dX + dX (A - G X) + Res = 0
-    X1 = X + (dX + dX') / 2;
-    r1 = relres (A, B, Q, R, X1);
-    if (! (r1 < rr))
-      break;
-    endif
-    X = X1;
-    rr = r1;
-    steps = k;
-  endfor
-  K = R \ (B' * X);
-endfunction
-
-function write_matrix (fid, name, M)
-  fprintf (fid, "%s\n", name);
-  fprintf (fid, [repmat(" %.17g", 1, columns(M)) "\n"], M.');
-endfunction
+addpath (fileparts (mfilename ("fullpath")));   # care_refined.m, care_relres.m, write_matrix.m
 
 args = argv ();
 if (numel (args) != 2)
@@ -100,7 +64,7 @@ fprintf (fid, "\nF_cr_N %.17g\nF_cr_reduced_N %.17g\npoints %d\n", design.F_cr_N
 for i = 1:numel (pts)
   p = pts(i);
   A = p.A; B = p.B; Q = p.Q; R = p.R;
-  [X, K, rr0, rr, steps] = reference (A, B, Q, R);
+  [X, K, rr0, rr, steps] = care_refined (A, B, Q, R, true);
   poles = eig (A - B * K);
   if (any (real (poles) >= 0))
     error ("F = %g N: Octave's closed loop is not stable", p.load_N);

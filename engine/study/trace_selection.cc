@@ -1,9 +1,15 @@
-#include "engine/study/worst_rows.h"
+#include "engine/study/trace_selection.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace buckle::study {
+
+int traces_per_sample(const StudyDefinition& s) {
+  if (s.evaluate.mode == EvaluateMode::eigen) return 0;
+  const bool controlled = s.controller.kind != control::ControllerKind::none;
+  return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
+}
 
 std::vector<int64_t> worst_rows(const std::vector<io::SampleRow>& rows, int count) {
   std::vector<int64_t> order;
