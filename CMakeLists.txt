@@ -29,7 +29,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spectra REQUIRED)
-find_package(LAPACK REQUIRED)
+include(cmake/Blas.cmake)
 include(cmake/FindCholmod.cmake)
 # MPI (Debian: libopenmpi-dev openmpi-bin; scripts/setup.sh with BUCKLE_WITH_MPI=1). The code
 # paths are compiled in with BUCKLE_WITH_MPI defined (engine/parallel/CMakeLists.txt).

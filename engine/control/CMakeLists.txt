@@ -1,1 +1,1 @@
-buckle_library(NAME control DEPS buckle_model LAPACK::LAPACK)
+buckle_library(NAME control DEPS buckle_model)

@@ -396,9 +396,13 @@ TEST(Care, PaperLikeModelWithoutZActuatorsIsNotStabilizable) {
 
 // An undamped oscillator (omega = 2) that Q does not see, next to an unstable mode that it
 // does: (Q, A) is not detectable and H has eigenvalues on the imaginary axis (a 2 x 2 Jordan
-// block at +-2i). Also under orthogonal changes of coordinates, where rounding splits the
-// Jordan block off the axis by ~1e-10 ||H|| and only the eigenvalue-condition test
-// (care.h, axis_factor) can tell it from a genuine slow pole.
+// block at +-2i). Also under orthogonal changes of coordinates, where rounding usually splits
+// the Jordan block off the axis by ~1e-10 ||H|| and only the eigenvalue-condition test
+// (care.h, axis_factor) can tell it from a genuine slow pole. Whether a given rotation splits
+// it depends on the rounding of the BLAS kernels (with OpenBLAS on an AMD EPYC 1 of the 8
+// rotations keeps it on the axis, with the reference BLAS none): such a rotation must then be
+// refused by the eigenvalue count, like the unrotated problem. Most rotations must exercise
+// the axis test, else this test would prove nothing about it.
 TEST(Care, UndetectableUndampedModeIsRefused) {
   const MatrixXd A0 = (MatrixXd(4, 4) << 0, 1, 0, 0, -4, 0, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, -1)
                           .finished();
@@ -410,6 +414,7 @@ TEST(Care, UndetectableUndampedModeIsRefused) {
     EXPECT_NE(r.message.find("not detectable"), std::string::npos) << r.message;
     EXPECT_EQ(r.K.size(), 0);
   }
+  int split_off_axis = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     SCOPED_TRACE("rotation seed " + std::to_string(seed));
     Uniform u(seed);
@@ -419,10 +424,15 @@ TEST(Care, UndetectableUndampedModeIsRefused) {
     EXPECT_EQ(r.status, CareStatus::not_stabilizable)
         << "accepted with stability margin " << r.stability_margin << ", axis clearance "
         << r.axis_clearance;
+    EXPECT_EQ(r.K.size(), 0);
+    if (r.message.find("eigenvalues with Re < 0 instead of") != std::string::npos) {
+      EXPECT_NE(r.message.find("not detectable"), std::string::npos) << r.message;
+      continue;  // the block stayed on the axis: refused by the count, as unrotated
+    }
+    ++split_off_axis;
     EXPECT_NE(r.message.find("cannot be told apart from the imaginary axis"), std::string::npos)
         << r.message;
     EXPECT_LT(r.axis_clearance, 1.0);
-    EXPECT_EQ(r.K.size(), 0);
     // Why the eigenvalue-condition test is needed: without it this is a perfect-looking
     // solution (residual at rounding level, all poles "stable") of an ill-posed problem, with
     // a closed-loop pole pair at Re ~ -1e-9 (the rounding-split Jordan block).
@@ -433,6 +443,8 @@ TEST(Care, UndetectableUndampedModeIsRefused) {
     EXPECT_LT(g.relative_residual, 1e-14);
     EXPECT_LT(g.stability_margin, 1e-8);
   }
+  std::cout << "[ info ] rotations split off the axis by rounding: " << split_off_axis << " of 8\n";
+  EXPECT_GE(split_off_axis, 6);
 }
 
 TEST(Care, InvalidInputIsRefusedWithAReason) {

@@ -275,21 +275,28 @@ TEST(PlanarPlant, ScaledDiscretisationEqualsThePhysicalOne) {
 
 TEST(PlanarPlant, SpectralRadiusIsExpOfSpectralAbscissa) {
   // Spectral mapping: the eigenvalues of E = exp(A T) are exp(lambda T), so
-  // rho(E) = exp(alpha T) with alpha = max Re(lambda(A)). Both sides from Eigen's eigenvalue
-  // solver on different matrices: the eigenvalue of E that decides rho lies near 1 and has an
-  // absolute error of ~eps ||E|| kappa(V) (kappa ~1e4 from the test above), i.e. ~1e-11;
-  // alpha T likewise. Tolerance 1e-9 absolute, against 1 - rho = 1.6e-3 at F = 0 (the slowest
-  // decay is mode 2's, zeta_2 omega_2 = 15.8 1/s, below mode 1's 18.9 1/s) and 6.5e-4 at
-  // F_cr - 0.5 N (mode 1 nearly static, decaying at ~k_1(F) / (2 zeta_1 omega_1)).
+  // rho(E) = exp(alpha T) with alpha = max Re(lambda(A)). rho(E) from Eigen's eigenvalue solver
+  // on buckle's E; alpha from the same solver in long double (64-bit mantissa) on A, an
+  // independent and ~2000x more precise computation. Tolerance 1e-9 absolute, against
+  // 1 - rho = 1.6e-3 at F = 0 (the slowest decay is mode 2's, zeta_2 omega_2 = 15.8 1/s, below
+  // mode 1's 18.9 1/s) and 8.8e-4 at F_cr - 0.5 N (mode 1 nearly static, decaying at
+  // ~k_1(F) / (2 zeta_1 omega_1)). Away from F_cr both double computations agree with it to
+  // ~1e-13; within 0.5 N of F_cr, where mode 1's stiffness k_1(F) is a 1:6400 cancellation,
+  // they do not: measured (AMD EPYC, OpenBLAS) rho(E) off by 3.2e-10, almost all of it E's own
+  // error (the long-double eigenvalues of the double E are off by as much), and exp(alpha T)
+  // from double eigenvalues of A off by 9.8e-10, too close to the tolerance to assert.
+  using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
   const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::y, 0.0);
   const double F_cr = paper_model()->F_cr_N;
   for (double F : {0.0, 2000.0, F_cr - 0.5, F_cr + 0.5, 3300.0}) {
     const DiscretePlant d = discretize_exact(plant, F, kT);
     const double rho = Eigen::EigenSolver<MatrixXd>(d.E, false).eigenvalues().cwiseAbs().maxCoeff();
-    const double alpha = Eigen::EigenSolver<MatrixXd>(plant.system_matrix(F), false).eigenvalues().real().maxCoeff();
-    std::printf("F = %6.0f N: rho(E) = %.12f, exp(alpha T) = %.12f (alpha = %.4f 1/s)\n", F, rho,
-                std::exp(alpha * kT), alpha);
-    EXPECT_NEAR(rho, std::exp(alpha * kT), 1e-9) << "F = " << F;
+    const MatrixXld A = plant.system_matrix(F).cast<long double>();
+    const long double alpha = Eigen::EigenSolver<MatrixXld>(A, false).eigenvalues().real().maxCoeff();
+    const double mapped = static_cast<double>(std::exp(alpha * static_cast<long double>(kT)));
+    std::printf("F = %6.0f N: rho(E) = %.12f, exp(alpha T) = %.12f (alpha = %.4Lf 1/s)\n", F, rho,
+                mapped, alpha);
+    EXPECT_NEAR(rho, mapped, 1e-9) << "F = " << F;
     if (F < F_cr) {
       EXPECT_LT(rho, 1.0) << "the passive plant below F_cr is stable";
     } else {
@@ -358,6 +365,7 @@ TEST(PlanarPlant, ActuatorLagStatesHaveTheFirstOrderClosedForm) {
   // structural states in the continuous B.
   EXPECT_TRUE(plant.B.topLeftCorner(2 * n, 2).isZero(0.0));
 }
+
 
 }  // namespace
 }  // namespace buckle::simulate
