@@ -428,6 +428,17 @@ std::string unreachable_text(const ModeDiagnosis& c) {
          "acts on that mode or remove the mode from the design model";
 }
 
+// ||A^T X + X A - X G X + Q||_F / (||Q||_F + 2 ||A^T X||_F + ||X G X||_F) with G = W^T W.
+double residual_ratio(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::MatrixXd& W,
+                      const Eigen::MatrixXd& Q, const Eigen::Ref<const Eigen::MatrixXd>& X) {
+  const Eigen::MatrixXd WX = W * X;
+  const Eigen::MatrixXd AtX = A.transpose() * X;
+  const Eigen::MatrixXd XGX = WX.transpose() * WX;
+  const double denominator = Q.norm() + 2.0 * AtX.norm() + XGX.norm();
+  const double residual = (AtX + AtX.transpose() - XGX + Q).norm();
+  return denominator > 0.0 ? residual / denominator : residual;
+}
+
 }  // namespace
 
 // ---- the solver ---------------------------------------------------------------------------
@@ -596,14 +607,7 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A_in,
   // Step 6: back to the caller's units, residual, one Newton step if it is above
   // refine_above, gain, closed loop.
   const Eigen::VectorXd dinv = d.cwiseInverse();
-  auto relative_residual = [&](const Eigen::MatrixXd& X) {
-    const Eigen::MatrixXd WX = W * X;
-    const Eigen::MatrixXd AtX = A_in.transpose() * X;
-    const Eigen::MatrixXd XGX = WX.transpose() * WX;
-    const double denominator = Q.norm() + 2.0 * AtX.norm() + XGX.norm();
-    const double residual = (AtX + AtX.transpose() - XGX + Q).norm();
-    return denominator > 0.0 ? residual / denominator : residual;
-  };
+  auto relative_residual = [&](const Eigen::MatrixXd& X) { return residual_ratio(A_in, W, Q, X); };
   Eigen::MatrixXd P_bal = P;
   P = dinv.asDiagonal() * P_bal * dinv.asDiagonal();
   r.relative_residual = relative_residual(P);
@@ -660,6 +664,16 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A_in,
   r.P = std::move(P);
   r.K = std::move(K);
   return r;
+}
+
+double care_relative_residual(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                              const Eigen::Ref<const Eigen::MatrixXd>& B,
+                              const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                              const Eigen::Ref<const Eigen::MatrixXd>& R,
+                              const Eigen::Ref<const Eigen::MatrixXd>& P) {
+  const Eigen::LLT<Eigen::MatrixXd> chol(0.5 * (R + R.transpose()));
+  const Eigen::MatrixXd W = chol.matrixL().solve(B.transpose());
+  return residual_ratio(A, W, 0.5 * (Q + Q.transpose()), P);
 }
 
 }  // namespace buckle::control

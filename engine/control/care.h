@@ -120,4 +120,12 @@ CareResult solve_care(const Eigen::Ref<const Eigen::MatrixXd>& A,
                       const Eigen::Ref<const Eigen::MatrixXd>& R,
                       const CareOptions& options = {});
 
+// CareResult::relative_residual of a given P for the CARE (A, B, Q, R): R is taken as given
+// (symmetric positive definite, not checked), Q symmetrised as solve_care does.
+double care_relative_residual(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                              const Eigen::Ref<const Eigen::MatrixXd>& B,
+                              const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                              const Eigen::Ref<const Eigen::MatrixXd>& R,
+                              const Eigen::Ref<const Eigen::MatrixXd>& P);
+
 }  // namespace buckle::control

@@ -1,5 +1,7 @@
 #include "engine/control/integral_lqr.h"
 
+#include "engine/control/plane_care.h"
+
 namespace buckle::control {
 
 AugmentedSystem augment(const ReducedModel& reduced, double F) {
@@ -31,10 +33,10 @@ LqrDesign design_lqr(const ReducedModel& reduced, double F, const ControllerPara
   const Matrix12 Q = state_weight_matrix(p.q);
   const Matrix4 R = input_weight_matrix(p.r);
   if (p.kind == ControllerKind::lqr) {
-    d.care = solve_care(s.A.topLeftCorner<8, 8>(), s.B.topRows<8>(), Q.topLeftCorner<8, 8>(), R);
+    d.care = solve_care_by_plane(s.A.topLeftCorner<8, 8>(), s.B.topRows<8>(), Q.topLeftCorner<8, 8>(), R);
     if (d.ok()) d.K.leftCols<8>() = d.care.K;
   } else {
-    d.care = solve_care(s.A, s.B, Q, R);
+    d.care = solve_care_by_plane(s.A, s.B, Q, R);
     if (d.ok()) d.K = d.care.K;
   }
   return d;

@@ -7,7 +7,8 @@
 // Control law u = -K_LQR(F) x (eq. 22) with K_LQR = R^-1 B^T P (eq. 23), P the stabilising
 // solution of the CARE (eq. 24). For ControllerKind::lqr the integral states are dropped
 // (8 x 8 design, eq. 14) and the gain is returned padded with zero integral columns, so that
-// every controller has the same [4 x 12] gain layout.
+// every controller has the same [4 x 12] gain layout. The CARE is solved plane by plane
+// (plane_care.h): the model and the diagonal weights never couple y and z.
 
 #include <Eigen/Dense>
 

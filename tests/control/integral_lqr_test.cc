@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/control/gain_schedule.h"
+#include "engine/control/plane_care.h"
 #include "tests/control/control_test_support.h"
 #include "tests/support/matrix_compare.h"
 #include "tests/support/paths.h"
@@ -68,8 +69,9 @@ TEST(IntegralLqr, WeightMatricesPutEveryNamedWeightAtItsIndex) {
     for (int j = 0; j < 4; ++j) EXPECT_EQ(R(i, j), i == j ? expected(i) : 0.0) << i << "," << j;
 }
 
-// design_lqr solves the CARE of eq. (24) on exactly these matrices: integral_lqr on the 12
-// augmented states, lqr on the leading 8 (eq. 14) with zero integral columns in K.
+// design_lqr solves the CARE of eq. (24) on exactly these matrices, plane by plane
+// (plane_care.h, whose tests compare it with the whole problem's solve_care): integral_lqr on
+// the 12 augmented states, lqr on the leading 8 (eq. 14) with zero integral columns in K.
 TEST(IntegralLqr, DesignSolvesTheCareOfTheAugmentedOrModalSystem) {
   const ReducedModel& r = unloaded_reduced();
   const double F = 2000.0;
@@ -80,14 +82,15 @@ TEST(IntegralLqr, DesignSolvesTheCareOfTheAugmentedOrModalSystem) {
   const LqrDesign d = design_lqr(r, F, p);
   ASSERT_TRUE(d.ok()) << d.care.message;
   EXPECT_EQ(d.design_load_N, F);
-  const CareResult c = solve_care(s.A, s.B, Q, R);
+  const CareResult c = solve_care_by_plane(s.A, s.B, Q, R);
   ASSERT_EQ(c.status, CareStatus::ok);
   EXPECT_TRUE(MatrixXd(d.K) == c.K);  // same call, deterministic solver
   p.kind = ControllerKind::lqr;
   const LqrDesign l = design_lqr(r, F, p);
   ASSERT_TRUE(l.ok()) << l.care.message;
   EXPECT_EQ(l.care.P.rows(), 8);
-  const CareResult c8 = solve_care(s.A.topLeftCorner<8, 8>(), s.B.topRows<8>(), Q.topLeftCorner<8, 8>(), R);
+  const CareResult c8 =
+      solve_care_by_plane(s.A.topLeftCorner<8, 8>(), s.B.topRows<8>(), Q.topLeftCorner<8, 8>(), R);
   ASSERT_EQ(c8.status, CareStatus::ok);
   EXPECT_TRUE(MatrixXd(l.K.leftCols<8>()) == c8.K);
   EXPECT_TRUE((l.K.rightCols<4>().isZero(0.0)));
@@ -96,9 +99,8 @@ TEST(IntegralLqr, DesignSolvesTheCareOfTheAugmentedOrModalSystem) {
 // ---- gains and closed loop ----------------------------------------------------------------
 
 // With diagonal Q (and R) the design problem is two uncoupled plane problems, so every gain
-// from a y state to a z force (and vice versa) is zero. The solver works on the coupled 24 x 24
-// Hamiltonian, so "zero" means rounding: 1e-12 of the largest gain (observed 1e-28 for the
-// integral LQR, 2e-15 for lqr). Also for unequal y and z weights and for kind = lqr. With
+// from a y state to a z force (and vice versa) is zero: exactly, since design_lqr solves the
+// planes separately (plane_care.h). Also for unequal y and z weights and for kind = lqr. With
 // equal weights the y and z gains agree to 1e-12 of the largest gain (symmetric model).
 TEST(IntegralLqr, DiagonalWeightsGiveAPlaneDecoupledGain) {
   const ReducedModel& r = unloaded_reduced();
@@ -123,7 +125,7 @@ TEST(IntegralLqr, DiagonalWeightsGiveAPlaneDecoupledGain) {
           if (test_support::plane_of_input(i) != test_support::plane_of_state(j)) {
             worst = std::max(worst, std::abs(d.K(i, j)));
           }
-      EXPECT_LE(worst, 1e-12 * largest);
+      EXPECT_EQ(worst, 0.0) << "largest gain " << largest;
       if (c.p == &equal) {
         for (int i = 0; i < 4; i += 2)
           for (int j = 0; j < 12; j += 2)
@@ -346,7 +348,8 @@ const char* const kRegenerate =
 //    1 ulp error, observed 1.4e-16 relative; the sparse eigensolver's noise, ~1e-12 of omega_2^2
 //    in K~_e's off-diagonal, may differ between builds; anything larger is a model change and
 //    the reference must be regenerated).
-//  * K to 1e-8 column-relative (the bar; observed ~1e-11: both solutions have residuals
+//  * K to 1e-8 column-relative (the bar; observed 1e-10 .. 1.2e-9, the largest at 3500 N,
+//    with OpenBLAS or the reference BLAS alike: both solutions have residuals
 //    of 1e-16, and the difference is the CARE's conditioning times rounding).
 //  * P entrywise relative to sqrt(P_ii P_jj) (>= |P_ij| for P >= 0), 1e-8, as in care_test.cc.
 //  * Octave's own residual below 1e-13 (the reference is a solution).
