@@ -17,10 +17,14 @@ double basis_load_for(const ModalBasisParameters& basis, double F, double F_cr) 
 }
 
 SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters& p, double F) {
+  const double F_b = basis_load_for(p.modal_basis, F, plant.F_cr_N);
+  return design_point_on(reduce(plant, compute_modal_basis(plant, F_b)), p, F);
+}
+
+SchedulePoint design_point_on(ReducedModel reduced, const ControllerParameters& p, double F) {
   SchedulePoint s;
   s.load_N = F;
-  const double F_b = basis_load_for(p.modal_basis, F, plant.F_cr_N);
-  s.reduced = reduce(plant, compute_modal_basis(plant, F_b));
+  s.reduced = std::move(reduced);
   const Eigen::JacobiSVD<Matrix4> svd(s.reduced.C_strain);
   const auto& sv = svd.singularValues();
   s.modal_filter_condition = sv(0) / sv(3);
@@ -106,9 +110,18 @@ const Gain& GainSchedule::strain_gain(double measured_load_N) {
         G = (1.0 - w) * a.strain_gain + w * b.strain_gain;
       }
       break;
-    case SwitchingRule::recompute:
-      G = design_point(*plant_, parameters_, F).strain_gain;
+    case SwitchingRule::recompute: {
+      // The reduced model depends on F only through the basis load: reuse a design point's
+      // when it has the same one (always for the unloaded and fixed bases), which gives the
+      // same bits as reducing afresh and saves the eigensolver (~0.5 ms per switch).
+      const double F_b = basis_load_for(parameters_.modal_basis, F, plant_->F_cr_N);
+      const auto same_basis = std::find_if(points_.begin(), points_.end(), [&](const SchedulePoint& pt) {
+        return pt.reduced.basis_load_N == F_b;
+      });
+      G = same_basis != points_.end() ? design_point_on(same_basis->reduced, parameters_, F).strain_gain
+                                      : design_point(*plant_, parameters_, F).strain_gain;
       break;
+    }
   }
   return cache_.emplace(index, G).first->second;
 }

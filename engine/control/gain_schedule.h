@@ -50,6 +50,10 @@ double basis_load_for(const ModalBasisParameters& basis, double design_load_N, d
 // One design point: basis, reduction, CARE, modal filter. Throws DesignFailure.
 SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters& parameters,
                            double load_N);
+// The same on a given reduced model (which must be the one at basis_load_for(load_N)): modal
+// filter and CARE only. Throws DesignFailure.
+SchedulePoint design_point_on(ReducedModel reduced, const ControllerParameters& parameters,
+                              double load_N);
 
 // Where the gain in force jumps: for the rules with a piecewise-constant gain (`below`:
 // at every design load after the first; `nearest`: half way between neighbouring design

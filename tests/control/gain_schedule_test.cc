@@ -148,6 +148,24 @@ TEST(GainSchedule, RecomputeIsAFreshDesignAtTheSwitchLoad) {
   EXPECT_TRUE(same_gain(s.strain_gain(3333.0), design_point(*paper_plant(), p, 3330.0).strain_gain));
 }
 
+// recompute reuses a design point's reduced model when the basis load is the same (unloaded,
+// fixed, and the schedule-following basis above its cap) and reduces afresh otherwise; the
+// gain is bit-identical to design_point's in every case.
+TEST(GainSchedule, RecomputeWithEveryModalBasisIsDesignPoint) {
+  ControllerParameters fixed = with_rule(SwitchingRule::recompute), follow = fixed;
+  fixed.modal_basis.mode = BasisMode::fixed;
+  fixed.modal_basis.load_N = 1500.0;
+  follow.modal_basis.mode = BasisMode::schedule;
+  follow.modal_basis.cap_fraction = 0.9;  // cap 2885.6 N: 3000 and 3500 N share F_b = cap
+  for (const ControllerParameters* p : {&fixed, &follow}) {
+    GainSchedule s(paper_plant(), *p);
+    for (const double F : {1230.0, 2885.0, 3210.0, 3495.0}) {
+      SCOPED_TRACE("basis mode " + std::to_string(static_cast<int>(p->modal_basis.mode)) + ", F = " + std::to_string(F));
+      EXPECT_TRUE(same_gain(s.strain_gain(F), design_point(*paper_plant(), *p, F).strain_gain));
+    }
+  }
+}
+
 // ---- strain-space gain and modal filter ---------------------------------------------------
 
 // G = K blkdiag(T, T, T) with T = (C_0 Phi)^-1 (gain_schedule.h), so that u = -K x = -G z for
