@@ -15,7 +15,10 @@
 #
 # Both are linked by full path from their Debian folders (not through the libblas.so.3 /
 # liblapack.so.3 alternatives), and the build RPATH pins that folder, so which BLAS a binary
-# uses does not depend on how the machine's alternatives are set.
+# uses does not depend on how the machine's alternatives are set. CHOLMOD asks for
+# libblas.so.3 / liblapack.so.3 itself and finds them through the alternatives; that is harmless
+# as long as the executable has loaded its own BLAS first, under the same name (reference) or
+# ahead of CHOLMOD's in symbol lookup (OpenBLAS provides every BLAS and LAPACK symbol).
 set(BUCKLE_BLAS "openblas" CACHE STRING "BLAS/LAPACK implementation: openblas or reference")
 set_property(CACHE BUCKLE_BLAS PROPERTY STRINGS openblas reference)
 
@@ -40,7 +43,11 @@ elseif(BUCKLE_BLAS STREQUAL "reference")
     message(FATAL_ERROR "BUCKLE_BLAS=reference: ${_buckle_libdir}/lapack/liblapack.so or "
       "${_buckle_libdir}/blas/libblas.so not found. Install Debian's liblapack-dev and libblas-dev.")
   endif()
-  target_link_libraries(buckle_blas INTERFACE ${BUCKLE_REFLAPACK_LIBRARY} ${BUCKLE_REFBLAS_LIBRARY})
+  # --no-as-needed: buckle calls no BLAS routine itself, so the linker would drop libblas.so.3,
+  # and the copy CHOLMOD then loads (its own RUNPATH, $ORIGIN, overrides ours) would come
+  # through the alternatives. Loaded by the executable, it is the one every library gets.
+  target_link_libraries(buckle_blas INTERFACE ${BUCKLE_REFLAPACK_LIBRARY}
+    -Wl,--push-state,--no-as-needed ${BUCKLE_REFBLAS_LIBRARY} -Wl,--pop-state)
 else()
   message(FATAL_ERROR "BUCKLE_BLAS must be 'openblas' or 'reference', not '${BUCKLE_BLAS}'")
 endif()
