@@ -1,13 +1,16 @@
 # BLAS and LAPACK for buckle: one target, buckle_blas, that every LAPACK caller links.
 #
-# BUCKLE_BLAS=openblas (default): Debian's libopenblas-openmp-dev, OpenBLAS run on one thread.
+# BUCKLE_BLAS=openblas (default): Debian's libopenblas-pthread-dev, OpenBLAS run on one thread.
 #   Eigen's large dense products (matrix exponentials of the truth plant, the lifted input
 #   matrices, GEMM in the stability scan) are routed to it with EIGEN_USE_BLAS, and our own
 #   LAPACK calls (dgees, dgeev, dgebal, ...) use OpenBLAS's LAPACK. One thread per call, because
 #   buckle parallelises over samples (OpenMP/MPI): a threaded BLAS inside each sample would
-#   oversubscribe the cores (cmake/openblas_one_thread.cc). The OpenMP build and not Debian's
-#   serial one (libopenblas-serial-dev), because the serial build is not safe to call from
-#   two threads at once (built without USE_LOCKING: two-thread sweeps gave wrong samples).
+#   oversubscribe the cores (cmake/openblas_one_thread.cc). The pthreads build, because it keeps
+#   that setting: Debian's OpenMP build re-reads OpenMP's thread count on every call outside an
+#   active parallel region (a 1-thread region counts as inactive), so it threaded some calls
+#   of an `mpirun --bind-to none` rank and gave other last bits than the same samples in one
+#   process. Debian's serial build (libopenblas-serial-dev) is not safe to call from two
+#   threads at once (built without USE_LOCKING: two-thread sweeps gave wrong samples).
 #   OpenBLAS picks its kernels for the CPU at run time, so the last
 #   bits of a result can differ between CPU types (not between runs on one machine).
 # BUCKLE_BLAS=reference: Debian's reference BLAS/LAPACK (liblapack-dev), Eigen's own GEMM;
@@ -26,10 +29,10 @@ set(_buckle_libdir /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE})
 add_library(buckle_blas INTERFACE)
 if(BUCKLE_BLAS STREQUAL "openblas")
   find_library(BUCKLE_OPENBLAS_LIBRARY NAMES openblas
-    PATHS ${_buckle_libdir}/openblas-openmp NO_DEFAULT_PATH)
+    PATHS ${_buckle_libdir}/openblas-pthread NO_DEFAULT_PATH)
   if(NOT BUCKLE_OPENBLAS_LIBRARY)
-    message(FATAL_ERROR "BUCKLE_BLAS=openblas: ${_buckle_libdir}/openblas-openmp/libopenblas.so "
-      "not found. Install Debian's libopenblas-openmp-dev (scripts/setup.sh does), or configure "
+    message(FATAL_ERROR "BUCKLE_BLAS=openblas: ${_buckle_libdir}/openblas-pthread/libopenblas.so "
+      "not found. Install Debian's libopenblas-pthread-dev (scripts/setup.sh does), or configure "
       "with -DBUCKLE_BLAS=reference.")
   endif()
   target_link_libraries(buckle_blas INTERFACE ${BUCKLE_OPENBLAS_LIBRARY})

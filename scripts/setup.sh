@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libsuitesparse-dev libspectra-dev liblapack-dev libblas-dev libopenblas-openmp-dev
+  libeigen3-dev libsuitesparse-dev libspectra-dev liblapack-dev libblas-dev libopenblas-pthread-dev
   libhdf5-dev hdf5-tools libssl-dev libnlopt-dev libnlopt-cxx-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
