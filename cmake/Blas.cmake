@@ -6,10 +6,10 @@
 #   LAPACK calls (dgees, dgeev, dgebal, ...) use OpenBLAS's LAPACK. One thread per call, because
 #   buckle parallelises over samples (OpenMP/MPI): a threaded BLAS inside each sample would
 #   oversubscribe the cores (cmake/openblas_one_thread.cc). The pthreads build, because it keeps
-#   that setting: Debian's OpenMP build re-reads OpenMP's thread count on every call outside an
-#   active parallel region (a 1-thread region counts as inactive), so it threaded some calls
-#   of an `mpirun --bind-to none` rank and gave other last bits than the same samples in one
-#   process. Debian's serial build (libopenblas-serial-dev) is not safe to call from two
+#   that setting. Debian's OpenMP build did not: `mpirun -n 2 --bind-to none buckle run
+#   --threads 1` gave samples whose last bits differed from the single-process run, and the same
+#   with OMP_NUM_THREADS=1 did not (OpenBLAS's OpenMP build follows OpenMP's thread count
+#   outside an active parallel region). Debian's serial build (libopenblas-serial-dev) is not safe to call from two
 #   threads at once (built without USE_LOCKING: two-thread sweeps gave wrong samples).
 #   OpenBLAS picks its kernels for the CPU at run time, so the last
 #   bits of a result can differ between CPU types (not between runs on one machine).
