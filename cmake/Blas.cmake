@@ -9,10 +9,10 @@
 #   that setting. Debian's OpenMP build did not: `mpirun -n 2 --bind-to none buckle run
 #   --threads 1` gave samples whose last bits differed from the single-process run, and the same
 #   with OMP_NUM_THREADS=1 did not (OpenBLAS's OpenMP build follows OpenMP's thread count
-#   outside an active parallel region). Debian's serial build (libopenblas-serial-dev) is not safe to call from two
-#   threads at once (built without USE_LOCKING: two-thread sweeps gave wrong samples).
-#   OpenBLAS picks its kernels for the CPU at run time, so the last
-#   bits of a result can differ between CPU types (not between runs on one machine).
+#   outside an active parallel region). Debian's serial build (libopenblas-serial-dev) is not
+#   safe to call from two threads at once (built without USE_LOCKING: two-thread sweeps gave
+#   wrong samples). OpenBLAS picks its kernels for the CPU at run time, so the last bits of a
+#   result can differ between CPU types (not between runs on one machine).
 # BUCKLE_BLAS=reference: Debian's reference BLAS/LAPACK (liblapack-dev), Eigen's own GEMM;
 #   about 2x slower on the truth-plant build, bit-identical on every x86-64 host.
 #

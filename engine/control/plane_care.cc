@@ -81,13 +81,12 @@ CareResult solve_care_by_plane(const Eigen::Ref<const Eigen::MatrixXd>& A,
 
   const PlaneData data[2] = {plane_data(A, B, Q, R, p, 0), plane_data(A, B, Q, R, p, 1)};
   CareResult plane[2];
-  plane[0] = solve_care(data[0].A, data[0].B, data[0].Q, data[0].R, options);
-  if (plane[0].status == CareStatus::ok && data[1] == data[0]) {
-    plane[1] = plane[0];  // bit-identical data: the same (deterministic) solution
-  } else {
-    plane[1] = solve_care(data[1].A, data[1].B, data[1].Q, data[1].R, options);
-  }
   for (int k = 0; k < 2; ++k) {
+    if (k == 1 && data[1] == data[0]) {
+      plane[1] = plane[0];  // bit-identical data: the same (deterministic) solution
+    } else {
+      plane[k] = solve_care(data[k].A, data[k].B, data[k].Q, data[k].R, options);
+    }
     if (plane[k].status != CareStatus::ok) {
       CareResult failed = std::move(plane[k]);
       failed.message = std::string(kPlaneName[k]) + " plane: " + failed.message;

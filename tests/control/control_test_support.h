@@ -21,6 +21,12 @@ inline std::shared_ptr<const DesignPlant> paper_plant() {
   return plant;
 }
 
+// The reduced model of the paper plant on the unloaded modal basis (the default), built once.
+inline const ReducedModel& unloaded_reduced() {
+  static const ReducedModel r = reduce(*paper_plant(), compute_modal_basis(*paper_plant(), 0.0));
+  return r;
+}
+
 // Plane of modal coordinate / state j (eq. 17 order: q1y q1z q2y q2z, rates, integrals) and of
 // input i (eq. 4 order: F_yA F_zA F_yB F_zB): 0 = y, 1 = z.
 inline int plane_of_state(int j) { return j % 2; }

@@ -28,12 +28,8 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using test_support::paper_plant;
+using test_support::unloaded_reduced;
 using Vector12 = Eigen::Matrix<double, 12, 1>;
-
-const ReducedModel& unloaded_reduced() {
-  static const ReducedModel r = reduce(*paper_plant(), compute_modal_basis(*paper_plant(), 0.0));
-  return r;
-}
 
 // ---- eq. (19) and the weights -------------------------------------------------------------
 

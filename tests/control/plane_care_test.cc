@@ -22,11 +22,7 @@ namespace {
 
 using Eigen::MatrixXd;
 using test_support::paper_plant;
-
-const ReducedModel& unloaded_reduced() {
-  static const ReducedModel r = reduce(*paper_plant(), compute_modal_basis(*paper_plant(), 0.0));
-  return r;
-}
+using test_support::unloaded_reduced;
 
 struct Problem {
   MatrixXd A, B, Q, R;

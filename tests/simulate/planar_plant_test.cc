@@ -366,6 +366,5 @@ TEST(PlanarPlant, ActuatorLagStatesHaveTheFirstOrderClosedForm) {
   EXPECT_TRUE(plant.B.topLeftCorner(2 * n, 2).isZero(0.0));
 }
 
-
 }  // namespace
 }  // namespace buckle::simulate
