@@ -28,10 +28,7 @@ class SegmentPlant {
     if (F_seg == load_) return;
     load_ = F_seg;
     for (int p = 0; p < 2; ++p) {
-      if (p == 1 && shared_) {
-        block_[1] = block_[0];
-        continue;
-      }
+      if (p == 1 && shared_) continue;  // block(1) is block_[0]
       if (sim_.integrator == Integrator::exact && truth_.families[p]) {
         truth_.families[p]->evaluate_lifted(F_seg, block_[p]);
       } else {
@@ -41,7 +38,7 @@ class SegmentPlant {
     }
   }
 
-  const LiftedPlant& block(int p) const { return block_[p]; }
+  const LiftedPlant& block(int p) const { return block_[shared_ ? 0 : p]; }
 
  private:
   const TruthPlant& truth_;

@@ -42,22 +42,21 @@ LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const
 DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int lift, double F_lo,
                                          double F_hi, double tolerance)
     : states_(plant.states), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)) {
-  for (int m : {5, 8, 12, 16, 24}) {
+  for (int m : {5, 9, 17, 33}) {
     build(plant, T, m);
     if (nodes() < 2) return;
-    // The last Chebyshev coefficient c_(m-1) = (2/m) sum_j f(x_j) cos((m-1) theta_j) bounds the
-    // interpolation error of a function whose coefficients decay geometrically (E(F) is entire):
-    // the error is about |c_m| < |c_(m-1)|. Relative to the largest entry of [E G].
-    // Every map the family hands out is checked: the single step and both lifted blocks, whose
-    // entries (E^S, C E^i, ...) vary up to S times faster in F than E and need more nodes.
+    // Last Chebyshev coefficient of the interpolant through the second-kind points x_j =
+    // cos(j pi / (m-1)): c_(m-1) = (1/(m-1)) sum''_j (-1)^j f(x_j) (the double prime halves the
+    // two end terms). For a function whose coefficients decay geometrically (E(F) is entire)
+    // the interpolation error is about |c_m| < |c_(m-1)|. Relative to the largest entry.
     error_estimate_ = 0;
     for (Eigen::MatrixXd Node::*map : {&Node::single, &Node::top, &Node::out}) {
       const Eigen::MatrixXd& first = nodes_[0].*map;
       Eigen::MatrixXd last = Eigen::MatrixXd::Zero(first.rows(), first.cols());
       double scale = 0;
       for (int j = 0; j < m; ++j) {
-        const double theta = (2.0 * j + 1.0) * std::numbers::pi / (2.0 * m);
-        last += (2.0 / m) * std::cos((m - 1) * theta) * (nodes_[j].*map);
+        const double end = (j == 0 || j == m - 1) ? 0.5 : 1.0;
+        last += ((j % 2 ? -1.0 : 1.0) * end / (m - 1)) * (nodes_[j].*map);
         scale = std::max(scale, (nodes_[j].*map).cwiseAbs().maxCoeff());
       }
       error_estimate_ = std::max(error_estimate_, last.cwiseAbs().maxCoeff() / scale);
@@ -65,28 +64,40 @@ DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int
     if (error_estimate_ <= tolerance) return;
   }
   throw std::runtime_error("the plant interpolation in F does not converge (last Chebyshev coefficient " +
-                           std::to_string(error_estimate_) + " relative with 24 nodes)");
+                           std::to_string(error_estimate_) + " relative with 33 nodes)");
 }
 
 void DiscretePlantFamily::build(const PlanarPlant& plant, double T, int m) {
-  loads_.clear();
-  weights_.clear();
-  nodes_.clear();
   if (F_hi_ == F_lo_) m = 1;
   const int n = states_;
+  // Previous level (k = (m + 1) / 2 points): its node i is the new node 2 i.
+  std::vector<double> old_loads = std::move(loads_);
+  std::vector<Node> old_nodes = std::move(nodes_);
+  const bool nested = m > 1 && 2 * static_cast<int>(old_loads.size()) - 1 == m;
+  loads_.assign(m, 0.0);
+  weights_.assign(m, 0.0);
+  nodes_.assign(m, Node{});
   for (int j = 0; j < m; ++j) {
-    const double x = std::cos((2.0 * j + 1.0) * std::numbers::pi / (2.0 * m));
-    loads_.push_back(0.5 * (F_lo_ + F_hi_) + 0.5 * (F_hi_ - F_lo_) * x);
-    weights_.push_back((j % 2 ? -1.0 : 1.0) * std::sin((2.0 * j + 1.0) * std::numbers::pi / (2.0 * m)));
-    const DiscretePlant d = discretize_exact(plant, loads_.back(), T);
-    Node node;
+    weights_[j] = (j % 2 ? -1.0 : 1.0) * ((j == 0 || j == m - 1) ? 0.5 : 1.0);
+    if (nested && j % 2 == 0) {
+      loads_[j] = old_loads[j / 2];
+      nodes_[j] = std::move(old_nodes[j / 2]);
+      continue;
+    }
+    // x_j = cos(j pi / (m-1)) from F_hi (j = 0) to F_lo (j = m-1); both ends exact.
+    loads_[j] = m == 1 ? F_lo_
+                : j == 0 ? F_hi_
+                : j == m - 1 ? F_lo_
+                             : 0.5 * (F_lo_ + F_hi_) + 0.5 * (F_hi_ - F_lo_) * std::cos(j * std::numbers::pi / (m - 1));
+    const DiscretePlant d = discretize_exact(plant, loads_[j], T);
+    Node& node = nodes_[j];
     node.single.resize(n, n + 3);
     node.single << d.E, d.G;
     LiftedPlant b = lift_plant(d.E, d.G, plant.C_out, lift_);
     node.top = std::move(b.top);
     node.out = std::move(b.out);
-    nodes_.push_back(std::move(node));
   }
+  if (m == 1) weights_[0] = 1.0;
 }
 
 std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) const {
@@ -97,15 +108,34 @@ std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) 
   exact_node = -1;
   for (size_t j = 0; j < m; ++j) {
     const double d = F - loads_[j];
-    if (d == 0.0) {
+    c[j] = weights_[j] / d;
+    // At a node, or so close that w / d overflows (F one denormal away from the node F_lo = 0).
+    if (d == 0.0 || !std::isfinite(c[j])) {
       exact_node = static_cast<int>(j);
       return c;
     }
-    c[j] = weights_[j] / d;
     sum += c[j];
   }
   for (double& v : c) v /= sum;
   return c;
+}
+
+void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
+                                  Eigen::MatrixXd& out) const {
+  // Memory-bound (each lifted map is ~0.2 MB): three nodes per pass over `out` (measured 1.3x
+  // faster than one axpy per node; chunking the sum into 16 KB pieces was slower).
+  const size_t m = c.size();
+  auto N = [&](size_t j) -> const Eigen::MatrixXd& { return nodes_[j].*map; };
+  size_t j = 0;
+  if (m >= 3) {
+    out.noalias() = c[0] * N(0) + c[1] * N(1) + c[2] * N(2);
+    j = 3;
+  } else {
+    out.noalias() = c[0] * N(0);
+    j = 1;
+  }
+  for (; j + 3 <= m; j += 3) out.noalias() += c[j] * N(j) + c[j + 1] * N(j + 1) + c[j + 2] * N(j + 2);
+  for (; j < m; ++j) out.noalias() += c[j] * N(j);
 }
 
 void DiscretePlantFamily::evaluate(double F, Eigen::MatrixXd& EG) const {
@@ -115,8 +145,7 @@ void DiscretePlantFamily::evaluate(double F, Eigen::MatrixXd& EG) const {
     EG = nodes_[exact].single;
     return;
   }
-  EG.setZero(states_, states_ + 3);
-  for (size_t j = 0; j < c.size(); ++j) EG.noalias() += c[j] * nodes_[j].single;
+  combine(c, &Node::single, EG);
 }
 
 void DiscretePlantFamily::evaluate_lifted(double F, LiftedPlant& block) const {
@@ -128,12 +157,8 @@ void DiscretePlantFamily::evaluate_lifted(double F, LiftedPlant& block) const {
     block.out = nodes_[exact].out;
     return;
   }
-  block.top.setZero(nodes_[0].top.rows(), nodes_[0].top.cols());
-  block.out.setZero(nodes_[0].out.rows(), nodes_[0].out.cols());
-  for (size_t j = 0; j < c.size(); ++j) {
-    block.top.noalias() += c[j] * nodes_[j].top;
-    block.out.noalias() += c[j] * nodes_[j].out;
-  }
+  combine(c, &Node::top, block.top);
+  combine(c, &Node::out, block.out);
 }
 
 }  // namespace buckle::simulate

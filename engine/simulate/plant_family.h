@@ -14,19 +14,25 @@
 // Why interpolation is accurate: E(F) = expm((A0 + F A1) T) is an entire function of F that
 // varies slowly over a ramp's loads (each mode's phase per sample changes by well under a
 // radian between 0 and F_end), so its Chebyshev interpolant converges geometrically in the
-// number of nodes m. Built with m = 5 nodes; the size of the last Chebyshev coefficient
-// (relative to max|[E G]|) estimates the interpolation error from above, and m grows
-// (5, 8, 12, 16, 24) until it is <= tolerance (default 1e-7). For Table 1 on 0-5000 N, m = 5
-// passes (the true error is ~3e-10; tests compare against direct expm over the interval). A
-// relative error of 1e-7 in E perturbs the closed loop far less than a 1e-3 N change of load.
+// number of nodes m. The nodes are Chebyshev points of the second kind (Chebyshev-Lobatto,
+// both ends of the interval included), which nest: the m = 2k - 1 points contain the k points,
+// so refining m = 5, 9, 17, 33 computes only the new nodes (5, 9, 17 expms in all, instead of
+// 5 + 8 + 12 with the non-nested first-kind points used before). The size of the last
+// Chebyshev coefficient c_(m-1) (relative to the largest entry of the map) estimates the
+// interpolation error from above; m grows until it is <= tolerance (default 1e-7) for every
+// map the family hands out (single step and both lifted blocks: E^S varies up to S times
+// faster in F than E and decides m; Table 1 on 0-5000 N with S = 10 needs 9 nodes, the single
+// step alone 5). Tests compare against direct expm over the interval. A relative error of 1e-7
+// in E perturbs the closed loop far less than a 1e-3 N change of load.
 //
-// Why it is needed: one expm of a 140-state plane costs ~10 ms; a ramp with the load frozen per
-// 5 N segment has ~900 segments, while evaluating the interpolant costs m axpys (~25 us).
-// Families depend only on the truth model, T, S and the load interval and are shared between
-// samples that share them (study/sample_evaluation.h, PlantCache).
+// Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
+// 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
+// nodes' maps. Families depend only on the truth model, T, S and the load interval and are
+// shared between samples that share them (study/sample_evaluation.h, PlantCache).
 //
-// Evaluation: barycentric Lagrange formula for Chebyshev points of the first kind
-// (Berrut & Trefethen 2004), weights w_j = (-1)^j sin((2j+1) pi / (2m)).
+// Evaluation: barycentric Lagrange formula for Chebyshev points of the second kind
+// (Berrut & Trefethen 2004, eq. 5.4), weights w_j = (-1)^j, halved at both ends; a load that
+// equals a node returns the node's maps unchanged.
 
 #include <Eigen/Dense>
 #include <vector>
@@ -52,6 +58,7 @@ class DiscretePlantFamily {
   void evaluate_lifted(double axial_load_N, LiftedPlant& block) const;
 
   int nodes() const { return static_cast<int>(loads_.size()); }
+  const std::vector<double>& node_loads() const { return loads_; }  // F_hi first, F_lo last
   int lift() const { return lift_; }
   double error_estimate() const { return error_estimate_; }
   int states() const { return states_; }
@@ -62,8 +69,11 @@ class DiscretePlantFamily {
   struct Node {
     Eigen::MatrixXd single, top, out;
   };
+  // Nodes for m points; the nodes of the previous (nested) m are kept, only new ones computed.
   void build(const PlanarPlant& plant, double T, int m);
   std::vector<double> barycentric(double F, int& exact_node) const;
+  // out = sum_j c_j (node_j.*map).
+  void combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map, Eigen::MatrixXd& out) const;
 
   int states_ = 0, lift_ = 1;
   double F_lo_ = 0, F_hi_ = 0;

@@ -44,16 +44,6 @@ double relative_error(const MatrixXd& a, const MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
 }
 
-// The family's nodes, by the formula plant_family.h states (Chebyshev points of the first kind
-// mapped to [lo, hi]), evaluated in the same floating-point order as the engine so that they
-// hit the nodes exactly.
-std::vector<double> chebyshev_nodes(double lo, double hi, int m) {
-  std::vector<double> F;
-  for (int j = 0; j < m; ++j)
-    F.push_back(0.5 * (lo + hi) + 0.5 * (hi - lo) * std::cos((2.0 * j + 1.0) * std::numbers::pi / (2.0 * m)));
-  return F;
-}
-
 // ---------------------------------------------------------------------------------------------
 
 TEST(PlantFamily, InterpolationMatchesDirectExpmAcrossTheInterval) {
@@ -117,8 +107,10 @@ TEST(PlantFamily, NodesAreReturnedExactly) {
   const int S = 10;
   const double lo = 0.0, hi = 4500.0;
   const DiscretePlantFamily family(paper_plane(), kT, S, lo, hi);
-  const std::vector<double> nodes = chebyshev_nodes(lo, hi, family.nodes());
-  for (double F : {nodes.front(), nodes.back()}) {
+  // Both ends are nodes, exactly (x_0 = 1 -> F_hi, x_(m-1) = -1 -> F_lo, plant_family.h).
+  ASSERT_EQ(family.node_loads().front(), hi);
+  ASSERT_EQ(family.node_loads().back(), lo);
+  for (double F : family.node_loads()) {
     MatrixXd EG;
     family.evaluate(F, EG);
     EXPECT_TRUE(EG == direct_EG(F)) << "F = " << F;
@@ -134,6 +126,20 @@ TEST(PlantFamily, NodesAreReturnedExactly) {
     family.evaluate(std::nextafter(F, hi + 1), near);
     EXPECT_MATRIX_NEAR(near, EG, 1e-12, 0.0);
   }
+}
+
+TEST(PlantFamily, RefinementKeepsTheCoarserNodes) {
+  // Second-kind points nest (plant_family.h): the single step reaches 1e-7 with 5 nodes, the
+  // lifted maps (S = 10) need the next level, 9 nodes, whose even-numbered nodes are the 5
+  // loads (the same doubles: the coarse nodes' maps are reused, not recomputed), and every
+  // node is the direct map at its load (checked bit-for-bit above for the whole set).
+  const DiscretePlantFamily coarse(paper_plane(), kT, 1, 0.0, 4500.0);
+  const DiscretePlantFamily fine(paper_plane(), kT, 10, 0.0, 4500.0);
+  ASSERT_EQ(coarse.nodes(), 5);
+  ASSERT_EQ(fine.nodes(), 9);
+  for (int i = 0; i < coarse.nodes(); ++i) EXPECT_EQ(fine.node_loads()[2 * i], coarse.node_loads()[i]) << i;
+  // Strictly decreasing from F_hi to F_lo.
+  for (int j = 1; j < fine.nodes(); ++j) EXPECT_LT(fine.node_loads()[j], fine.node_loads()[j - 1]);
 }
 
 TEST(PlantFamily, LoadsOutsideTheIntervalAreClamped) {
@@ -155,8 +161,9 @@ TEST(PlantFamily, LoadsOutsideTheIntervalAreClamped) {
 }
 
 TEST(PlantFamily, TighterToleranceUsesMoreNodes) {
-  // Geometric convergence in m (plant_family.h): m = 4 reaches 1e-7 on [0, 4500] N, 1e-10 needs
-  // more nodes and gets a smaller error estimate.
+  // Geometric convergence in m (plant_family.h): the single step (S = 1) reaches 1e-7 on
+  // [0, 4500] N with the first level (5 nodes), 1e-10 needs more nodes and gets a smaller error
+  // estimate.
   const DiscretePlantFamily coarse(paper_plane(), kT, 1, 0.0, 4500.0, 1e-7);
   const DiscretePlantFamily fine(paper_plane(), kT, 1, 0.0, 4500.0, 1e-10);
   std::printf("1e-7: m = %d (%.2e); 1e-10: m = %d (%.2e)\n", coarse.nodes(), coarse.error_estimate(), fine.nodes(),
