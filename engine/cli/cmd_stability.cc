@@ -83,7 +83,7 @@ Handler add_stability_command(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
   cmd->add_flag("--continuous", o->continuous, "analyse the continuous-time loop instead of the sampled one");
   cmd->add_option("--scan-step", o->scan_step_N, "load step of the bracketing scan [N]")->check(CLI::PositiveNumber);
-  cmd->add_option("--tolerance", o->tolerance_N, "bisection tolerance [N]")->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance", o->tolerance_N, "width of the final bracket of the boundary [N]")->check(CLI::PositiveNumber);
   return [o] { return run_stability(*o); };
 }
 

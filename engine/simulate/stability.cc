@@ -148,21 +148,55 @@ const char* to_string(BoundaryStatus s) {
   return "?";
 }
 
-LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
-                             const control::ControllerParameters& c, double F, TimeDomain domain) {
-  LoopStability out;
-  out.radius_or_abscissa = -INFINITY;
+namespace {
+
+// Every eigenvalue of the loop at F, per plane (one plane when the planes are identical).
+struct Spectrum {
+  std::vector<Eigen::VectorXcd> planes;
+  LoopStability stability;
+  std::complex<double> critical;  // the eigenvalue that gives radius_or_abscissa
+};
+
+Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
+                     double F, TimeDomain domain) {
+  Spectrum s;
+  s.stability.radius_or_abscissa = -INFINITY;
   const int planes = truth.model->planes_identical ? 1 : 2;
   for (int p = 0; p < planes; ++p) {
     int n = 0;
-    const double v = measure(eigenvalues_only(closed_loop_matrix(truth, schedule, c, F, p, domain, n)), domain);
-    if (v > out.radius_or_abscissa) {
-      out.radius_or_abscissa = v;
-      out.critical_plane = p;
+    s.planes.push_back(eigenvalues_only(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
+    int k = 0;
+    const double v = measure(s.planes.back(), domain, &k);
+    if (v > s.stability.radius_or_abscissa) {
+      s.stability.radius_or_abscissa = v;
+      s.stability.critical_plane = p;
+      s.critical = s.planes.back()(k);
     }
   }
-  out.stable = domain == TimeDomain::discrete ? out.radius_or_abscissa < 1.0 : out.radius_or_abscissa < 0.0;
-  return out;
+  s.stability.stable = domain == TimeDomain::discrete ? s.stability.radius_or_abscissa < 1.0
+                                                      : s.stability.radius_or_abscissa < 0.0;
+  return s;
+}
+
+// g(F): spectral radius - 1 (discrete) or spectral abscissa (continuous); < 0 <=> stable.
+double g_of(const Spectrum& s, TimeDomain domain) {
+  return domain == TimeDomain::discrete ? s.stability.radius_or_abscissa - 1.0 : s.stability.radius_or_abscissa;
+}
+
+// h(F): the same measure of one eigenvalue followed from load to load (the one nearest to
+// `reference` in `plane`). h <= g, and h = g where the followed eigenvalue is the critical one.
+double followed(const Spectrum& s, int plane, std::complex<double> reference, TimeDomain domain) {
+  const Eigen::VectorXcd& ev = s.planes[std::min<size_t>(plane, s.planes.size() - 1)];
+  Eigen::Index k = 0;
+  (ev.array() - reference).abs().minCoeff(&k);
+  return domain == TimeDomain::discrete ? std::abs(ev(k)) - 1.0 : ev(k).real();
+}
+
+}  // namespace
+
+LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
+                             const control::ControllerParameters& c, double F, TimeDomain domain) {
+  return spectrum_at(truth, schedule, c, F, domain).stability;
 }
 
 CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
@@ -211,12 +245,9 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
                                      const control::ControllerParameters& c, const BoundaryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StabilityBoundary b;
-  const bool discrete = o.domain == TimeDomain::discrete;
-  // g(F) < 0 <=> stable: spectral radius - 1, or spectral abscissa.
-  auto g = [&](double F) {
+  auto at = [&](double F) {
     ++b.evaluations;
-    const double v = loop_stability(truth, schedule, c, F, o.domain).radius_or_abscissa;
-    return discrete ? v - 1.0 : v;
+    return spectrum_at(truth, schedule, c, F, o.domain);
   };
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
@@ -227,8 +258,8 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     return b;
   };
   double lo = o.F_start_N;
-  double g_lo = g(lo), g_hi = NAN;
-  if (!(g_lo < 0)) {
+  Spectrum s_lo = at(lo);
+  if (!(g_of(s_lo, o.domain) < 0)) {
     b.status = BoundaryStatus::unstable_at_start;
     return finish(o.F_start_N, o.F_start_N);
   }
@@ -241,16 +272,20 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
   scan.push_back(o.F_end_N);
   std::sort(scan.begin(), scan.end());
-  double hi = NAN;
+  double hi = NAN, h_hi = NAN;
+  int plane = 0;
+  std::complex<double> reference;  // the eigenvalue that is unstable at hi
   for (double F : scan) {
     if (F <= lo) continue;
-    const double v = g(F);
-    if (v < 0) {
+    Spectrum s = at(F);
+    if (g_of(s, o.domain) < 0) {
       lo = F;
-      g_lo = v;
+      s_lo = std::move(s);
     } else {
       hi = F;
-      g_hi = v;
+      h_hi = g_of(s, o.domain);
+      plane = s.stability.critical_plane;
+      reference = s.critical;
       break;
     }
   }
@@ -258,23 +293,58 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     b.status = BoundaryStatus::stable_to_end;
     return finish(o.F_end_N, o.F_end_N);
   }
-  // Bisection. (False position does not pay here: on the stable side the spectral radius is
-  // held just below 1 by the lightly damped modes, not by the eigenvalue that crosses, so g is
-  // flat there and secant steps mislead.)
+  // Narrow [lo, hi] to the tolerance by safeguarded false position on h, the measure of the
+  // eigenvalue that is unstable at hi, followed to the trial loads. (Not on g itself: on the
+  // stable side g is held just below 0 by the lightly damped modes, not by the eigenvalue that
+  // crosses, so g is flat there.) Each trial is decided by the whole spectrum (g), so the
+  // bracket is always right; h only chooses where to look. A trial is put 0.4 tolerance past
+  // the false-position root, towards the far end of the bracket, so that an accurate root
+  // closes the bracket in two steps; the Illinois rule halves a retained end's value; where
+  // h is flat (a divergence whose eigenvalue pair meets on the real axis: the pair's modulus
+  // does not change below the meeting load) or two steps have not halved the bracket, the
+  // step is a bisection. Same bracket and tolerance as plain bisection, typically 4-6
+  // instead of 10 evaluations from a 500 N bracket.
+  double h_lo = followed(s_lo, plane, reference, o.domain);
+  double f_lo = h_lo, f_hi = h_hi;  // false-position values (Illinois-scaled)
+  int kept = 0;                     // -1: hi was kept in the last step (lo moved), +1: lo kept
+  // The first step bisects: over a whole scan step the eigenvalue nearest the reference at lo
+  // need not be the one that crosses.
+  double previous_width = 0;
   while (hi - lo > o.tolerance_N) {
-    const double mid = 0.5 * (lo + hi);
-    const double v = g(mid);
-    if (v < 0) {
-      lo = mid;
-      g_lo = v;
+    const double width = hi - lo;
+    double t = 0.5 * (lo + hi);
+    const bool halved = width <= 0.5 * previous_width;
+    if (halved && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi)) {
+      const double r = lo + (-f_lo) / (f_hi - f_lo) * width;
+      t = r - lo > hi - r ? r - 0.4 * o.tolerance_N : r + 0.4 * o.tolerance_N;
+      t = std::clamp(t, lo + 0.1 * o.tolerance_N, hi - 0.1 * o.tolerance_N);
+    }
+    previous_width = width;
+    Spectrum s = at(t);
+    ++b.narrowing_evaluations;
+    if (g_of(s, o.domain) < 0) {
+      lo = t;
+      s_lo = std::move(s);
+      h_lo = followed(s_lo, plane, reference, o.domain);
+      f_lo = h_lo;
+      if (kept == -1) f_hi *= 0.5;
+      kept = -1;
     } else {
-      hi = mid;
-      g_hi = v;
+      hi = t;
+      h_hi = g_of(s, o.domain);
+      plane = s.stability.critical_plane;
+      reference = s.critical;
+      f_hi = h_hi;
+      // Follow the new reference at lo too (its spectrum is kept; no new evaluation).
+      h_lo = followed(s_lo, plane, reference, o.domain);
+      f_lo = kept == +1 ? 0.5 * h_lo : h_lo;
+      kept = +1;
     }
   }
-  // Continuous estimate inside the final bracket: g interpolated linearly. Where a bisection
-  // decision flips (g(mid) = 0) both brackets give mid, so this is continuous in the design.
-  b.F_crossing_N = std::clamp(lo + (-g_lo) / (g_hi - g_lo) * (hi - lo), lo, hi);
+  // Continuous estimate inside the final bracket: h interpolated linearly (the optimizer's
+  // objective; continuous in the design where a decision flips, as both brackets then end at
+  // the trial load).
+  b.F_crossing_N = h_hi > h_lo ? std::clamp(lo + (-h_lo) / (h_hi - h_lo) * (hi - lo), lo, hi) : lo;
   return finish(lo, hi);
 }
 

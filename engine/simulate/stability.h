@@ -14,8 +14,9 @@
 // F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from the
 // ramp start (scan_step_N, default 500 N, with every design load added, and for the rules with
 // a piecewise-constant gain the last load before every gain jump, loads_before_gain_jumps in
-// gain_schedule.h) brackets the first loss of stability, and bisection narrows it to the
-// tolerance (default 0.5 N). A window of instability narrower than the scan step, with stable
+// gain_schedule.h) brackets the first loss of stability, and safeguarded false position on the
+// eigenvalue that crosses (bisection where that does not pay) narrows it to the tolerance
+// (default 0.5 N; stability.cc says how). A window of instability narrower than the scan step, with stable
 // loads on both sides, can still be missed; the ramp simulation has no such blind spot.
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
@@ -73,7 +74,8 @@ struct StabilityBoundary {
   double F_crossing_N = NAN;     // g interpolated linearly in the final bracket: continuous in
                                  // the design parameters (the optimizer's objective)
   CriticalMode mode;             // just above the boundary
-  int evaluations = 0;
+  int evaluations = 0;            // loads whose spectrum was computed (scan + narrowing)
+  int narrowing_evaluations = 0;  // of which narrowing the scan's bracket to the tolerance
   double wall_time_s = 0;
 };
 

@@ -122,6 +122,46 @@ TEST(Stability, DefaultDesignBoundaryIsASlowControlledMode) {
   EXPECT_EQ(above.kind(), "controlled mode 1");
 }
 
+TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
+  // stability.h: the bracket from the scan is narrowed by safeguarded false position on the
+  // eigenvalue that crosses; every trial is decided by the whole spectrum. Oracle: plain
+  // bisection written out here with loop_stability from the same scan bracket. Both final
+  // brackets hold the boundary, so their stable ends differ by less than the tolerance; the
+  // reported crossing lies in the reported bracket. For the default design (an oscillation
+  // that crosses the unit circle, modulus changing smoothly) false position must need fewer
+  // evaluations than bisection (measured 4 instead of 10 after the scan). For the passive beam
+  // (a real pair that meets at z ~ 1: flat below F_cr) it falls back to bisection (measured 11
+  // instead of 10); the safeguard (a step that does not halve the bracket is followed by a
+  // bisection) bounds it by twice the bisections.
+  for (const bool controlled : {true, false}) {
+    const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
+    auto gains = test_support::schedule(c);
+    const StabilityBoundary b = boundary(c, truth_plant(c));
+    ASSERT_EQ(b.status, BoundaryStatus::found);
+    const double step = 500.0;  // scan step of test_support::boundary (the default)
+    double lo = std::floor(b.F_max_eigen_N / step) * step, hi = lo + step;
+    ASSERT_TRUE(loop_stability(truth_plant(c), gains.get(), c.controller, lo).stable);
+    ASSERT_FALSE(loop_stability(truth_plant(c), gains.get(), c.controller, hi).stable);
+    int bisections = 0;
+    while (hi - lo > kTolerance) {
+      const double mid = 0.5 * (lo + hi);
+      ++bisections;
+      (loop_stability(truth_plant(c), gains.get(), c.controller, mid).stable ? lo : hi) = mid;
+    }
+    std::printf("%s: false position %.4f N (crossing %.4f N) in %d evaluations, bisection %.4f N in %d\n",
+                controlled ? "controlled" : "passive", b.F_max_eigen_N, b.F_crossing_N, b.narrowing_evaluations, lo,
+                bisections);
+    if (controlled) {
+      EXPECT_LT(b.narrowing_evaluations, bisections);
+    }
+    EXPECT_LE(b.narrowing_evaluations, 2 * bisections);
+    EXPECT_LT(std::abs(b.F_max_eigen_N - lo), kTolerance);
+    EXPECT_GE(b.F_crossing_N, b.F_max_eigen_N);
+    EXPECT_LE(b.F_crossing_N, b.mode.load_N);
+    EXPECT_LE(b.mode.load_N - b.F_max_eigen_N, kTolerance);
+  }
+}
+
 TEST(Stability, WithoutCommandLowPassModeSevenIsUnstableAtTheNyquistFrequency) {
   // Spillover: without the command low-pass (the paper-literal controller) the sampled loop is
   // unstable already at F = 0 (README table): structural mode 7 (~5 kHz) at the Nyquist
