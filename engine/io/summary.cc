@@ -68,39 +68,61 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return sxy / std::sqrt(sxx * syy);
 }
 
-SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
-                      const std::vector<double>& levels) {
+SummaryColumns::SummaryColumns(std::size_t rows, std::size_t n_parameters)
+    : n_parameters_(n_parameters),
+      status_(rows, kNotCompleted),
+      F_max_(rows, kNotEvaluated),
+      F_max_eigen_(rows, kNotEvaluated),
+      parameters_(rows * n_parameters, kNotEvaluated) {}
+
+void SummaryColumns::set(std::size_t p, const SampleRow& r) {
+  if (r.parameters.size() != n_parameters_)
+    throw std::invalid_argument("summarize: sample " + std::to_string(r.index) + " has " +
+                                std::to_string(r.parameters.size()) + " parameters, expected " +
+                                std::to_string(n_parameters_));
+  status_.at(p) = r.status == "ok" ? kOk : r.status == "error" ? kError : kOther;
+  F_max_[p] = r.F_max_N;
+  F_max_eigen_[p] = r.F_max_eigen_N;
+  std::copy(r.parameters.begin(), r.parameters.end(), parameters_.begin() + static_cast<std::ptrdiff_t>(p * n_parameters_));
+}
+
+SummaryData summarize(const SummaryColumns& rows, const std::vector<double>& levels) {
   for (double q : levels)
     if (!(q >= 0 && q <= 1)) throw std::invalid_argument("summarize: quantile level " + std::to_string(q) + " is not in [0, 1]");
+  const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;
-  s.n_completed = static_cast<int64_t>(rows.size());
-  for (const SampleRow& r : rows) {
-    if (r.parameters.size() != n_parameters)
-      throw std::invalid_argument("summarize: sample " + std::to_string(r.index) + " has " +
-                                  std::to_string(r.parameters.size()) + " parameters, expected " +
-                                  std::to_string(n_parameters));
-    if (r.status == "ok") ++s.n_ok;
-    if (r.status == "error") ++s.n_error;
+  for (std::size_t p = 0; p < rows.rows(); ++p) {
+    if (!rows.completed(p)) continue;
+    ++s.n_completed;
+    if (rows.ok(p)) ++s.n_ok;
+    if (rows.error(p)) ++s.n_error;
   }
-  auto quantity = [&](double SampleRow::*field, QuantityStats& stats, std::vector<double>& rho) {
+  auto quantity = [&](double (SummaryColumns::*field)(std::size_t) const, QuantityStats& stats, std::vector<double>& rho) {
     std::vector<double> values;
-    for (const SampleRow& r : rows)
-      if (r.status == "ok" && std::isfinite(r.*field)) values.push_back(r.*field);
+    for (std::size_t p = 0; p < rows.rows(); ++p)
+      if (rows.ok(p) && std::isfinite((rows.*field)(p))) values.push_back((rows.*field)(p));
     stats = describe_values(values, levels);
     rho.assign(n_parameters, kNotEvaluated);
     for (std::size_t j = 0; j < n_parameters; ++j) {
       std::vector<double> x, y;
-      for (const SampleRow& r : rows)
-        if (r.status == "ok" && std::isfinite(r.*field) && std::isfinite(r.parameters[j])) {
-          x.push_back(r.parameters[j]);
-          y.push_back(r.*field);
+      for (std::size_t p = 0; p < rows.rows(); ++p)
+        if (rows.ok(p) && std::isfinite((rows.*field)(p)) && std::isfinite(rows.parameter(p, j))) {
+          x.push_back(rows.parameter(p, j));
+          y.push_back((rows.*field)(p));
         }
       rho[j] = spearman(x, y);
     }
   };
-  quantity(&SampleRow::F_max_N, s.F_max_N, s.spearman_F_max);
-  quantity(&SampleRow::F_max_eigen_N, s.F_max_eigen_N, s.spearman_F_max_eigen);
+  quantity(&SummaryColumns::F_max_N, s.F_max_N, s.spearman_F_max);
+  quantity(&SummaryColumns::F_max_eigen_N, s.F_max_eigen_N, s.spearman_F_max_eigen);
   return s;
+}
+
+SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
+                      const std::vector<double>& levels) {
+  SummaryColumns columns(rows.size(), n_parameters);
+  for (std::size_t p = 0; p < rows.size(); ++p) columns.set(p, rows[p]);
+  return summarize(columns, levels);
 }
 
 }  // namespace buckle::io

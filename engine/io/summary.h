@@ -11,17 +11,47 @@
 // both are finite: the Pearson correlation of their ranks, ties getting the average of the ranks
 // they span (scipy.stats.spearmanr). NaN if fewer than 2 such rows or either rank column is
 // constant.
-// n_completed = rows.size() (the caller passes the completed rows), n_ok / n_error count status.
+// n_completed = the completed rows, n_ok / n_error count status.
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "engine/io/results_records.h"
 
 namespace buckle::io {
 
-// Throws std::invalid_argument if a row has a parameter count other than n_parameters or a
-// level is outside [0, 1].
+// What /summary (and the trace selection "worst") reads of the rows of a results file, by row
+// position: status, F_max_N, F_max_eigen_N and the parameters, 8 (n_parameters + 2) + 1 bytes
+// per row instead of a whole SampleRow (~1 KB with its strings), for writers that summarise all
+// completed rows again at every flush. Rows not set are not completed. Summaries iterate the
+// rows by position, so they do not depend on the order in which rows were set.
+class SummaryColumns {
+ public:
+  SummaryColumns(std::size_t rows, std::size_t n_parameters);
+  // Throws std::invalid_argument if the row has a parameter count other than n_parameters.
+  void set(std::size_t position, const SampleRow& row);
+
+  std::size_t rows() const { return status_.size(); }
+  std::size_t n_parameters() const { return n_parameters_; }
+  bool completed(std::size_t p) const { return status_[p] != kNotCompleted; }
+  bool ok(std::size_t p) const { return status_[p] == kOk; }
+  bool error(std::size_t p) const { return status_[p] == kError; }
+  double F_max_N(std::size_t p) const { return F_max_[p]; }
+  double F_max_eigen_N(std::size_t p) const { return F_max_eigen_[p]; }
+  double parameter(std::size_t p, std::size_t j) const { return parameters_[p * n_parameters_ + j]; }
+
+ private:
+  enum : uint8_t { kNotCompleted = 0, kOk = 1, kError = 2, kOther = 3 };
+  std::size_t n_parameters_;
+  std::vector<uint8_t> status_;
+  std::vector<double> F_max_, F_max_eigen_, parameters_;
+};
+
+// Throws std::invalid_argument if a level is outside [0, 1].
+SummaryData summarize(const SummaryColumns& rows, const std::vector<double>& quantile_levels);
+// The same for a list of completed rows (all of them count). Throws std::invalid_argument if a
+// row has a parameter count other than n_parameters or a level is outside [0, 1].
 SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
                       const std::vector<double>& quantile_levels);
 

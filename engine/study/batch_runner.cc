@@ -194,26 +194,20 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   else
     file.emplace(create_results_file(study, plan, indices, traces, o, report.output));
 
-  // Rows already committed (resume) count for the summary and are not recomputed.
-  std::vector<io::SampleRow> all_rows(rows);
-  std::vector<uint8_t> have(rows, 0);
+  // Rows already committed (resume) count for the summary and are not recomputed. Of every
+  // completed row only what the summary and the trace selection read is kept (summary.h).
+  io::SummaryColumns done(rows, plan.names.size());
   const std::vector<uint8_t> completed = file->completed();
   std::vector<int64_t> pending;
   for (size_t p = 0; p < rows; ++p) {
     if (completed[p]) {
-      all_rows[p] = file->read_row(static_cast<int64_t>(p));
-      have[p] = 1;
+      done.set(p, file->read_row(static_cast<int64_t>(p)));
       ++report.already_done;
     } else {
       pending.push_back(static_cast<int64_t>(p));
     }
   }
-  auto summary = [&] {
-    std::vector<io::SampleRow> done;
-    for (size_t p = 0; p < rows; ++p)
-      if (have[p]) done.push_back(all_rows[p]);
-    return io::summarize(done, plan.names.size(), file->layout().quantile_levels);
-  };
+  auto summary = [&] { return io::summarize(done, file->layout().quantile_levels); };
 
   install_interrupt_handler();
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
@@ -254,8 +248,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
             for (size_t k = 0; k < outcome.traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
               file->write_trace(slot_of(traces, static_cast<int>(p), static_cast<int>(k)),
                                 to_trace(outcome.traces[k], outcome.index));
-          all_rows[p] = std::move(row);
-          have[p] = 1;
+          done.set(static_cast<size_t>(p), row);
           ++since_flush;
           ++written;
           ++report.computed;
@@ -320,10 +313,11 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   if (writer_error) std::rethrow_exception(writer_error);
   report.interrupted = interrupt_requested() || stop.load();
 
-  bool all_done = std::all_of(have.begin(), have.end(), [](uint8_t h) { return h != 0; });
+  bool all_done = true;
+  for (size_t p = 0; p < rows; ++p) all_done = all_done && done.completed(p);
   if (worst && all_done && traces.samples > 0) {
     // The worst rows (trace_selection.h): simulate them again with traces.
-    const std::vector<int64_t> order = worst_rows(all_rows, traces.samples);
+    const std::vector<int64_t> order = worst_rows(done, traces.samples);
     std::vector<SampleOutcome> traced(order.size());
 #ifdef BUCKLE_WITH_MPI
     if (coordinator) {
@@ -346,7 +340,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     file->flush();
   }
   for (size_t p = 0; p < rows; ++p)
-    if (have[p] && all_rows[p].status == "error") ++report.failed;
+    if (done.error(p)) ++report.failed;
   file->close();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream tail;

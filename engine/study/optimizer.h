@@ -2,12 +2,12 @@
 // `buckle optimize`: tune design parameters with NLopt for the largest F_max, nominal or robust
 // (optimize_definition.h for the [optimize] table).
 //
-// Objective. F_max_eigen from bisection is piecewise constant in the weights (0.5 N steps), so
-// derivative-free local methods stall on it. The objective is instead the stability boundary
-// with the spectral radius g(F) - 1 interpolated linearly inside the final bisection bracket
-// (stability.h, F_crossing_N): it equals F_max_eigen to within the bracket and is continuous in
-// the design wherever the first unstable load moves continuously — where a bisection decision
-// flips (g(mid) = 0) both brackets give the same value. With objective = "ramp" it is the ramp
+// Objective. F_max_eigen, the stable end of a 0.5 N bracket, is piecewise constant in the
+// weights, so derivative-free local methods stall on it. The objective is instead the stability
+// boundary with the modulus of the crossing eigenvalue minus 1 interpolated linearly inside the
+// final bracket (stability.h, F_crossing_N): it equals F_max_eigen to within the bracket and is
+// continuous in the design wherever the first unstable load moves continuously — where a
+// decision of the search flips (the trial load is the boundary) both brackets end there. With objective = "ramp" it is the ramp
 // F_max (already continuous: the crossing of the admissible deflection is interpolated).
 // Robust objectives aggregate it over an inner Monte Carlo of the study's [sweep] tolerances
 // drawn once (common random numbers: the same truth models at every evaluation, so the

@@ -93,7 +93,7 @@ struct EvaluateParameters {
     v.choice("trace_selection", trace_selection,
              {{"first", TraceSelection::first}, {"worst", TraceSelection::worst}}, "which samples keep traces");
     v.number("eigen_scan_step_N", eigen_scan_step_N, "N", "load step of the stability scan");
-    v.number("eigen_tolerance_N", eigen_tolerance_N, "N", "bisection tolerance of F_max_eigen");
+    v.number("eigen_tolerance_N", eigen_tolerance_N, "N", "width of the final bracket of F_max_eigen");
   }
 };
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/io/results_records.h"
+#include "engine/io/summary.h"
 #include "engine/study/study_definition.h"
 
 namespace buckle::study {
@@ -22,6 +23,7 @@ namespace buckle::study {
 int traces_per_sample(const StudyDefinition& study);
 
 // Positions into `rows`, worst first; at most `count` (fewer if fewer rows are ok).
+std::vector<int64_t> worst_rows(const io::SummaryColumns& rows, int count);
 std::vector<int64_t> worst_rows(const std::vector<io::SampleRow>& rows, int count);
 
 }  // namespace buckle::study

@@ -124,6 +124,35 @@ TEST(Summary, CountsOnlyOkRowsWithFiniteValues) {
   EXPECT_TRUE(std::isnan(s.spearman_F_max_eigen[1]));
 }
 
+TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
+  // SummaryColumns (summary.h): rows set by position, in any order, give bit-for-bit the
+  // summary of the completed rows listed by position; positions never set do not count.
+  // Values with rounding in their sums (thirds) so that a different summation order would show.
+  const double nan = kNotEvaluated;
+  std::vector<SampleRow> rows;
+  for (int i = 0; i < 9; ++i)
+    rows.push_back(row(i == 4 ? "error" : "ok", 3000 + i / 3.0 + (i % 2) * 7.1, i == 6 ? nan : 3100 - i / 7.0,
+                       {i * 0.3, 5.0 - i * i / 11.0}));
+  SummaryColumns columns(12, 2);  // positions 9..11 are never completed
+  for (int p : {8, 0, 5, 3, 1, 7, 2, 6, 4}) columns.set(static_cast<std::size_t>(p), rows[static_cast<std::size_t>(p)]);
+  const SummaryData a = summarize(columns, {0.05, 0.5, 0.95});
+  const SummaryData b = summarize(rows, 2, {0.05, 0.5, 0.95});
+  EXPECT_EQ(a.n_completed, 9);
+  EXPECT_EQ(a.n_ok, 8);
+  EXPECT_EQ(a.n_error, 1);
+  EXPECT_EQ(a.n_completed, b.n_completed);
+  EXPECT_EQ(a.F_max_N.mean, b.F_max_N.mean);
+  EXPECT_EQ(a.F_max_N.std, b.F_max_N.std);
+  EXPECT_EQ(a.F_max_N.quantiles, b.F_max_N.quantiles);
+  EXPECT_EQ(a.F_max_eigen_N.count, 7);
+  EXPECT_EQ(a.F_max_eigen_N.mean, b.F_max_eigen_N.mean);
+  EXPECT_EQ(a.spearman_F_max, b.spearman_F_max);
+  EXPECT_EQ(a.spearman_F_max_eigen, b.spearman_F_max_eigen);
+  EXPECT_TRUE(columns.error(4));
+  EXPECT_FALSE(columns.completed(10));
+  EXPECT_THROW(columns.set(0, row("ok", 1, 1, {1})), std::invalid_argument);
+}
+
 TEST(Summary, RefusesInconsistentRows) {
   EXPECT_THROW(summarize({row("ok", 1, 1, {1})}, 2, {0.5}), std::invalid_argument);
   EXPECT_THROW(summarize({}, 0, {1.5}), std::invalid_argument);
