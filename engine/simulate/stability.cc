@@ -299,11 +299,14 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // crosses, so g is flat there.) Each trial is decided by the whole spectrum (g), so the
   // bracket is always right; h only chooses where to look. A trial is put 0.4 tolerance past
   // the false-position root, towards the far end of the bracket, so that an accurate root
-  // closes the bracket in two steps; the Illinois rule halves a retained end's value; where
-  // h is flat (a divergence whose eigenvalue pair meets on the real axis: the pair's modulus
-  // does not change below the meeting load) or two steps have not halved the bracket, the
-  // step is a bisection. Same bracket and tolerance as plain bisection, typically 4-6
-  // instead of 10 evaluations from a 500 N bracket.
+  // closes the bracket in two steps; the Illinois rule halves a retained end's value. A step
+  // that did not halve the bracket is followed by a bisection, which bounds the count by twice
+  // bisection's; that is what happens where h is flat (a divergence whose eigenvalue pair meets
+  // on the real axis: the pair's modulus does not change below the meeting load). Same bracket
+  // and tolerance as plain bisection; the default design needs 4 instead of 10 evaluations
+  // from a 500 N bracket, the passive beam about as many as bisection. Like bisection, it finds
+  // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
+  // inside it and stable again above (stability.h; README, f_c = 50 Hz).
   double h_lo = followed(s_lo, plane, reference, o.domain);
   double f_lo = h_lo, f_hi = h_hi;  // false-position values (Illinois-scaled)
   int kept = 0;                     // -1: hi was kept in the last step (lo moved), +1: lo kept

@@ -16,8 +16,9 @@
 // a piecewise-constant gain the last load before every gain jump, loads_before_gain_jumps in
 // gain_schedule.h) brackets the first loss of stability, and safeguarded false position on the
 // eigenvalue that crosses (bisection where that does not pay) narrows it to the tolerance
-// (default 0.5 N; stability.cc says how). A window of instability narrower than the scan step, with stable
-// loads on both sides, can still be missed; the ramp simulation has no such blind spot.
+// (default 0.5 N; stability.cc says how). A window of instability inside one scan step, with
+// stable loads above it in that step, can be missed (the search then reports a later crossing
+// in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the
@@ -71,8 +72,9 @@ const char* to_string(BoundaryStatus s);
 struct StabilityBoundary {
   BoundaryStatus status = BoundaryStatus::found;
   double F_max_eigen_N = 0;      // last stable load (within tolerance)
-  double F_crossing_N = NAN;     // g interpolated linearly in the final bracket: continuous in
-                                 // the design parameters (the optimizer's objective)
+  double F_crossing_N = NAN;     // |z| - 1 (s: Re s) of the crossing eigenvalue interpolated
+                                 // linearly in the final bracket: continuous in the design
+                                 // parameters (the optimizer's objective)
   CriticalMode mode;             // just above the boundary
   int evaluations = 0;            // loads whose spectrum was computed (scan + narrowing)
   int narrowing_evaluations = 0;  // of which narrowing the scan's bracket to the tolerance

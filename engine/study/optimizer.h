@@ -7,8 +7,9 @@
 // boundary with the modulus of the crossing eigenvalue minus 1 interpolated linearly inside the
 // final bracket (stability.h, F_crossing_N): it equals F_max_eigen to within the bracket and is
 // continuous in the design wherever the first unstable load moves continuously — where a
-// decision of the search flips (the trial load is the boundary) both brackets end there. With objective = "ramp" it is the ramp
-// F_max (already continuous: the crossing of the admissible deflection is interpolated).
+// decision of the search flips (the trial load is the boundary) both brackets end there. With
+// objective = "ramp" it is the ramp F_max (already continuous: the crossing of the admissible
+// deflection is interpolated).
 // Robust objectives aggregate it over an inner Monte Carlo of the study's [sweep] tolerances
 // drawn once (common random numbers: the same truth models at every evaluation, so the
 // objective does not jitter): mean, a quantile (linear interpolation) or the minimum. Inner
