@@ -2,7 +2,7 @@
 // `buckle optimize` for the paper default design (model N = 35, controller defaults), with the
 // design space of studies/optimize_q.toml (q1, q2, integral q1 tied over both planes, f_c;
 // load range 0 -> 5000 N, eigen objective: frozen-load stability boundary, scan 500 N +
-// bisection to 0.5 N, interpolated crossing).
+// narrowing to 0.5 N (stability.h), interpolated crossing).
 //   BM_NominalEigenObjective    evaluate_design() of the start design: builds the truth plant
 //                               (exact-ZOH family), the gain schedule, then the boundary; one core
 //   BM_RobustEigenObjective8    the same with robust = "quantile" over 8 inner samples of the

@@ -7,7 +7,7 @@
 //   BM_ControlledRampLoop    the controlled ramp 0 -> 4000 N at 1000 N/s (fails at ~4003 N; runs
 //                            to the first exceedance), truth and schedule prebuilt
 //   BM_ControlledRampWhole   all three above together, as `buckle simulate` does per design
-//   BM_StabilityBoundary     F_max_eigen (scan 250 N + bisection to 0.5 N), truth and schedule
+//   BM_StabilityBoundary     F_max_eigen (scan 500 N + narrowing to 0.5 N), truth and schedule
 //                            prebuilt
 // Goals (one core): whole controlled ramp under 100 ms, F_max_eigen under 50 ms.
 // Run through bench/run_benchmarks.sh (repetitions, medians, machine notes).

@@ -273,7 +273,7 @@ TEST_F(Optimizer, ConfirmationIsTheRampFMaxOfTheBestStudy) {
   const StudyDefinition start_study = single(*study_, EvaluateMode::ramp);
   const SampleOutcome start_ramp = evaluate_sample(start_study, build_plan(start_study.sweep, 0), 0, false);
   EXPECT_EQ(bits(start_ramp.F_max_N), bits(first_.start_F_max_ramp_N));
-  // The objective is the interpolated stability crossing: inside the final bisection bracket
+  // The objective is the interpolated stability crossing: inside the final bracket
   // above the last stable load F_max_eigen (stability.h), at most one tolerance above it.
   ASSERT_EQ(ramp.eigen_outcome, "found");
   const double objective = first_.history[static_cast<size_t>(first_.best)].objective;
