@@ -127,7 +127,8 @@ TEST(Summary, CountsOnlyOkRowsWithFiniteValues) {
 TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
   // SummaryColumns (summary.h): rows set by position, in any order, give bit-for-bit the
   // summary of the completed rows listed by position; positions never set do not count.
-  // Values with rounding in their sums (thirds) so that a different summation order would show.
+  // Values with rounding in their sums (thirds): summed in the order of setting below instead of
+  // by position, the squared deviations of F_max give another last bit (checked), so std shows it.
   const double nan = kNotEvaluated;
   std::vector<SampleRow> rows;
   for (int i = 0; i < 9; ++i)

@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include "tests/simulate/simulate_test_support.h"

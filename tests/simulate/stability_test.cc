@@ -125,13 +125,14 @@ TEST(Stability, DefaultDesignBoundaryIsASlowControlledMode) {
 TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
   // stability.h: the bracket from the scan is narrowed by safeguarded false position on the
   // eigenvalue that crosses; every trial is decided by the whole spectrum. Oracle: plain
-  // bisection written out here with loop_stability from the same scan bracket. Both final
+  // bisection written out here with loop_stability from the 500 N scan bracket that holds the
+  // boundary (the default design's loads are multiples of 500 N). Both final
   // brackets hold the boundary, so their stable ends differ by less than the tolerance; the
   // reported crossing lies in the reported bracket. For the default design (an oscillation
   // that crosses the unit circle, modulus changing smoothly) false position must need fewer
   // evaluations than bisection (measured 4 instead of 10 after the scan). For the passive beam
-  // (a real pair that meets at z ~ 1: flat below F_cr) it falls back to bisection (measured 11
-  // instead of 10); the safeguard (a step that does not halve the bracket is followed by a
+  // (a real pair that meets at z ~ 1: flat below F_cr) it falls back to bisection (measured 10,
+  // as bisection; 11 for `buckle stability` on 0-5000 N); the safeguard (a step that does not halve the bracket is followed by a
   // bisection) bounds it by twice the bisections.
   for (const bool controlled : {true, false}) {
     const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
