@@ -97,7 +97,6 @@ void DiscretePlantFamily::build(const PlanarPlant& plant, double T, int m) {
     node.top = std::move(b.top);
     node.out = std::move(b.out);
   }
-  if (m == 1) weights_[0] = 1.0;
 }
 
 std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) const {

@@ -11,27 +11,36 @@ int traces_per_sample(const StudyDefinition& s) {
   return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
 }
 
-std::vector<int64_t> worst_rows(const io::SummaryColumns& rows, int count) {
+namespace {
+
+// The selection over n rows: ok(p) says whether row p may be chosen, F_max(p) / F_max_eigen(p)
+// its values.
+template <class Ok, class Fmax, class Feigen>
+std::vector<int64_t> worst_of(size_t n, const Ok& ok, const Fmax& F_max, const Feigen& F_max_eigen, int count) {
   std::vector<int64_t> order;
-  for (size_t p = 0; p < rows.rows(); ++p)
-    if (rows.ok(p)) order.push_back(static_cast<int64_t>(p));
+  for (size_t p = 0; p < n; ++p)
+    if (ok(p)) order.push_back(static_cast<int64_t>(p));
   auto key = [&](int64_t p) {
-    const double f = rows.F_max_N(static_cast<size_t>(p));
-    return std::isfinite(f) ? f : rows.F_max_eigen_N(static_cast<size_t>(p));
+    const double f = F_max(static_cast<size_t>(p));
+    return std::isfinite(f) ? f : F_max_eigen(static_cast<size_t>(p));
   };
   std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
   order.resize(std::min<size_t>(order.size(), static_cast<size_t>(std::max(0, count))));
   return order;
 }
 
+}  // namespace
+
+std::vector<int64_t> worst_rows(const io::SummaryColumns& rows, int count) {
+  return worst_of(
+      rows.rows(), [&](size_t p) { return rows.ok(p); }, [&](size_t p) { return rows.F_max_N(p); },
+      [&](size_t p) { return rows.F_max_eigen_N(p); }, count);
+}
+
 std::vector<int64_t> worst_rows(const std::vector<io::SampleRow>& rows, int count) {
-  io::SummaryColumns columns(rows.size(), rows.empty() ? 0 : rows.front().parameters.size());
-  for (size_t p = 0; p < rows.size(); ++p) {
-    io::SampleRow r = rows[p];
-    r.parameters.resize(columns.n_parameters());  // only status and F_max are read here
-    columns.set(p, r);
-  }
-  return worst_rows(columns, count);
+  return worst_of(
+      rows.size(), [&](size_t p) { return rows[p].status == "ok"; }, [&](size_t p) { return rows[p].F_max_N; },
+      [&](size_t p) { return rows[p].F_max_eigen_N; }, count);
 }
 
 }  // namespace buckle::study
