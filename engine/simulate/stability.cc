@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/control/measurement.h"
+#include "engine/simulate/inverse_iteration.h"
 #include "engine/model/modal_analysis.h"
 
 extern "C" void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* A, const int* lda, double* wr,
@@ -55,7 +56,15 @@ PlaneGains plane_gains(const control::Gain& G, int p) {
   return g;
 }
 
-// The closed-loop matrix of plane p at load F; `plant_states` receives n.
+double measure(const Eigen::VectorXcd& ev, TimeDomain domain, int* index = nullptr) {
+  Eigen::Index k = 0;
+  double v = domain == TimeDomain::discrete ? ev.cwiseAbs().maxCoeff(&k) : ev.real().maxCoeff(&k);
+  if (index) *index = static_cast<int>(k);
+  return v;
+}
+
+}  // namespace
+
 Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule,
                                    const control::ControllerParameters& c, double F, int p,
                                    TimeDomain domain, int& plant_states) {
@@ -125,15 +134,6 @@ Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedul
   return L;
 }
 
-double measure(const Eigen::VectorXcd& ev, TimeDomain domain, int* index = nullptr) {
-  Eigen::Index k = 0;
-  double v = domain == TimeDomain::discrete ? ev.cwiseAbs().maxCoeff(&k) : ev.real().maxCoeff(&k);
-  if (index) *index = static_cast<int>(k);
-  return v;
-}
-
-}  // namespace
-
 std::string CriticalMode::kind() const {
   if (controller_dominated) return "controller";
   return (structural_mode <= 2 ? "controlled mode " : "higher mode ") + std::to_string(structural_mode);
@@ -199,19 +199,29 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
   return spectrum_at(truth, schedule, c, F, domain).stability;
 }
 
-CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
-                           const control::ControllerParameters& c, double F, TimeDomain domain) {
-  const LoopStability s = loop_stability(truth, schedule, c, F, domain);
-  const int p = s.critical_plane;
+namespace {
+
+// The critical mode at F from the spectrum there: the eigenvector of the critical eigenvalue by
+// inverse iteration on the loop matrix of its plane (inverse_iteration.h; ~1 ms against ~14 ms
+// for Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
+// iteration failed), then its modal participation.
+CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
+                     double F, TimeDomain domain, const Spectrum& spectrum) {
+  const int p = spectrum.stability.critical_plane;
   int n = 0;
   const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(L, true);
-  int k = 0;
-  measure(es.eigenvalues(), domain, &k);
   CriticalMode m;
   m.load_N = F;
   m.plane = p;
-  m.eigenvalue = es.eigenvalues()(k);
+  m.eigenvalue = spectrum.critical;
+  Eigen::VectorXcd vector = eigenvector_for(L, m.eigenvalue);
+  const double residual = (L.cast<std::complex<double>>() * vector - m.eigenvalue * vector).norm();
+  if (!(residual <= 1e-9 * L.cwiseAbs().colwise().sum().maxCoeff())) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> es(L, true);
+    Eigen::Index k = 0;
+    (es.eigenvalues().array() - m.eigenvalue).abs().minCoeff(&k);
+    vector = es.eigenvectors().col(k);
+  }
   const double T = 1.0 / c.sample_rate_Hz;
   if (domain == TimeDomain::discrete) {
     m.frequency_Hz = std::abs(std::arg(m.eigenvalue)) / (2 * std::numbers::pi * T);
@@ -224,7 +234,7 @@ CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* sched
   const PlanarPlant& plant = truth.planes[p];
   const model::PlaneModes modes = model::plane_modes_dense(truth.model->planes[p]);
   const Eigen::MatrixXd M(truth.model->planes[p].M);
-  const Eigen::VectorXcd v = es.eigenvectors().col(k).head(n).cwiseProduct(plant.scale.cast<std::complex<double>>());
+  const Eigen::VectorXcd v = vector.head(n).cwiseProduct(plant.scale.cast<std::complex<double>>());
   const int dofs = plant.dofs;
   const Eigen::MatrixXcd PhiM = (modes.shapes.transpose() * M).cast<std::complex<double>>();
   const Eigen::VectorXcd q = PhiM * v.head(dofs);
@@ -241,6 +251,13 @@ CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* sched
   return m;
 }
 
+}  // namespace
+
+CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
+                           const control::ControllerParameters& c, double F, TimeDomain domain) {
+  return mode_of(truth, schedule, c, F, domain, spectrum_at(truth, schedule, c, F, domain));
+}
+
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,
                                      const control::ControllerParameters& c, const BoundaryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -249,11 +266,11 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     ++b.evaluations;
     return spectrum_at(truth, schedule, c, F, o.domain);
   };
+  Spectrum s_hi;  // at the lowest load known to be unstable
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
     if (std::isnan(b.F_crossing_N)) b.F_crossing_N = F_stable;
-    if (b.status != BoundaryStatus::stable_to_end)
-      b.mode = critical_mode(truth, schedule, c, F_unstable, o.domain);
+    if (b.status != BoundaryStatus::stable_to_end) b.mode = mode_of(truth, schedule, c, F_unstable, o.domain, s_hi);
     b.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return b;
   };
@@ -261,6 +278,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   Spectrum s_lo = at(lo);
   if (!(g_of(s_lo, o.domain) < 0)) {
     b.status = BoundaryStatus::unstable_at_start;
+    s_hi = s_lo;
     return finish(o.F_start_N, o.F_start_N);
   }
   std::vector<double> scan;
@@ -286,6 +304,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       h_hi = g_of(s, o.domain);
       plane = s.stability.critical_plane;
       reference = s.critical;
+      s_hi = std::move(s);
       break;
     }
   }
@@ -337,6 +356,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       h_hi = g_of(s, o.domain);
       plane = s.stability.critical_plane;
       reference = s.critical;
+      s_hi = std::move(s);
       f_hi = h_hi;
       // Follow the new reference at lo too (its spectrum is kept; no new evaluation).
       h_lo = followed(s_lo, plane, reference, o.domain);

@@ -57,6 +57,12 @@ struct LoopStability {
   int critical_plane = 0;
 };
 
+// The closed-loop matrix of plane p (0 = y, 1 = z) at load F (the system above, states ordered
+// plant x, differentiator w, integrator s, low-pass l); `plant_states` receives n.
+Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule,
+                                   const control::ControllerParameters& controller, double F_N, int plane,
+                                   TimeDomain domain, int& plant_states);
+
 // Stability of the closed loop at load F.
 LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
                              const control::ControllerParameters& controller, double F_N,

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/model/modal_analysis.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {
@@ -120,6 +121,53 @@ TEST(Stability, DefaultDesignBoundaryIsASlowControlledMode) {
   EXPECT_GT(above.growth_rate_per_s, b.mode.growth_rate_per_s);
   EXPECT_LT(above.growth_rate_per_s, 20);
   EXPECT_EQ(above.kind(), "controlled mode 1");
+}
+
+// The share of the critical eigenvector's energy in each unloaded mode of the truth plane,
+// computed here from Eigen's full eigendecomposition of the loop matrix (the oracle for
+// critical_mode, which finds the eigenvector by inverse iteration).
+Eigen::VectorXd participation_by_eigensolver(const RampCase& c, double F, int plane) {
+  auto gains = test_support::schedule(c);
+  const TruthPlant& truth = truth_plant(c);
+  int n = 0;
+  const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), c.controller, F, plane, TimeDomain::discrete, n);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(L);
+  Eigen::Index k = 0;
+  es.eigenvalues().cwiseAbs().maxCoeff(&k);
+  const Eigen::VectorXcd x = es.eigenvectors().col(k).head(n).cwiseProduct(truth.planes[plane].scale.cast<std::complex<double>>());
+  const model::PlaneModel& pm = truth.model->planes[plane];
+  const model::PlaneModes modes = model::plane_modes_dense(pm);
+  const Eigen::MatrixXcd PhiM = (modes.shapes.transpose() * Eigen::MatrixXd(pm.M)).cast<std::complex<double>>();
+  const int dofs = truth.planes[plane].dofs;
+  const Eigen::VectorXcd q = PhiM * x.head(dofs), qd = PhiM * x.segment(dofs, dofs);
+  Eigen::VectorXd e = (q.cwiseAbs2().array() * modes.omega_rad_per_s.array().square() + qd.cwiseAbs2().array()).matrix();
+  return e / e.sum();
+}
+
+TEST(Stability, CriticalModeParticipationMatchesTheFullEigendecomposition) {
+  // Three kinds of critical eigenvalue: the passive divergence (real, mode 1), the default
+  // design's slow oscillation above its boundary (complex, mode 1 with the integral states) and
+  // the Nyquist spillover of mode 7 without the command low-pass (complex, near z = -1).
+  RampCase no_lowpass = on_ramp(controlled_case());
+  no_lowpass.controller.command_lowpass_Hz = 0;
+  const struct {
+    RampCase c;
+    double F;
+    int mode;
+  } cases[] = {{on_ramp(passive_case()), paper_model()->F_cr_N + 10, 1},
+               {on_ramp(controlled_case()), 3730, 1},
+               {no_lowpass, 0, 7}};
+  for (const auto& k : cases) {
+    const CriticalMode m = mode_at(k.c, k.F);
+    const Eigen::VectorXd share = participation_by_eigensolver(k.c, k.F, m.plane);
+    Eigen::Index j = 0;
+    share.maxCoeff(&j);
+    std::printf("F = %.1f N: %s, %.6f of the energy (EigenSolver %.6f)\n", k.F, m.kind().c_str(), m.structural_fraction,
+                share(j));
+    EXPECT_EQ(m.structural_mode, k.mode);
+    EXPECT_EQ(m.structural_mode, j + 1);
+    EXPECT_NEAR(m.structural_fraction, share(j), 1e-8);
+  }
 }
 
 TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
