@@ -7,8 +7,10 @@
 //   BM_ControlledRampLoop    the controlled ramp 0 -> 4000 N at 1000 N/s (fails at ~4003 N; runs
 //                            to the first exceedance), truth and schedule prebuilt
 //   BM_ControlledRampWhole   all three above together, as `buckle simulate` does per design
-//   BM_StabilityBoundary     F_max_eigen (scan 500 N + narrowing to 0.5 N), truth and schedule
-//                            prebuilt
+//   BM_StabilityBoundary/1   F_max_eigen (scan 500 N + narrowing to 0.5 N), truth and schedule
+//                            prebuilt; /2: the scan's spectra two at a time on two threads
+//                            (wall time; run_benchmarks.sh pins to one core, so run this one
+//                            unpinned to see the two-core time)
 // Goals (one core): whole controlled ramp under 100 ms, F_max_eigen under 50 ms.
 // Run through bench/run_benchmarks.sh (repetitions, medians, machine notes).
 
@@ -111,6 +113,7 @@ void BM_StabilityBoundary(benchmark::State& state) {
   simulate::BoundaryOptions o;
   o.F_start_N = in.load.start_N;
   o.F_end_N = in.load.end_N;
+  o.threads = static_cast<int>(state.range(0));
   simulate::StabilityBoundary b;
   for (auto _ : state) {
     b = simulate::stability_boundary(truth, &schedule, in.controller, o);
@@ -125,7 +128,8 @@ BENCHMARK(BM_TruthPlantBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GainScheduleDesign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ControlledRampLoop)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ControlledRampWhole)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StabilityBoundary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StabilityBoundary)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StabilityBoundary)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

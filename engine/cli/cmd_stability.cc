@@ -1,4 +1,6 @@
-// buckle stability [STUDY] [--json]: closed-loop stability boundary F_max_eigen at frozen loads.
+// buckle stability [STUDY] [--json] [--threads N]: closed-loop stability boundary F_max_eigen at frozen loads.
+
+#include <omp.h>
 
 #include <cstdio>
 #include <string>
@@ -17,6 +19,7 @@ struct StabilityOptions {
   bool continuous = false;
   double scan_step_N = 500.0;
   double tolerance_N = 0.5;
+  int threads = 0;  // 0: all cores
 };
 
 int run_stability(const StabilityOptions& o) {
@@ -32,6 +35,7 @@ int run_stability(const StabilityOptions& o) {
     bo.F_end_N = in.load.end_N;
     bo.scan_step_N = o.scan_step_N;
     bo.tolerance_N = o.tolerance_N;
+    bo.threads = o.threads > 0 ? o.threads : omp_get_num_procs();
     bo.domain = o.continuous ? simulate::TimeDomain::continuous : simulate::TimeDomain::discrete;
     const simulate::StabilityBoundary b = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
     const double F_cr = truth.model->F_cr_N;
@@ -84,6 +88,8 @@ Handler add_stability_command(CLI::App& app) {
   cmd->add_flag("--continuous", o->continuous, "analyse the continuous-time loop instead of the sampled one");
   cmd->add_option("--scan-step", o->scan_step_N, "load step of the bracketing scan [N]")->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance", o->tolerance_N, "width of the final bracket of the boundary [N]")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", o->threads, "threads for the scan's spectra (default: all cores; same result)")
+      ->check(CLI::Range(1, 1024));
   return [o] { return run_stability(*o); };
 }
 

@@ -1,1 +1,1 @@
-buckle_library(NAME simulate DEPS buckle_control)
+buckle_library(NAME simulate DEPS buckle_control OpenMP::OpenMP_CXX)

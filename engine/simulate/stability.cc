@@ -293,19 +293,43 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   double hi = NAN, h_hi = NAN;
   int plane = 0;
   std::complex<double> reference;  // the eigenvalue that is unstable at hi
-  for (double F : scan) {
-    if (F <= lo) continue;
-    Spectrum s = at(F);
-    if (g_of(s, o.domain) < 0) {
-      lo = F;
-      s_lo = std::move(s);
+  scan.erase(std::remove_if(scan.begin(), scan.end(), [&](double F) { return F <= lo; }), scan.end());
+  scan.erase(std::unique(scan.begin(), scan.end()), scan.end());
+  const size_t batch_size = static_cast<size_t>(std::max(1, o.threads));
+  for (size_t i = 0; i < scan.size() && std::isnan(hi); i += batch_size) {
+    const size_t count = std::min(batch_size, scan.size() - i);
+    std::vector<Spectrum> batch(count);
+    if (count == 1) {
+      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain);
     } else {
-      hi = F;
-      h_hi = g_of(s, o.domain);
-      plane = s.stability.critical_plane;
-      reference = s.critical;
-      s_hi = std::move(s);
-      break;
+      if (schedule && c.kind != control::ControllerKind::none)
+        for (size_t k = 0; k < count; ++k) schedule->strain_gain(scan[i + k]);  // fill the cache first
+      std::vector<std::string> errors(count);
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(count))
+      for (size_t k = 0; k < count; ++k) {
+        try {
+          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain);
+        } catch (const std::exception& e) {
+          errors[k] = e.what();
+        }
+      }
+      for (const std::string& e : errors)
+        if (!e.empty()) throw std::runtime_error(e);
+    }
+    for (size_t k = 0; k < count; ++k) {
+      ++b.evaluations;
+      Spectrum& s = batch[k];
+      if (g_of(s, o.domain) < 0) {
+        lo = scan[i + k];
+        s_lo = std::move(s);
+      } else {
+        hi = scan[i + k];
+        h_hi = g_of(s, o.domain);
+        plane = s.stability.critical_plane;
+        reference = s.critical;
+        s_hi = std::move(s);
+        break;
+      }
     }
   }
   if (std::isnan(hi)) {

@@ -82,7 +82,8 @@ struct StabilityBoundary {
                                  // linearly in the final bracket: continuous in the design
                                  // parameters (the optimizer's objective)
   CriticalMode mode;             // just above the boundary
-  int evaluations = 0;            // loads whose spectrum was computed (scan + narrowing)
+  int evaluations = 0;            // loads whose spectrum the search used (scan + narrowing; not
+                                  // those a parallel scan computed above the bracket in vain)
   int narrowing_evaluations = 0;  // of which narrowing the scan's bracket to the tolerance
   double wall_time_s = 0;
 };
@@ -93,6 +94,12 @@ struct BoundaryOptions {
   double scan_step_N = 500.0;
   double tolerance_N = 0.5;
   TimeDomain domain = TimeDomain::discrete;
+  // Scan loads whose spectra are computed at once, in parallel (OpenMP; the gains are looked
+  // up first, in load order, since the schedule's gain cache is not thread-safe). The result
+  // does not depend on it: the scan still takes the spectra in load order and stops at the
+  // first unstable one; up to threads - 1 spectra above it are computed in vain. 1 inside
+  // sweeps, which are parallel over samples already.
+  int threads = 1;
 };
 
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,

@@ -39,8 +39,9 @@ using Clock = std::chrono::steady_clock;
 
 double elapsed(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// F_max of one evaluation input by the objective's quantity.
-double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache) {
+// F_max of one evaluation input by the objective's quantity; `threads` for the stability scan
+// (the nominal objective: one design at a time; inner samples are parallel already and use 1).
+double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache, int threads = 1) {
   const auto truth = cache.truth(in);
   const auto schedule = cache.schedule(in);  // throws control::DesignFailure
   if (objective == OptimizeObjective::ramp) {
@@ -51,6 +52,7 @@ double design_quantity(const EvaluationInput& in, OptimizeObjective objective, P
   simulate::BoundaryOptions bo;
   bo.F_start_N = in.load.start_N;
   bo.F_end_N = in.load.end_N;
+  bo.threads = threads;
   return simulate::stability_boundary(*truth, &own, in.controller, bo).F_crossing_N;
 }
 
@@ -93,7 +95,7 @@ class DesignObjective {
         StudyDefinition single = s;
         single.sweep = SweepDefinition{};
         const SamplePlan plan = build_plan(single.sweep, 0);
-        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, cache_);
+        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, cache_, threads_);
       } else {
         const long long n = inner_.samples;
         std::vector<double> values_i(static_cast<size_t>(n), NAN);

@@ -170,6 +170,39 @@ TEST(Stability, CriticalModeParticipationMatchesTheFullEigendecomposition) {
   }
 }
 
+TEST(Stability, AParallelScanGivesTheSameBoundaryAsASerialOne) {
+  // BoundaryOptions::threads computes several scan spectra at once; the search must take them in
+  // load order and stop at the first unstable one, so every number is the serial one, bit for
+  // bit. The default design (bracket at 3500-4000 N, the 8th and 9th scan load: a batch of 2
+  // and one of 3 both end inside it), the passive beam (bracket 3000-3500 N), and a design
+  // unstable at the start (mode 7 without the command low-pass).
+  RampCase no_lowpass = on_ramp(controlled_case());
+  no_lowpass.controller.command_lowpass_Hz = 0;
+  for (const RampCase& c : {on_ramp(controlled_case()), on_ramp(passive_case()), no_lowpass}) {
+    const TruthPlant& truth = truth_plant(c);
+    StabilityBoundary serial;
+    for (int threads : {1, 2, 3}) {
+      auto gains = test_support::schedule(c);  // null for the passive beam
+      BoundaryOptions o;
+      o.F_start_N = c.load.start_N;
+      o.F_end_N = c.load.end_N;
+      o.threads = threads;
+      const StabilityBoundary b = stability_boundary(truth, gains.get(), c.controller, o);
+      if (threads == 1) {
+        serial = b;
+        continue;
+      }
+      EXPECT_EQ(b.status, serial.status) << threads;
+      EXPECT_EQ(b.F_max_eigen_N, serial.F_max_eigen_N) << threads;
+      EXPECT_EQ(b.F_crossing_N, serial.F_crossing_N) << threads;
+      EXPECT_EQ(b.evaluations, serial.evaluations) << threads;
+      EXPECT_EQ(b.narrowing_evaluations, serial.narrowing_evaluations) << threads;
+      EXPECT_EQ(b.mode.eigenvalue, serial.mode.eigenvalue) << threads;
+      EXPECT_EQ(b.mode.structural_fraction, serial.mode.structural_fraction) << threads;
+    }
+  }
+}
+
 TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
   // stability.h: the bracket from the scan is narrowed by safeguarded false position on the
   // eigenvalue that crosses; every trial is decided by the whole spectrum. Oracle: plain

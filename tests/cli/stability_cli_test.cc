@@ -1,0 +1,42 @@
+// Tests of `buckle stability` (engine/cli/cmd_stability.cc) through the binary: the JSON keys
+// of DESIGN.md §3 and that --threads (the scan's spectra in parallel) changes no number.
+// The numbers themselves are tested in tests/simulate/stability_test.cc.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/paths.h"
+
+namespace buckle {
+namespace {
+
+nlohmann::json stability_json(const std::string& args) {
+  const test::CommandResult r = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " stability " +
+          test::shell_quoted(test::source_dir() + "/studies/paper_baseline.toml") + " --json " + args,
+      false);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return nlohmann::json::parse(r.output);
+}
+
+TEST(StabilityCli, ThreadsChangeNoNumber) {
+  const nlohmann::json one = stability_json("--threads 1"), two = stability_json("--threads 2");
+  for (const char* key : {"F_cr_N", "F_max_eigen_N", "F_max_eigen_over_F_cr", "status", "evaluations"})
+    EXPECT_EQ(one.at(key), two.at(key)) << key;
+  for (const char* key : {"load_N", "frequency_Hz", "growth_rate_per_s", "structural_mode", "kind"})
+    EXPECT_EQ(one.at("unstable_mode").at(key), two.at("unstable_mode").at(key)) << key;
+  EXPECT_EQ(one.at("status"), "found");
+  EXPECT_NEAR(one.at("F_max_eigen_N").get<double>(), 3710, 5);  // README (the default design)
+}
+
+TEST(StabilityCli, ZeroThreadsIsBadInput) {
+  const test::CommandResult r = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " stability --threads 0");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace buckle
