@@ -13,10 +13,11 @@ LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const
   b.lift = S;
   b.top.setZero(n, n + 3 * S);
   b.out.setZero(3 * S, n + 3 * S);
-  // E^S by binary powering.
-  Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n), base = E;
+  // E^S by binary powering (the first factor is taken as it is, not multiplied into I: the
+  // same bits, one product of n^3 fewer).
+  Eigen::MatrixXd power, base = E;
   for (int e = S; e > 0; e >>= 1) {
-    if (e & 1) power = power * base;
+    if (e & 1) power = power.size() == 0 ? base : Eigen::MatrixXd(power * base);
     if (e > 1) base = base * base;
   }
   b.top.leftCols(n) = power;
