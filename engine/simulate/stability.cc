@@ -299,12 +299,12 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   for (size_t i = 0; i < scan.size() && std::isnan(hi); i += batch_size) {
     const size_t count = std::min(batch_size, scan.size() - i);
     std::vector<Spectrum> batch(count);
+    std::vector<std::string> errors(count);  // an error counts where the serial scan would meet it
     if (count == 1) {
       batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain);
     } else {
       if (schedule && c.kind != control::ControllerKind::none)
         for (size_t k = 0; k < count; ++k) schedule->strain_gain(scan[i + k]);  // fill the cache first
-      std::vector<std::string> errors(count);
 #pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(count))
       for (size_t k = 0; k < count; ++k) {
         try {
@@ -313,10 +313,9 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
           errors[k] = e.what();
         }
       }
-      for (const std::string& e : errors)
-        if (!e.empty()) throw std::runtime_error(e);
     }
     for (size_t k = 0; k < count; ++k) {
+      if (!errors[k].empty()) throw std::runtime_error(errors[k]);
       ++b.evaluations;
       Spectrum& s = batch[k];
       if (g_of(s, o.domain) < 0) {

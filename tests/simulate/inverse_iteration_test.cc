@@ -27,7 +27,7 @@ double relative_residual(const Eigen::MatrixXd& A, const Eigen::VectorXcd& v, st
   return (A.cast<std::complex<double>>() * v - lambda * v).norm() / (A.norm() * v.norm());
 }
 
-TEST(InverseIteration, EveryEigenvectorOfARandomMatrixIsEigensSolversUpToPhase) {
+TEST(InverseIteration, EveryEigenvectorOfARandomMatrixIsEigenSolversUpToPhase) {
   const Eigen::MatrixXd A = random_matrix(60, 7);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A);
   int real = 0, complex = 0;
