@@ -202,7 +202,7 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
 namespace {
 
 // The critical mode at F from the spectrum there: the eigenvector of the critical eigenvalue by
-// inverse iteration on the loop matrix of its plane (inverse_iteration.h; ~1 ms against ~14 ms
+// inverse iteration on the loop matrix of its plane (inverse_iteration.h; ~2 ms against 14-24 ms
 // for Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
 // iteration failed), then its modal participation.
 CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
