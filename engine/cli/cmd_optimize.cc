@@ -78,7 +78,10 @@ Handler add_optimize_command(CLI::App& app) {
       "Example: buckle optimize studies/optimize_q.toml -o results/optimize_q.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML) with an [optimize] table")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", o->run.output, "results file (default results/<study name>_optimize.h5)");
-  cmd->add_option("--threads", o->run.threads, "threads for inner samples (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", o->run.threads,
+                  "threads for the inner samples of a robust objective, or for the stability scan of a "
+                  "nominal eigen objective (default: all cores)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
   cmd->add_flag("--quiet", o->run.quiet, "no progress line");
   cmd->add_flag("--json", o->json, "print the outcome as JSON");
