@@ -2,7 +2,7 @@
 // The eigenvector of a dense real matrix A for one eigenvalue lambda that is already known
 // (from a QR-algorithm spectrum, stability.cc), by inverse iteration:
 //
-//   (A - sigma I) v_(k+1) = v_k / ||v_k||,   sigma = lambda (1 + 2^-40) (+ 2^-40 ||A|| if lambda = 0)
+//   (A - sigma I) v_(k+1) = v_k / ||v_k||,   sigma = lambda (1 + 2^-40)   (2^-40 ||A||_1 if lambda = 0)
 //
 // A shift sigma within rounding of lambda makes A - sigma I nearly singular in the direction
 // of the eigenvector, so one solve multiplies that component by ~1 / |lambda - sigma| over the
