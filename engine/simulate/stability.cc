@@ -290,9 +290,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
   scan.push_back(o.F_end_N);
   std::sort(scan.begin(), scan.end());
-  double hi = NAN, h_hi = NAN;
-  int plane = 0;
-  std::complex<double> reference;  // the eigenvalue that is unstable at hi
+  double hi = NAN;
   scan.erase(std::remove_if(scan.begin(), scan.end(), [&](double F) { return F <= lo; }), scan.end());
   scan.erase(std::unique(scan.begin(), scan.end()), scan.end());
   const size_t batch_size = static_cast<size_t>(std::max(1, o.threads));
@@ -323,9 +321,6 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
         s_lo = std::move(s);
       } else {
         hi = scan[i + k];
-        h_hi = g_of(s, o.domain);
-        plane = s.stability.critical_plane;
-        reference = s.critical;
         s_hi = std::move(s);
         break;
       }
@@ -349,8 +344,10 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // from a 500 N bracket, the passive beam about as many as bisection. Like bisection, it finds
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
   // inside it and stable again above (stability.h; README, f_c = 50 Hz).
-  double h_lo = followed(s_lo, plane, reference, o.domain);
-  double f_lo = h_lo, f_hi = h_hi;  // false-position values (Illinois-scaled)
+  // h at lo: the eigenvalue nearest to the one that is critical at hi (in its plane).
+  auto h_at_lo = [&] { return followed(s_lo, s_hi.stability.critical_plane, s_hi.critical, o.domain); };
+  double h_lo = h_at_lo();
+  double f_lo = h_lo, f_hi = g_of(s_hi, o.domain);  // false-position values (Illinois-scaled)
   int kept = 0;                     // -1: hi was kept in the last step (lo moved), +1: lo kept
   // The first step bisects: over a whole scan step the eigenvalue nearest the reference at lo
   // need not be the one that crosses.
@@ -370,19 +367,16 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     if (g_of(s, o.domain) < 0) {
       lo = t;
       s_lo = std::move(s);
-      h_lo = followed(s_lo, plane, reference, o.domain);
+      h_lo = h_at_lo();
       f_lo = h_lo;
       if (kept == -1) f_hi *= 0.5;
       kept = -1;
     } else {
       hi = t;
-      h_hi = g_of(s, o.domain);
-      plane = s.stability.critical_plane;
-      reference = s.critical;
       s_hi = std::move(s);
-      f_hi = h_hi;
+      f_hi = g_of(s_hi, o.domain);
       // Follow the new reference at lo too (its spectrum is kept; no new evaluation).
-      h_lo = followed(s_lo, plane, reference, o.domain);
+      h_lo = h_at_lo();
       f_lo = kept == +1 ? 0.5 * h_lo : h_lo;
       kept = +1;
     }
@@ -390,6 +384,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // Continuous estimate inside the final bracket: h interpolated linearly (the optimizer's
   // objective; continuous in the design where a decision flips, as both brackets then end at
   // the trial load).
+  const double h_hi = g_of(s_hi, o.domain);
   b.F_crossing_N = h_hi > h_lo ? std::clamp(lo + (-h_lo) / (h_hi - h_lo) * (hi - lo), lo, hi) : lo;
   return finish(lo, hi);
 }
