@@ -48,10 +48,24 @@ class SegmentPlant {
   double load_ = NAN;
 };
 
+// One variant's state along the ramp: per plane the state x, the outputs of the block from its
+// start state (base) and the block's inputs w; the command u in force; the last sample's
+// deflection and load (for the interpolated F_max).
+struct VariantState {
+  control::SampledController* controller = nullptr;
+  const TraceSink* trace = nullptr;
+  Eigen::VectorXd x[2], base[2], w[2];
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();
+  double previous_d = 0, previous_F = 0;
+  TraceSample sample;
+  RampResult result;
+  bool done = false;
+};
+
 }  // namespace
 
-RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* controller,
-                         const RampSetup& setup, const TraceSink& trace) {
+std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vector<RampVariant>& variants,
+                                       const RampSetup& setup) {
   const auto wall_start = std::chrono::steady_clock::now();
   const LoadRamp& ramp = setup.ramp;
   const SimulationParameters& sim = setup.simulation;
@@ -67,92 +81,116 @@ RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* co
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit = sim.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
 
-  Eigen::VectorXd x[2], base[2], w[2];
   int n[2];
+  Eigen::VectorXd x0[2];
+  Eigen::Vector3d o0[2];
   for (int p = 0; p < 2; ++p) {
-    x[p] = truth.planes[p].static_state(ramp.start_N, f_imp[p]);
-    n[p] = static_cast<int>(x[p].size());
-    w[p].setZero(3 * S);
+    x0[p] = truth.planes[p].static_state(ramp.start_N, f_imp[p]);
+    n[p] = static_cast<int>(x0[p].size());
+    o0[p] = truth.planes[p].C_out * x0[p];
+  }
+  std::vector<VariantState> runs(variants.size());
+  for (size_t v = 0; v < variants.size(); ++v) {
+    VariantState& s = runs[v];
+    s.controller = variants[v].controller;
+    s.trace = &variants[v].trace;
+    s.previous_F = ramp.start_N;
+    for (int p = 0; p < 2; ++p) {
+      s.x[p] = x0[p];
+      s.w[p].setZero(3 * S);
+    }
+    // The beam has been at rest under F_imp for all time: the controller starts from that
+    // constant measurement (differentiator at its steady state, zero output), not from zero
+    // filter states, which would read the initial strain as a step and kick the beam.
+    if (s.controller) s.controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
   }
   SegmentPlant plant(truth, sim);
-  // The beam has been at rest under F_imp for all time: the controller starts from that
-  // constant measurement (differentiator at its steady state, zero output), not from zero
-  // filter states, which would read the initial strain as a step and kick the beam.
-  if (controller) {
-    Eigen::Vector3d o0[2];
-    for (int p = 0; p < 2; ++p) o0[p] = truth.planes[p].C_out * x[p];
-    controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
-  }
+  size_t running = runs.size();
 
-  RampResult r;
-  Eigen::Vector4d y, u = Eigen::Vector4d::Zero();
-  double previous_d = 0, previous_F = ramp.start_N;
-  TraceSample sample;
-  bool done = false;
-  for (long long b = 0; !done; ++b) {
-    const long long segment = b / blocks_per_segment;
-    plant.update(std::min(ramp.start_N + (static_cast<double>(segment) + 0.5) * segment_load, ramp.end_N));
-    for (int p = 0; p < 2; ++p) base[p].noalias() = plant.block(p).out.leftCols(n[p]) * x[p];
-    for (int i = 0; i < S && !done; ++i) {
+  // Samples b S .. b S + S - 1 of one variant: outputs, failure test, commands.
+  auto run_block = [&](VariantState& s, long long b) {
+    RampResult& r = s.result;
+    for (int p = 0; p < 2; ++p) s.base[p].noalias() = plant.block(p).out.leftCols(n[p]) * s.x[p];
+    for (int i = 0; i < S && !s.done; ++i) {
       const long long k = b * S + i;
       const double t = static_cast<double>(k) * T;
       const double F = std::min(ramp.load_at(t), ramp.end_N);
       Eigen::Vector3d o[2];
       for (int p = 0; p < 2; ++p) {
-        o[p] = base[p].segment<3>(3 * i);
-        if (i > 0) o[p].noalias() += plant.block(p).out.block(3 * i, n[p], 3, 3 * i) * w[p].head(3 * i);
+        o[p] = s.base[p].segment<3>(3 * i);
+        if (i > 0) o[p].noalias() += plant.block(p).out.block(3 * i, n[p], 3, 3 * i) * s.w[p].head(3 * i);
       }
-      y << o[0](0), o[1](0), o[0](1), o[1](1);
+      const Eigen::Vector4d y(o[0](0), o[1](0), o[0](1), o[1](1));
       const double v = o[0](2), wc = o[1](2);
       const double d = std::hypot(v, wc);
       r.steps = k;
       r.t_end_s = t;
       auto emit = [&] {
-        if (!trace) return;
-        sample.t_s = t;
-        sample.F_N = F;
-        sample.v_c_m = v;
-        sample.w_c_m = wc;
-        sample.u_N = u;
-        sample.strain = y;
-        trace(sample);
+        if (!*s.trace) return;
+        s.sample.t_s = t;
+        s.sample.F_N = F;
+        s.sample.v_c_m = v;
+        s.sample.w_c_m = wc;
+        s.sample.u_N = s.u;
+        s.sample.strain = y;
+        (*s.trace)(s.sample);
       };
       if (!(std::isfinite(d) && y.allFinite())) {
         r.status = RampStatus::failed_nonfinite;
         r.F_max_N = F;
         r.message = "state became non-finite";
         emit();
-        done = true;
+        s.done = true;
       } else if (d > limit) {
         r.status = RampStatus::failed_deflection;
-        r.F_max_N = k == 0 ? F : previous_F + (limit - previous_d) / (d - previous_d) * (F - previous_F);
+        r.F_max_N = k == 0 ? F : s.previous_F + (limit - s.previous_d) / (d - s.previous_d) * (F - s.previous_F);
         emit();
-        done = true;
+        s.done = true;
       } else if (k >= samples) {
         r.max_deflection_m = std::max(r.max_deflection_m, d);
         r.status = RampStatus::held;
         r.F_max_N = F;
         emit();
-        done = true;
+        s.done = true;
       } else {
         r.max_deflection_m = std::max(r.max_deflection_m, d);
-        u = controller ? controller->step(y, F) : Eigen::Vector4d::Zero();
+        s.u = s.controller ? s.controller->step(y, F) : Eigen::Vector4d::Zero();
         if (k % sim.decimation == 0) emit();
-        for (int p = 0; p < 2; ++p) w[p].segment<3>(3 * i) << u(p), u(p + 2), f_imp[p];
-        previous_d = d;
-        previous_F = F;
+        for (int p = 0; p < 2; ++p) s.w[p].segment<3>(3 * i) << s.u(p), s.u(p + 2), f_imp[p];
+        s.previous_d = d;
+        s.previous_F = F;
       }
     }
-    if (done) break;
+    if (s.done) {
+      r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      return;
+    }
     for (int p = 0; p < 2; ++p) {
       const Eigen::MatrixXd& top = plant.block(p).top;
-      Eigen::VectorXd next = top.leftCols(n[p]) * x[p];
-      next.noalias() += top.rightCols(3 * S) * w[p];
-      x[p].swap(next);
+      Eigen::VectorXd next = top.leftCols(n[p]) * s.x[p];
+      next.noalias() += top.rightCols(3 * S) * s.w[p];
+      s.x[p].swap(next);
+    }
+  };
+
+  for (long long b = 0; running > 0; ++b) {
+    const long long segment = b / blocks_per_segment;
+    plant.update(std::min(ramp.start_N + (static_cast<double>(segment) + 0.5) * segment_load, ramp.end_N));
+    for (VariantState& s : runs) {
+      if (s.done) continue;
+      run_block(s, b);
+      if (s.done) --running;
     }
   }
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return r;
+  std::vector<RampResult> results;
+  results.reserve(runs.size());
+  for (VariantState& s : runs) results.push_back(std::move(s.result));
+  return results;
+}
+
+RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* controller,
+                         const RampSetup& setup, const TraceSink& trace) {
+  return simulate_ramps(truth, {RampVariant{controller, trace}}, setup).front();
 }
 
 }  // namespace buckle::simulate

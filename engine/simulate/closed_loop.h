@@ -24,6 +24,7 @@
 #include <Eigen/Dense>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "engine/control/sampled_controller.h"
 #include "engine/model/beam_column_parameters.h"
@@ -66,5 +67,18 @@ struct RampSetup {
 // `decimation`-th sample and the failure sample.
 RampResult simulate_ramp(const TruthPlant& truth, control::SampledController* controller,
                          const RampSetup& setup, const TraceSink& trace = {});
+
+// Several variants of one ramp (same truth plant and setup; e.g. passive and controlled) in one
+// pass over the load: the lifted maps of each load segment are interpolated once for all of
+// them (the memory-bound half of the loop, plant_family.h), and each variant stops on its own.
+// Every result, trace included, is bit-for-bit what simulate_ramp gives for that variant alone
+// (the same operations on the same maps); wall_time_s is the time from the start of the pass
+// to the end of that variant, so it includes the work on the others up to then.
+struct RampVariant {
+  control::SampledController* controller = nullptr;  // null = passive
+  TraceSink trace;
+};
+std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vector<RampVariant>& variants,
+                                       const RampSetup& setup);
 
 }  // namespace buckle::simulate

@@ -1,5 +1,8 @@
 #include "engine/study/evaluate.h"
 
+#include <optional>
+#include <vector>
+
 namespace buckle::study {
 
 EvaluationInput evaluation_input(const StudyDefinition& s) {
@@ -35,11 +38,18 @@ RampOutcome run_ramps(const EvaluationInput& in, const simulate::TruthPlant& tru
   RampOutcome out;
   out.F_cr_N = truth.model->F_cr_N;
   const simulate::RampSetup setup = ramp_setup(in);
-  if (options.passive) out.passive = simulate::simulate_ramp(truth, nullptr, setup, options.passive_trace);
-  if (options.controlled && in.controller.kind != control::ControllerKind::none) {
-    control::SampledController controller(in.controller, build_schedule(in));
-    out.controlled = simulate::simulate_ramp(truth, &controller, setup, options.controlled_trace);
+  const bool controlled = options.controlled && in.controller.kind != control::ControllerKind::none;
+  std::optional<control::SampledController> controller;
+  std::vector<simulate::RampVariant> variants;
+  if (options.passive) variants.push_back({nullptr, options.passive_trace});
+  if (controlled) {
+    controller.emplace(in.controller, build_schedule(in));
+    variants.push_back({&*controller, options.controlled_trace});
   }
+  // One pass over the load for both (closed_loop.h): each result is what it would be alone.
+  const std::vector<simulate::RampResult> results = simulate::simulate_ramps(truth, variants, setup);
+  if (options.passive) out.passive = results.front();
+  if (controlled) out.controlled = results.back();
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
+#include <vector>
 
 #include "engine/model/invalid_parameter.h"
 #include "engine/simulate/stability.h"
@@ -168,29 +170,39 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
     const bool ramp = ev.mode != EvaluateMode::eigen;
     const bool eigen = ev.mode != EvaluateMode::ramp;
     const simulate::RampSetup setup = ramp_setup(in);
-    if (ramp && (ev.passive || !schedule)) {
-      Trace t = make_trace("passive");
-      const simulate::RampResult r =
-          simulate::simulate_ramp(*truth, nullptr, setup, keep_traces ? recorder(t) : simulate::TraceSink{});
-      out.F_adm_passive_N = r.F_max_N;
-      out.passive_outcome = simulate::to_string(r.status);
-      if (!schedule) {
+    // Passive and controlled ramps in one pass over the load (closed_loop.h: the segment maps
+    // are interpolated once for both; each result is what it would be alone).
+    const bool passive = ramp && (ev.passive || !schedule);
+    const bool controlled = ramp && schedule;
+    Trace passive_trace = make_trace("passive"), controlled_trace = make_trace("controlled");
+    std::optional<control::SampledController> controller;
+    std::vector<simulate::RampVariant> variants;
+    if (passive) variants.push_back({nullptr, keep_traces ? recorder(passive_trace) : simulate::TraceSink{}});
+    if (controlled) {
+      // The schedule's recompute cache is per sample.
+      controller.emplace(in.controller, std::make_shared<control::GainSchedule>(*schedule));
+      variants.push_back({&*controller, keep_traces ? recorder(controlled_trace) : simulate::TraceSink{}});
+    }
+    if (!variants.empty()) {
+      const std::vector<simulate::RampResult> results = simulate::simulate_ramps(*truth, variants, setup);
+      if (passive) {
+        const simulate::RampResult& r = results.front();
+        out.F_adm_passive_N = r.F_max_N;
+        out.passive_outcome = simulate::to_string(r.status);
+        if (!schedule) {
+          out.F_max_N = r.F_max_N;
+          out.ramp_outcome = simulate::to_string(r.status);
+          out.ramp_steps = r.steps;
+        }
+        if (keep_traces) out.traces.push_back(std::move(passive_trace));
+      }
+      if (controlled) {
+        const simulate::RampResult& r = results.back();
         out.F_max_N = r.F_max_N;
         out.ramp_outcome = simulate::to_string(r.status);
         out.ramp_steps = r.steps;
+        if (keep_traces) out.traces.push_back(std::move(controlled_trace));
       }
-      if (keep_traces) out.traces.push_back(std::move(t));
-    }
-    if (ramp && schedule) {
-      Trace t = make_trace("controlled");
-      auto own = std::make_shared<control::GainSchedule>(*schedule);  // recompute cache is per sample
-      control::SampledController controller(in.controller, own);
-      const simulate::RampResult r =
-          simulate::simulate_ramp(*truth, &controller, setup, keep_traces ? recorder(t) : simulate::TraceSink{});
-      out.F_max_N = r.F_max_N;
-      out.ramp_outcome = simulate::to_string(r.status);
-      out.ramp_steps = r.steps;
-      if (keep_traces) out.traces.push_back(std::move(t));
     }
     if (eigen) {
       std::optional<control::GainSchedule> own;

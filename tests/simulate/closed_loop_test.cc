@@ -495,5 +495,94 @@ TEST(ClosedLoop, SameStudyTwiceGivesBitIdenticalTraces) {
   EXPECT_EQ(differing, 0u);
 }
 
+// ---- several variants in one pass ----------------------------------------------------------
+
+// Every traced sample of two runs agrees bit for bit.
+size_t differing_samples(const std::vector<TraceSample>& a, const std::vector<TraceSample>& b) {
+  size_t differing = a.size() > b.size() ? a.size() - b.size() : b.size() - a.size();
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    const TraceSample &x = a[i], &y = b[i];
+    if (!(x.t_s == y.t_s && x.F_N == y.F_N && x.v_c_m == y.v_c_m && x.w_c_m == y.w_c_m && x.u_N == y.u_N &&
+          x.strain == y.strain))
+      ++differing;
+  }
+  return differing;
+}
+
+TEST(ClosedLoop, VariantsInOnePassEqualSeparateRuns) {
+  // simulate_ramps shares the interpolated segment maps between the variants; each variant
+  // must still be exactly its own simulate_ramp (closed_loop.h): result fields and every
+  // traced sample bit for bit. Variants that stop at different loads (passive at ~2860 N, the
+  // default controller held to the end or failing above F_cr, an over-weighted controller
+  // early), in both orders, on the paper model (one family for both planes) and on a model
+  // whose planes differ (one family each).
+  RampCase base = controlled_case();
+  base.load = {0, 4500, 1000};
+  base.simulation.decimation = 1;
+  model::BeamColumnParameters asymmetric = test_support::paper_parameters();
+  asymmetric.support_A.k_r_z *= 1.1;
+  asymmetric.support_B.k_l_y *= 0.9;
+  for (std::shared_ptr<const model::StructuralModel> m :
+       {test_support::paper_model(),
+        std::make_shared<const model::StructuralModel>(model::build_structural_model(asymmetric))}) {
+    RampCase c = base;
+    c.model = m;
+    const TruthPlant& truth = truth_plant(c);
+    const RampSetup setup = test_support::ramp_setup(c);
+    RampCase heavy = c;
+    for (double* q : {&heavy.controller.q.q1_y, &heavy.controller.q.q1_z, &heavy.controller.q.q2_y,
+                      &heavy.controller.q.q2_z, &heavy.controller.q.integral_q1_y, &heavy.controller.q.integral_q1_z,
+                      &heavy.controller.q.integral_q2_y, &heavy.controller.q.integral_q2_z})
+      *q *= 100;  // the README's "all Q x 100" row: loses the beam at ~80 N
+    const std::vector<control::ControllerParameters> designs = {c.controller, heavy.controller};
+    auto controller = [&](int i) {
+      return std::make_unique<control::SampledController>(
+          designs[i], std::make_shared<control::GainSchedule>(c.model_ptr(), designs[i]));
+    };
+    // Alone: passive, default, over-weighted.
+    std::vector<RampResult> alone;
+    std::vector<std::vector<TraceSample>> alone_traces(3);
+    for (int v = 0; v < 3; ++v) {
+      auto ctl = v == 0 ? nullptr : controller(v - 1);
+      alone.push_back(simulate_ramp(truth, ctl.get(), setup,
+                                    [&, v](const TraceSample& s) { alone_traces[v].push_back(s); }));
+    }
+    EXPECT_EQ(alone[0].status, RampStatus::failed_deflection);
+    EXPECT_LT(alone[2].F_max_N, 0.5 * alone[0].F_max_N) << "the over-weighted design must stop first";
+    EXPECT_GT(alone[1].F_max_N, alone[0].F_max_N);
+    for (const std::vector<int>& order : {std::vector<int>{0, 1, 2}, std::vector<int>{2, 1, 0}}) {
+      std::vector<std::unique_ptr<control::SampledController>> ctls;
+      std::vector<std::vector<TraceSample>> traces(3);
+      std::vector<RampVariant> variants;
+      for (int v : order) {
+        ctls.push_back(v == 0 ? nullptr : controller(v - 1));
+        variants.push_back({ctls.back().get(), [&traces, v](const TraceSample& s) { traces[v].push_back(s); }});
+      }
+      const std::vector<RampResult> together = simulate_ramps(truth, variants, setup);
+      ASSERT_EQ(together.size(), 3u);
+      for (size_t i = 0; i < order.size(); ++i) {
+        const int v = order[i];
+        const RampResult &a = alone[v], &b = together[i];
+        EXPECT_EQ(a.status, b.status) << "variant " << v;
+        EXPECT_EQ(a.F_max_N, b.F_max_N) << "variant " << v;
+        EXPECT_EQ(a.steps, b.steps) << "variant " << v;
+        EXPECT_EQ(a.t_end_s, b.t_end_s) << "variant " << v;
+        EXPECT_EQ(a.max_deflection_m, b.max_deflection_m) << "variant " << v;
+        EXPECT_EQ(a.message, b.message) << "variant " << v;
+        EXPECT_EQ(differing_samples(alone_traces[v], traces[v]), 0u) << "variant " << v;
+        EXPECT_EQ(alone_traces[v].size(), static_cast<size_t>(a.steps) + 1) << "variant " << v;
+      }
+    }
+    std::printf("planes %s: F_adm_passive %.2f N, F_max %.2f N (%s), over-weighted %.2f N\n",
+                m->planes_identical ? "identical" : "differ", alone[0].F_max_N, alone[1].F_max_N,
+                to_string(alone[1].status), alone[2].F_max_N);
+  }
+}
+
+TEST(ClosedLoop, NoVariantsIsNoRun) {
+  const RampCase c = controlled_case();
+  EXPECT_TRUE(simulate_ramps(truth_plant(c), {}, test_support::ramp_setup(c)).empty());
+}
+
 }  // namespace
 }  // namespace buckle::simulate
