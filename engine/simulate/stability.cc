@@ -9,33 +9,12 @@
 #include <vector>
 
 #include "engine/control/measurement.h"
+#include "engine/simulate/dense_eigenvalues.h"
 #include "engine/simulate/inverse_iteration.h"
 #include "engine/model/modal_analysis.h"
 
-extern "C" void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* A, const int* lda, double* wr,
-                       double* wi, double* vl, const int* ldvl, double* vr, const int* ldvr, double* work,
-                       const int* lwork, int* info);
-
 namespace buckle::simulate {
 namespace {
-
-// Eigenvalues only, by LAPACK dgeev (balancing + Hessenberg QR; ~30 % faster than Eigen's
-// EigenSolver on the 146-state closed loop). Workspace per thread.
-Eigen::VectorXcd eigenvalues_only(Eigen::MatrixXd A) {
-  const int n = static_cast<int>(A.rows());
-  thread_local std::vector<double> work;
-  const int lwork = 8 * n;
-  if (static_cast<int>(work.size()) < lwork) work.resize(lwork);
-  Eigen::VectorXd wr(n), wi(n);
-  double dummy = 0;
-  const int one = 1;
-  int info = 0;
-  dgeev_("N", "N", &n, A.data(), &n, wr.data(), wi.data(), &dummy, &one, &dummy, &one, work.data(), &lwork, &info);
-  if (info != 0) throw std::runtime_error("dgeev failed to converge (info " + std::to_string(info) + ")");
-  Eigen::VectorXcd ev(n);
-  for (int i = 0; i < n; ++i) ev(i) = {wr(i), wi(i)};
-  return ev;
-}
 
 using control::ControllerKind;
 using control::FirstOrderSection;
@@ -164,7 +143,7 @@ Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, c
   const int planes = truth.model->planes_identical ? 1 : 2;
   for (int p = 0; p < planes; ++p) {
     int n = 0;
-    s.planes.push_back(eigenvalues_only(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
+    s.planes.push_back(dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
     int k = 0;
     const double v = measure(s.planes.back(), domain, &k);
     if (v > s.stability.radius_or_abscissa) {
