@@ -14,21 +14,18 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "tests/simulate/simulate_test_support.h"
+
 namespace buckle::simulate {
 namespace {
 
-Eigen::MatrixXd random_matrix(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd A(n, n);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) A(i, j) = normal(rng);
-  return A;
-}
+// Seeded, entries uniform in [-1, 1) (simulate_test_support.h).
+Eigen::MatrixXd random_matrix(int n, unsigned seed) { return test_support::Uniform(seed).matrix(n, n); }
 
 // Largest distance between the two spectra under a one-to-one matching that takes, for each
 // eigenvalue of `a` in turn, the nearest eigenvalue of `b` not yet taken.
@@ -83,7 +80,7 @@ TEST(DenseEigenvalues, ARandomMatrixGivesEigenSolversSpectrum) {
   const Eigen::VectorXcd ev = dense_eigenvalues(A);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
   const double d = matched_distance(ev, as_vector(es.eigenvalues()));
-  std::printf("random 120 x 120 (spectral radius ~11): largest difference to EigenSolver %.2e\n", d);
+  std::printf("random 120 x 120 (spectral radius ~6): largest difference to EigenSolver %.2e\n", d);
   EXPECT_LT(d, 1e-11 * A.norm());
   // Complex eigenvalues come in conjugate pairs, adjacent, positive imaginary part first.
   int complex = 0;
