@@ -66,6 +66,7 @@ struct VariantState {
 
 std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vector<RampVariant>& variants,
                                        const RampSetup& setup) {
+  if (variants.empty()) return {};
   const auto wall_start = std::chrono::steady_clock::now();
   const LoadRamp& ramp = setup.ramp;
   const SimulationParameters& sim = setup.simulation;
