@@ -3,9 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <optional>
-
-#include "engine/simulate/lifted_pieces.h"
 
 namespace buckle::simulate {
 
@@ -20,22 +17,11 @@ const char* to_string(RampStatus s) {
 
 namespace {
 
-// Lifted block maps of the current load segment, per plane (shared if the families are). With
-// the family (integrator exact) they come piece by piece (lifted_pieces.h), a piece spanning
-// kSegmentsPerPiece segments (640 N for 5 N segments): its expansion, (d + 1) m axpys, then
-// costs ~0.4 axpy per segment, and each segment d + 1 = 5 (paper families), against m = 9 for
-// the barycentric sum over all nodes. Long pieces also keep the pieces' errors slow in time
-// (lifted_pieces.h says why that matters).
+// Lifted block maps of the current load segment, per plane (shared if the families are).
 class SegmentPlant {
  public:
-  static constexpr int kSegmentsPerPiece = 128;
-
-  SegmentPlant(const TruthPlant& truth, const SimulationParameters& sim, double segment_load_N)
-      : truth_(truth) {
+  SegmentPlant(const TruthPlant& truth, const SimulationParameters& sim) : truth_(truth), sim_(sim) {
     shared_ = truth.model->planes_identical;
-    for (int p = 0; p < 2; ++p)
-      if (sim.integrator == Integrator::exact && truth.families[p] && !(p == 1 && shared_))
-        pieces_[p].emplace(*truth.families[p], kSegmentsPerPiece * segment_load_N);
   }
 
   void update(double F_seg) {
@@ -43,8 +29,8 @@ class SegmentPlant {
     load_ = F_seg;
     for (int p = 0; p < 2; ++p) {
       if (p == 1 && shared_) continue;  // block(1) is block_[0]
-      if (pieces_[p]) {
-        pieces_[p]->evaluate(F_seg, block_[p]);
+      if (sim_.integrator == Integrator::exact && truth_.families[p]) {
+        truth_.families[p]->evaluate_lifted(F_seg, block_[p]);
       } else {
         const DiscretePlant d = discretize_exact(truth_.planes[p], F_seg, truth_.step_s);
         block_[p] = lift_plant(d.E, d.G, truth_.planes[p].C_out, truth_.lift);
@@ -56,7 +42,7 @@ class SegmentPlant {
 
  private:
   const TruthPlant& truth_;
-  std::optional<LiftedPieces> pieces_[2];
+  const SimulationParameters& sim_;
   LiftedPlant block_[2];
   bool shared_ = false;
   double load_ = NAN;
@@ -119,7 +105,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
     // filter states, which would read the initial strain as a step and kick the beam.
     if (s.controller) s.controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
   }
-  SegmentPlant plant(truth, sim, segment_load);
+  SegmentPlant plant(truth, sim);
   size_t running = runs.size();
 
   // Samples b S .. b S + S - 1 of one variant: outputs, failure test, commands.

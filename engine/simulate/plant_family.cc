@@ -42,14 +42,10 @@ LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const
 
 DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int lift, double F_lo,
                                          double F_hi, double tolerance)
-    : states_(plant.states), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)),
-      tolerance_(tolerance) {
+    : states_(plant.states), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)) {
   for (int m : {5, 9, 17, 33}) {
     build(plant, T, m);
-    if (nodes() < 2) {
-      compute_lifted_bounds();
-      return;
-    }
+    if (nodes() < 2) return;
     // Last Chebyshev coefficient of the interpolant through the second-kind points x_j =
     // cos(j pi / (m-1)): c_(m-1) = (1/(m-1)) sum''_j (-1)^j f(x_j) (the double prime halves the
     // two end terms). For a function whose coefficients decay geometrically (E(F) is entire)
@@ -66,48 +62,10 @@ DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int
       }
       error_estimate_ = std::max(error_estimate_, last.cwiseAbs().maxCoeff() / scale);
     }
-    if (error_estimate_ <= tolerance) {
-      compute_lifted_bounds();
-      return;
-    }
+    if (error_estimate_ <= tolerance) return;
   }
   throw std::runtime_error("the plant interpolation in F does not converge (last Chebyshev coefficient " +
                            std::to_string(error_estimate_) + " relative with 33 nodes)");
-}
-
-Eigen::MatrixXd lobatto_coefficient_matrix(int m) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(m, m);
-  if (m == 1) {
-    D(0, 0) = 1.0;
-    return D;
-  }
-  for (int l = 0; l < m; ++l)
-    for (int i = 0; i < m; ++i) {
-      const double end_i = (i == 0 || i == m - 1) ? 0.5 : 1.0;
-      const double end_l = (l == 0 || l == m - 1) ? 0.5 : 1.0;
-      D(l, i) = 2.0 / (m - 1) * end_l * end_i * std::cos(l * i * std::numbers::pi / (m - 1));
-    }
-  return D;
-}
-
-void DiscretePlantFamily::compute_lifted_bounds() {
-  // The nodes are the Lobatto points x_j = cos(j pi / (m-1)) in the family's variable, so the
-  // coefficients are G_k = sum_j D_kj (node j's map).
-  const int m = nodes();
-  const Eigen::MatrixXd D = lobatto_coefficient_matrix(m);
-  lifted_bounds_.assign(m, 0.0);
-  for (Eigen::MatrixXd Node::*map : {&Node::top, &Node::out}) {
-    double scale = 0;
-    for (const Node& node : nodes_) scale = std::max(scale, (node.*map).cwiseAbs().maxCoeff());
-    if (!(scale > 0)) continue;
-    std::vector<double> c(m);
-    Eigen::MatrixXd G;
-    for (int k = 0; k < m; ++k) {
-      for (int j = 0; j < m; ++j) c[j] = D(k, j);
-      combine(c, map, G);
-      lifted_bounds_[k] = std::max(lifted_bounds_[k], G.cwiseAbs().maxCoeff() / scale);
-    }
-  }
 }
 
 void DiscretePlantFamily::build(const PlanarPlant& plant, double T, int m) {
@@ -162,12 +120,12 @@ std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) 
   return c;
 }
 
-void weighted_sum(const std::vector<double>& c, const std::vector<const Eigen::MatrixXd*>& terms,
-                  Eigen::MatrixXd& out) {
-  // Memory-bound (each lifted map is ~0.2 MB): three terms per pass over `out` (measured 1.3x
-  // faster than one axpy per term; chunking the sum into 16 KB pieces was slower).
+void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
+                                  Eigen::MatrixXd& out) const {
+  // Memory-bound (each lifted map is ~0.2 MB): three nodes per pass over `out` (measured 1.3x
+  // faster than one axpy per node; chunking the sum into 16 KB pieces was slower).
   const size_t m = c.size();
-  auto N = [&](size_t j) -> const Eigen::MatrixXd& { return *terms[j]; };
+  auto N = [&](size_t j) -> const Eigen::MatrixXd& { return nodes_[j].*map; };
   size_t j = 0;
   if (m >= 3) {
     out.noalias() = c[0] * N(0) + c[1] * N(1) + c[2] * N(2);
@@ -178,23 +136,6 @@ void weighted_sum(const std::vector<double>& c, const std::vector<const Eigen::M
   }
   for (; j + 3 <= m; j += 3) out.noalias() += c[j] * N(j) + c[j + 1] * N(j + 1) + c[j + 2] * N(j + 2);
   for (; j < m; ++j) out.noalias() += c[j] * N(j);
-}
-
-void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
-                                  Eigen::MatrixXd& out) const {
-  std::vector<const Eigen::MatrixXd*> terms(c.size());
-  for (size_t j = 0; j < c.size(); ++j) terms[j] = &(nodes_[j].*map);
-  weighted_sum(c, terms, out);
-}
-
-std::vector<double> DiscretePlantFamily::interpolation_weights(double F) const {
-  int exact = -1;
-  std::vector<double> c = barycentric(F, exact);
-  if (exact >= 0) {
-    std::fill(c.begin(), c.end(), 0.0);
-    c[exact] = 1.0;
-  }
-  return c;
 }
 
 void DiscretePlantFamily::evaluate(double F, Eigen::MatrixXd& EG) const {

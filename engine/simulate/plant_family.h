@@ -27,8 +27,7 @@
 //
 // Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
 // 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
-// nodes' maps. (The ramp loop evaluates the lifted maps through lifted_pieces.h, which
-// re-interpolates this interpolant piece by piece at a lower degree: fewer passes.) Families depend only on the truth model, T, S and the load interval and are
+// nodes' maps. Families depend only on the truth model, T, S and the load interval and are
 // shared between samples that share them (study/sample_evaluation.h, PlantCache).
 //
 // Evaluation: barycentric Lagrange formula for Chebyshev points of the second kind
@@ -61,17 +60,7 @@ class DiscretePlantFamily {
   int nodes() const { return static_cast<int>(loads_.size()); }
   const std::vector<double>& node_loads() const { return loads_; }  // F_hi first, F_lo last
   int lift() const { return lift_; }
-  double tolerance() const { return tolerance_; }
   double error_estimate() const { return error_estimate_; }
-  // The lifted maps of node j (at node_loads()[j]).
-  const Eigen::MatrixXd& node_top(int j) const { return nodes_[j].top; }
-  const Eigen::MatrixXd& node_out(int j) const { return nodes_[j].out; }
-  // c with p(F) = sum_j c_j (node j's maps): barycentric weights, a unit vector at a node.
-  std::vector<double> interpolation_weights(double axial_load_N) const;
-  // g_k, k = 0 .. m-1: the largest entry of the k-th Chebyshev coefficient of the lifted maps'
-  // interpolant on [F_lo, F_hi] (variable x = (2 F - F_lo - F_hi) / (F_hi - F_lo)), relative to
-  // the largest entry of the map, the larger of `top` and `out` (lifted_pieces.h bounds with it).
-  const std::vector<double>& lifted_coefficient_bounds() const { return lifted_bounds_; }
   int states() const { return states_; }
   double lo() const { return F_lo_; }
   double hi() const { return F_hi_; }
@@ -85,24 +74,13 @@ class DiscretePlantFamily {
   std::vector<double> barycentric(double F, int& exact_node) const;
   // out = sum_j c_j (node_j.*map).
   void combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map, Eigen::MatrixXd& out) const;
-  void compute_lifted_bounds();
 
   int states_ = 0, lift_ = 1;
   double F_lo_ = 0, F_hi_ = 0;
   std::vector<double> loads_, weights_;
   std::vector<Node> nodes_;
-  double tolerance_ = 0, error_estimate_ = 0;
-  std::vector<double> lifted_bounds_;
+  double error_estimate_ = 0;
 };
-
-// out = sum_j c_j terms[j] (all of one size; memory-bound: three terms per pass over `out`).
-void weighted_sum(const std::vector<double>& c, const std::vector<const Eigen::MatrixXd*>& terms,
-                  Eigen::MatrixXd& out);
-
-// Chebyshev coefficients from values at the m Chebyshev-Lobatto points x_i = cos(i pi / (m-1)):
-// D (m x m) with a_l = sum_i D_li f(x_i) for the interpolant sum_l a_l T_l(x) (the discrete
-// cosine transform of the first kind with the ends halved).
-Eigen::MatrixXd lobatto_coefficient_matrix(int m);
 
 // The lifted maps of one block built directly from [E G] and the output matrix C [3 x n].
 LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const Eigen::MatrixXd& C, int lift);

@@ -12,7 +12,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <vector>
 
 #include "tests/simulate/simulate_test_support.h"
@@ -171,49 +170,6 @@ TEST(PlantFamily, TighterToleranceUsesMoreNodes) {
   EXPECT_GT(fine.nodes(), coarse.nodes());
   EXPECT_LT(fine.error_estimate(), coarse.error_estimate());
   EXPECT_LE(fine.error_estimate(), 1e-10);
-}
-
-TEST(PlantFamily, InterpolationWeightsAndCoefficientBounds) {
-  // interpolation_weights: sum 1 (the interpolant reproduces constants), a unit vector at a
-  // node, and sum_j c_j N_j is evaluate_lifted's map. lifted_coefficient_bounds: the Chebyshev
-  // coefficients of the lifted maps, computed here independently (DCT of the node maps with
-  // cos(k j pi / (m-1)), ends halved) and compared; the last one is what error_estimate takes
-  // for the lifted maps, so it cannot exceed error_estimate; they decay (E(F) is entire).
-  const DiscretePlantFamily family(paper_plane(), kT, 10, 0.0, 4500.0);
-  const int m = family.nodes();
-  for (double F : {0.0, 1234.5, 3206.0, 4500.0}) {
-    const std::vector<double> c = family.interpolation_weights(F);
-    ASSERT_EQ(static_cast<int>(c.size()), m);
-    double sum = 0;
-    MatrixXd top = MatrixXd::Zero(family.node_top(0).rows(), family.node_top(0).cols());
-    for (int j = 0; j < m; ++j) sum += c[j], top += c[j] * family.node_top(j);
-    EXPECT_NEAR(sum, 1.0, 1e-14) << "F = " << F;
-    LiftedPlant block;
-    family.evaluate_lifted(F, block);
-    EXPECT_LE(relative_error(top, block.top), 1e-14) << "F = " << F;
-  }
-  const std::vector<double> at_node = family.interpolation_weights(family.node_loads()[3]);
-  for (int j = 0; j < m; ++j) EXPECT_EQ(at_node[j], j == 3 ? 1.0 : 0.0);
-  const std::vector<double>& g = family.lifted_coefficient_bounds();
-  ASSERT_EQ(static_cast<int>(g.size()), m);
-  double scale_top = 0, scale_out = 0;
-  for (int j = 0; j < m; ++j)
-    scale_top = std::max(scale_top, family.node_top(j).cwiseAbs().maxCoeff()),
-    scale_out = std::max(scale_out, family.node_out(j).cwiseAbs().maxCoeff());
-  for (int k = 0; k < m; ++k) {
-    MatrixXd ct = MatrixXd::Zero(family.node_top(0).rows(), family.node_top(0).cols());
-    MatrixXd co = MatrixXd::Zero(family.node_out(0).rows(), family.node_out(0).cols());
-    for (int j = 0; j < m; ++j) {
-      const double w = 2.0 / (m - 1) * ((j == 0 || j == m - 1) ? 0.5 : 1.0) * ((k == 0 || k == m - 1) ? 0.5 : 1.0) *
-                       std::cos(k * j * std::numbers::pi / (m - 1));
-      ct += w * family.node_top(j);
-      co += w * family.node_out(j);
-    }
-    const double expected = std::max(ct.cwiseAbs().maxCoeff() / scale_top, co.cwiseAbs().maxCoeff() / scale_out);
-    EXPECT_NEAR(g[k], expected, 1e-13 + 1e-9 * expected) << "k = " << k;
-  }
-  EXPECT_LE(g[m - 1], family.error_estimate());
-  for (int k = 2; k < m; ++k) EXPECT_LT(g[k], g[k - 1]) << "k = " << k;
 }
 
 TEST(LiftPlant, ReproducesSingleStepsUpToRounding) {
