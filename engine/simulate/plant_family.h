@@ -23,7 +23,12 @@
 // map the family hands out (single step and both lifted blocks: E^S varies up to S times
 // faster in F than E and decides m; Table 1 on 0-5000 N with S = 10 needs 9 nodes, the single
 // step alone 5). Tests compare against direct expm over the interval. A relative error of 1e-7
-// in E perturbs the closed loop far less than a 1e-3 N change of load.
+// in E perturbs the frozen-load loop far less than a 1e-3 N change of load. For the ramp, what
+// matters is also how the error varies along F: this interpolant's error is smooth over the
+// whole interval and moves no ramp F_max of 300 Monte Carlo samples by more than 0.05 N
+// (against tolerance 1e-10), while a piecewise re-interpolation with errors of only 1e-10 to
+// 1e-8 that change from piece to piece moved single samples by up to 49 N (tried, reverted;
+// README "How exact a ramp F_max is"; tests/study/sample_evaluation_test.cc guards it).
 //
 // Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
 // 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
