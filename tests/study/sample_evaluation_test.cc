@@ -10,35 +10,31 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/simulate/closed_loop.h"
-#include "engine/study/evaluate.h"
 #include "engine/study/study_definition.h"
 #include "tests/support/paths.h"
 
 namespace buckle::study {
 namespace {
 
-double ramp_F_max(const EvaluationInput& in) {
-  const simulate::TruthPlant truth = build_truth(in);
-  control::SampledController controller(in.controller, build_schedule(in));
-  return simulate::simulate_ramp(truth, &controller, ramp_setup(in)).F_max_N;
-}
-
 TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
   // Past the stability boundary the default design's loop grows an oscillation until the
   // deflection limit, and where that limit is met at one of its peaks the ramp F_max is
   // sensitive to perturbations of the plant maps that vary along the ramp: a piecewise
   // lower-degree re-interpolation of the family with errors of ~1e-10 to 1e-8 (tried, reverted)
-  // moved these four stiffness_tolerance_mc samples by 19-49 N, one period of that oscillation
-  // or more, while the family's own smooth errors move them by < 0.05 N (300 samples: max
-  // 0.05 N). Any faster plant evaluation must keep these four within 0.5 N of the tight family.
-  const StudyDefinition s = parse_study_file(test::source_dir() + "/studies/stiffness_tolerance_mc.toml");
+  // moved these four stiffness_tolerance_mc samples by 39-49 N (11-23 N with a 10x smaller
+  // error bound), about one period of that oscillation, while the family's own smooth errors
+  // move them by < 0.05 N (300 samples: max 0.05 N). Any faster plant evaluation must keep
+  // these four within 0.5 N of the tight family. Evaluated as the batch runner does.
+  StudyDefinition s = parse_study_file(test::source_dir() + "/studies/stiffness_tolerance_mc.toml");
   const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed), 300);
+  StudyDefinition tight = s;
+  tight.simulation.family_tolerance = 1e-10;
   for (long long i : {286, 288, 42, 72}) {
-    EvaluationInput in = sample_input(s, plan, i);
-    const double F_default = ramp_F_max(in);
-    in.simulation.family_tolerance = 1e-10;
-    const double F_tight = ramp_F_max(in);
+    const SampleOutcome a = evaluate_sample(s, plan, i, false);
+    const SampleOutcome b = evaluate_sample(tight, plan, i, false);
+    ASSERT_EQ(a.ramp_outcome, "failed_deflection") << a.message;
+    ASSERT_EQ(b.ramp_outcome, "failed_deflection") << b.message;
+    const double F_default = a.F_max_N, F_tight = b.F_max_N;
     std::printf("sample %lld: F_max %.4f N (tolerance 1e-7), %.4f N (1e-10)\n", i, F_default, F_tight);
     EXPECT_NEAR(F_default, F_tight, 0.5) << "sample " << i;
     EXPECT_GT(F_tight, 4100.0) << "sample " << i;  // past the boundary (~3700 N), as measured
