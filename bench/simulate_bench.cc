@@ -2,7 +2,9 @@
 // controller defaults, 10 kHz, load segments of 5 N, both planes:
 //   BM_PassiveRamp           the paper case (F_imp = 2 N at 234 deg), passive, 0 -> 4000 N at
 //                            1000 N/s (stops at 0.5 mm, ~2860 N); ramp loop only
-//   BM_TruthPlantBuild       truth plant incl. the exact-ZOH family on [0, 4000] N (lift 10)
+//   BM_TruthPlantBuild/0     truth plant incl. the exact-ZOH family on [0, 4000] N (lift 10, for
+//                            the ramp); /1: the frozen-load plant (lift 1, for buckle stability
+//                            and eigen-only studies; study/evaluate.h TruthUse)
 //   BM_GainScheduleDesign    the 8-point gain schedule on the design model (model build excluded)
 //   BM_ControlledRampLoop    the controlled ramp 0 -> 4000 N at 1000 N/s (fails at ~4003 N; runs
 //                            to the first exceedance), truth and schedule prebuilt
@@ -60,9 +62,10 @@ void BM_PassiveRamp(benchmark::State& state) {
 
 void BM_TruthPlantBuild(benchmark::State& state) {
   const study::EvaluationInput in = input();
+  const study::TruthUse use = state.range(0) == 0 ? study::TruthUse::ramp : study::TruthUse::frozen_load;
   int nodes = 0;
   for (auto _ : state) {
-    const simulate::TruthPlant truth = study::build_truth(in);
+    const simulate::TruthPlant truth = study::build_truth(in, use);
     nodes = truth.families[0]->nodes();
     benchmark::DoNotOptimize(truth.families[0].get());
   }
@@ -124,7 +127,7 @@ void BM_StabilityBoundary(benchmark::State& state) {
 }
 
 BENCHMARK(BM_PassiveRamp)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TruthPlantBuild)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TruthPlantBuild)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GainScheduleDesign)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ControlledRampLoop)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ControlledRampWhole)->Unit(benchmark::kMillisecond);

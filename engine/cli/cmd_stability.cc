@@ -27,7 +27,7 @@ int run_stability(const StabilityOptions& o) {
       o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
   return study::with_study_positions(s, [&] {
     const study::EvaluationInput in = study::evaluation_input(s);
-    const simulate::TruthPlant truth = study::build_truth(in);
+    const simulate::TruthPlant truth = study::build_truth(in, study::TruthUse::frozen_load);
     std::shared_ptr<control::GainSchedule> schedule;
     if (in.controller.kind != control::ControllerKind::none) schedule = study::build_schedule(in);
     simulate::BoundaryOptions bo;

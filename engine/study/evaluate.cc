@@ -9,11 +9,15 @@ EvaluationInput evaluation_input(const StudyDefinition& s) {
   return {s.model, s.model, s.imperfection, s.load, s.controller, s.simulation};
 }
 
-simulate::TruthPlant build_truth(const EvaluationInput& in) {
+int truth_lift(const EvaluationInput& in, TruthUse use) {
+  if (use == TruthUse::frozen_load) return 1;
+  return simulate::lift_for(in.simulation.load_segment_N, in.load.ramp_rate_N_per_s, 1.0 / in.controller.sample_rate_Hz);
+}
+
+simulate::TruthPlant build_truth(const EvaluationInput& in, TruthUse use) {
   auto model = std::make_shared<const model::StructuralModel>(model::build_structural_model(in.truth));
   const double step = 1.0 / in.controller.sample_rate_Hz;
-  const int lift = simulate::lift_for(in.simulation.load_segment_N, in.load.ramp_rate_N_per_s, step);
-  return simulate::build_truth_plant(model, step, lift, in.controller.actuator.bandwidth_Hz, in.load.start_N,
+  return simulate::build_truth_plant(model, step, truth_lift(in, use), in.controller.actuator.bandwidth_Hz, in.load.start_N,
                                      in.load.end_N, in.simulation.family_tolerance,
                                      in.simulation.integrator == simulate::Integrator::exact);
 }

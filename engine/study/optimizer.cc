@@ -42,7 +42,8 @@ double elapsed(Clock::time_point t0) { return std::chrono::duration<double>(Cloc
 // F_max of one evaluation input by the objective's quantity; `threads` for the stability scan
 // (the nominal objective: one design at a time; inner samples are parallel already and use 1).
 double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache, int threads = 1) {
-  const auto truth = cache.truth(in);
+  const auto truth =
+      cache.truth(in, objective == OptimizeObjective::ramp ? TruthUse::ramp : TruthUse::frozen_load);
   const auto schedule = cache.schedule(in);  // throws control::DesignFailure
   if (objective == OptimizeObjective::ramp) {
     control::SampledController controller(in.controller, std::make_shared<control::GainSchedule>(*schedule));

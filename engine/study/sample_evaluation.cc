@@ -71,14 +71,12 @@ simulate::TraceSink recorder(Trace& t) {
 
 }  // namespace
 
-std::string truth_key(const EvaluationInput& in) {
+std::string truth_key(const EvaluationInput& in, TruthUse use) {
   std::string k;
   append_key(k, "truth", in.truth);
   char b[200];
   std::snprintf(b, sizeof b, "fs=%.17g;lift=%d;fa=%.17g;lo=%.17g;hi=%.17g;tol=%.17g;int=%d;",
-                in.controller.sample_rate_Hz,
-                simulate::lift_for(in.simulation.load_segment_N, in.load.ramp_rate_N_per_s,
-                                   1.0 / in.controller.sample_rate_Hz),
+                in.controller.sample_rate_Hz, truth_lift(in, use),
                 in.controller.actuator.bandwidth_Hz,
                 in.load.start_N, in.load.end_N, in.simulation.family_tolerance,
                 static_cast<int>(in.simulation.integrator));
@@ -111,9 +109,9 @@ std::shared_ptr<const T> PlantCache::get(Entries<T>& entries, const std::string&
   return value;
 }
 
-std::shared_ptr<const simulate::TruthPlant> PlantCache::truth(const EvaluationInput& in) {
-  return get(truths_, truth_key(in),
-             [&] { return std::make_shared<const simulate::TruthPlant>(build_truth(in)); });
+std::shared_ptr<const simulate::TruthPlant> PlantCache::truth(const EvaluationInput& in, TruthUse use) {
+  return get(truths_, truth_key(in, use),
+             [&] { return std::make_shared<const simulate::TruthPlant>(build_truth(in, use)); });
 }
 
 std::shared_ptr<const control::GainSchedule> PlantCache::schedule(const EvaluationInput& in) {
@@ -158,17 +156,18 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
   for (size_t j = 0; j < plan.names.size(); ++j) out.parameters.push_back(plan.value(i, j));
   try {
     const EvaluationInput in = sample_input(nominal, plan, i);
+    const EvaluateParameters& ev = nominal.evaluate;
+    const bool ramp = ev.mode != EvaluateMode::eigen;
+    const bool eigen = ev.mode != EvaluateMode::ramp;
+    const TruthUse use = ramp ? TruthUse::ramp : TruthUse::frozen_load;
     std::shared_ptr<const simulate::TruthPlant> truth =
-        cache ? cache->truth(in) : std::make_shared<const simulate::TruthPlant>(build_truth(in));
+        cache ? cache->truth(in, use) : std::make_shared<const simulate::TruthPlant>(build_truth(in, use));
     out.F_cr_N = truth->model->F_cr_N;
     std::shared_ptr<const control::GainSchedule> schedule;
     if (in.controller.kind != control::ControllerKind::none) {
       schedule = cache ? cache->schedule(in) : build_schedule(in);
       out.F_cr_reduced_N = schedule->points().back().reduced.F_cr_reduced_N;
     }
-    const EvaluateParameters& ev = nominal.evaluate;
-    const bool ramp = ev.mode != EvaluateMode::eigen;
-    const bool eigen = ev.mode != EvaluateMode::ramp;
     const simulate::RampSetup setup = ramp_setup(in);
     // Passive and controlled ramps in one pass over the load (closed_loop.h: the segment maps
     // are interpolated once for both; each result is what it would be alone).

@@ -60,7 +60,7 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
 class PlantCache {
  public:
   explicit PlantCache(size_t capacity = 4) : capacity_(capacity) {}
-  std::shared_ptr<const simulate::TruthPlant> truth(const EvaluationInput& in);
+  std::shared_ptr<const simulate::TruthPlant> truth(const EvaluationInput& in, TruthUse use = TruthUse::ramp);
   // Throws control::DesignFailure like build_schedule().
   std::shared_ptr<const control::GainSchedule> schedule(const EvaluationInput& in);
 
@@ -77,7 +77,7 @@ class PlantCache {
 };
 
 // Text key of every value a truth plant / a gain schedule depends on (for the cache and tests).
-std::string truth_key(const EvaluationInput& in);
+std::string truth_key(const EvaluationInput& in, TruthUse use = TruthUse::ramp);
 std::string design_key(const EvaluationInput& in);
 
 }  // namespace buckle::study
