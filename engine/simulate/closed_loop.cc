@@ -48,12 +48,11 @@ class SegmentPlant {
   double load_ = NAN;
 };
 
-// One variant's state along the ramp: per plane the state x, the outputs of the block from its
-// start state (base) and the block's inputs w; the command u in force; the last sample's
-// deflection and load (for the interpolated F_max).
+// One variant's state along the ramp: its controller and trace (the variant), per plane the
+// state x, the outputs of the block from its start state (base) and the block's inputs w; the
+// command u in force; the last sample's deflection and load (for the interpolated F_max).
 struct VariantState {
-  control::SampledController* controller = nullptr;
-  const TraceSink* trace = nullptr;
+  const RampVariant* variant = nullptr;
   Eigen::VectorXd x[2], base[2], w[2];
   Eigen::Vector4d u = Eigen::Vector4d::Zero();
   double previous_d = 0, previous_F = 0;
@@ -93,8 +92,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   std::vector<VariantState> runs(variants.size());
   for (size_t v = 0; v < variants.size(); ++v) {
     VariantState& s = runs[v];
-    s.controller = variants[v].controller;
-    s.trace = &variants[v].trace;
+    s.variant = &variants[v];
     s.previous_F = ramp.start_N;
     for (int p = 0; p < 2; ++p) {
       s.x[p] = x0[p];
@@ -103,7 +101,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
     // The beam has been at rest under F_imp for all time: the controller starts from that
     // constant measurement (differentiator at its steady state, zero output), not from zero
     // filter states, which would read the initial strain as a step and kick the beam.
-    if (s.controller) s.controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
+    if (s.variant->controller) s.variant->controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
   }
   SegmentPlant plant(truth, sim);
   size_t running = runs.size();
@@ -127,14 +125,15 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       r.steps = k;
       r.t_end_s = t;
       auto emit = [&] {
-        if (!*s.trace) return;
+        const TraceSink& trace = s.variant->trace;
+        if (!trace) return;
         s.sample.t_s = t;
         s.sample.F_N = F;
         s.sample.v_c_m = v;
         s.sample.w_c_m = wc;
         s.sample.u_N = s.u;
         s.sample.strain = y;
-        (*s.trace)(s.sample);
+        trace(s.sample);
       };
       if (!(std::isfinite(d) && y.allFinite())) {
         r.status = RampStatus::failed_nonfinite;
@@ -155,7 +154,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
         s.done = true;
       } else {
         r.max_deflection_m = std::max(r.max_deflection_m, d);
-        s.u = s.controller ? s.controller->step(y, F) : Eigen::Vector4d::Zero();
+        control::SampledController* controller = s.variant->controller;
+        s.u = controller ? controller->step(y, F) : Eigen::Vector4d::Zero();
         if (k % sim.decimation == 0) emit();
         for (int p = 0; p < 2; ++p) s.w[p].segment<3>(3 * i) << s.u(p), s.u(p + 2), f_imp[p];
         s.previous_d = d;

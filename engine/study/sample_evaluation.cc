@@ -182,26 +182,25 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
       controller.emplace(in.controller, std::make_shared<control::GainSchedule>(*schedule));
       variants.push_back({&*controller, keep_traces ? recorder(controlled_trace) : simulate::TraceSink{}});
     }
-    if (!variants.empty()) {
-      const std::vector<simulate::RampResult> results = simulate::simulate_ramps(*truth, variants, setup);
-      if (passive) {
-        const simulate::RampResult& r = results.front();
-        out.F_adm_passive_N = r.F_max_N;
-        out.passive_outcome = simulate::to_string(r.status);
-        if (!schedule) {
-          out.F_max_N = r.F_max_N;
-          out.ramp_outcome = simulate::to_string(r.status);
-          out.ramp_steps = r.steps;
-        }
-        if (keep_traces) out.traces.push_back(std::move(passive_trace));
-      }
-      if (controlled) {
-        const simulate::RampResult& r = results.back();
+    // No variants (eigen only): no ramp, an empty result list.
+    const std::vector<simulate::RampResult> results = simulate::simulate_ramps(*truth, variants, setup);
+    if (passive) {
+      const simulate::RampResult& r = results.front();
+      out.F_adm_passive_N = r.F_max_N;
+      out.passive_outcome = simulate::to_string(r.status);
+      if (!schedule) {
         out.F_max_N = r.F_max_N;
         out.ramp_outcome = simulate::to_string(r.status);
         out.ramp_steps = r.steps;
-        if (keep_traces) out.traces.push_back(std::move(controlled_trace));
       }
+      if (keep_traces) out.traces.push_back(std::move(passive_trace));
+    }
+    if (controlled) {
+      const simulate::RampResult& r = results.back();
+      out.F_max_N = r.F_max_N;
+      out.ramp_outcome = simulate::to_string(r.status);
+      out.ramp_steps = r.steps;
+      if (keep_traces) out.traces.push_back(std::move(controlled_trace));
     }
     if (eigen) {
       std::optional<control::GainSchedule> own;
