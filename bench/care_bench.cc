@@ -7,6 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
@@ -75,4 +77,4 @@ BENCHMARK(BM_Care12Schedule701)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

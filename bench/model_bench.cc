@@ -5,6 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
+
 #include "engine/model/beam_column_parameters.h"
 #include "engine/model/buckling.h"
 #include "engine/model/fe_model.h"
@@ -53,4 +55,4 @@ BENCHMARK(BM_AssembleAndCriticalLoad)->Arg(35)->Arg(2001)->Unit(benchmark::kMill
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

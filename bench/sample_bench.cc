@@ -9,6 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
+
 #include <memory>
 
 #include "engine/control/sampled_controller.h"
@@ -78,4 +80,4 @@ void BM_McSample(benchmark::State& state) {
 BENCHMARK(BM_McSampleTruthBuild)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_McSampleRampLoop)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_McSample)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

@@ -9,6 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
+
 #include <memory>
 #include <stdexcept>
 
@@ -108,4 +110,4 @@ BENCHMARK(BM_ModalBasis)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

@@ -18,6 +18,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
+
 #include <memory>
 
 #include "engine/model/structural_model.h"
@@ -136,4 +138,4 @@ BENCHMARK(BM_StabilityBoundary)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealT
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

@@ -6,6 +6,8 @@
 //   build/bin/writer_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
+
+#include "bench/bench_main.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -106,4 +108,4 @@ BENCHMARK(BM_SummaryAndFlush)->Arg(1000)->Arg(10'000)->Arg(100'000)->Unit(benchm
 
 }  // namespace
 
-BENCHMARK_MAIN();
+BUCKLE_BENCHMARK_MAIN()

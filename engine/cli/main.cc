@@ -7,6 +7,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/parallel/heap_policy.h"
 #include "engine/parallel/mpi_session.h"
 
 namespace {
@@ -65,6 +66,7 @@ int run_main(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  buckle::parallel::keep_freed_heap_for_reuse();  // heap_policy.h: no page-fault churn
   // MPI_Init only in an MPI build started by an MPI launcher with several processes
   // (engine/parallel/mpi_session.h); otherwise nothing happens here.
   const std::string problem = buckle::parallel::initialize(&argc, &argv);

@@ -49,11 +49,12 @@ class SegmentPlant {
 };
 
 // One variant's state along the ramp: its controller and trace (the variant), per plane the
-// state x, the outputs of the block from its start state (base) and the block's inputs w; the
-// command u in force; the last sample's deflection and load (for the interpolated F_max).
+// block's start state x and inputs w stored together as z = [x; w] (the lifted top map then
+// advances the state in one product), the outputs of the block from its start state (base);
+// the command u in force; the last sample's deflection and load (for the interpolated F_max).
 struct VariantState {
   const RampVariant* variant = nullptr;
-  Eigen::VectorXd x[2], base[2], w[2];
+  Eigen::VectorXd z[2], base[2], next[2];
   Eigen::Vector4d u = Eigen::Vector4d::Zero();
   double previous_d = 0, previous_F = 0;
   TraceSample sample;
@@ -95,8 +96,9 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
     s.variant = &variants[v];
     s.previous_F = ramp.start_N;
     for (int p = 0; p < 2; ++p) {
-      s.x[p] = x0[p];
-      s.w[p].setZero(3 * S);
+      s.z[p].setZero(n[p] + 3 * S);
+      s.z[p].head(n[p]) = x0[p];
+      s.next[p].resize(n[p]);
     }
     // The beam has been at rest under F_imp for all time: the controller starts from that
     // constant measurement (differentiator at its steady state, zero output), not from zero
@@ -109,7 +111,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   // Samples b S .. b S + S - 1 of one variant: outputs, failure test, commands.
   auto run_block = [&](VariantState& s, long long b) {
     RampResult& r = s.result;
-    for (int p = 0; p < 2; ++p) s.base[p].noalias() = plant.block(p).out.leftCols(n[p]) * s.x[p];
+    for (int p = 0; p < 2; ++p) s.base[p].noalias() = plant.block(p).out.leftCols(n[p]) * s.z[p].head(n[p]);
     for (int i = 0; i < S && !s.done; ++i) {
       const long long k = b * S + i;
       const double t = static_cast<double>(k) * T;
@@ -117,7 +119,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       Eigen::Vector3d o[2];
       for (int p = 0; p < 2; ++p) {
         o[p] = s.base[p].segment<3>(3 * i);
-        if (i > 0) o[p].noalias() += plant.block(p).out.block(3 * i, n[p], 3, 3 * i) * s.w[p].head(3 * i);
+        // 3 x 3i: Eigen's own coefficient loop (a BLAS call per sample costs more than it).
+        if (i > 0) o[p].noalias() += plant.block(p).out.block(3 * i, n[p], 3, 3 * i).lazyProduct(s.z[p].segment(n[p], 3 * i));
       }
       const Eigen::Vector4d y(o[0](0), o[1](0), o[0](1), o[1](1));
       const double v = o[0](2), wc = o[1](2);
@@ -157,7 +160,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
         control::SampledController* controller = s.variant->controller;
         s.u = controller ? controller->step(y, F) : Eigen::Vector4d::Zero();
         if (k % sim.decimation == 0) emit();
-        for (int p = 0; p < 2; ++p) s.w[p].segment<3>(3 * i) << s.u(p), s.u(p + 2), f_imp[p];
+        for (int p = 0; p < 2; ++p) s.z[p].segment<3>(n[p] + 3 * i) << s.u(p), s.u(p + 2), f_imp[p];
         s.previous_d = d;
         s.previous_F = F;
       }
@@ -167,10 +170,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       return;
     }
     for (int p = 0; p < 2; ++p) {
-      const Eigen::MatrixXd& top = plant.block(p).top;
-      Eigen::VectorXd next = top.leftCols(n[p]) * s.x[p];
-      next.noalias() += top.rightCols(3 * S) * s.w[p];
-      s.x[p].swap(next);
+      s.next[p].noalias() = plant.block(p).top * s.z[p];
+      s.z[p].head(n[p]) = s.next[p];
     }
   };
 

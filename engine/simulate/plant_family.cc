@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "engine/simulate/weighted_sum.h"
+
 namespace buckle::simulate {
 
 LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const Eigen::MatrixXd& C, int S) {
@@ -122,20 +124,14 @@ std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) 
 
 void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
                                   Eigen::MatrixXd& out) const {
-  // Memory-bound (each lifted map is ~0.2 MB): three nodes per pass over `out` (measured 1.3x
-  // faster than one axpy per node; chunking the sum into 16 KB pieces was slower).
-  const size_t m = c.size();
-  auto N = [&](size_t j) -> const Eigen::MatrixXd& { return nodes_[j].*map; };
-  size_t j = 0;
-  if (m >= 3) {
-    out.noalias() = c[0] * N(0) + c[1] * N(1) + c[2] * N(2);
-    j = 3;
-  } else {
-    out.noalias() = c[0] * N(0);
-    j = 1;
-  }
-  for (; j + 3 <= m; j += 3) out.noalias() += c[j] * N(j) + c[j + 1] * N(j + 1) + c[j + 2] * N(j + 2);
-  for (; j < m; ++j) out.noalias() += c[j] * N(j);
+  // Memory-bound (each lifted map is ~0.2 MB): one pass over all nodes, AVX where the CPU has
+  // it, the same bits on every path (weighted_sum.h).
+  const Eigen::MatrixXd& first = nodes_[0].*map;
+  out.resize(first.rows(), first.cols());
+  std::vector<const double*> terms(c.size());
+  for (size_t j = 0; j < c.size(); ++j) terms[j] = (nodes_[j].*map).data();
+  weighted_sum(c.data(), terms.data(), static_cast<int>(c.size()), static_cast<std::size_t>(first.size()),
+               out.data());
 }
 
 void DiscretePlantFamily::evaluate(double F, Eigen::MatrixXd& EG) const {
