@@ -54,7 +54,11 @@ __attribute__((target("avx,no-fma"))) void sum_avx(const double* c, const double
 }  // namespace
 
 bool avx_available() {
-  static const bool has = __builtin_cpu_supports("avx");
+  // libgcc's check includes the OS's support (XSAVE enabled for the 256-bit registers).
+  static const bool has = [] {
+    __builtin_cpu_init();  // in case this runs before libgcc's own initialisation
+    return __builtin_cpu_supports("avx") != 0;
+  }();
   return has;
 }
 
