@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 namespace buckle::simulate {
@@ -17,35 +18,57 @@ const char* to_string(RampStatus s) {
 
 namespace {
 
-// Lifted block maps of the current load segment, per plane (shared if the families are).
+// Lifted block maps of the ramp's load segments, per plane (shared if the families are).
+// With an exact-ZOH family the maps of kBatch consecutive segments are evaluated in one pass
+// over the family's nodes (plant_family.h): the same bits as one segment at a time, and the
+// nodes' maps are read from the cache once for four segments instead of once for each. Up to
+// kBatch - 1 segments past the end of a run are evaluated in vain.
 class SegmentPlant {
  public:
-  SegmentPlant(const TruthPlant& truth, const SimulationParameters& sim) : truth_(truth), sim_(sim) {
+  static constexpr int kBatch = 4;
+
+  // load(s) is the frozen load of segment s.
+  SegmentPlant(const TruthPlant& truth, const SimulationParameters& sim, std::function<double(long long)> load)
+      : truth_(truth), sim_(sim), load_(std::move(load)) {
     shared_ = truth.model->planes_identical;
+    batched_ = sim_.integrator == Integrator::exact && truth_.families[0] && truth_.families[1];
   }
 
-  void update(double F_seg) {
-    if (F_seg == load_) return;
-    load_ = F_seg;
-    for (int p = 0; p < 2; ++p) {
-      if (p == 1 && shared_) continue;  // block(1) is block_[0]
-      if (sim_.integrator == Integrator::exact && truth_.families[p]) {
-        truth_.families[p]->evaluate_lifted(F_seg, block_[p]);
-      } else {
-        const DiscretePlant d = discretize_exact(truth_.planes[p], F_seg, truth_.step_s);
-        block_[p] = lift_plant(d.E, d.G, truth_.planes[p].C_out, truth_.lift);
+  void update(long long segment) {
+    if (segment == current_) return;
+    current_ = segment;
+    if (!batched_) {
+      const double F = load_(segment);
+      for (int p = 0; p < 2; ++p) {
+        if (p == 1 && shared_) continue;  // block(1) is block(0)
+        const DiscretePlant d = discretize_exact(truth_.planes[p], F, truth_.step_s);
+        blocks_[p][0] = lift_plant(d.E, d.G, truth_.planes[p].C_out, truth_.lift);
+      }
+      slot_ = 0;
+      return;
+    }
+    if (first_ < 0 || segment < first_ || segment >= first_ + kBatch) {
+      first_ = segment;
+      double loads[kBatch];
+      for (int k = 0; k < kBatch; ++k) loads[k] = load_(segment + k);
+      for (int p = 0; p < 2; ++p) {
+        if (p == 1 && shared_) continue;
+        truth_.families[p]->evaluate_lifted(loads, kBatch, blocks_[p]);
       }
     }
+    slot_ = static_cast<int>(segment - first_);
   }
 
-  const LiftedPlant& block(int p) const { return block_[shared_ ? 0 : p]; }
+  const LiftedPlant& block(int p) const { return blocks_[shared_ ? 0 : p][slot_]; }
 
  private:
   const TruthPlant& truth_;
   const SimulationParameters& sim_;
-  LiftedPlant block_[2];
-  bool shared_ = false;
-  double load_ = NAN;
+  std::function<double(long long)> load_;
+  LiftedPlant blocks_[2][kBatch];
+  bool shared_ = false, batched_ = false;
+  long long current_ = -1, first_ = -1;
+  int slot_ = 0;
 };
 
 // One variant's state along the ramp: its controller and trace (the variant), per plane the
@@ -105,7 +128,9 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
     // filter states, which would read the initial strain as a step and kick the beam.
     if (s.variant->controller) s.variant->controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)));
   }
-  SegmentPlant plant(truth, sim);
+  SegmentPlant plant(truth, sim, [&](long long segment) {
+    return std::min(ramp.start_N + (static_cast<double>(segment) + 0.5) * segment_load, ramp.end_N);
+  });
   size_t running = runs.size();
 
   // Samples b S .. b S + S - 1 of one variant: outputs, failure test, commands.
@@ -176,8 +201,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   };
 
   for (long long b = 0; running > 0; ++b) {
-    const long long segment = b / blocks_per_segment;
-    plant.update(std::min(ramp.start_N + (static_cast<double>(segment) + 0.5) * segment_load, ramp.end_N));
+    plant.update(b / blocks_per_segment);
     for (VariantState& s : runs) {
       if (s.done) continue;
       run_block(s, b);

@@ -144,17 +144,38 @@ void DiscretePlantFamily::evaluate(double F, Eigen::MatrixXd& EG) const {
   combine(c, &Node::single, EG);
 }
 
-void DiscretePlantFamily::evaluate_lifted(double F, LiftedPlant& block) const {
-  int exact = -1;
-  const std::vector<double> c = barycentric(F, exact);
-  block.lift = lift_;
-  if (exact >= 0) {
-    block.top = nodes_[exact].top;
-    block.out = nodes_[exact].out;
-    return;
+void DiscretePlantFamily::evaluate_lifted(double F, LiftedPlant& block) const { evaluate_lifted(&F, 1, &block); }
+
+void DiscretePlantFamily::evaluate_lifted(const double* loads, int count, LiftedPlant* blocks) const {
+  const int m = nodes();
+  std::vector<double> weights;  // [pending x m]
+  std::vector<LiftedPlant*> pending;
+  for (int k = 0; k < count; ++k) {
+    int exact = -1;
+    const std::vector<double> c = barycentric(loads[k], exact);
+    LiftedPlant& block = blocks[k];
+    block.lift = lift_;
+    if (exact >= 0) {
+      block.top = nodes_[exact].top;
+      block.out = nodes_[exact].out;
+      continue;
+    }
+    weights.insert(weights.end(), c.begin(), c.end());
+    pending.push_back(&block);
   }
-  combine(c, &Node::top, block.top);
-  combine(c, &Node::out, block.out);
+  if (pending.empty()) return;
+  for (auto [map, field] : {std::pair{&Node::top, &LiftedPlant::top}, std::pair{&Node::out, &LiftedPlant::out}}) {
+    const Eigen::MatrixXd& first = nodes_[0].*map;
+    std::vector<const double*> terms(m);
+    for (int j = 0; j < m; ++j) terms[j] = (nodes_[j].*map).data();
+    std::vector<double*> outs;
+    for (LiftedPlant* b : pending) {
+      (b->*field).resize(first.rows(), first.cols());
+      outs.push_back((b->*field).data());
+    }
+    weighted_sums(weights.data(), static_cast<int>(pending.size()), terms.data(), m,
+                  static_cast<std::size_t>(first.size()), outs.data());
+  }
 }
 
 }  // namespace buckle::simulate

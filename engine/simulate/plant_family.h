@@ -32,7 +32,7 @@
 //
 // Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
 // 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
-// nodes' maps. Families depend only on the truth model, T, S and the load interval and are
+// nodes' maps (shared by four segments in the ramp loop: the batched evaluate_lifted). Families depend only on the truth model, T, S and the load interval and are
 // shared between samples that share them (study/sample_evaluation.h, PlantCache).
 //
 // Evaluation: barycentric Lagrange formula for Chebyshev points of the second kind
@@ -61,6 +61,9 @@ class DiscretePlantFamily {
   void evaluate(double axial_load_N, Eigen::MatrixXd& EG) const;
   // The lifted block maps at load F (clamped).
   void evaluate_lifted(double axial_load_N, LiftedPlant& block) const;
+  // The same at `count` loads in one pass over the nodes' maps (weighted_sums in
+  // weighted_sum.h): each block bit-identical to evaluate_lifted at its load.
+  void evaluate_lifted(const double* axial_loads_N, int count, LiftedPlant* blocks) const;
 
   int nodes() const { return static_cast<int>(loads_.size()); }
   const std::vector<double>& node_loads() const { return loads_; }  // F_hi first, F_lo last

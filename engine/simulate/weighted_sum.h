@@ -1,7 +1,8 @@
 #pragma once
 // out = sum_j c_j a_j over m arrays of `size` doubles: the barycentric evaluation of a plant
-// family (plant_family.h), the ramp loop's most memory- and add-intensive step (~9 x 0.23 MB
-// per load segment and plane).
+// family (plant_family.h), the ramp loop's most expensive step (9 lifted maps of 0.23 MB read
+// per load segment and plane; a single sum streams them from L3 at ~60 GB/s, so several sums
+// over the same terms share one pass: weighted_sums).
 //
 // The sum is associated in a fixed order, independent of the instruction set:
 //   r = (c_0 a_0 + c_1 a_1) + c_2 a_2                       (r = c_0 a_0 if m < 3)
@@ -30,5 +31,13 @@ bool avx_available();
 // SumPath::avx on a CPU without AVX throws std::logic_error.
 void weighted_sum(const double* c, const double* const* terms, int m, std::size_t size, double* out,
                   SumPath path = SumPath::automatic);
+
+// `count` sums over the same terms at once: outs[k][i] = sum_j c[k m + j] terms[j][i], each
+// bit-identical to weighted_sum with the weights c + k m. For m = 9 (a ramp family's usual
+// node count) each element of the terms is loaded once for up to four sums, which is what
+// limits a single sum (it streams m maps from the cache for every output); other m fall back
+// to one weighted_sum per output.
+void weighted_sums(const double* c, int count, const double* const* terms, int m, std::size_t size,
+                   double* const* outs, SumPath path = SumPath::automatic);
 
 }  // namespace buckle::simulate

@@ -127,6 +127,29 @@ TEST(PlantFamily, NodesAreReturnedExactly) {
   }
 }
 
+TEST(PlantFamily, BatchedLiftedEvaluationEqualsOneLoadAtATime) {
+  // The ramp loop evaluates four segments per pass over the nodes (closed_loop.cc); each block
+  // must be the one-load evaluation bit for bit (that one is checked against direct expm
+  // above), whatever the batch holds: a node, loads outside the interval, repeated loads, and
+  // batches of 1 to 6. 9 nodes take weighted_sums' nine-term kernel, 17 nodes its fallback.
+  for (double tolerance : {1e-7, 1e-10}) {
+    const DiscretePlantFamily family(paper_plane(), kT, 10, 0.0, 4500.0, tolerance);
+    std::printf("tolerance %.0e: %d nodes\n", tolerance, family.nodes());
+    const std::vector<double> loads = {1234.5, family.node_loads()[3], -10.0, 4600.0, 2222.25, 2222.25};
+    for (int count = 1; count <= static_cast<int>(loads.size()); ++count) {
+      std::vector<LiftedPlant> batch(count);
+      family.evaluate_lifted(loads.data(), count, batch.data());
+      for (int k = 0; k < count; ++k) {
+        LiftedPlant one;
+        family.evaluate_lifted(loads[k], one);
+        EXPECT_EQ(batch[k].lift, 10);
+        EXPECT_TRUE(batch[k].top == one.top) << "count " << count << ", load " << loads[k];
+        EXPECT_TRUE(batch[k].out == one.out) << "count " << count << ", load " << loads[k];
+      }
+    }
+  }
+}
+
 TEST(PlantFamily, RefinementKeepsTheCoarserNodes) {
   // Second-kind points nest (plant_family.h): the single step reaches 1e-7 with 5 nodes, the
   // lifted maps (S = 10) need the next level, 9 nodes, whose even-numbered nodes are the 5

@@ -2,7 +2,8 @@
 // header, the same bits on the baseline and the AVX path.
 //
 // Oracles: a scalar loop written out here with the header's association (bit for bit: the
-// families' results must not depend on the path or on the chunking); the same sum in long
+// families' results must not depend on the path, the chunking or how many sums are formed in
+// one pass); the same sum in long
 // double (to rounding, a check that the association is a sum at all); the Eigen expression the
 // families used before (bit for bit, so no earlier result changed).
 
@@ -120,6 +121,32 @@ TEST(WeightedSum, MatchesTheEigenExpressionTheFamiliesUsedBefore) {
     Eigen::MatrixXd now(rows, cols);
     weighted_sum(c.data(), k.terms.data(), m, rows * cols, now.data(), path);
     EXPECT_EQ(std::memcmp(now.data(), before.data(), sizeof(double) * rows * cols), 0) << static_cast<int>(path);
+  }
+}
+
+TEST(WeightedSum, SeveralSumsAtOnceAreEachTheSingleSumBitForBit) {
+  // weighted_sums loads each element once for up to four sums (m = 9) and falls back to one
+  // weighted_sum per output otherwise; counts 1..9 cover full and partial groups of four.
+  for (int m : {5, 9, 17}) {
+    const std::size_t size = 1031;
+    const Case k = make_case(m, size, 77u * m);
+    for (int count = 1; count <= 9; ++count) {
+      std::vector<double> c;
+      for (int s = 0; s < count; ++s)
+        for (int j = 0; j < m; ++j) c.push_back(k.c[j] * (1.0 + 0.1 * s) - 0.01 * s * j);
+      for (SumPath path : paths()) {
+        std::vector<std::vector<double>> outs(count, std::vector<double>(size, NAN));
+        std::vector<double*> out_ptrs;
+        for (auto& o : outs) out_ptrs.push_back(o.data());
+        weighted_sums(c.data(), count, k.terms.data(), m, size, out_ptrs.data(), path);
+        for (int s = 0; s < count; ++s) {
+          std::vector<double> one(size);
+          weighted_sum(c.data() + s * m, k.terms.data(), m, size, one.data(), SumPath::baseline);
+          EXPECT_EQ(std::memcmp(one.data(), outs[s].data(), sizeof(double) * size), 0)
+              << "m = " << m << ", count = " << count << ", sum " << s << ", path " << static_cast<int>(path);
+        }
+      }
+    }
   }
 }
 
