@@ -124,8 +124,8 @@ std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) 
 
 void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
                                   Eigen::MatrixXd& out) const {
-  // Memory-bound (each lifted map is ~0.2 MB): one pass over all nodes, AVX where the CPU has
-  // it, the same bits on every path (weighted_sum.h).
+  // One pass over all nodes, AVX where the CPU has it, the same bits on every path
+  // (weighted_sum.h).
   const Eigen::MatrixXd& first = nodes_[0].*map;
   out.resize(first.rows(), first.cols());
   std::vector<const double*> terms(c.size());

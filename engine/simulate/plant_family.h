@@ -32,8 +32,9 @@
 //
 // Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
 // 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
-// nodes' maps (shared by four segments in the ramp loop: the batched evaluate_lifted). Families depend only on the truth model, T, S and the load interval and are
-// shared between samples that share them (study/sample_evaluation.h, PlantCache).
+// nodes' maps (shared by four segments in the ramp loop: the batched evaluate_lifted).
+// Families depend only on the truth model, T, S and the load interval and are shared between
+// samples that share them (study/sample_evaluation.h, PlantCache).
 //
 // Evaluation: barycentric Lagrange formula for Chebyshev points of the second kind
 // (Berrut & Trefethen 2004, eq. 5.4), weights w_j = (-1)^j, halved at both ends; a load that

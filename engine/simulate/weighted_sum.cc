@@ -52,7 +52,10 @@ __attribute__((target("avx,no-fma"))) void sum_avx(const double* c, const double
 }
 
 // Up to four sums of nine terms per pass: the nine elements are loaded once and each sum is
-// formed with the association of weighted_sum.h (m = 9: two further groups of three).
+// formed with the association of weighted_sum.h (m = 9: two further groups of three). Every
+// pointer is its own restrict parameter: with the weights or outputs read through arrays GCC
+// 12 did not vectorise the loop (the weights might alias the outputs), and it ran slower than
+// one sum at a time.
 #define BUCKLE_SUM9(w)                                                                     \
   ((((w)[0] * x0 + (w)[1] * x1) + (w)[2] * x2) + (((w)[3] * x3 + (w)[4] * x4) + (w)[5] * x5)) + \
       (((w)[6] * x6 + (w)[7] * x7) + (w)[8] * x8)
