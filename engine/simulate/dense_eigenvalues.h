@@ -13,6 +13,13 @@
 // 6.6 vs 6.0 ms minimum; spectral radii equal within 1.3e-14). Should dlahqr fail to converge
 // (info > 0), the spectrum comes from dgeev instead.
 //
+// Balancing once for many matrices: the loops of one stability search differ only in their
+// load, so one diagonal scaling D (dgebal 'S' of the first loop) balances them all as well;
+// dgebal costs ~0.4 ms of a ~5.6 ms spectrum here (its norms: OpenBLAS 0.3.21's dnrm2), and the
+// spectral radii of the default design's loop at 0-5000 N with the scaling of 0 N against
+// each loop's own balancing differ by at most 4e-14. A similarity by powers of two is exact: the
+// scaling changes only the rounding of the QR iterations, never the eigenvalues.
+//
 // Eigenvalues come in LAPACK's order; complex pairs are adjacent, positive imaginary part first.
 
 #include <Eigen/Dense>
@@ -20,5 +27,16 @@
 namespace buckle::simulate {
 
 Eigen::VectorXcd dense_eigenvalues(Eigen::MatrixXd A);
+
+// The diagonal d (powers of two) of dgebal's scaling D of A (job 'S', no permutation): the
+// balanced matrix is D^-1 A D.
+Eigen::VectorXd balancing_scale(Eigen::MatrixXd A);
+
+// D^-1 A D for D = diag(scale) (exact for powers of two).
+Eigen::MatrixXd balanced(const Eigen::MatrixXd& A, const Eigen::VectorXd& scale);
+
+// All eigenvalues of A balanced by a given scaling (balancing_scale of a matrix like A) instead
+// of its own: dgehrd and dlahqr on D^-1 A D (dgeev on A should dlahqr fail).
+Eigen::VectorXcd dense_eigenvalues(const Eigen::MatrixXd& A, const Eigen::VectorXd& scale);
 
 }  // namespace buckle::simulate

@@ -22,4 +22,27 @@ namespace buckle::simulate {
 // Unit 2-norm eigenvector; the residual ||A v - lambda v|| is left to the caller to check.
 Eigen::VectorXcd eigenvector_for(const Eigen::MatrixXd& A, std::complex<double> lambda);
 
+// The eigenvalue of A nearest to a predicted sigma that is only approximate (the stability
+// search's shortcut, stability.cc), with its eigenvector: inverse iteration from a start vector
+// of ones,
+//
+//   v <- (A - sigma I)^-1 v / ||v||,   z = v^H A v  (Rayleigh quotient, ||v|| = 1),
+//
+// until the residual ||A v - z v|| <= tolerance ||A||_1. Then z is an exact eigenvalue of
+// A + dA with ||dA||_2 = residual (dA = -r v^H), the kind of guarantee the QR algorithm gives
+// for its whole spectrum. With a fixed shift the eigenvalue nearest sigma dominates by
+// |z' - sigma| / |z - sigma| per step (z' the next nearest); a round of steps_per_round steps
+// that does not converge is followed by one with the Rayleigh quotient as the shift (a new LU;
+// at most `rounds` in all). A sigma between two eigenvalues, or a real sigma between a complex
+// pair, may not converge (converged = false). A real sigma iterates in real arithmetic.
+struct NearestEigenpair {
+  std::complex<double> value;
+  Eigen::VectorXcd vector;     // unit 2-norm
+  double residual = 0;         // ||A v - z v||
+  int steps = 0;               // solves, over all rounds
+  bool converged = false;
+};
+NearestEigenpair eigenpair_near(const Eigen::MatrixXd& A, std::complex<double> sigma, double tolerance = 1e-12,
+                                int rounds = 3, int steps_per_round = 4);
+
 }  // namespace buckle::simulate

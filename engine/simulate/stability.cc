@@ -1,11 +1,13 @@
 #include "engine/simulate/stability.h"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "engine/control/measurement.h"
@@ -18,6 +20,12 @@ namespace {
 
 using control::ControllerKind;
 using control::FirstOrderSection;
+
+// The narrowing's shortcut (stability.h): residual of the inverse iteration relative to
+// ||L||_1 of the balanced loop, and the excess that counts as decisively unstable (relative
+// to the same norm; |z| - 1 of the default design's loop 0.2 N above its boundary: ~1e-6).
+constexpr double kEigenpairResidual = 1e-12;
+constexpr double kDecisiveExcess = 1e-9;
 
 struct PlaneGains {
   Eigen::Matrix2d G_y, G_d, G_i;  // rows (u_A, u_B), cols (gauge 1, gauge 2)
@@ -134,16 +142,25 @@ struct Spectrum {
   std::vector<Eigen::VectorXcd> planes;
   LoopStability stability;
   std::complex<double> critical;  // the eigenvalue that gives radius_or_abscissa
+  Eigen::VectorXcd critical_vector;  // its eigenvector, where already known (the shortcut)
 };
 
+// Per plane, the diagonal scaling that balances the loop matrices of one search
+// (dense_eigenvalues.h: that of the first load serves all); empty: each matrix its own.
+using Balancing = std::array<Eigen::VectorXd, 2>;
+
+int planes_of(const TruthPlant& truth) { return truth.model->planes_identical ? 1 : 2; }
+
 Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
-                     double F, TimeDomain domain) {
+                     double F, TimeDomain domain, const Balancing* balancing = nullptr) {
   Spectrum s;
   s.stability.radius_or_abscissa = -INFINITY;
-  const int planes = truth.model->planes_identical ? 1 : 2;
+  const int planes = planes_of(truth);
   for (int p = 0; p < planes; ++p) {
     int n = 0;
-    s.planes.push_back(dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
+    const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
+    const bool shared = balancing && (*balancing)[p].size() == L.rows();
+    s.planes.push_back(shared ? dense_eigenvalues(L, (*balancing)[p]) : dense_eigenvalues(L));
     int k = 0;
     const double v = measure(s.planes.back(), domain, &k);
     if (v > s.stability.radius_or_abscissa) {
@@ -162,13 +179,52 @@ double g_of(const Spectrum& s, TimeDomain domain) {
   return domain == TimeDomain::discrete ? s.stability.radius_or_abscissa - 1.0 : s.stability.radius_or_abscissa;
 }
 
-// h(F): the same measure of one eigenvalue followed from load to load (the one nearest to
-// `reference` in `plane`). h <= g, and h = g where the followed eigenvalue is the critical one.
-double followed(const Spectrum& s, int plane, std::complex<double> reference, TimeDomain domain) {
+// The measure g of one eigenvalue: |z| - 1 (discrete) or Re s (continuous); > 0: unstable.
+double excess(std::complex<double> z, TimeDomain domain) {
+  return domain == TimeDomain::discrete ? std::abs(z) - 1.0 : z.real();
+}
+
+// One eigenvalue followed from load to load: the one nearest to `reference` in `plane`. Its
+// excess h <= g, and h = g where the followed eigenvalue is the critical one.
+std::complex<double> followed(const Spectrum& s, int plane, std::complex<double> reference) {
   const Eigen::VectorXcd& ev = s.planes[std::min<size_t>(plane, s.planes.size() - 1)];
   Eigen::Index k = 0;
   (ev.array() - reference).abs().minCoeff(&k);
-  return domain == TimeDomain::discrete ? std::abs(ev(k)) - 1.0 : ev(k).real();
+  return ev(k);
+}
+
+// The eigenvalue a fraction u of the way from za to zb along the path it takes: s linear in
+// the continuous domain; in the discrete one |z| and arg z linear (the arc an eigenvalue near
+// the unit circle follows; its chord lies inside the circle), so that the predicted excess
+// |z| - 1 is the linear interpolation that false position places its trials by.
+std::complex<double> interpolated(std::complex<double> za, std::complex<double> zb, double u, TimeDomain domain) {
+  if (domain == TimeDomain::continuous) return za + u * (zb - za);
+  const double turn = std::remainder(std::arg(zb) - std::arg(za), 2 * std::numbers::pi);
+  return std::polar(std::abs(za) + u * (std::abs(zb) - std::abs(za)), std::arg(za) + u * turn);
+}
+
+// An eigenvalue of plane p's loop at F decisively outside the stability region, by inverse
+// iteration from `predicted` on the balanced loop (stability.h, unstable_eigenvalue_near).
+std::optional<NearestEigenpair> proven_unstable(const TruthPlant& truth, control::GainSchedule* schedule,
+                                                const control::ControllerParameters& c, double F, int p,
+                                                std::complex<double> predicted, TimeDomain domain,
+                                                const Balancing* balancing) {
+  int n = 0;
+  const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
+  const bool shared = balancing && (*balancing)[p].size() == L.rows();
+  const Eigen::VectorXd scale = shared ? (*balancing)[p] : balancing_scale(L);
+  const Eigen::MatrixXd B = balanced(L, scale);
+  NearestEigenpair z = eigenpair_near(B, predicted, kEigenpairResidual);
+  const double norm = B.cwiseAbs().colwise().sum().maxCoeff();
+  // A real eigenvalue reached from a complex prediction (a divergence: the pair has met on the
+  // real axis) keeps an imaginary part of rounding size; refined in real arithmetic it is real.
+  if (z.converged && z.value.imag() != 0.0 && std::abs(z.value.imag()) <= kEigenpairResidual * norm)
+    z = eigenpair_near(B, z.value.real(), kEigenpairResidual);
+  if (!(z.converged && excess(z.value, domain) > kDecisiveExcess * norm)) return std::nullopt;
+  // The eigenvector of L = D B D^-1 is D v.
+  z.vector = scale.cast<std::complex<double>>().cwiseProduct(z.vector);
+  z.vector.normalize();
+  return z;
 }
 
 }  // namespace
@@ -176,6 +232,15 @@ double followed(const Spectrum& s, int plane, std::complex<double> reference, Ti
 LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
                              const control::ControllerParameters& c, double F, TimeDomain domain) {
   return spectrum_at(truth, schedule, c, F, domain).stability;
+}
+
+std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
+                                                             const control::ControllerParameters& c, double F,
+                                                             int plane, std::complex<double> predicted,
+                                                             TimeDomain domain) {
+  const std::optional<NearestEigenpair> z = proven_unstable(truth, schedule, c, F, plane, predicted, domain, nullptr);
+  if (!z) return std::nullopt;
+  return z->value;
 }
 
 namespace {
@@ -193,7 +258,8 @@ CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, c
   m.load_N = F;
   m.plane = p;
   m.eigenvalue = spectrum.critical;
-  Eigen::VectorXcd vector = eigenvector_for(L, m.eigenvalue);
+  Eigen::VectorXcd vector = spectrum.critical_vector.size() == L.rows() ? spectrum.critical_vector
+                                                                          : eigenvector_for(L, m.eigenvalue);
   const double residual = (L.cast<std::complex<double>>() * vector - m.eigenvalue * vector).norm();
   if (!(residual <= 1e-9 * L.cwiseAbs().colwise().sum().maxCoeff())) {
     const Eigen::EigenSolver<Eigen::MatrixXd> es(L, true);
@@ -241,11 +307,19 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
                                      const control::ControllerParameters& c, const BoundaryOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   StabilityBoundary b;
+  // One balancing per plane for all of the search's loops: that of the loop at the start load.
+  Balancing balancing;
+  for (int p = 0; p < planes_of(truth); ++p) {
+    int n = 0;
+    balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, o.F_start_N, p, o.domain, n));
+  }
   auto at = [&](double F) {
     ++b.evaluations;
-    return spectrum_at(truth, schedule, c, F, o.domain);
+    return spectrum_at(truth, schedule, c, F, o.domain, &balancing);
   };
-  Spectrum s_hi;  // at the lowest load known to be unstable
+  // At the lowest load known to be unstable: its whole spectrum, or (shortcut) only the
+  // eigenvalue that proved it unstable.
+  Spectrum s_hi;
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
     if (std::isnan(b.F_crossing_N)) b.F_crossing_N = F_stable;
@@ -278,14 +352,14 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     std::vector<Spectrum> batch(count);
     std::vector<std::string> errors(count);  // an error counts where the serial scan would meet it
     if (count == 1) {
-      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain);
+      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain, &balancing);
     } else {
       if (schedule && c.kind != control::ControllerKind::none)
         for (size_t k = 0; k < count; ++k) schedule->strain_gain(scan[i + k]);  // fill the cache first
 #pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(count))
       for (size_t k = 0; k < count; ++k) {
         try {
-          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain);
+          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain, &balancing);
         } catch (const std::exception& e) {
           errors[k] = e.what();
         }
@@ -323,8 +397,19 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // from a 500 N bracket, the passive beam about as many as bisection. Like bisection, it finds
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
   // inside it and stable again above (stability.h; README, f_c = 50 Hz).
-  // h at lo: the eigenvalue nearest to the one that is critical at hi (in its plane).
-  auto h_at_lo = [&] { return followed(s_lo, s_hi.stability.critical_plane, s_hi.critical, o.domain); };
+  //
+  // A trial that the prediction puts on the unstable side is first tried by the shortcut
+  // (stability.h): the eigenvalue nearest to the prediction (z_lo and z_hi interpolated linearly
+  // to the trial load), by inverse iteration; if it lies decisively outside, that proves the trial
+  // unstable and the whole spectrum is not needed. Otherwise (and on the stable side, which only
+  // the whole spectrum can prove) the whole spectrum decides, as before.
+  // z_lo: the eigenvalue at lo nearest to the one that is critical at hi (in its plane); h_lo its
+  // excess.
+  std::complex<double> z_lo;
+  auto h_at_lo = [&] {
+    z_lo = followed(s_lo, s_hi.stability.critical_plane, s_hi.critical);
+    return excess(z_lo, o.domain);
+  };
   double h_lo = h_at_lo();
   double f_lo = h_lo, f_hi = g_of(s_hi, o.domain);  // false-position values (Illinois-scaled)
   int kept = 0;                     // -1: hi was kept in the last step (lo moved), +1: lo kept
@@ -334,15 +419,42 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   while (hi - lo > o.tolerance_N) {
     const double width = hi - lo;
     double t = 0.5 * (lo + hi);
-    const bool halved = width <= 0.5 * previous_width;
-    if (halved && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi)) {
+    // (A bisection halves the bracket; a relative slack keeps rounding from deciding that.)
+    const bool halved = width <= 0.5 * previous_width * (1 + 1e-9);
+    const bool false_position = halved && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi);
+    if (false_position) {
       const double r = lo + (-f_lo) / (f_hi - f_lo) * width;
       t = r - lo > hi - r ? r - 0.4 * o.tolerance_N : r + 0.4 * o.tolerance_N;
       t = std::clamp(t, lo + 0.1 * o.tolerance_N, hi - 0.1 * o.tolerance_N);
     }
     previous_width = width;
-    Spectrum s = at(t);
     ++b.narrowing_evaluations;
+    // The shortcut on false-position trials (0.4 tolerance from the root: either side may turn
+    // out unstable): the eigenvalue predicted with the excess of false position's own
+    // (Illinois-scaled) line and the angle interpolated between z_lo and the critical
+    // eigenvalue at hi. (Bisection trials lie far from any root; their prediction is poor.)
+    std::optional<NearestEigenpair> proof;
+    const double u = (t - lo) / width, predicted_excess = f_lo + u * (f_hi - f_lo);
+    if (o.single_eigenvalue_shortcut && false_position) {
+      const std::complex<double> along = interpolated(z_lo, s_hi.critical, u, o.domain);
+      const std::complex<double> predicted = o.domain == TimeDomain::discrete
+          ? std::polar(1.0 + predicted_excess, std::arg(along))
+          : std::complex<double>(predicted_excess, along.imag());
+      const int plane = s_hi.stability.critical_plane;
+      proof = proven_unstable(truth, schedule, c, t, plane, predicted, o.domain, &balancing);
+      if (proof) ++b.narrowing_by_one_eigenvalue;
+    }
+    Spectrum s;
+    if (proof) {
+      ++b.evaluations;
+      s.critical = proof->value;
+      s.critical_vector = std::move(proof->vector);
+      s.stability.critical_plane = s_hi.stability.critical_plane;
+      s.stability.radius_or_abscissa = o.domain == TimeDomain::discrete ? std::abs(s.critical) : s.critical.real();
+      s.stability.stable = false;
+    } else {
+      s = at(t);
+    }
     if (g_of(s, o.domain) < 0) {
       lo = t;
       s_lo = std::move(s);

@@ -19,6 +19,13 @@
 // (default 0.5 N; stability.cc says how). A window of instability inside one scan step, with
 // stable loads above it in that step, can be missed (the search then reports a later crossing
 // in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
+// Every spectrum of one search is balanced with the scaling of the loop at the start load
+// (dense_eigenvalues.h); a trial load that the narrowing predicts unstable is first tried by
+// one eigenvalue (unstable_eigenvalue_near: an eigenvalue outside proves the loop unstable, as
+// the whole spectrum would), the others by the whole spectrum. Same decisions, bracket and
+// tolerance; of the default design's 13 evaluations one (of its four narrowing trials) is
+// proven unstable by one eigenvalue, of the passive beam's 18 two; the default design's
+// search went from 59.1 to 52.3 ms (README, Performance).
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the
@@ -29,6 +36,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <complex>
+#include <optional>
 #include <string>
 
 #include "engine/control/controller_parameters.h"
@@ -68,6 +76,17 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
                              const control::ControllerParameters& controller, double F_N,
                              TimeDomain domain = TimeDomain::discrete);
 
+// A proof of instability at load F from one eigenvalue: the eigenvalue of plane p's loop
+// nearest to `predicted`, by inverse iteration on the balanced loop matrix
+// (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it is an
+// exact eigenvalue of a matrix that near L), returned only if it lies decisively outside the
+// stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs one LU of the loop (~1/5 of a
+// spectrum); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
+std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
+                                                             const control::ControllerParameters& controller,
+                                                             double F_N, int plane, std::complex<double> predicted,
+                                                             TimeDomain domain = TimeDomain::discrete);
+
 CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
                            const control::ControllerParameters& controller, double F_N,
                            TimeDomain domain = TimeDomain::discrete);
@@ -85,6 +104,7 @@ struct StabilityBoundary {
   int evaluations = 0;            // loads whose spectrum the search used (scan + narrowing; not
                                   // those a parallel scan computed above the bracket in vain)
   int narrowing_evaluations = 0;  // of which narrowing the scan's bracket to the tolerance
+  int narrowing_by_one_eigenvalue = 0;  // of those, proven unstable by the shortcut alone
   double wall_time_s = 0;
 };
 
@@ -100,6 +120,9 @@ struct BoundaryOptions {
   // first unstable one; up to threads - 1 spectra above it are computed in vain. 1 inside
   // sweeps, which are parallel over samples already.
   int threads = 1;
+  // Narrowing: a trial load predicted unstable is first tried with unstable_eigenvalue_near
+  // (one LU instead of a whole spectrum); false: every trial is decided by the whole spectrum.
+  bool single_eigenvalue_shortcut = true;
 };
 
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,

@@ -6,7 +6,8 @@
 // triangular matrix whose leading triangular block dgebal isolates by permutation (its diagonal
 // entries must come back exactly; dlahqr itself leaves them unset). Sizes above 75, where
 // dgeev's dhseqr would switch to its multishift QR, so the sizes of the closed loops are covered.
-// Eigenvalues are matched one to one (greedily, nearest first).
+// A family of badly scaled matrices with known spectra checks that one member's balancing
+// serves another. Eigenvalues are matched one to one (greedily, nearest first).
 
 #include "engine/simulate/dense_eigenvalues.h"
 
@@ -42,6 +43,15 @@ double matched_distance(const Eigen::VectorXcd& a, std::vector<std::complex<doub
   return worst;
 }
 
+// The 2 x 2 rotation-scaling block of the pair r e^(+-i phi) at rows and columns i, i + 1 of D.
+void put_pair(Eigen::MatrixXd& D, int i, double r, double phi, std::vector<std::complex<double>>& expected) {
+  D(i, i) = D(i + 1, i + 1) = r * std::cos(phi);
+  D(i, i + 1) = r * std::sin(phi);
+  D(i + 1, i) = -r * std::sin(phi);
+  expected.push_back(std::polar(r, phi));
+  expected.push_back(std::polar(r, -phi));
+}
+
 std::vector<std::complex<double>> as_vector(const Eigen::VectorXcd& v) { return {v.data(), v.data() + v.size()}; }
 
 TEST(DenseEigenvalues, AKnownSpectrumIsFound) {
@@ -54,12 +64,7 @@ TEST(DenseEigenvalues, AKnownSpectrumIsFound) {
   std::vector<std::complex<double>> expected;
   for (int k = 0; k < pairs; ++k) {
     const double r = 0.999 - 0.3 * unit(rng), phi = 3.1 * unit(rng) + 0.01;
-    const int i = 2 * k;
-    D(i, i) = D(i + 1, i + 1) = r * std::cos(phi);
-    D(i, i + 1) = r * std::sin(phi);
-    D(i + 1, i) = -r * std::sin(phi);
-    expected.push_back(std::polar(r, phi));
-    expected.push_back(std::polar(r, -phi));
+    put_pair(D, 2 * k, r, phi, expected);
   }
   for (int i = 2 * pairs; i < n; ++i) {
     D(i, i) = 2.0 * unit(rng) - 1.0;
@@ -114,6 +119,58 @@ TEST(DenseEigenvalues, EigenvaluesIsolatedByBalancingAreReturned) {
     for (Eigen::Index k = 0; k < ev.size(); ++k) found = found || ev(k) == std::complex<double>(diagonal(i), 0.0);
     EXPECT_TRUE(found) << diagonal(i);
   }
+}
+
+TEST(DenseEigenvalues, OneBalancingServesAFamilyOfMatrices) {
+  // A family like the loops of one stability search: A(t) = S V D(t) V^-1 S^-1 with a known
+  // spectrum D(t) (pairs r e^(+-i phi(t)) near the unit circle, real eigenvalues) and a bad
+  // diagonal scaling S (entries 2^-20 .. 2^20, so the unbalanced matrix has entries from
+  // ~1e-12 to ~1e12). The scaling of A(0) balances A(1): every eigenvalue of A(1) comes back
+  // to the same accuracy as with A(1)'s own balancing, and better than without any (the scale
+  // vector of ones).
+  const int n = 120, pairs = 40;
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> radius, angle, real;
+  for (int k = 0; k < pairs; ++k) {
+    radius.push_back(0.999 - 0.3 * unit(rng));
+    angle.push_back(3.0 * unit(rng) + 0.05);
+  }
+  for (int i = 2 * pairs; i < n; ++i) real.push_back(1.8 * unit(rng) - 0.9);
+  const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(n, n) + random_matrix(n, 4) / (4.0 * std::sqrt(n));
+  const Eigen::MatrixXd V_inv = V.inverse();
+  Eigen::VectorXd S(n);
+  for (int i = 0; i < n; ++i) S(i) = std::ldexp(1.0, static_cast<int>(std::lround(40.0 * unit(rng))) - 20);
+  auto member = [&](double t, std::vector<std::complex<double>>& expected) {
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+    expected.clear();
+    for (int k = 0; k < pairs; ++k) {
+      const double r = radius[k] * (1.0 + 0.001 * t), phi = angle[k] * (1.0 + 0.05 * t);
+      put_pair(D, 2 * k, r, phi, expected);
+    }
+    for (int i = 2 * pairs; i < n; ++i) {
+      D(i, i) = real[i - 2 * pairs] * (1.0 - 0.1 * t);
+      expected.emplace_back(D(i, i), 0.0);
+    }
+    return Eigen::MatrixXd(S.asDiagonal() * V * D * V_inv * S.cwiseInverse().asDiagonal());
+  };
+  std::vector<std::complex<double>> expected0, expected1;
+  const Eigen::MatrixXd A0 = member(0.0, expected0), A1 = member(1.0, expected1);
+  const Eigen::VectorXd scale = balancing_scale(A0);
+  for (Eigen::Index i = 0; i < scale.size(); ++i) {  // powers of two: the similarity is exact
+    int e = 0;
+    EXPECT_EQ(std::frexp(scale(i), &e), 0.5) << i;
+  }
+  EXPECT_EQ(balanced(A1, scale), scale.cwiseInverse().asDiagonal() * A1 * scale.asDiagonal());
+  const double shared = matched_distance(dense_eigenvalues(A1, scale), expected1);
+  const double own = matched_distance(dense_eigenvalues(A1), expected1);
+  const double none = matched_distance(dense_eigenvalues(A1, Eigen::VectorXd::Ones(n)), expected1);
+  std::printf("family member t = 1, eigenvalue error: A(0)'s balancing %.2e, its own %.2e, none %.2e\n", shared, own,
+              none);
+  EXPECT_LT(shared, 1e-10);
+  EXPECT_LT(shared, 10 * own + 1e-13);
+  EXPECT_GT(none, 100 * shared);
+  EXPECT_THROW(dense_eigenvalues(A1, Eigen::VectorXd::Ones(n - 1)), std::invalid_argument);
 }
 
 TEST(DenseEigenvalues, TinyAndNonSquareMatrices) {

@@ -6,14 +6,17 @@
 // loop_stability / critical_mode on both sides of the reported boundary; the DC-gain identity
 // between the sampled and the continuous loop (zero-order hold and Tustin filters keep the
 // static gains, so a divergence through z = 1 happens at the load where the continuous loop
-// crosses s = 0); the continuous analysis for a design without spillover.
+// crosses s = 0); the continuous analysis for a design without spillover; the search with every
+// trial decided by the whole spectrum, for the one-eigenvalue shortcut.
 
 #include "engine/simulate/stability.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
+#include <optional>
 
 #include "engine/model/modal_analysis.h"
 #include "tests/simulate/simulate_test_support.h"
@@ -241,6 +244,78 @@ TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
     EXPECT_GE(b.F_crossing_N, b.F_max_eigen_N);
     EXPECT_LE(b.F_crossing_N, b.mode.load_N);
     EXPECT_LE(b.mode.load_N - b.F_max_eigen_N, kTolerance);
+  }
+}
+
+TEST(Stability, OneEigenvalueProvesInstabilityOnlyWhereTheWholeSpectrumDoes) {
+  // unstable_eigenvalue_near (the narrowing's shortcut) against loop_stability (the whole
+  // spectrum) at loads 0.1 N apart across the boundary, from the prediction the search would
+  // have there: the critical eigenvalue just above the boundary. Wherever it claims instability
+  // the whole spectrum must agree; from 0.5 N above the boundary on it must find the eigenvalue.
+  // Controlled: a complex pair leaving the unit circle; passive: a real eigenvalue through z = 1.
+  for (const bool controlled : {true, false}) {
+    const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
+    auto gains = test_support::schedule(c);
+    const TruthPlant& truth = truth_plant(c);
+    const StabilityBoundary b = boundary(c, truth);
+    ASSERT_EQ(b.status, BoundaryStatus::found);
+    int proofs = 0, unstable = 0;
+    double worst_excess = -INFINITY;
+    for (double F = b.F_max_eigen_N - 2.0; F <= b.F_max_eigen_N + 2.0; F += 0.1) {
+      const std::optional<std::complex<double>> z =
+          unstable_eigenvalue_near(truth, gains.get(), c.controller, F, b.mode.plane, b.mode.eigenvalue);
+      const LoopStability whole = loop_stability(truth, gains.get(), c.controller, F);
+      unstable += !whole.stable;
+      if (z) {
+        ++proofs;
+        EXPECT_FALSE(whole.stable) << F;
+        // |z| <= the spectral radius, up to the rounding of both computations.
+        worst_excess = std::max(worst_excess, std::abs(*z) - whole.radius_or_abscissa);
+        EXPECT_GT(std::abs(*z), 1.0) << F;
+        if (!controlled) {
+          EXPECT_EQ(z->imag(), 0.0) << F;  // real, as the QR algorithm gives it
+        }
+      }
+      if (F >= b.mode.load_N + 0.5) {
+        EXPECT_TRUE(z.has_value()) << F;
+      }
+    }
+    std::printf("%s: %d of %d unstable loads proven by one eigenvalue; |z| - spectral radius <= %.2e\n",
+                controlled ? "controlled" : "passive", proofs, unstable, worst_excess);
+    // A simple eigenvalue: both agree to rounding (measured 9e-12). The passive divergence is a
+    // pair that has just met on the real axis, nearly defective: its eigenvalues move by the
+    // square root of a backward error (sqrt(1e-16) ~ 1e-8, for the QR algorithm as for the
+    // iteration; measured 2.2e-8), which shifts the load at which |z| = 1 by ~1e-10 N here.
+    EXPECT_LT(worst_excess, controlled ? 1e-10 : 1e-7);
+    EXPECT_GT(proofs, 10);
+  }
+}
+
+TEST(Stability, TheShortcutKeepsTheBoundaryOfTheWholeSpectrumSearch) {
+  // The same search with every trial decided by the whole spectrum (single_eigenvalue_shortcut
+  // off): both brackets hold the boundary, so their stable ends agree within the tolerance, and
+  // the unstable mode is the same. The default design's search must take the shortcut at least
+  // once (measured: one of its four narrowing trials).
+  for (const bool controlled : {true, false}) {
+    const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
+    auto gains = test_support::schedule(c);
+    const TruthPlant& truth = truth_plant(c);
+    BoundaryOptions o;
+    o.F_start_N = c.load.start_N;
+    o.F_end_N = c.load.end_N;
+    const StabilityBoundary with = stability_boundary(truth, gains.get(), c.controller, o);
+    o.single_eigenvalue_shortcut = false;
+    const StabilityBoundary without = stability_boundary(truth, gains.get(), c.controller, o);
+    std::printf("%s: %.4f N with the shortcut (%d of %d narrowing trials by one eigenvalue), %.4f N without\n",
+                controlled ? "controlled" : "passive", with.F_max_eigen_N, with.narrowing_by_one_eigenvalue,
+                with.narrowing_evaluations, without.F_max_eigen_N);
+    EXPECT_EQ(without.narrowing_by_one_eigenvalue, 0);
+    EXPECT_LT(std::abs(with.F_max_eigen_N - without.F_max_eigen_N), kTolerance);
+    EXPECT_EQ(with.mode.kind(), without.mode.kind());
+    EXPECT_NEAR(with.mode.frequency_Hz, without.mode.frequency_Hz, 1e-3 * without.mode.frequency_Hz + 1e-9);
+    if (controlled) {
+      EXPECT_GE(with.narrowing_by_one_eigenvalue, 1);
+    }
   }
 }
 
