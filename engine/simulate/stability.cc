@@ -23,7 +23,7 @@ using control::FirstOrderSection;
 
 // The narrowing's shortcut (stability.h): residual of the inverse iteration relative to
 // ||L||_1 of the balanced loop, and the excess that counts as decisively unstable (relative
-// to the same norm; |z| - 1 of the default design's loop 0.2 N above its boundary: ~1e-6).
+// to the same norm; |z| - 1 of the default design's loop 0.1-0.2 N above its boundary: ~5e-6).
 constexpr double kEigenpairResidual = 1e-12;
 constexpr double kDecisiveExcess = 1e-9;
 
@@ -193,14 +193,14 @@ std::complex<double> followed(const Spectrum& s, int plane, std::complex<double>
   return ev(k);
 }
 
-// The eigenvalue a fraction u of the way from za to zb along the path it takes: s linear in
-// the continuous domain; in the discrete one |z| and arg z linear (the arc an eigenvalue near
-// the unit circle follows; its chord lies inside the circle), so that the predicted excess
-// |z| - 1 is the linear interpolation that false position places its trials by.
-std::complex<double> interpolated(std::complex<double> za, std::complex<double> zb, double u, TimeDomain domain) {
-  if (domain == TimeDomain::continuous) return za + u * (zb - za);
+// The crossing eigenvalue predicted at a trial a fraction u of the way from lo to hi: its
+// excess (|z| - 1, or Re s) from false position's line, its angle (discrete) or imaginary part
+// (continuous) interpolated linearly between za at lo and zb at hi.
+std::complex<double> predicted_eigenvalue(std::complex<double> za, std::complex<double> zb, double u,
+                                          double predicted_excess, TimeDomain domain) {
+  if (domain == TimeDomain::continuous) return {predicted_excess, za.imag() + u * (zb.imag() - za.imag())};
   const double turn = std::remainder(std::arg(zb) - std::arg(za), 2 * std::numbers::pi);
-  return std::polar(std::abs(za) + u * (std::abs(zb) - std::abs(za)), std::arg(za) + u * turn);
+  return std::polar(1.0 + predicted_excess, std::arg(za) + u * turn);
 }
 
 // An eigenvalue of plane p's loop at F decisively outside the stability region, by inverse
@@ -398,11 +398,10 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
   // inside it and stable again above (stability.h; README, f_c = 50 Hz).
   //
-  // A trial that the prediction puts on the unstable side is first tried by the shortcut
-  // (stability.h): the eigenvalue nearest to the prediction (z_lo and z_hi interpolated linearly
-  // to the trial load), by inverse iteration; if it lies decisively outside, that proves the trial
-  // unstable and the whole spectrum is not needed. Otherwise (and on the stable side, which only
-  // the whole spectrum can prove) the whole spectrum decides, as before.
+  // A false-position trial is first tried by the shortcut (stability.h): the eigenvalue nearest
+  // to the predicted crossing eigenvalue, by inverse iteration; if it lies decisively outside,
+  // that proves the trial unstable and the whole spectrum is not needed. Otherwise (a stable
+  // trial, which only the whole spectrum can prove) the whole spectrum decides, as before.
   // z_lo: the eigenvalue at lo nearest to the one that is critical at hi (in its plane); h_lo its
   // excess.
   std::complex<double> z_lo;
@@ -430,16 +429,13 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     previous_width = width;
     ++b.narrowing_evaluations;
     // The shortcut on false-position trials (0.4 tolerance from the root: either side may turn
-    // out unstable): the eigenvalue predicted with the excess of false position's own
-    // (Illinois-scaled) line and the angle interpolated between z_lo and the critical
-    // eigenvalue at hi. (Bisection trials lie far from any root; their prediction is poor.)
+    // out unstable; false position's own Illinois-scaled line gives the predicted excess).
+    // Bisection trials lie far from any root, where the prediction is poor.
     std::optional<NearestEigenpair> proof;
-    const double u = (t - lo) / width, predicted_excess = f_lo + u * (f_hi - f_lo);
     if (o.single_eigenvalue_shortcut && false_position) {
-      const std::complex<double> along = interpolated(z_lo, s_hi.critical, u, o.domain);
-      const std::complex<double> predicted = o.domain == TimeDomain::discrete
-          ? std::polar(1.0 + predicted_excess, std::arg(along))
-          : std::complex<double>(predicted_excess, along.imag());
+      const double u = (t - lo) / width;
+      const std::complex<double> predicted =
+          predicted_eigenvalue(z_lo, s_hi.critical, u, f_lo + u * (f_hi - f_lo), o.domain);
       const int plane = s_hi.stability.critical_plane;
       proof = proven_unstable(truth, schedule, c, t, plane, predicted, o.domain, &balancing);
       if (proof) ++b.narrowing_by_one_eigenvalue;

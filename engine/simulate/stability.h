@@ -20,11 +20,11 @@
 // stable loads above it in that step, can be missed (the search then reports a later crossing
 // in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
 // Every spectrum of one search is balanced with the scaling of the loop at the start load
-// (dense_eigenvalues.h); a trial load that the narrowing predicts unstable is first tried by
-// one eigenvalue (unstable_eigenvalue_near: an eigenvalue outside proves the loop unstable, as
-// the whole spectrum would), the others by the whole spectrum. Same decisions, bracket and
-// tolerance; of the default design's 13 evaluations one (of its four narrowing trials) is
-// proven unstable by one eigenvalue, of the passive beam's 18 two; the default design's
+// (dense_eigenvalues.h), and a false-position trial of the narrowing is first tried by one
+// eigenvalue (unstable_eigenvalue_near: an eigenvalue outside proves the loop unstable, as the
+// whole spectrum would); trials it does not prove unstable are decided by the whole spectrum.
+// Same decisions, bracket and tolerance: one of the default design's four narrowing trials is
+// proven unstable by one eigenvalue, two of the passive beam's eleven; the default design's
 // search went from 59.1 to 52.3 ms (README, Performance).
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
@@ -101,8 +101,9 @@ struct StabilityBoundary {
                                  // linearly in the final bracket: continuous in the design
                                  // parameters (the optimizer's objective)
   CriticalMode mode;             // just above the boundary
-  int evaluations = 0;            // loads whose spectrum the search used (scan + narrowing; not
-                                  // those a parallel scan computed above the bracket in vain)
+  int evaluations = 0;            // loads whose spectrum (or one-eigenvalue proof) the search
+                                  // used (scan + narrowing; not those a parallel scan computed
+                                  // above the bracket in vain)
   int narrowing_evaluations = 0;  // of which narrowing the scan's bracket to the tolerance
   int narrowing_by_one_eigenvalue = 0;  // of those, proven unstable by the shortcut alone
   double wall_time_s = 0;
@@ -120,8 +121,8 @@ struct BoundaryOptions {
   // first unstable one; up to threads - 1 spectra above it are computed in vain. 1 inside
   // sweeps, which are parallel over samples already.
   int threads = 1;
-  // Narrowing: a trial load predicted unstable is first tried with unstable_eigenvalue_near
-  // (one LU instead of a whole spectrum); false: every trial is decided by the whole spectrum.
+  // Narrowing: a false-position trial is first tried with unstable_eigenvalue_near (one LU
+  // instead of a whole spectrum); false: every trial is decided by the whole spectrum.
   bool single_eigenvalue_shortcut = true;
 };
 
