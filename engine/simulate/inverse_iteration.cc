@@ -1,6 +1,5 @@
 #include "engine/simulate/inverse_iteration.h"
 
-#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
