@@ -15,7 +15,7 @@
 //
 // Balancing once for many matrices: the loops of one stability search differ only in their
 // load, so one diagonal scaling D (dgebal 'S' of the first loop) balances them all as well;
-// dgebal costs ~0.4 ms of a ~5.6 ms spectrum here (its norms: OpenBLAS 0.3.21's dnrm2), and the
+// dgebal costs ~0.4 ms of a ~5.6 ms spectrum here (its sweeps of row and column norms), and the
 // spectral radii of the default design's loop at 0-5000 N with the scaling of 0 N against
 // each loop's own balancing differ by at most 4e-14. A similarity by powers of two is exact: the
 // scaling changes only the rounding of the QR iterations, never the eigenvalues.

@@ -80,8 +80,9 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
 // nearest to `predicted`, by inverse iteration on the balanced loop matrix
 // (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it is an
 // exact eigenvalue of a matrix that near L), returned only if it lies decisively outside the
-// stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs one LU of the loop (~1/5 of a
-// spectrum); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
+// stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs a dgebal and one complex LU of
+// the loop (0.85 ms against 4.5 ms for its spectrum; 0.5 ms inside the search, which reuses
+// its balancing); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
 std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
                                                              const control::ControllerParameters& controller,
                                                              double F_N, int plane, std::complex<double> predicted,
