@@ -208,7 +208,8 @@ TEST(Stability, AParallelScanGivesTheSameBoundaryAsASerialOne) {
 
 TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
   // stability.h: the bracket from the scan is narrowed by safeguarded false position on the
-  // eigenvalue that crosses; every trial is decided by the whole spectrum. Oracle: plain
+  // eigenvalue that crosses; every trial is decided by the whole spectrum, or proven unstable
+  // by one eigenvalue outside the unit circle (the shortcut, tested below). Oracle: plain
   // bisection written out here with loop_stability from the 500 N scan bracket that holds the
   // boundary (the default design's loads are multiples of 500 N). Both final
   // brackets hold the boundary, so their stable ends differ by less than the tolerance; the
