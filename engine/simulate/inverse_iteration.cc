@@ -6,6 +6,21 @@
 namespace buckle::simulate {
 namespace {
 
+// How far a shift is put off an eigenvalue it may equal in floating point (relative).
+const double kShiftOffset = std::ldexp(1.0, -40);
+
+// A - sigma I in Scalar arithmetic (double: sigma's real part).
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> shifted_by(const Eigen::MatrixXd& A, std::complex<double> sigma) {
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> shifted = A.cast<Scalar>();
+  if constexpr (std::is_same_v<Scalar, double>) {
+    shifted.diagonal().array() -= sigma.real();
+  } else {
+    shifted.diagonal().array() -= sigma;
+  }
+  return shifted;
+}
+
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, 1> iterate(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& shifted) {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
@@ -33,12 +48,7 @@ NearestEigenpair nearest(const Eigen::MatrixXd& A, std::complex<double> sigma, d
   NearestEigenpair out;
   Vector v = Vector::Ones(A.rows()) / std::sqrt(static_cast<double>(A.rows()));
   for (int round = 0; round < rounds && !out.converged; ++round) {
-    Matrix shifted = A.cast<Scalar>();
-    if constexpr (std::is_same_v<Scalar, double>) {
-      shifted.diagonal().array() -= sigma.real();
-    } else {
-      shifted.diagonal().array() -= sigma;
-    }
+    Matrix shifted = shifted_by<Scalar>(A, sigma);
     const Eigen::PartialPivLU<Eigen::Ref<Matrix>> lu(shifted);  // in place
     for (int k = 0; k < steps_per_round; ++k) {
       ++out.steps;
@@ -59,8 +69,7 @@ NearestEigenpair nearest(const Eigen::MatrixXd& A, std::complex<double> sigma, d
       }
     }
     // Next round: the Rayleigh quotient as the shift, just off it so the factor stays regular.
-    sigma = out.value * (1.0 + std::ldexp(1.0, -40));
-    if constexpr (std::is_same_v<Scalar, double>) sigma = sigma.real();
+    sigma = out.value * (1.0 + kShiftOffset);
   }
   out.vector = v.template cast<std::complex<double>>();
   return out;
@@ -75,18 +84,11 @@ NearestEigenpair eigenpair_near(const Eigen::MatrixXd& A, std::complex<double> s
 }
 
 Eigen::VectorXcd eigenvector_for(const Eigen::MatrixXd& A, std::complex<double> lambda) {
-  const double relative = std::ldexp(1.0, -40);
   const std::complex<double> sigma =
-      lambda == 0.0 ? std::complex<double>(relative * A.cwiseAbs().colwise().sum().maxCoeff())
-                    : lambda * (1.0 + relative);
-  if (sigma.imag() == 0.0) {
-    Eigen::MatrixXd shifted = A;
-    shifted.diagonal().array() -= sigma.real();
-    return iterate<double>(shifted).cast<std::complex<double>>();
-  }
-  Eigen::MatrixXcd shifted = A.cast<std::complex<double>>();
-  shifted.diagonal().array() -= sigma;
-  return iterate<std::complex<double>>(shifted);
+      lambda == 0.0 ? std::complex<double>(kShiftOffset * A.cwiseAbs().colwise().sum().maxCoeff())
+                    : lambda * (1.0 + kShiftOffset);
+  if (sigma.imag() == 0.0) return iterate<double>(shifted_by<double>(A, sigma)).cast<std::complex<double>>();
+  return iterate<std::complex<double>>(shifted_by<std::complex<double>>(A, sigma));
 }
 
 }  // namespace buckle::simulate
