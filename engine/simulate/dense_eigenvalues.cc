@@ -1,5 +1,7 @@
 #include "engine/simulate/dense_eigenvalues.h"
 
+#include "engine/simulate/hessenberg.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -7,11 +9,6 @@
 
 extern "C" {
 void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi, double* scale, int* info);
-void dgehrd_(const int* n, const int* ilo, const int* ihi, double* A, const int* lda, double* tau, double* work,
-             const int* lwork, int* info);
-void dlahqr_(const int* wantt, const int* wantz, const int* n, const int* ilo, const int* ihi, double* H,
-             const int* ldh, double* wr, double* wi, const int* iloz, const int* ihiz, double* Z, const int* ldz,
-             int* info);
 void dgeev_(const char* jobvl, const char* jobvr, const int* n, double* A, const int* lda, double* wr, double* wi,
             double* vl, const int* ldvl, double* vr, const int* ldvr, double* work, const int* lwork, int* info);
 }
@@ -26,23 +23,6 @@ void check(int info, const char* routine) {
 int square_size(const Eigen::MatrixXd& A) {
   if (A.cols() != A.rows()) throw std::invalid_argument("dense_eigenvalues: the matrix is not square");
   return static_cast<int>(A.rows());
-}
-
-// The eigenvalues of H (already balanced, rows and columns outside ilo..ihi isolated) by
-// dgehrd + dlahqr; false if dlahqr did not converge. H is overwritten.
-bool hessenberg_qr(Eigen::MatrixXd& H, int ilo, int ihi, Eigen::VectorXd& wr, Eigen::VectorXd& wi) {
-  const int n = static_cast<int>(H.rows());
-  thread_local std::vector<double> work, tau;
-  const int lwork = 64 * n;  // dgehrd's blocked reduction: n x block size
-  work.resize(std::max<size_t>(work.size(), lwork));
-  tau.resize(std::max(1, n - 1));
-  int info = 0;
-  dgehrd_(&n, &ilo, &ihi, H.data(), &n, tau.data(), work.data(), &lwork, &info);
-  check(info, "dgehrd");
-  const int wantt = 0, wantz = 0, one = 1;
-  double dummy = 0;
-  dlahqr_(&wantt, &wantz, &n, &ilo, &ihi, H.data(), &n, wr.data(), wi.data(), &one, &one, &dummy, &one, &info);
-  return info == 0;
 }
 
 // The whole of dgeev (multishift QR), the fallback should dlahqr fail.
@@ -72,7 +52,8 @@ Eigen::VectorXcd dense_eigenvalues(Eigen::MatrixXd A) {
   int ilo = 1, ihi = n, info = 0;
   dgebal_("B", &n, A.data(), &n, &ilo, &ihi, scale.data(), &info);
   check(info, "dgebal");
-  if (!hessenberg_qr(A, ilo, ihi, wr, wi)) {
+  const HessenbergForm form = hessenberg_form(std::move(A), ilo, ihi);
+  if (!hessenberg_eigenvalues(form, wr, wi)) {
     full_dgeev(original, wr, wi);
   } else {
     // Eigenvalues that dgebal isolated by permutation (rows and columns outside ilo..ihi) are
@@ -80,7 +61,7 @@ Eigen::VectorXcd dense_eigenvalues(Eigen::MatrixXd A) {
     // these as well).
     for (int i = 0; i < n; ++i)
       if (i + 1 < ilo || i + 1 > ihi) {
-        wr(i) = A(i, i);
+        wr(i) = form.packed(i, i);
         wi(i) = 0.0;
       }
   }
@@ -105,9 +86,12 @@ Eigen::VectorXcd dense_eigenvalues(const Eigen::MatrixXd& A, const Eigen::Vector
   const int n = square_size(A);
   if (scale.size() != n) throw std::invalid_argument("dense_eigenvalues: the scaling does not match the matrix");
   if (n == 0) return Eigen::VectorXcd(0);
-  Eigen::MatrixXd H = balanced(A, scale);
-  Eigen::VectorXd wr(n), wi(n);
-  if (!hessenberg_qr(H, 1, n, wr, wi)) full_dgeev(A, wr, wi);
+  return eigenvalues_of(hessenberg_form(balanced(A, scale)), A);
+}
+
+Eigen::VectorXcd eigenvalues_of(const HessenbergForm& form, const Eigen::MatrixXd& A) {
+  Eigen::VectorXd wr, wi;
+  if (!hessenberg_eigenvalues(form, wr, wi)) full_dgeev(A, wr, wi);
   return as_complex(wr, wi);
 }
 

@@ -1,11 +1,11 @@
 #pragma once
 // All eigenvalues of a dense real n x n matrix, without eigenvectors (the stability scan's
-// spectra, stability.cc: ~150-state closed loops, 13 per F_max_eigen).
+// spectra, stability.cc: ~150-state closed loops, 10 for the default design's F_max_eigen).
 //
 // LAPACK, the steps of dgeev without vectors, but with the double-shift QR algorithm called
 // directly:
 //   dgebal ('B': permutation and diagonal scaling by powers of two, exact),
-//   dgehrd (Householder reduction to upper Hessenberg form),
+//   dgehrd (Householder reduction to upper Hessenberg form, hessenberg.h),
 //   dlahqr (Francis double-shift QR on the Hessenberg matrix, eigenvalues only).
 // dgeev reaches the QR algorithm through dhseqr, which for n > 75 switches to the multishift QR
 // with aggressive early deflation (dlaqr0); on these loops that is ~10 % slower than dlahqr
@@ -24,6 +24,8 @@
 
 #include <Eigen/Dense>
 
+#include "engine/simulate/hessenberg.h"
+
 namespace buckle::simulate {
 
 Eigen::VectorXcd dense_eigenvalues(Eigen::MatrixXd A);
@@ -38,5 +40,9 @@ Eigen::MatrixXd balanced(const Eigen::MatrixXd& A, const Eigen::VectorXd& scale)
 // All eigenvalues of A balanced by a given scaling (balancing_scale of a matrix like A) instead
 // of its own: dgehrd and dlahqr on D^-1 A D (dgeev on A should dlahqr fail).
 Eigen::VectorXcd dense_eigenvalues(const Eigen::MatrixXd& A, const Eigen::VectorXd& scale);
+
+// The same from a Hessenberg form already computed (hessenberg_form of the balanced A; the
+// stability search keeps it for inverse iteration): dlahqr, or dgeev on A should it fail.
+Eigen::VectorXcd eigenvalues_of(const HessenbergForm& form, const Eigen::MatrixXd& A);
 
 }  // namespace buckle::simulate

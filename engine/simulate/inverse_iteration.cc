@@ -1,7 +1,8 @@
 #include "engine/simulate/inverse_iteration.h"
 
 #include <cmath>
-#include <type_traits>
+
+#include "engine/simulate/dense_eigenvalues.h"
 
 namespace buckle::simulate {
 namespace {
@@ -9,47 +10,23 @@ namespace {
 // How far a shift is put off an eigenvalue it may equal in floating point (relative).
 const double kShiftOffset = std::ldexp(1.0, -40);
 
-// A - sigma I in Scalar arithmetic (double: sigma's real part).
 template <typename Scalar>
-Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> shifted_by(const Eigen::MatrixXd& A, std::complex<double> sigma) {
-  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> shifted = A.cast<Scalar>();
-  if constexpr (std::is_same_v<Scalar, double>) {
-    shifted.diagonal().array() -= sigma.real();
-  } else {
-    shifted.diagonal().array() -= sigma;
-  }
-  return shifted;
-}
-
-template <typename Scalar>
-Eigen::Matrix<Scalar, Eigen::Dynamic, 1> iterate(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& shifted) {
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> iterate(const HessenbergForm& form, std::complex<double> sigma) {
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  const Eigen::PartialPivLU<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> lu(shifted);
-  Vector v = Vector::Ones(shifted.rows());
+  const ShiftedHessenbergLU<Scalar> lu(form, sigma);
+  Vector v = Vector::Ones(form.size());
   for (int k = 0; k < 2; ++k) v = lu.solve(Vector(v / v.norm()));
   return v / v.norm();
 }
 
 template <typename Scalar>
-NearestEigenpair nearest(const Eigen::MatrixXd& A, std::complex<double> sigma, double tolerance, int rounds,
+NearestEigenpair nearest(const HessenbergForm& form, std::complex<double> sigma, double bound, int rounds,
                          int steps_per_round) {
-  using Matrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  const double bound = tolerance * A.cwiseAbs().colwise().sum().maxCoeff();
-  // A v for the real A without a complex copy of A.
-  auto times_A = [&A](const Vector& x) -> Vector {
-    if constexpr (std::is_same_v<Scalar, double>) {
-      return A * x;
-    } else {
-      const Eigen::VectorXd re = A * x.real(), im = A * x.imag();
-      return re.cast<Scalar>() + Scalar(0, 1) * im.cast<Scalar>();
-    }
-  };
   NearestEigenpair out;
-  Vector v = Vector::Ones(A.rows()) / std::sqrt(static_cast<double>(A.rows()));
+  Vector v = Vector::Ones(form.size()) / std::sqrt(static_cast<double>(form.size()));
   for (int round = 0; round < rounds && !out.converged; ++round) {
-    Matrix shifted = shifted_by<Scalar>(A, sigma);
-    const Eigen::PartialPivLU<Eigen::Ref<Matrix>> lu(shifted);  // in place
+    const ShiftedHessenbergLU<Scalar> lu(form, sigma);
     for (int k = 0; k < steps_per_round; ++k) {
       ++out.steps;
       v = lu.solve(v);
@@ -59,10 +36,10 @@ NearestEigenpair nearest(const Eigen::MatrixXd& A, std::complex<double> sigma, d
         return out;
       }
       v /= norm;
-      const Vector Av = times_A(v);
-      const Scalar z = v.dot(Av);  // v^H A v (dot conjugates its first argument)
+      const Vector Hv = times_H(form, v);
+      const Scalar z = v.dot(Hv);  // v^H H v (dot conjugates its first argument)
       out.value = std::complex<double>(z);
-      out.residual = (Av - z * v).norm();
+      out.residual = (Hv - z * v).norm();
       if (out.residual <= bound) {
         out.converged = true;
         break;
@@ -77,18 +54,34 @@ NearestEigenpair nearest(const Eigen::MatrixXd& A, std::complex<double> sigma, d
 
 }  // namespace
 
+NearestEigenpair eigenpair_near(const HessenbergForm& form, std::complex<double> sigma, double residual_bound,
+                                int rounds, int steps_per_round) {
+  if (sigma.imag() == 0.0) return nearest<double>(form, sigma, residual_bound, rounds, steps_per_round);
+  return nearest<std::complex<double>>(form, sigma, residual_bound, rounds, steps_per_round);
+}
+
 NearestEigenpair eigenpair_near(const Eigen::MatrixXd& A, std::complex<double> sigma, double tolerance, int rounds,
                                 int steps_per_round) {
-  if (sigma.imag() == 0.0) return nearest<double>(A, sigma, tolerance, rounds, steps_per_round);
-  return nearest<std::complex<double>>(A, sigma, tolerance, rounds, steps_per_round);
+  const HessenbergForm form = hessenberg_form(A);
+  NearestEigenpair z = eigenpair_near(form, sigma, tolerance * form.norm_1, rounds, steps_per_round);
+  z.vector = times_Q(form, z.vector);
+  return z;
+}
+
+Eigen::VectorXcd eigenvector_for(const HessenbergForm& form, std::complex<double> lambda) {
+  const std::complex<double> sigma =
+      lambda == 0.0 ? std::complex<double>(kShiftOffset * form.norm_1) : lambda * (1.0 + kShiftOffset);
+  if (sigma.imag() == 0.0) return iterate<double>(form, sigma).cast<std::complex<double>>();
+  return iterate<std::complex<double>>(form, sigma);
 }
 
 Eigen::VectorXcd eigenvector_for(const Eigen::MatrixXd& A, std::complex<double> lambda) {
-  const std::complex<double> sigma =
-      lambda == 0.0 ? std::complex<double>(kShiftOffset * A.cwiseAbs().colwise().sum().maxCoeff())
-                    : lambda * (1.0 + kShiftOffset);
-  if (sigma.imag() == 0.0) return iterate<double>(shifted_by<double>(A, sigma)).cast<std::complex<double>>();
-  return iterate<std::complex<double>>(shifted_by<std::complex<double>>(A, sigma));
+  // Balanced first: unbalanced, the Hessenberg form of a stability loop gave its critical
+  // eigenvector's modal shares only to 7e-7 (tests/simulate/stability_test.cc asks for 1e-8).
+  const Eigen::VectorXd scale = balancing_scale(A);
+  const HessenbergForm form = hessenberg_form(balanced(A, scale));
+  Eigen::VectorXcd v = scale.cast<std::complex<double>>().cwiseProduct(times_Q(form, eigenvector_for(form, lambda)));
+  return v / v.norm();
 }
 
 }  // namespace buckle::simulate

@@ -9,18 +9,27 @@
 // others (by 1 / |mu - sigma| for every other eigenvalue mu): two solves from a start vector
 // with all components equal give the eigenvector to rounding for a simple, not extremely
 // ill-conditioned eigenvalue. The shift off lambda keeps the LU factor regular where lambda
-// happens to be exact in floating point. Cost: one LU of n x n (complex for a complex lambda,
-// real otherwise), ~1/10 of a QR-algorithm eigendecomposition with vectors of the same matrix.
+// happens to be exact in floating point.
 //
-// For eigenvalues of multiplicity > 1 the result is some vector of the invariant subspace.
+// All iterations run on the upper Hessenberg form H = Q^T A Q (hessenberg.h): a factorization
+// of H - sigma I and a solve cost O(n^2) (complex for a complex shift, real otherwise), so the
+// cost is that of the reduction (dgehrd, ~0.7 ms for the ~150-state loops of stability.cc),
+// which the stability search computes once per loop for the whole spectrum anyway. A vector
+// of H is one of A as Q x. For eigenvalues of multiplicity > 1 the result is some vector of the
+// invariant subspace.
 
 #include <Eigen/Dense>
 #include <complex>
 
+#include "engine/simulate/hessenberg.h"
+
 namespace buckle::simulate {
 
-// Unit 2-norm eigenvector; the residual ||A v - lambda v|| is left to the caller to check.
+// Unit 2-norm eigenvector (A balanced first: dgebal's scaling, dense_eigenvalues.h); the residual
+// ||A v - lambda v|| is left to the caller to check.
 Eigen::VectorXcd eigenvector_for(const Eigen::MatrixXd& A, std::complex<double> lambda);
+// The same for H of a Hessenberg form, in H's coordinates (times_Q gives A's).
+Eigen::VectorXcd eigenvector_for(const HessenbergForm& form, std::complex<double> lambda);
 
 // The eigenvalue of A nearest to a predicted sigma that is only approximate (the stability
 // search's shortcut, stability.cc), with its eigenvector: inverse iteration from a start vector
@@ -32,9 +41,15 @@ Eigen::VectorXcd eigenvector_for(const Eigen::MatrixXd& A, std::complex<double> 
 // A + dA with ||dA||_2 = residual (dA = -r v^H), the kind of guarantee the QR algorithm gives
 // for its whole spectrum. With a fixed shift the eigenvalue nearest sigma dominates by
 // |z' - sigma| / |z - sigma| per step (z' the next nearest); a round of steps_per_round steps
-// that does not converge is followed by one with the Rayleigh quotient as the shift (a new LU;
-// at most `rounds` in all). A sigma between two eigenvalues, or a real sigma between a complex
-// pair, may not converge (converged = false). A real sigma iterates in real arithmetic.
+// that does not converge is followed by one with the Rayleigh quotient as the shift (a new
+// factorization, O(n^2) on the Hessenberg form; at most `rounds` in all). Two steps per round
+// let the first shift pull towards the eigenvalue nearest it before the Rayleigh quotient takes
+// over (which then converges quadratically or faster); measured on the default design's loop
+// 250 N inside an unstable bracket, from the critical eigenvalue at the bracket's upper end:
+// 4 rounds of 4 steps (13 solves) as against 3 of 4 that did not converge with a dense LU per
+// round. A sigma between two eigenvalues, or a real sigma between a complex pair, may not
+// converge (converged = false). A real sigma iterates in real arithmetic.
+inline constexpr int kNearestRounds = 8, kNearestStepsPerRound = 2;
 struct NearestEigenpair {
   std::complex<double> value;
   Eigen::VectorXcd vector;     // unit 2-norm
@@ -43,6 +58,10 @@ struct NearestEigenpair {
   bool converged = false;
 };
 NearestEigenpair eigenpair_near(const Eigen::MatrixXd& A, std::complex<double> sigma, double tolerance = 1e-12,
-                                int rounds = 3, int steps_per_round = 4);
+                                int rounds = kNearestRounds, int steps_per_round = kNearestStepsPerRound);
+// The same on a Hessenberg form (vector in H's coordinates) with an absolute bound on the
+// residual ||H v - z v|| (the stability search: 1e-12 ||B||_1 of the matrix it reduced).
+NearestEigenpair eigenpair_near(const HessenbergForm& form, std::complex<double> sigma, double residual_bound,
+                                int rounds = kNearestRounds, int steps_per_round = kNearestStepsPerRound);
 
 }  // namespace buckle::simulate

@@ -26,6 +26,9 @@ using control::FirstOrderSection;
 // to the same norm; |z| - 1 of the default design's loop 0.1-0.2 N above its boundary: ~5e-6).
 constexpr double kEigenpairResidual = 1e-12;
 constexpr double kDecisiveExcess = 1e-9;
+// The narrowing's exception to its bisection safeguard (stability_boundary): a false-position
+// trial with |h| at most this fraction of |h| at the end kept counts as near the root.
+constexpr double kNearRoot = 1e-2;
 
 struct PlaneGains {
   Eigen::Matrix2d G_y, G_d, G_i;  // rows (u_A, u_B), cols (gauge 1, gauge 2)
@@ -137,36 +140,72 @@ const char* to_string(BoundaryStatus s) {
 
 namespace {
 
+// Per plane, the diagonal scaling that balances the loop matrices of one search
+// (dense_eigenvalues.h: that of the first load serves all); empty: each matrix its own.
+using Balancing = std::array<Eigen::VectorXd, 2>;
+
+// Plane p's loop at F, balanced by the search's scaling and reduced to Hessenberg form: what a
+// one-eigenvalue proof and the whole spectrum share (hessenberg.h), so that a proof that fails
+// costs only its O(n^2) solves.
+struct ReducedLoop {
+  int plane = 0;
+  Eigen::MatrixXd L;      // the loop matrix (dgeev's fallback, the mode report's residual)
+  Eigen::VectorXd scale;  // its balancing D
+  HessenbergForm form;    // of D^-1 L D
+};
+
+ReducedLoop reduced_loop(const TruthPlant& truth, control::GainSchedule* schedule,
+                         const control::ControllerParameters& c, double F, int p, TimeDomain domain,
+                         const Eigen::VectorXd& scale) {
+  ReducedLoop r;
+  r.plane = p;
+  int n = 0;
+  r.L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
+  r.scale = scale.size() == r.L.rows() ? scale : balancing_scale(r.L);
+  r.form = hessenberg_form(balanced(r.L, r.scale));
+  return r;
+}
+
 // Every eigenvalue of the loop at F, per plane (one plane when the planes are identical).
 struct Spectrum {
   std::vector<Eigen::VectorXcd> planes;
   LoopStability stability;
   std::complex<double> critical;  // the eigenvalue that gives radius_or_abscissa
   Eigen::VectorXcd critical_vector;  // its eigenvector, where already known (the shortcut)
+  std::optional<ReducedLoop> critical_loop;  // its plane's reduced loop (searches), for the vector
 };
-
-// Per plane, the diagonal scaling that balances the loop matrices of one search
-// (dense_eigenvalues.h: that of the first load serves all); empty: each matrix its own.
-using Balancing = std::array<Eigen::VectorXd, 2>;
 
 int planes_of(const TruthPlant& truth) { return truth.model->planes_identical ? 1 : 2; }
 
+// With `balancing` (a search) every plane's loop is reduced with its scaling and the critical
+// plane's reduction kept; `reduced` is one plane's reduction already computed (a failed proof).
 Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
-                     double F, TimeDomain domain, const Balancing* balancing = nullptr) {
+                     double F, TimeDomain domain, const Balancing* balancing = nullptr,
+                     std::optional<ReducedLoop> reduced = std::nullopt) {
   Spectrum s;
   s.stability.radius_or_abscissa = -INFINITY;
   const int planes = planes_of(truth);
   for (int p = 0; p < planes; ++p) {
-    int n = 0;
-    const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
-    const bool shared = balancing && (*balancing)[p].size() == L.rows();
-    s.planes.push_back(shared ? dense_eigenvalues(L, (*balancing)[p]) : dense_eigenvalues(L));
+    std::optional<ReducedLoop> loop;
+    if (reduced && reduced->plane == p) {
+      loop = std::move(reduced);
+      reduced.reset();
+    } else if (balancing) {
+      loop = reduced_loop(truth, schedule, c, F, p, domain, (*balancing)[p]);
+    }
+    if (loop) {
+      s.planes.push_back(eigenvalues_of(loop->form, loop->L));
+    } else {
+      int n = 0;
+      s.planes.push_back(dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
+    }
     int k = 0;
     const double v = measure(s.planes.back(), domain, &k);
     if (v > s.stability.radius_or_abscissa) {
       s.stability.radius_or_abscissa = v;
       s.stability.critical_plane = p;
       s.critical = s.planes.back()(k);
+      s.critical_loop = std::move(loop);
     }
   }
   s.stability.stable = domain == TimeDomain::discrete ? s.stability.radius_or_abscissa < 1.0
@@ -203,26 +242,19 @@ std::complex<double> predicted_eigenvalue(std::complex<double> za, std::complex<
   return std::polar(1.0 + predicted_excess, std::arg(za) + u * turn);
 }
 
-// An eigenvalue of plane p's loop at F decisively outside the stability region, by inverse
-// iteration from `predicted` on the balanced loop (stability.h, unstable_eigenvalue_near).
-std::optional<NearestEigenpair> proven_unstable(const TruthPlant& truth, control::GainSchedule* schedule,
-                                                const control::ControllerParameters& c, double F, int p,
-                                                std::complex<double> predicted, TimeDomain domain,
-                                                const Balancing* balancing) {
-  int n = 0;
-  const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
-  const bool shared = balancing && (*balancing)[p].size() == L.rows();
-  const Eigen::VectorXd scale = shared ? (*balancing)[p] : balancing_scale(L);
-  const Eigen::MatrixXd B = balanced(L, scale);
-  NearestEigenpair z = eigenpair_near(B, predicted, kEigenpairResidual);
-  const double norm = B.cwiseAbs().colwise().sum().maxCoeff();
+// An eigenvalue of the reduced loop decisively outside the stability region, by inverse
+// iteration from `predicted` (stability.h, unstable_eigenvalue_near); its vector is L's.
+std::optional<NearestEigenpair> proven_unstable(const ReducedLoop& loop, std::complex<double> predicted,
+                                                TimeDomain domain) {
+  const double norm = loop.form.norm_1;  // ||B||_1 of the balanced loop B = D^-1 L D
+  NearestEigenpair z = eigenpair_near(loop.form, predicted, kEigenpairResidual * norm);
   // A real eigenvalue reached from a complex prediction (a divergence: the pair has met on the
   // real axis) keeps an imaginary part of rounding size; refined in real arithmetic it is real.
   if (z.converged && z.value.imag() != 0.0 && std::abs(z.value.imag()) <= kEigenpairResidual * norm)
-    z = eigenpair_near(B, z.value.real(), kEigenpairResidual);
+    z = eigenpair_near(loop.form, z.value.real(), kEigenpairResidual * norm);
   if (!(z.converged && excess(z.value, domain) > kDecisiveExcess * norm)) return std::nullopt;
-  // The eigenvector of L = D B D^-1 is D v.
-  z.vector = scale.cast<std::complex<double>>().cwiseProduct(z.vector);
+  // The eigenvector of L = D B D^-1 is D Q x.
+  z.vector = loop.scale.cast<std::complex<double>>().cwiseProduct(times_Q(loop.form, z.vector));
   z.vector.normalize();
   return z;
 }
@@ -238,7 +270,8 @@ std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& t
                                                              const control::ControllerParameters& c, double F,
                                                              int plane, std::complex<double> predicted,
                                                              TimeDomain domain) {
-  const std::optional<NearestEigenpair> z = proven_unstable(truth, schedule, c, F, plane, predicted, domain, nullptr);
+  const ReducedLoop loop = reduced_loop(truth, schedule, c, F, plane, domain, Eigen::VectorXd());
+  const std::optional<NearestEigenpair> z = proven_unstable(loop, predicted, domain);
   if (!z) return std::nullopt;
   return z->value;
 }
@@ -252,14 +285,24 @@ namespace {
 CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
                      double F, TimeDomain domain, const Spectrum& spectrum) {
   const int p = spectrum.stability.critical_plane;
-  int n = 0;
-  const Eigen::MatrixXd L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
+  const int n = truth.planes[p].states;
+  const std::optional<ReducedLoop>& loop = spectrum.critical_loop;
+  int size = 0;
+  const Eigen::MatrixXd L = loop ? loop->L : closed_loop_matrix(truth, schedule, c, F, p, domain, size);
   CriticalMode m;
   m.load_N = F;
   m.plane = p;
   m.eigenvalue = spectrum.critical;
-  Eigen::VectorXcd vector = spectrum.critical_vector.size() == L.rows() ? spectrum.critical_vector
-                                                                          : eigenvector_for(L, m.eigenvalue);
+  Eigen::VectorXcd vector;
+  if (spectrum.critical_vector.size() == L.rows()) {
+    vector = spectrum.critical_vector;
+  } else if (loop) {  // from the search's Hessenberg form: D Q x
+    vector = loop->scale.cast<std::complex<double>>().cwiseProduct(
+        times_Q(loop->form, eigenvector_for(loop->form, m.eigenvalue)));
+    vector.normalize();
+  } else {
+    vector = eigenvector_for(L, m.eigenvalue);
+  }
   const double residual = (L.cast<std::complex<double>>() * vector - m.eigenvalue * vector).norm();
   if (!(residual <= 1e-9 * L.cwiseAbs().colwise().sum().maxCoeff())) {
     const Eigen::EigenSolver<Eigen::MatrixXd> es(L, true);
@@ -300,7 +343,14 @@ CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, c
 
 CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
                            const control::ControllerParameters& c, double F, TimeDomain domain) {
-  return mode_of(truth, schedule, c, F, domain, spectrum_at(truth, schedule, c, F, domain));
+  // Balanced by the loop's own scaling and reduced to Hessenberg form, which the eigenvector
+  // then reuses (mode_of).
+  Balancing balancing;
+  for (int p = 0; p < planes_of(truth); ++p) {
+    int n = 0;
+    balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, F, p, domain, n));
+  }
+  return mode_of(truth, schedule, c, F, domain, spectrum_at(truth, schedule, c, F, domain, &balancing));
 }
 
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,
@@ -391,17 +441,24 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // the false-position root, towards the far end of the bracket, so that an accurate root
   // closes the bracket in two steps; the Illinois rule halves a retained end's value. A step
   // that did not halve the bracket is followed by a bisection, which bounds the count by twice
-  // bisection's; that is what happens where h is flat (a divergence whose eigenvalue pair meets
-  // on the real axis: the pair's modulus does not change below the meeting load). Same bracket
-  // and tolerance as plain bisection; the default design needs 4 instead of 10 evaluations
-  // from a 500 N bracket, the passive beam about as many as bisection. Like bisection, it finds
+  // bisection's (plus one, below); that is what happens where h is flat (a divergence whose
+  // eigenvalue pair meets on the real axis: the pair's modulus does not change below the
+  // meeting load). Once per search a false-position trial that did not halve the bracket but
+  // landed near the root is followed by false position instead: where |h| at the trial is at
+  // most kNearRoot of |h| at the end it kept (under a linear h the root then lies within 1 % of
+  // the width of the trial). The default design's root estimate missed by ~0.3 N of the 0.5 N
+  // tolerance (a trial 0.2 N past it fell on the unstable side), and the bisection that used to
+  // follow was a whole spectrum spent 105 N away. Same bracket and tolerance as plain
+  // bisection; the default design needs 3 instead of 10 evaluations from a 500 N bracket, the
+  // passive beam about as many as bisection. Like bisection, it finds
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
   // inside it and stable again above (stability.h; README, f_c = 50 Hz).
   //
-  // A false-position trial is first tried by the shortcut (stability.h): the eigenvalue nearest
-  // to the predicted crossing eigenvalue, by inverse iteration; if it lies decisively outside,
-  // that proves the trial unstable and the whole spectrum is not needed. Otherwise (a stable
-  // trial, which only the whole spectrum can prove) the whole spectrum decides, as before.
+  // Every trial is first tried by the shortcut (stability.h): the eigenvalue nearest to the
+  // predicted crossing eigenvalue, by inverse iteration on the loop's Hessenberg form; if it
+  // lies decisively outside, that proves the trial unstable and the QR algorithm is not needed.
+  // Otherwise (a stable trial, which only the whole spectrum can prove) the whole spectrum of
+  // the same form decides.
   // z_lo: the eigenvalue at lo nearest to the one that is critical at hi (in its plane); h_lo its
   // excess.
   std::complex<double> z_lo;
@@ -415,12 +472,21 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // The first step bisects: over a whole scan step the eigenvalue nearest the reference at lo
   // need not be the one that crosses.
   double previous_width = 0;
+  bool last_false_position = false, near_root_used = false;
   while (hi - lo > o.tolerance_N) {
     const double width = hi - lo;
     double t = 0.5 * (lo + hi);
     // (A bisection halves the bracket; a relative slack keeps rounding from deciding that.)
     const bool halved = width <= 0.5 * previous_width * (1 + 1e-9);
-    const bool false_position = halved && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi);
+    // h at the last trial and at the end the last step kept (unscaled).
+    const double h_hi = g_of(s_hi, o.domain);
+    const double h_trial = kept == +1 ? h_hi : h_lo, h_kept = kept == +1 ? h_lo : h_hi;
+    const bool near_root = !halved && !near_root_used && last_false_position &&
+                           std::abs(h_trial) <= kNearRoot * std::abs(h_kept);
+    const bool false_position =
+        (halved || near_root) && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi);
+    near_root_used = near_root_used || (near_root && false_position);
+    last_false_position = false_position;
     if (false_position) {
       const double r = lo + (-f_lo) / (f_hi - f_lo) * width;
       t = r - lo > hi - r ? r - 0.4 * o.tolerance_N : r + 0.4 * o.tolerance_N;
@@ -428,16 +494,20 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     }
     previous_width = width;
     ++b.narrowing_evaluations;
-    // The shortcut on false-position trials (0.4 tolerance from the root: either side may turn
-    // out unstable; false position's own Illinois-scaled line gives the predicted excess).
-    // Bisection trials lie far from any root, where the prediction is poor.
+    // The shortcut on every trial: the loop is reduced to Hessenberg form first, which the whole
+    // spectrum needs anyway, so a proof that fails costs only its O(n^2) solves. The predicted
+    // eigenvalue comes from false position's own (Illinois-scaled) line at the trial, also for a
+    // bisection trial: far from the root the prediction is poor, but the proof needs only some
+    // unstable eigenvalue, and the Rayleigh quotient finds one near the one unstable at hi.
     std::optional<NearestEigenpair> proof;
-    if (o.single_eigenvalue_shortcut && false_position) {
+    std::optional<ReducedLoop> loop;
+    if (o.single_eigenvalue_shortcut && std::isfinite(f_lo) && std::isfinite(f_hi)) {
       const double u = (t - lo) / width;
       const std::complex<double> predicted =
           predicted_eigenvalue(z_lo, s_hi.critical, u, f_lo + u * (f_hi - f_lo), o.domain);
       const int plane = s_hi.stability.critical_plane;
-      proof = proven_unstable(truth, schedule, c, t, plane, predicted, o.domain, &balancing);
+      loop = reduced_loop(truth, schedule, c, t, plane, o.domain, balancing[plane]);
+      proof = proven_unstable(*loop, predicted, o.domain);
       if (proof) ++b.narrowing_by_one_eigenvalue;
     }
     Spectrum s;
@@ -449,7 +519,8 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       s.stability.radius_or_abscissa = o.domain == TimeDomain::discrete ? std::abs(s.critical) : s.critical.real();
       s.stability.stable = false;
     } else {
-      s = at(t);
+      ++b.evaluations;
+      s = spectrum_at(truth, schedule, c, t, o.domain, &balancing, std::move(loop));  // the reduction reused
     }
     if (g_of(s, o.domain) < 0) {
       lo = t;

@@ -19,13 +19,15 @@
 // (default 0.5 N; stability.cc says how). A window of instability inside one scan step, with
 // stable loads above it in that step, can be missed (the search then reports a later crossing
 // in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
-// Every spectrum of one search is balanced with the scaling of the loop at the start load
-// (dense_eigenvalues.h), and a false-position trial of the narrowing is first tried by one
-// eigenvalue (unstable_eigenvalue_near: an eigenvalue outside proves the loop unstable, as the
-// whole spectrum would); trials it does not prove unstable are decided by the whole spectrum.
-// Same decisions, bracket and tolerance: one of the default design's four narrowing trials is
-// proven unstable by one eigenvalue, two of the passive beam's eleven; the default design's
-// search went from 59.1 to 52.3 ms (README, Performance).
+// Every loop of one search is balanced with the scaling of the loop at the start load
+// (dense_eigenvalues.h) and reduced to Hessenberg form (hessenberg.h), and every trial of the
+// narrowing is first tried by one eigenvalue on that form (unstable_eigenvalue_near: an
+// eigenvalue outside proves the loop unstable, as the whole spectrum would, at the cost of a
+// few O(n^2) solves); trials it does not prove unstable are decided by the whole spectrum of
+// the same form. Same decisions and tolerance: two of the default design's three narrowing
+// trials are proven unstable by one eigenvalue, four of the passive beam's eleven; the default
+// design's search went from 59.1 to 52.3 ms (dense LU, false-position trials only) and then to
+// 46.5 ms (README, Performance).
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the
@@ -77,12 +79,13 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
                              TimeDomain domain = TimeDomain::discrete);
 
 // A proof of instability at load F from one eigenvalue: the eigenvalue of plane p's loop
-// nearest to `predicted`, by inverse iteration on the balanced loop matrix
-// (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it is an
-// exact eigenvalue of a matrix that near L), returned only if it lies decisively outside the
-// stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs a dgebal and one complex LU of
-// the loop (0.85 ms against 4.5 ms for its spectrum; 0.5 ms inside the search, which reuses
-// its balancing); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
+// nearest to `predicted`, by inverse iteration on the Hessenberg form of the balanced loop
+// matrix (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it
+// is an exact eigenvalue of a matrix that near L), returned only if it lies decisively outside
+// the stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs a dgebal (0.28 ms), the
+// reduction (0.57 ms) and a few solves of 0.01-0.03 ms, against 3.4-3.8 ms more for the QR
+// algorithm on the same form (the search reuses its balancing and, where the proof fails, its
+// form); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
 std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
                                                              const control::ControllerParameters& controller,
                                                              double F_N, int plane, std::complex<double> predicted,
@@ -122,8 +125,9 @@ struct BoundaryOptions {
   // first unstable one; up to threads - 1 spectra above it are computed in vain. 1 inside
   // sweeps, which are parallel over samples already.
   int threads = 1;
-  // Narrowing: a false-position trial is first tried with unstable_eigenvalue_near (one LU
-  // instead of a whole spectrum); false: every trial is decided by the whole spectrum.
+  // Narrowing: every trial is first tried with unstable_eigenvalue_near (a few O(n^2) solves
+  // on the Hessenberg form instead of the QR algorithm); false: every trial is decided by the
+  // whole spectrum.
   bool single_eigenvalue_shortcut = true;
 };
 

@@ -112,7 +112,7 @@ TEST(InverseIteration, AShiftWithoutANearestEigenvalueDoesNotConverge) {
   rotation << 0.0, -1.0, 1.0, 0.0;
   const NearestEigenpair z = eigenpair_near(rotation, 0.0);
   EXPECT_FALSE(z.converged);
-  EXPECT_EQ(z.steps, 12);  // 3 rounds of 4
+  EXPECT_EQ(z.steps, kNearestRounds * kNearestStepsPerRound);  // every round, to the end
   // Re-shifting to the Rayleigh quotient converges where the first shift is poor: a shift
   // halfway to the next eigenvalue of a diagonal matrix.
   const Eigen::Matrix3d D = Eigen::Vector3d(1.0, 2.0, 4.0).asDiagonal();

@@ -215,10 +215,13 @@ TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
   // brackets hold the boundary, so their stable ends differ by less than the tolerance; the
   // reported crossing lies in the reported bracket. For the default design (an oscillation
   // that crosses the unit circle, modulus changing smoothly) false position must need fewer
-  // evaluations than bisection (measured 4 instead of 10 after the scan). For the passive beam
-  // (a real pair that meets at z ~ 1: flat below F_cr) it falls back to bisection (measured 10,
-  // as bisection; 11 for `buckle stability` on 0-5000 N); the safeguard (a step that does not halve the bracket is followed by a
-  // bisection) bounds it by twice the bisections.
+  // evaluations than bisection: at most 3 instead of 10 after the scan (measured 3: a bisection,
+  // a false-position trial 0.3 N past the boundary, then, by the once-per-search near-root
+  // exception to the safeguard, false position again instead of a bisection; 4 without that
+  // exception). For the passive beam (a real pair that meets at z ~ 1: flat below F_cr) it falls
+  // back to bisection (measured 10, as bisection; 11 for `buckle stability` on 0-5000 N); the
+  // safeguard (a step that does not halve the bracket is followed by a bisection, but for that
+  // one exception) bounds it by twice the bisections plus one.
   for (const bool controlled : {true, false}) {
     const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
     auto gains = test_support::schedule(c);
@@ -239,8 +242,9 @@ TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
                 bisections);
     if (controlled) {
       EXPECT_LT(b.narrowing_evaluations, bisections);
+      EXPECT_LE(b.narrowing_evaluations, 3);
     }
-    EXPECT_LE(b.narrowing_evaluations, 2 * bisections);
+    EXPECT_LE(b.narrowing_evaluations, 2 * bisections + 1);
     EXPECT_LT(std::abs(b.F_max_eigen_N - lo), kTolerance);
     EXPECT_GE(b.F_crossing_N, b.F_max_eigen_N);
     EXPECT_LE(b.F_crossing_N, b.mode.load_N);
@@ -296,7 +300,8 @@ TEST(Stability, TheShortcutKeepsTheBoundaryOfTheWholeSpectrumSearch) {
   // The same search with every trial decided by the whole spectrum (single_eigenvalue_shortcut
   // off): both brackets hold the boundary, so their stable ends agree within the tolerance, and
   // the unstable mode is the same. The default design's search must take the shortcut at least
-  // once (measured: one of its four narrowing trials).
+  // twice (measured: two of its three narrowing trials, the first bisection one of them; the
+  // passive beam 4 of 11).
   for (const bool controlled : {true, false}) {
     const RampCase c = on_ramp(controlled ? controlled_case() : passive_case());
     auto gains = test_support::schedule(c);
@@ -315,7 +320,7 @@ TEST(Stability, TheShortcutKeepsTheBoundaryOfTheWholeSpectrumSearch) {
     EXPECT_EQ(with.mode.kind(), without.mode.kind());
     EXPECT_NEAR(with.mode.frequency_Hz, without.mode.frequency_Hz, 1e-3 * without.mode.frequency_Hz + 1e-9);
     if (controlled) {
-      EXPECT_GE(with.narrowing_by_one_eigenvalue, 1);
+      EXPECT_GE(with.narrowing_by_one_eigenvalue, 2);
     }
   }
 }
