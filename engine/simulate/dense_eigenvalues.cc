@@ -1,7 +1,5 @@
 #include "engine/simulate/dense_eigenvalues.h"
 
-#include "engine/simulate/hessenberg.h"
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>

@@ -44,11 +44,12 @@ Eigen::VectorXcd eigenvector_for(const HessenbergForm& form, std::complex<double
 // that does not converge is followed by one with the Rayleigh quotient as the shift (a new
 // factorization, O(n^2) on the Hessenberg form; at most `rounds` in all). Two steps per round
 // let the first shift pull towards the eigenvalue nearest it before the Rayleigh quotient takes
-// over (which then converges quadratically or faster); measured on the default design's loop
-// 250 N inside an unstable bracket, from the critical eigenvalue at the bracket's upper end:
-// 4 rounds of 4 steps (13 solves) as against 3 of 4 that did not converge with a dense LU per
-// round. A sigma between two eigenvalues, or a real sigma between a complex pair, may not
-// converge (converged = false). A real sigma iterates in real arithmetic.
+// over (which then converges quadratically or faster). Measured on the default design's loop
+// at 3750 N from the critical eigenvalue at 4000 N (the search's first bisection trial):
+// rounds of 2 steps converge after 9 solves, of 1 step after 8, of 4 steps after 13 (3 rounds
+// of 4, the default while each round cost a dense LU, did not converge). A sigma between two
+// eigenvalues, or a real sigma between a complex pair, may not converge (converged = false).
+// A real sigma iterates in real arithmetic.
 inline constexpr int kNearestRounds = 8, kNearestStepsPerRound = 2;
 struct NearestEigenpair {
   std::complex<double> value;
