@@ -12,8 +12,8 @@
 //
 // Solves: H - sigma I is factored by Gaussian elimination with partial pivoting between the two
 // rows that hold a column's only nonzeros below the diagonal (H is upper Hessenberg, so row k+1
-// is the only one to eliminate in column k): n^2 / 2 multiply-adds for the factors, n^2 for
-// a solve (the elimination of LAPACK's dlaein, which does the same inside its fixed-shift
+// is the only one to eliminate in column k): n^2 / 2 multiply-adds for the factors, as many
+// for a solve (the elimination of LAPACK's dlaein, which does the same inside its fixed-shift
 // inverse iteration but does not expose it). A pivot that is exactly zero (sigma an exact
 // eigenvalue of a leading block) is replaced by rounding size times ||H||_1, as in dlaein.
 
