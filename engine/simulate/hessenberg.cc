@@ -140,7 +140,7 @@ ShiftedHessenbergLU<Scalar>::ShiftedHessenbergLU(const HessenbergForm& f, std::c
       U_(k + 1, k) = Scalar(0);
     }
   }
-  // dlaein's guard: an exactly singular factor gets a pivot of rounding size times ||H||_1.
+  // dlaein's guard: an exactly singular factor gets a pivot of rounding size times ||B||_1.
   const double tiny = std::max(f.norm_1, std::numeric_limits<double>::min()) * std::numeric_limits<double>::epsilon();
   for (int k = 0; k < n; ++k)
     if (U_(k, k) == Scalar(0)) U_(k, k) = Scalar(tiny);

@@ -10,12 +10,13 @@
 // reduction is backward stable (H = Q^T (B + E) Q with ||E|| of the order of rounding times
 // ||B||), and Q is orthogonal, so a residual ||H x - z x|| for unit x is the same for Q x and B.
 //
-// Solves: H - sigma I is factored by Gaussian elimination with partial pivoting between the two
-// rows that hold a column's only nonzeros below the diagonal (H is upper Hessenberg, so row k+1
-// is the only one to eliminate in column k): n^2 / 2 multiply-adds for the factors, as many
-// for a solve (the elimination of LAPACK's dlaein, which does the same inside its fixed-shift
+// Solves: H - sigma I is factored by Gaussian elimination with partial pivoting between rows k
+// and k+1 (column k of an upper Hessenberg matrix has its only nonzero below the diagonal in
+// row k+1, the only row to eliminate): n^2 / 2 multiply-adds for the factors, as many for a
+// solve (the elimination of LAPACK's dlaein, which does the same inside its fixed-shift
 // inverse iteration but does not expose it). A pivot that is exactly zero (sigma an exact
-// eigenvalue of a leading block) is replaced by rounding size times ||H||_1, as in dlaein.
+// eigenvalue of a leading block) is replaced by rounding size times norm_1, as dlaein does
+// with the norm of H.
 
 #include <Eigen/Dense>
 #include <complex>
