@@ -175,17 +175,37 @@ struct Spectrum {
   std::optional<ReducedLoop> critical_loop;  // its plane's reduced loop (searches), for the vector
 };
 
-int planes_of(const TruthPlant& truth) { return truth.model->planes_identical ? 1 : 2; }
+// The planes whose loops at F must be analysed: one when both loops are the same matrix (the
+// truth planes bit-identical and the controller's plane gains at F equal), else both. Equal
+// truth planes alone are not enough: weights that differ between the planes (q1_z against q1_y,
+// or a design model with different planes) give the z loop its own boundary (a test:
+// symmetric truth, z weights 1e-3 of y, z unstable from ~3600 N while y holds to 3710 N).
+int planes_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
+              double F) {
+  if (!truth.model->planes_identical) return 2;
+  if (c.kind == ControllerKind::none || !schedule) return 1;
+  const PlaneGains y = plane_gains(schedule->strain_gain(F), 0), z = plane_gains(schedule->strain_gain(F), 1);
+  return y.G_y == z.G_y && y.G_d == z.G_d && y.G_i == z.G_i ? 1 : 2;
+}
+
+bool is_stable(double radius_or_abscissa, TimeDomain domain) {
+  return domain == TimeDomain::discrete ? radius_or_abscissa < 1.0 : radius_or_abscissa < 0.0;
+}
 
 // With `balancing` (a search) every plane's loop is reduced with its scaling and the critical
 // plane's reduction kept; `reduced` is one plane's reduction already computed (a failed proof).
+// The planes are taken from `first_plane` on; with `decide` (a narrowing trial) the first
+// unstable plane ends it: it decides the trial, and the other plane's spectrum (~4 ms) would not
+// change the decision. Only a stable loop needs every plane.
 Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
                      double F, TimeDomain domain, const Balancing* balancing = nullptr,
-                     std::optional<ReducedLoop> reduced = std::nullopt) {
+                     std::optional<ReducedLoop> reduced = std::nullopt, int first_plane = 0, bool decide = false) {
   Spectrum s;
   s.stability.radius_or_abscissa = -INFINITY;
-  const int planes = planes_of(truth);
-  for (int p = 0; p < planes; ++p) {
+  const int planes = planes_of(truth, schedule, c, F);
+  s.planes.assign(planes, Eigen::VectorXcd());
+  for (int i = 0; i < planes; ++i) {
+    const int p = (first_plane + i) % planes;
     std::optional<ReducedLoop> loop;
     if (reduced && reduced->plane == p) {
       loop = std::move(reduced);
@@ -194,22 +214,22 @@ Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, c
       loop = reduced_loop(truth, schedule, c, F, p, domain, (*balancing)[p]);
     }
     if (loop) {
-      s.planes.push_back(eigenvalues_of(loop->form, loop->L));
+      s.planes[p] = eigenvalues_of(loop->form, loop->L);
     } else {
       int n = 0;
-      s.planes.push_back(dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n)));
+      s.planes[p] = dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n));
     }
     int k = 0;
-    const double v = measure(s.planes.back(), domain, &k);
+    const double v = measure(s.planes[p], domain, &k);
     if (v > s.stability.radius_or_abscissa) {
       s.stability.radius_or_abscissa = v;
       s.stability.critical_plane = p;
-      s.critical = s.planes.back()(k);
+      s.critical = s.planes[p](k);
       s.critical_loop = std::move(loop);
     }
+    if (decide && !is_stable(v, domain)) break;
   }
-  s.stability.stable = domain == TimeDomain::discrete ? s.stability.radius_or_abscissa < 1.0
-                                                      : s.stability.radius_or_abscissa < 0.0;
+  s.stability.stable = is_stable(s.stability.radius_or_abscissa, domain);
   return s;
 }
 
@@ -223,13 +243,29 @@ double excess(std::complex<double> z, TimeDomain domain) {
   return domain == TimeDomain::discrete ? std::abs(z) - 1.0 : z.real();
 }
 
-// One eigenvalue followed from load to load: the one nearest to `reference` in `plane`. Its
-// excess h <= g, and h = g where the followed eigenvalue is the critical one.
+// One eigenvalue followed from load to load: the one nearest to `reference` in `plane`, and for
+// a complex reference the nearest of those on the same side of the real axis. An oscillating
+// mode stays complex across a bracket, while the loops have real eigenvalues just inside z = 1
+// (the integral states) that never cross: nearest in the plane, one of them was taken for the
+// crossing pair of a Monte Carlo sample (|z - ref| 0.0121 against 0.0128), and false position
+// on its flat excess took 7 trials instead of 4. Its excess h <= g, and h = g where the
+// followed eigenvalue is the critical one.
 std::complex<double> followed(const Spectrum& s, int plane, std::complex<double> reference) {
+  if (s.planes.empty()) return reference;
   const Eigen::VectorXcd& ev = s.planes[std::min<size_t>(plane, s.planes.size() - 1)];
-  Eigen::Index k = 0;
-  (ev.array() - reference).abs().minCoeff(&k);
-  return ev(k);
+  if (ev.size() == 0) return reference;  // a plane a decided trial did not need
+  Eigen::Index best = -1;
+  double nearest = INFINITY;
+  for (Eigen::Index k = 0; k < ev.size(); ++k) {
+    const bool same_side = reference.imag() == 0.0 || ev(k).imag() * reference.imag() > 0.0;
+    const double d = std::abs(ev(k) - reference);
+    if (same_side && d < nearest) {
+      nearest = d;
+      best = k;
+    }
+  }
+  if (best < 0) (ev.array() - reference).abs().minCoeff(&best);  // no eigenvalue on that side
+  return ev(best);
 }
 
 // The crossing eigenvalue predicted at a trial a fraction u of the way from lo to hi: its
@@ -346,7 +382,7 @@ CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* sched
   // Balanced by the loop's own scaling and reduced to Hessenberg form, which the eigenvector
   // then reuses (mode_of).
   Balancing balancing;
-  for (int p = 0; p < planes_of(truth); ++p) {
+  for (int p = 0; p < planes_of(truth, schedule, c, F); ++p) {
     int n = 0;
     balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, F, p, domain, n));
   }
@@ -358,14 +394,16 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   const auto t0 = std::chrono::steady_clock::now();
   StabilityBoundary b;
   // One balancing per plane for all of the search's loops: that of the loop at the start load.
+  // (A plane that only a later load needs, where the controller's plane gains part, balances
+  // each of its loops by their own scaling: reduced_loop.)
   Balancing balancing;
-  for (int p = 0; p < planes_of(truth); ++p) {
+  for (int p = 0; p < planes_of(truth, schedule, c, o.F_start_N); ++p) {
     int n = 0;
     balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, o.F_start_N, p, o.domain, n));
   }
   auto at = [&](double F) {
     ++b.evaluations;
-    return spectrum_at(truth, schedule, c, F, o.domain, &balancing);
+    return spectrum_at(truth, schedule, c, F, o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
   };
   // At the lowest load known to be unstable: its whole spectrum, or (shortcut) only the
   // eigenvalue that proved it unstable.
@@ -402,14 +440,15 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     std::vector<Spectrum> batch(count);
     std::vector<std::string> errors(count);  // an error counts where the serial scan would meet it
     if (count == 1) {
-      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain, &balancing);
+      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
     } else {
       if (schedule && c.kind != control::ControllerKind::none)
         for (size_t k = 0; k < count; ++k) schedule->strain_gain(scan[i + k]);  // fill the cache first
 #pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(count))
       for (size_t k = 0; k < count; ++k) {
         try {
-          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain, &balancing);
+          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain, &balancing, std::nullopt, 0,
+                                 /*decide=*/true);
         } catch (const std::exception& e) {
           errors[k] = e.what();
         }
@@ -481,7 +520,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     // h at the last trial and at the end the last step kept (unscaled).
     const double h_hi = g_of(s_hi, o.domain);
     const double h_trial = kept == +1 ? h_hi : h_lo, h_kept = kept == +1 ? h_lo : h_hi;
-    const bool near_root = !halved && !near_root_used && last_false_position &&
+    const bool near_root = !halved && !near_root_used && last_false_position && kept == +1 &&
                            std::abs(h_trial) <= kNearRoot * std::abs(h_kept);
     const bool false_position =
         (halved || near_root) && f_hi > f_lo && std::isfinite(f_lo) && std::isfinite(f_hi);
@@ -520,7 +559,9 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       s.stability.stable = false;
     } else {
       ++b.evaluations;
-      s = spectrum_at(truth, schedule, c, t, o.domain, &balancing, std::move(loop));  // the reduction reused
+      // The critical plane first (its reduction reused); if it is unstable, the other is not needed.
+      s = spectrum_at(truth, schedule, c, t, o.domain, &balancing, std::move(loop), s_hi.stability.critical_plane,
+                      /*decide=*/true);
     }
     if (g_of(s, o.domain) < 0) {
       lo = t;

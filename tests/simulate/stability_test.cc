@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "engine/model/modal_analysis.h"
+#include "engine/simulate/dense_eigenvalues.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {
@@ -321,6 +322,74 @@ TEST(Stability, TheShortcutKeepsTheBoundaryOfTheWholeSpectrumSearch) {
     EXPECT_NEAR(with.mode.frequency_Hz, without.mode.frequency_Hz, 1e-3 * without.mode.frequency_Hz + 1e-9);
     if (controlled) {
       EXPECT_GE(with.narrowing_by_one_eigenvalue, 2);
+    }
+  }
+}
+
+// Stable iff both planes' loops are, each from its own whole spectrum (the oracle below; it
+// does not share the search's choice of which planes to analyse).
+bool both_planes_stable(const TruthPlant& truth, control::GainSchedule* gains, const control::ControllerParameters& c,
+                        double F, int* unstable_plane = nullptr) {
+  for (int p = 0; p < 2; ++p) {
+    int n = 0;
+    const Eigen::MatrixXd L = closed_loop_matrix(truth, gains, c, F, p, TimeDomain::discrete, n);
+    if (dense_eigenvalues(L).cwiseAbs().maxCoeff() >= 1.0) {
+      if (unstable_plane) *unstable_plane = p;
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(Stability, PlanesThatDifferGiveTheBoundaryOfTheWholeLoop) {
+  // Two ways for the planes' loops to differ: (a) the truth model (rotational springs three
+  // times as stiff in y, half as stiff in z, controller designed on that model), (b) a
+  // symmetric truth with different weights per plane (y at the nominal optimum of optimize_q,
+  // z at the defaults, f_c = 186.67 Hz for both): y then holds to ~4045 N and z is lost at
+  // ~3711 N, while y is still stable at the scan load 4000 N above z's boundary. The search
+  // must analyse both planes in (b) as well (it once looked at the truth only and reported y's
+  // boundary), and it decides an unstable trial by the first plane found unstable, so it must
+  // not stop at a stable one (at 4000 N plane 0, the first a scan load takes, is stable).
+  // Oracle: bisection on both planes' whole spectra from the 500 N scan bracket; both brackets
+  // hold the boundary, and the plane reported is the one unstable just above it.
+  model::BeamColumnParameters stiffer_y = test_support::paper_parameters();
+  stiffer_y.support_A.k_r_y *= 3.0;
+  stiffer_y.support_B.k_r_y *= 3.0;
+  stiffer_y.support_A.k_r_z *= 0.5;
+  stiffer_y.support_B.k_r_z *= 0.5;
+  RampCase asymmetric_truth = on_ramp(controlled_case());
+  asymmetric_truth.model = std::make_shared<const model::StructuralModel>(model::build_structural_model(stiffer_y));
+  ASSERT_FALSE(asymmetric_truth.model->planes_identical);
+  RampCase weights = on_ramp(controlled_case());
+  weights.controller.q.q1_y = 1.254e12;
+  weights.controller.q.q2_y = 1.0337e10;
+  weights.controller.q.integral_q1_y = 3.556e17;
+  weights.controller.highpass_cutoff_Hz = 186.67;
+  for (const RampCase* c : {&asymmetric_truth, &weights}) {
+    auto gains = test_support::schedule(*c);
+    const TruthPlant& truth = truth_plant(*c);
+    const StabilityBoundary b = boundary(*c, truth);
+    ASSERT_EQ(b.status, BoundaryStatus::found);
+    const double step = 500.0;
+    double lo = std::floor(b.F_max_eigen_N / step) * step, hi = lo + step;
+    ASSERT_TRUE(both_planes_stable(truth, gains.get(), c->controller, lo));
+    ASSERT_FALSE(both_planes_stable(truth, gains.get(), c->controller, hi));
+    while (hi - lo > kTolerance) {
+      const double mid = 0.5 * (lo + hi);
+      (both_planes_stable(truth, gains.get(), c->controller, mid) ? lo : hi) = mid;
+    }
+    int unstable_plane = -1;
+    EXPECT_FALSE(both_planes_stable(truth, gains.get(), c->controller, b.mode.load_N, &unstable_plane));
+    std::printf("%s: search %.4f N (%d evaluations, plane %d), bisection %.4f N, unstable plane there %d\n",
+                c == &weights ? "weights" : "truth", b.F_max_eigen_N, b.evaluations, b.mode.plane, lo, unstable_plane);
+    EXPECT_LT(std::abs(b.F_max_eigen_N - lo), kTolerance);
+    EXPECT_TRUE(both_planes_stable(truth, gains.get(), c->controller, b.F_max_eigen_N));
+    EXPECT_EQ(b.mode.plane, unstable_plane);
+    if (c == &weights) {
+      EXPECT_EQ(b.mode.plane, 1);
+      int n = 0;  // y still stable at the scan load above the boundary
+      const Eigen::MatrixXd L0 = closed_loop_matrix(truth, gains.get(), c->controller, std::floor(b.F_max_eigen_N / step) * step + step, 0, TimeDomain::discrete, n);
+      EXPECT_LT(dense_eigenvalues(L0).cwiseAbs().maxCoeff(), 1.0);
     }
   }
 }
