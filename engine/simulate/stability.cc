@@ -166,7 +166,8 @@ ReducedLoop reduced_loop(const TruthPlant& truth, control::GainSchedule* schedul
   return r;
 }
 
-// Every eigenvalue of the loop at F, per plane (one plane when the planes are identical).
+// Every eigenvalue of the loop at F, per plane (one plane where both loops are the same matrix:
+// planes_of; a plane a decided trial did not need is left empty).
 struct Spectrum {
   std::vector<Eigen::VectorXcd> planes;
   LoopStability stability;

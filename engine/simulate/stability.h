@@ -9,7 +9,11 @@
 //   u_c = -(G_y y + G_d (c_d w + d_d y) + G_i (c_i s + d_i y)),  y = C x    (controller)
 //   w+ = a_d w + b_d y,  s+ = a_i s + b_i y                                 (filters)
 // It is stable iff the spectral radius of its matrix is < 1. In continuous time (analysis
-// form, continuous filters) the same loop is stable iff the spectral abscissa is < 0.
+// form, continuous filters) the same loop is stable iff the spectral abscissa is < 0. Both
+// planes are analysed unless their loops are the same matrix (truth planes bit-identical and
+// equal plane gains at that load: weights that differ between the planes give z its own
+// boundary even on a symmetric structure); a search decides an unstable load by the first plane
+// found unstable.
 //
 // F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from the
 // ramp start (scan_step_N, default 500 N, with every design load added, and for the rules with
