@@ -26,8 +26,8 @@ using control::FirstOrderSection;
 // to the same norm; |z| - 1 of the default design's loop 0.1-0.2 N above its boundary: ~5e-6).
 constexpr double kEigenpairResidual = 1e-12;
 constexpr double kDecisiveExcess = 1e-9;
-// The narrowing's exception to its bisection safeguard (stability_boundary): a false-position
-// trial with |h| at most this fraction of |h| at the end kept counts as near the root.
+// The narrowing's exception to its bisection safeguard (stability_boundary): an unstable
+// false-position trial with g at most this fraction of |h| at the end kept counts as near the root.
 constexpr double kNearRoot = 1e-2;
 
 struct PlaneGains {
@@ -483,10 +483,11 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // that did not halve the bracket is followed by a bisection, which bounds the count by twice
   // bisection's (plus one, below); that is what happens where h is flat (a divergence whose
   // eigenvalue pair meets on the real axis: the pair's modulus does not change below the
-  // meeting load). Once per search a false-position trial that did not halve the bracket but
-  // landed near the root is followed by false position instead: where |h| at the trial is at
-  // most kNearRoot of |h| at the end it kept (under a linear h the root then lies within 1 % of
-  // the width of the trial). The default design's root estimate missed by ~0.3 N of the 0.5 N
+  // meeting load). Once per search an unstable false-position trial that did not halve the
+  // bracket but landed near the root is followed by false position instead: where g at the
+  // trial is at most kNearRoot of |h| at the end it kept (under a linear h the root then lies
+  // within 1 % of the width of the trial; on the stable side h can be as small far from the
+  // root, held just below 0 by a lightly damped mode). The default design's root estimate missed by ~0.3 N of the 0.5 N
   // tolerance (a trial 0.2 N past it fell on the unstable side), and the bisection that used to
   // follow was a whole spectrum spent 105 N away. Same bracket and tolerance as plain
   // bisection; the default design needs 3 instead of 10 evaluations from a 500 N bracket, the
