@@ -173,7 +173,7 @@ struct Spectrum {
   LoopStability stability;
   std::complex<double> critical;  // the eigenvalue that gives radius_or_abscissa
   Eigen::VectorXcd critical_vector;  // its eigenvector, where already known (the shortcut)
-  std::optional<ReducedLoop> critical_loop;  // its plane's reduced loop (searches), for the vector
+  std::optional<ReducedLoop> critical_loop;  // its plane's reduced loop (spectrum_at with a balancing, a proof)
 };
 
 // The planes whose loops at F must be analysed: one when both loops are the same matrix (the
@@ -279,6 +279,13 @@ std::complex<double> predicted_eigenvalue(std::complex<double> za, std::complex<
   return std::polar(1.0 + predicted_excess, std::arg(za) + u * turn);
 }
 
+// A vector x of the loop's Hessenberg form as a unit eigenvector of L = D Q H Q^T D^-1: D Q x.
+Eigen::VectorXcd loop_vector(const ReducedLoop& loop, const Eigen::VectorXcd& x) {
+  Eigen::VectorXcd v = loop.scale.cast<std::complex<double>>().cwiseProduct(times_Q(loop.form, x));
+  v.normalize();
+  return v;
+}
+
 // An eigenvalue of the reduced loop decisively outside the stability region, by inverse
 // iteration from `predicted` (stability.h, unstable_eigenvalue_near); its vector is L's.
 std::optional<NearestEigenpair> proven_unstable(const ReducedLoop& loop, std::complex<double> predicted,
@@ -290,9 +297,7 @@ std::optional<NearestEigenpair> proven_unstable(const ReducedLoop& loop, std::co
   if (z.converged && z.value.imag() != 0.0 && std::abs(z.value.imag()) <= kEigenpairResidual * norm)
     z = eigenpair_near(loop.form, z.value.real(), kEigenpairResidual * norm);
   if (!(z.converged && excess(z.value, domain) > kDecisiveExcess * norm)) return std::nullopt;
-  // The eigenvector of L = D B D^-1 is D Q x.
-  z.vector = loop.scale.cast<std::complex<double>>().cwiseProduct(times_Q(loop.form, z.vector));
-  z.vector.normalize();
+  z.vector = loop_vector(loop, z.vector);
   return z;
 }
 
@@ -319,27 +324,20 @@ namespace {
 // inverse iteration on the loop matrix of its plane (inverse_iteration.h; ~2 ms against 14-24 ms
 // for Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
 // iteration failed), then its modal participation.
-CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
-                     double F, TimeDomain domain, const Spectrum& spectrum) {
+// `spectrum` carries its critical plane's reduced loop (spectrum_at with a balancing, or a proof).
+CriticalMode mode_of(const TruthPlant& truth, const control::ControllerParameters& c, double F, TimeDomain domain,
+                     const Spectrum& spectrum) {
   const int p = spectrum.stability.critical_plane;
   const int n = truth.planes[p].states;
-  const std::optional<ReducedLoop>& loop = spectrum.critical_loop;
-  int size = 0;
-  const Eigen::MatrixXd L = loop ? loop->L : closed_loop_matrix(truth, schedule, c, F, p, domain, size);
+  const ReducedLoop& loop = spectrum.critical_loop.value();
+  const Eigen::MatrixXd& L = loop.L;
   CriticalMode m;
   m.load_N = F;
   m.plane = p;
   m.eigenvalue = spectrum.critical;
-  Eigen::VectorXcd vector;
-  if (spectrum.critical_vector.size() == L.rows()) {
-    vector = spectrum.critical_vector;
-  } else if (loop) {  // from the search's Hessenberg form: D Q x
-    vector = loop->scale.cast<std::complex<double>>().cwiseProduct(
-        times_Q(loop->form, eigenvector_for(loop->form, m.eigenvalue)));
-    vector.normalize();
-  } else {
-    vector = eigenvector_for(L, m.eigenvalue);
-  }
+  Eigen::VectorXcd vector = spectrum.critical_vector.size() == L.rows()
+                                ? spectrum.critical_vector
+                                : loop_vector(loop, eigenvector_for(loop.form, m.eigenvalue));
   const double residual = (L.cast<std::complex<double>>() * vector - m.eigenvalue * vector).norm();
   if (!(residual <= 1e-9 * L.cwiseAbs().colwise().sum().maxCoeff())) {
     const Eigen::EigenSolver<Eigen::MatrixXd> es(L, true);
@@ -380,14 +378,10 @@ CriticalMode mode_of(const TruthPlant& truth, control::GainSchedule* schedule, c
 
 CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* schedule,
                            const control::ControllerParameters& c, double F, TimeDomain domain) {
-  // Balanced by the loop's own scaling and reduced to Hessenberg form, which the eigenvector
-  // then reuses (mode_of).
-  Balancing balancing;
-  for (int p = 0; p < planes_of(truth, schedule, c, F); ++p) {
-    int n = 0;
-    balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, F, p, domain, n));
-  }
-  return mode_of(truth, schedule, c, F, domain, spectrum_at(truth, schedule, c, F, domain, &balancing));
+  // Each loop balanced by its own scaling (an empty Balancing: reduced_loop) and reduced to
+  // Hessenberg form, which the eigenvector then reuses (mode_of).
+  const Balancing own;
+  return mode_of(truth, c, F, domain, spectrum_at(truth, schedule, c, F, domain, &own));
 }
 
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,
@@ -412,7 +406,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   auto finish = [&](double F_stable, double F_unstable) {
     b.F_max_eigen_N = F_stable;
     if (std::isnan(b.F_crossing_N)) b.F_crossing_N = F_stable;
-    if (b.status != BoundaryStatus::stable_to_end) b.mode = mode_of(truth, schedule, c, F_unstable, o.domain, s_hi);
+    if (b.status != BoundaryStatus::stable_to_end) b.mode = mode_of(truth, c, F_unstable, o.domain, s_hi);
     b.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return b;
   };
@@ -551,16 +545,16 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       proof = proven_unstable(*loop, predicted, o.domain);
       if (proof) ++b.narrowing_by_one_eigenvalue;
     }
+    ++b.evaluations;
     Spectrum s;
     if (proof) {
-      ++b.evaluations;
       s.critical = proof->value;
       s.critical_vector = std::move(proof->vector);
+      s.critical_loop = std::move(loop);
       s.stability.critical_plane = s_hi.stability.critical_plane;
       s.stability.radius_or_abscissa = o.domain == TimeDomain::discrete ? std::abs(s.critical) : s.critical.real();
       s.stability.stable = false;
     } else {
-      ++b.evaluations;
       // The critical plane first (its reduction reused); if it is unstable, the other is not needed.
       s = spectrum_at(truth, schedule, c, t, o.domain, &balancing, std::move(loop), s_hi.stability.critical_plane,
                       /*decide=*/true);
