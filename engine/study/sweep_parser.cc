@@ -121,6 +121,11 @@ class ParameterReader {
       if (spec.size() != 3 || spec[2] < 1 || spec[2] != std::round(spec[2]))
         reader_.fail(n, key, "must be [start, stop, count] with an integer count >= 1");
       if (is_log && (spec[0] <= 0 || spec[1] <= 0)) reader_.fail(n, key, "start and stop must be > 0");
+      // One axis above the grid's limit is above it for the whole grid; checked here, before the
+      // count is converted to an integer (the fuzzer's 5e14 would not fit).
+      if (spec[2] > static_cast<double>(SweepDefinition::kMaxSamples))
+        reader_.fail(n, key, "count is above the limit of " + std::to_string(SweepDefinition::kMaxSamples) +
+                                 " grid points");
       const int count = static_cast<int>(spec[2]);
       for (int i = 0; i < count; ++i) {
         const double t = count == 1 ? 0.0 : static_cast<double>(i) / (count - 1);

@@ -277,6 +277,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "sweep.parameter[0]", "", "exactly one of"},
         BadSweep{"linspace_count", kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 2.5]\n", 5, 12,
                  "sweep.parameter[0].linspace", "[1, 2, 2.5]", "integer count >= 1"},
+        BadSweep{"logspace_count_huge", kGrid + "path = \"imperfection.force_N\"\nlogspace = [1, 2, 5e14]\n", 5, 12,
+                 "sweep.parameter[0].logspace", "[1, 2, 5e+14]", "above the limit of 10000000 grid points"},
         BadSweep{"logspace_negative", kGrid + "path = \"imperfection.force_N\"\nlogspace = [-1, 2, 3]\n", 5, 12,
                  "sweep.parameter[0].logspace", "[-1, 2, 3]", "must be > 0"},
         BadSweep{"distribution_in_grid", kGrid + "path = \"imperfection.force_N\"\ndistribution = \"normal\"\n", 5, 16,
