@@ -4,9 +4,10 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 #include "engine/model/sparse_eigen.h"
+#include "engine/simulate/zoh_exponential.h"
 
 extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi,
                         double* scale, int* info);
@@ -92,12 +93,8 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
 }
 
 DiscretePlant discretize_exact(const PlanarPlant& plant, double F, double T) {
-  const int n = plant.states;
-  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + 3, n + 3);
-  aug.topLeftCorner(n, n) = plant.system_matrix(F) * T;
-  aug.topRightCorner(n, 3) = plant.B * T;
-  const Eigen::MatrixXd e = aug.exp();
-  return {e.topLeftCorner(n, n), e.topRightCorner(n, 3)};
+  ZeroOrderHold zoh = zero_order_hold(plant.system_matrix(F), plant.B, T);
+  return {std::move(zoh.E), std::move(zoh.G)};
 }
 
 }  // namespace buckle::simulate

@@ -51,7 +51,7 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
 
 // Exact zero-order-hold discretisation over T at a frozen load: x[k+1] = E x[k] + G w[k],
 // w = (u_A, u_B, f_imp) held constant over the interval; [E G] = top rows of
-// expm([A B; 0 0] T) (Van Loan 1978).
+// expm([A B; 0 0] T) (Van Loan 1978), by zero_order_hold (zoh_exponential.h).
 struct DiscretePlant {
   Eigen::MatrixXd E;  // [n x n]
   Eigen::MatrixXd G;  // [n x 3]

@@ -10,35 +10,46 @@
 namespace buckle::simulate {
 
 LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const Eigen::MatrixXd& C, int S) {
-  const int n = static_cast<int>(E.rows());
+  const Eigen::Index n = E.rows(), m = G.cols(), p = C.rows();
+  // By doubling: with Q = E^(2^k) and the first c = 2^k blocks known, columns E^i G and rows
+  // C E^i for i < c, one product
+  //   [Q; C E^0..c'-1] [Q, E^0..c'-1 G] = [Q^2, Q E^i G; C E^i Q, (unused)]
+  // gives E^(2^(k+1)) and the blocks c..c+c'-1 (c' = min(c, S - c)); E^S is the product of
+  // the Q of S's set bits (binary powering; the first factor taken as it is). Four wide
+  // products for S = 10 instead of four n^3 products plus 19 thin ones.
+  Eigen::MatrixXd columns(n, m * S), rows(p * S, n);  // E^i G side by side, C E^i stacked
+  columns.leftCols(m) = G;
+  rows.topRows(p) = C;
+  Eigen::MatrixXd Q = E, power, next;
+  int known = 1;
+  for (int e = S; e > 0; e >>= 1) {
+    const int more = std::min(known, S - known);
+    if (e & 1) power = power.size() == 0 ? Q : Eigen::MatrixXd(power * Q);
+    if (e > 1) {
+      Eigen::MatrixXd left(n + p * more, n), right(n, n + m * more);
+      left << Q, rows.topRows(p * more);
+      right << Q, columns.leftCols(m * more);
+      next.noalias() = left * right;
+      rows.middleRows(p * known, p * more) = next.bottomLeftCorner(p * more, n);
+      columns.middleCols(m * known, m * more) = next.topRightCorner(n, m * more);
+      Q = next.topLeftCorner(n, n);
+    } else if (more > 0) {  // the last bit: no further power needed
+      rows.middleRows(p * known, p * more) = rows.topRows(p * more) * Q;
+      columns.middleCols(m * known, m * more) = Q * columns.leftCols(m * more);
+    }
+    known += more;
+  }
   LiftedPlant b;
   b.lift = S;
-  b.top.setZero(n, n + 3 * S);
-  b.out.setZero(3 * S, n + 3 * S);
-  // E^S by binary powering (the first factor is taken as it is, not multiplied into I: the
-  // same bits, one product of n^3 fewer).
-  Eigen::MatrixXd power, base = E;
-  for (int e = S; e > 0; e >>= 1) {
-    if (e & 1) power = power.size() == 0 ? base : Eigen::MatrixXd(power * base);
-    if (e > 1) base = base * base;
-  }
+  b.top.setZero(n, n + m * S);
+  b.out.setZero(p * S, n + m * S);
   b.top.leftCols(n) = power;
-  // Column blocks E^(S-1-i) G, from i = S-1 (G) downwards.
-  Eigen::MatrixXd W = G;
-  for (int i = S - 1; i >= 0; --i) {
-    b.top.middleCols(n + 3 * i, 3) = W;
-    if (i > 0) W = E * W;
-  }
-  // Row blocks C E^i and the Markov blocks C E^(i-1-l) G.
-  Eigen::MatrixXd CE = C;
-  std::vector<Eigen::MatrixXd> markov;  // markov[j] = C E^j G
-  for (int i = 0; i < S; ++i) {
-    b.out.middleRows(3 * i, 3).leftCols(n) = CE;
-    markov.push_back(CE * G);
-    CE = CE * E;
-  }
+  for (int i = 0; i < S; ++i) b.top.middleCols(n + m * i, m) = columns.middleCols(m * (S - 1 - i), m);
+  b.out.leftCols(n) = rows;
+  // Markov blocks C E^j G, j = i - 1 - l.
+  const Eigen::MatrixXd markov = rows * G;  // [p S x m]: block j = C E^j G
   for (int i = 1; i < S; ++i)
-    for (int l = 0; l < i; ++l) b.out.block(3 * i, n + 3 * l, 3, 3) = markov[i - 1 - l];
+    for (int l = 0; l < i; ++l) b.out.block(p * i, n + m * l, p, m) = markov.middleRows(p * (i - 1 - l), p);
   return b;
 }
 

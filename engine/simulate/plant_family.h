@@ -30,9 +30,10 @@
 // 1e-8 that change from piece to piece moved single samples by up to 49 N (tried, reverted;
 // README "How exact a ramp F_max is"; tests/study/sample_evaluation_test.cc guards it).
 //
-// Why it is needed: one expm of a 140-state plane costs ~6 ms; a ramp with the load frozen per
-// 5 N segment has ~900 segments, while evaluating the interpolant costs one pass over the m
-// nodes' maps (shared by four segments in the ramp loop: the batched evaluate_lifted).
+// Why it is needed: one exact ZOH map of a 140-state plane costs ~2.5 ms (zoh_exponential.h)
+// and its lifting another ~0.6 ms; a ramp with the load frozen per 5 N segment has ~900
+// segments, while evaluating the interpolant costs one pass over the m nodes' maps (shared by
+// four segments in the ramp loop: the batched evaluate_lifted).
 // Families depend only on the truth model, T, S and the load interval and are shared between
 // samples that share them (study/sample_evaluation.h, PlantCache).
 //
@@ -91,7 +92,9 @@ class DiscretePlantFamily {
   double error_estimate_ = 0;
 };
 
-// The lifted maps of one block built directly from [E G] and the output matrix C [3 x n].
+// The lifted maps of one block built directly from [E G] and the output matrix C [3 x n]:
+// E^S by binary powering, E^i G and C E^i by doubling (each step one product with the next
+// power), the Markov blocks C E^j G from the stacked C E^j.
 LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const Eigen::MatrixXd& C, int lift);
 
 }  // namespace buckle::simulate

@@ -202,9 +202,11 @@ TEST(LiftPlant, ReproducesSingleStepsUpToRounding) {
   // explicit recursion adds an error <= gamma_n (|E| |x_i| + |G| |w_i|) (Higham, Thm 3.5,
   // gamma_n = n eps), which the remaining steps carry through E^(S-1-i); so
   //   |x_S - fl(x_S)|_inf <= gamma_n sum_i |E^(S-1-i)|_inf | |E| |x_i| + |G| |w_i| |_inf,
-  // computed here, and the lifted side (E^S by binary powering, E^i G, C E^i) has an error of
-  // the same kind; tolerance twice that bound (outputs: the same with C in front). Loads below
-  // and above F_cr; S = 1, 3 (odd: binary powering with a remainder) and 10 (the ramp's).
+  // computed here, and the lifted side (E^S by binary powering, E^i G and C E^i by doubling)
+  // has an error of the same kind; tolerance twice that bound (outputs: the same with C in
+  // front). Loads below and above F_cr; S = 1, 2 and 4 (powers of two: no partial last
+  // doubling), 3 and 7 (odd: binary powering with a remainder, a partial last doubling) and 10
+  // (the ramp's).
   const PlanarPlant& plant = paper_plane();
   const int n = plant.states;
   const double gamma = n * kEps;
@@ -212,7 +214,7 @@ TEST(LiftPlant, ReproducesSingleStepsUpToRounding) {
   for (double F : {1000.0, 3500.0}) {
     const DiscretePlant d = discretize_exact(plant, F, kT);
     const MatrixXd& C = plant.C_out;
-    for (int S : {1, 3, 10}) {
+    for (int S : {1, 2, 3, 4, 7, 10}) {
       const LiftedPlant b = lift_plant(d.E, d.G, C, S);
       ASSERT_EQ(b.top.rows(), n);
       ASSERT_EQ(b.top.cols(), n + 3 * S);

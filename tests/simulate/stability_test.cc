@@ -128,17 +128,23 @@ TEST(Stability, DefaultDesignBoundaryIsASlowControlledMode) {
 }
 
 // The share of the critical eigenvector's energy in each unloaded mode of the truth plane,
-// computed here from Eigen's full eigendecomposition of the loop matrix (the oracle for
-// critical_mode, which finds the eigenvector by inverse iteration).
+// computed here from Eigen's full eigendecomposition (QR iteration, then back substitution: an
+// algorithm independent of critical_mode's inverse iteration) of the balanced loop matrix
+// B = D^-1 L D, whose eigenvectors are D^-1 times L's. Balanced, because L's entries span
+// ~1e8 (||L||_1 1.5e8 at 3730 N): unbalanced, EigenSolver's vector there has a residual 17x
+// that of inverse iteration, and its mode share is off by 1.4e-8 from both inverse iteration
+// and a long-double inverse iteration on L (which agree to 1e-12; checked once by hand).
 Eigen::VectorXd participation_by_eigensolver(const RampCase& c, double F, int plane) {
   auto gains = test_support::schedule(c);
   const TruthPlant& truth = truth_plant(c);
   int n = 0;
   const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), c.controller, F, plane, TimeDomain::discrete, n);
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(L);
+  const Eigen::VectorXd D = balancing_scale(L);
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(balanced(L, D));
   Eigen::Index k = 0;
   es.eigenvalues().cwiseAbs().maxCoeff(&k);
-  const Eigen::VectorXcd x = es.eigenvectors().col(k).head(n).cwiseProduct(truth.planes[plane].scale.cast<std::complex<double>>());
+  const Eigen::VectorXcd Lx = D.cast<std::complex<double>>().cwiseProduct(es.eigenvectors().col(k));
+  const Eigen::VectorXcd x = Lx.head(n).cwiseProduct(truth.planes[plane].scale.cast<std::complex<double>>());
   const model::PlaneModel& pm = truth.model->planes[plane];
   const model::PlaneModes modes = model::plane_modes_dense(pm);
   const Eigen::MatrixXcd PhiM = (modes.shapes.transpose() * Eigen::MatrixXd(pm.M)).cast<std::complex<double>>();
@@ -166,11 +172,11 @@ TEST(Stability, CriticalModeParticipationMatchesTheFullEigendecomposition) {
     const Eigen::VectorXd share = participation_by_eigensolver(k.c, k.F, m.plane);
     Eigen::Index j = 0;
     share.maxCoeff(&j);
-    std::printf("F = %.1f N: %s, %.6f of the energy (EigenSolver %.6f)\n", k.F, m.kind().c_str(), m.structural_fraction,
+    std::printf("F = %.1f N: %s, %.12f of the energy (EigenSolver %.12f)\n", k.F, m.kind().c_str(), m.structural_fraction,
                 share(j));
     EXPECT_EQ(m.structural_mode, k.mode);
     EXPECT_EQ(m.structural_mode, j + 1);
-    EXPECT_NEAR(m.structural_fraction, share(j), 1e-8);
+    EXPECT_NEAR(m.structural_fraction, share(j), 1e-10);  // they agree to ~1e-12
   }
 }
 
