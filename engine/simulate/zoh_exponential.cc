@@ -75,8 +75,8 @@ double norm_1(const MatrixXd& M) { return M.size() == 0 ? 0.0 : M.cwiseAbs().col
 // and Z = [X Y; 0 0] with ||Z^k||_1 = max(||X^k||_1, ||X^(k-1) Y||_1) known for k = 2, 4, 6.
 // d_k = ||Z^k||^(1/k); instead of the paper's estimates of ||Z^8|| and ||Z^10||, their
 // submultiplicative upper bounds ||Z^6|| ||Z^2|| and ||Z^6|| ||Z^4|| are used, so s is never
-// below what the bound needs. Then s grows by ell(2^-s Z) (eq. 5.1 of the paper; |Z|^27 by
-// 27 products with a row vector) until the Pade error relative to ||Z|| is below u.
+// below what the bound needs. Then s grows by ell(2^-s Z) (eq. 5.1 of the paper, with an upper
+// bound on || |Z|^27 ||, below) until r13's error bound relative to ||Z|| is below u.
 int squarings(const MatrixXd& Z1, Index n, double z2, double z4, double z6) {
   constexpr double kTheta13 = 4.25;                                      // Al-Mohy & Higham 2009, Alg. 5.1
   constexpr double kC27 = 1.0 / 113250775606021113483283660800000000.0;  // |c_27| of r13's error series
@@ -86,18 +86,21 @@ int squarings(const MatrixXd& Z1, Index n, double z2, double z4, double z6) {
   if (eta == 0) return 0;  // Z^6 = 0: r13 is exact
   int s = std::max(0, static_cast<int>(std::ceil(std::log2(eta / kTheta13))));
   // ell: alpha = |c_27| || |2^-s Z|^27 ||_1 / ||2^-s Z||_1; s grows by ceil(log2(alpha / u) / 26).
-  // 1^T |Z|^k = [v |X|, v |Y|] with v = 1^T |X|^(k-1), normalised at each step (log2 summed) so
-  // that no power overflows.
+  // || |Z|^27 ||_1 is bounded by || |Z|^3 ||_1^9 (submultiplicative; an upper bound can only add
+  // squarings): 3 products with a row vector instead of 27. For the truth plant log2(alpha / u)
+  // is -10 with the bound (-17 exact), far from adding one. 1^T |Z|^k = [v |X|, v |Y|] with
+  // v = 1^T |X|^(k-1), normalised at each step (log2 summed) so that nothing overflows.
   const MatrixXd Z_abs = Z1.cwiseAbs() * std::ldexp(1.0, -s);
   Eigen::RowVectorXd v = Eigen::RowVectorXd::Ones(n), w(Z1.cols());
-  double log2_power = 0;
-  for (int k = 0; k < 27; ++k) {
+  double log2_power = 0;  // log2 || |Z|^3 ||_1
+  for (int k = 0; k < 3; ++k) {
     w.noalias() = v * Z_abs;
     const double top = w.maxCoeff();
     if (top == 0) return s;  // |Z| nilpotent
     log2_power += std::log2(top);
     v = w.head(n) / top;
   }
+  log2_power *= 9;  // log2 of the bound on || |Z|^27 ||_1
   const double log2_alpha_over_u = std::log2(kC27) + log2_power - std::log2(norm_1(Z1) * std::ldexp(1.0, -s)) + 53;
   return s + std::max(0, static_cast<int>(std::ceil(log2_alpha_over_u / 26.0)));
 }
