@@ -41,8 +41,10 @@ struct ZeroOrderHold {
   Eigen::MatrixXd G;  // [n x m]  int_0^T expm(A s) ds B
 };
 
-// A [n x n], B [n x m], T > 0 [s]. Throws std::runtime_error if V - U is singular (only for
-// non-finite input: r13's denominator is well conditioned for ||Z / 2^s||_1 <= theta_13).
+// A [n x n], B [n x m] (m >= 0), T > 0 [s]. A non-finite entry in A T or B T gives E and G
+// all NaN. Throws std::runtime_error if ||Z^6||_1 overflows (no squaring count exists) or the
+// Pade denominator V - U comes out singular (not seen: it is well conditioned once
+// 2^-s eta <= theta_13).
 ZeroOrderHold zero_order_hold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double T_s);
 
 }  // namespace buckle::simulate
