@@ -12,7 +12,7 @@ using Eigen::Index;
 using Eigen::MatrixXd;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Pade r13 coefficients (Higham 2005, eq. 2.6 / Table 2.2).
+// Coefficients b_0..b_13 of the Pade approximant r13 (Higham 2005).
 constexpr double kB[] = {64764752532480000.0, 32382376266240000.0, 7771770303897600.0, 1187353796428800.0,
                          129060195264000.0,   10559470521600.0,    670442572800.0,     33522128640.0,
                          1323241920.0,        40840800.0,          960960.0,           16380.0,
@@ -75,8 +75,8 @@ double norm_1(const MatrixXd& M) { return M.size() == 0 ? 0.0 : M.cwiseAbs().col
 // and Z = [X Y; 0 0] with ||Z^k||_1 = max(||X^k||_1, ||X^(k-1) Y||_1) known for k = 2, 4, 6.
 // d_k = ||Z^k||^(1/k); instead of the paper's estimates of ||Z^8|| and ||Z^10||, their
 // submultiplicative upper bounds ||Z^6|| ||Z^2|| and ||Z^6|| ||Z^4|| are used, so s is never
-// below what the bound needs. Then s grows by ell(2^-s Z) (eq. 5.1 of the paper, with an upper
-// bound on || |Z|^27 ||, below) until r13's error bound relative to ||Z|| is below u.
+// below what the bound needs. Then s grows by the paper's ell(2^-s Z) (with an upper bound on
+// || |Z|^27 ||, below) until r13's error bound relative to ||Z|| is below u.
 int squarings(const MatrixXd& Z1, Index n, double z2, double z4, double z6) {
   constexpr double kTheta13 = 4.25;                                      // Al-Mohy & Higham 2009, Alg. 5.1
   constexpr double kC27 = 1.0 / 113250775606021113483283660800000000.0;  // |c_27| of r13's error series
