@@ -4,10 +4,8 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <utility>
 
 #include "engine/model/sparse_eigen.h"
-#include "engine/simulate/zoh_exponential.h"
 
 extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi,
                         double* scale, int* info);
@@ -93,8 +91,7 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
 }
 
 DiscretePlant discretize_exact(const PlanarPlant& plant, double F, double T) {
-  ZeroOrderHold zoh = zero_order_hold(plant.system_matrix(F), plant.B, T);
-  return {std::move(zoh.E), std::move(zoh.G)};
+  return zero_order_hold(plant.system_matrix(F), plant.B, T);
 }
 
 }  // namespace buckle::simulate

@@ -185,7 +185,8 @@ int planes_of(const TruthPlant& truth, control::GainSchedule* schedule, const co
               double F) {
   if (!truth.model->planes_identical) return 2;
   if (c.kind == ControllerKind::none || !schedule) return 1;
-  const PlaneGains y = plane_gains(schedule->strain_gain(F), 0), z = plane_gains(schedule->strain_gain(F), 1);
+  const control::Gain& G = schedule->strain_gain(F);
+  const PlaneGains y = plane_gains(G, 0), z = plane_gains(G, 1);
   return y.G_y == z.G_y && y.G_d == z.G_d && y.G_i == z.G_i ? 1 : 2;
 }
 
