@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace buckle::io {
 
@@ -68,12 +69,12 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return sxy / std::sqrt(sxx * syy);
 }
 
-SummaryColumns::SummaryColumns(std::size_t rows, std::size_t n_parameters)
+SummaryColumns::SummaryColumns(std::size_t rows, std::size_t n_parameters, ParameterLookup parameters)
     : n_parameters_(n_parameters),
+      parameters_(std::move(parameters)),
       status_(rows, kNotCompleted),
       F_max_(rows, kNotEvaluated),
-      F_max_eigen_(rows, kNotEvaluated),
-      parameters_(rows * n_parameters, kNotEvaluated) {}
+      F_max_eigen_(rows, kNotEvaluated) {}
 
 void SummaryColumns::set(std::size_t p, const SampleRow& r) {
   if (r.parameters.size() != n_parameters_)
@@ -83,7 +84,6 @@ void SummaryColumns::set(std::size_t p, const SampleRow& r) {
   status_.at(p) = r.status == "ok" ? kOk : r.status == "error" ? kError : kOther;
   F_max_[p] = r.F_max_N;
   F_max_eigen_[p] = r.F_max_eigen_N;
-  std::copy(r.parameters.begin(), r.parameters.end(), parameters_.begin() + static_cast<std::ptrdiff_t>(p * n_parameters_));
 }
 
 SummaryData summarize(const SummaryColumns& rows, const std::vector<double>& levels) {
@@ -97,30 +97,41 @@ SummaryData summarize(const SummaryColumns& rows, const std::vector<double>& lev
     if (rows.ok(p)) ++s.n_ok;
     if (rows.error(p)) ++s.n_error;
   }
-  auto quantity = [&](double (SummaryColumns::*field)(std::size_t) const, QuantityStats& stats, std::vector<double>& rho) {
+  using Field = double (SummaryColumns::*)(std::size_t) const;
+  const Field fields[2] = {&SummaryColumns::F_max_N, &SummaryColumns::F_max_eigen_N};
+  QuantityStats* stats[2] = {&s.F_max_N, &s.F_max_eigen_N};
+  std::vector<double>* rho[2] = {&s.spearman_F_max, &s.spearman_F_max_eigen};
+  auto counts = [&](std::size_t p, int q) { return rows.ok(p) && std::isfinite((rows.*fields[q])(p)); };
+  for (int q = 0; q < 2; ++q) {
     std::vector<double> values;
     for (std::size_t p = 0; p < rows.rows(); ++p)
-      if (rows.ok(p) && std::isfinite((rows.*field)(p))) values.push_back((rows.*field)(p));
-    stats = describe_values(values, levels);
-    rho.assign(n_parameters, kNotEvaluated);
-    for (std::size_t j = 0; j < n_parameters; ++j) {
-      std::vector<double> x, y;
-      for (std::size_t p = 0; p < rows.rows(); ++p)
-        if (rows.ok(p) && std::isfinite((rows.*field)(p)) && std::isfinite(rows.parameter(p, j))) {
-          x.push_back(rows.parameter(p, j));
-          y.push_back((rows.*field)(p));
+      if (counts(p, q)) values.push_back((rows.*fields[q])(p));
+    *stats[q] = describe_values(std::move(values), levels);
+    rho[q]->assign(n_parameters, kNotEvaluated);
+  }
+  // Per parameter one pass over the rows, each value looked up once for both quantities.
+  for (std::size_t j = 0; j < n_parameters; ++j) {
+    std::vector<double> x[2], y[2];
+    for (std::size_t p = 0; p < rows.rows(); ++p) {
+      const bool use[2] = {counts(p, 0), counts(p, 1)};
+      if (!use[0] && !use[1]) continue;
+      const double v = rows.parameter(p, j);
+      if (!std::isfinite(v)) continue;
+      for (int q = 0; q < 2; ++q)
+        if (use[q]) {
+          x[q].push_back(v);
+          y[q].push_back((rows.*fields[q])(p));
         }
-      rho[j] = spearman(x, y);
     }
-  };
-  quantity(&SummaryColumns::F_max_N, s.F_max_N, s.spearman_F_max);
-  quantity(&SummaryColumns::F_max_eigen_N, s.F_max_eigen_N, s.spearman_F_max_eigen);
+    for (int q = 0; q < 2; ++q) (*rho[q])[j] = spearman(x[q], y[q]);
+  }
   return s;
 }
 
 SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
                       const std::vector<double>& levels) {
-  SummaryColumns columns(rows.size(), n_parameters);
+  SummaryColumns columns(rows.size(), n_parameters,
+                         [&rows](std::size_t p, std::size_t j) { return rows[p].parameters[j]; });
   for (std::size_t p = 0; p < rows.size(); ++p) columns.set(p, rows[p]);
   return summarize(columns, levels);
 }

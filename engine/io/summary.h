@@ -15,20 +15,26 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "engine/io/results_records.h"
 
 namespace buckle::io {
 
+// The value of parameter column j in the row at `position` (what /samples/parameters holds
+// there). A writer passes its sample plan's lookup (sampling.h), which computes the value again
+// instead of keeping a copy per row.
+using ParameterLookup = std::function<double(std::size_t position, std::size_t parameter)>;
+
 // What /summary (and the trace selection "worst") reads of the rows of a results file, by row
-// position: status, F_max_N, F_max_eigen_N and the parameters, 8 (n_parameters + 2) + 1 bytes
-// per row instead of a whole SampleRow (~1 KB with its strings), for writers that summarise all
-// completed rows again at every flush. Rows not set are not completed. Summaries iterate the
-// rows by position, so they do not depend on the order in which rows were set.
+// position: status, F_max_N and F_max_eigen_N, 17 bytes per row instead of a whole SampleRow
+// (~1 KB with its strings), for writers that summarise all completed rows again during a run;
+// the parameter values come from a ParameterLookup. Rows not set are not completed. Summaries
+// iterate the rows by position, so they do not depend on the order in which rows were set.
 class SummaryColumns {
  public:
-  SummaryColumns(std::size_t rows, std::size_t n_parameters);
+  SummaryColumns(std::size_t rows, std::size_t n_parameters, ParameterLookup parameters);
   // Throws std::invalid_argument if the row has a parameter count other than n_parameters.
   void set(std::size_t position, const SampleRow& row);
 
@@ -39,13 +45,14 @@ class SummaryColumns {
   bool error(std::size_t p) const { return status_[p] == kError; }
   double F_max_N(std::size_t p) const { return F_max_[p]; }
   double F_max_eigen_N(std::size_t p) const { return F_max_eigen_[p]; }
-  double parameter(std::size_t p, std::size_t j) const { return parameters_[p * n_parameters_ + j]; }
+  double parameter(std::size_t p, std::size_t j) const { return parameters_(p, j); }
 
  private:
   enum : uint8_t { kNotCompleted = 0, kOk = 1, kError = 2, kOther = 3 };
   std::size_t n_parameters_;
+  ParameterLookup parameters_;
   std::vector<uint8_t> status_;
-  std::vector<double> F_max_, F_max_eigen_, parameters_;
+  std::vector<double> F_max_, F_max_eigen_;
 };
 
 // Throws std::invalid_argument if a level is outside [0, 1].

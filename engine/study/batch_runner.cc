@@ -108,6 +108,14 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
   return f;
 }
 
+}  // namespace
+
+bool summary_due(double since_last, double last_cost) {
+  return last_cost < 0 || since_last * kSummaryShare >= last_cost;
+}
+
+namespace {
+
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 #ifdef BUCKLE_WITH_MPI
@@ -195,8 +203,12 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     file.emplace(create_results_file(study, plan, indices, traces, o, report.output));
 
   // Rows already committed (resume) count for the summary and are not recomputed. Of every
-  // completed row only what the summary and the trace selection read is kept (summary.h).
-  io::SummaryColumns done(rows, plan.names.size());
+  // completed row only what the summary and the trace selection read is kept (summary.h); its
+  // parameter values are the plan's, computed again when the summary asks (a resumed file's
+  // rows hold the same values: the study text and the sample count must match).
+  io::SummaryColumns done(rows, plan.names.size(), [&plan, &indices](std::size_t p, std::size_t j) {
+    return plan.value(indices[p], j);
+  });
   const std::vector<uint8_t> completed = file->completed();
   std::vector<int64_t> pending;
   for (size_t p = 0; p < rows; ++p) {
@@ -232,6 +244,8 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   std::thread writer([&] {
     try {
       auto last_flush = std::chrono::steady_clock::now();
+      auto last_summary = last_flush;
+      double summary_seconds = -1;  // none written yet
       int since_flush = 0;
       for (;;) {
         std::deque<std::pair<int64_t, SampleOutcome>> batch;
@@ -256,7 +270,12 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
         }
         const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
         if (since_flush >= o.flush_rows || since >= o.flush_seconds) {
-          file->write_summary(summary());
+          const auto now = std::chrono::steady_clock::now();
+          if (summary_due(std::chrono::duration<double>(now - last_summary).count(), summary_seconds)) {
+            file->write_summary(summary());
+            last_summary = std::chrono::steady_clock::now();
+            summary_seconds = std::chrono::duration<double>(last_summary - now).count();
+          }
           file->flush();
           since_flush = 0;
           last_flush = std::chrono::steady_clock::now();

@@ -9,7 +9,11 @@
 // One writer: the HDF5 library is not thread-safe, so the workers hand finished samples to a
 // single writer thread through a queue; it writes each row at the row's position, and flushes
 // (io::ResultsFile commit protocol: the file is valid after every flush) every
-// `flush_rows` samples or `flush_seconds`, whichever comes first, with /summary rewritten.
+// `flush_rows` samples or `flush_seconds`, whichever comes first. /summary (all completed rows
+// again: O(n log n) in the rows done) is rewritten at a flush only when summary_due() says so,
+// which keeps its share of the writer's time at most kSummaryShare however many samples a study
+// has (a 10,000-sample study flushes 156 times; rewriting /summary at each costs O(n^2 log n)
+// in all), and always at the last flush of a run.
 //
 // Failures: a sample's numerical failure (invalid drawn values, CARE failure, no equilibrium)
 // is its status "error" + message; the sweep goes on. Interrupt (Ctrl-C): no new samples are
@@ -40,6 +44,11 @@ class RunInputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Whether to rewrite /summary at a flush: when the time since the last rewrite is at least
+// 1 / kSummaryShare times what that rewrite took (the first flush always).
+constexpr double kSummaryShare = 0.05;
+bool summary_due(double seconds_since_last_summary, double last_summary_seconds);
 
 struct RunOptions {
   std::string output;          // "" = default_output_path(study)

@@ -120,9 +120,10 @@ std::shared_ptr<const control::GainSchedule> PlantCache::schedule(const Evaluati
 
 EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& plan, long long i) {
   StudyDefinition truth = nominal, design = nominal;
+  const std::vector<double> values = plan.row(i);
   for (size_t j = 0; j < plan.names.size(); ++j) {
     const SweepParameter& p = nominal.sweep.parameters[j];
-    const double v = plan.value(i, j);
+    const double v = values[j];
     std::vector<std::string> paths = p.tied;
     paths.insert(paths.begin(), p.path);
     for (const std::string& path : paths) {
@@ -152,8 +153,8 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
   const auto t0 = std::chrono::steady_clock::now();
   SampleOutcome out;
   out.index = i;
-  out.seed = plan.seeds[i];
-  for (size_t j = 0; j < plan.names.size(); ++j) out.parameters.push_back(plan.value(i, j));
+  out.seed = plan.seed(i);
+  out.parameters = plan.row(i);
   try {
     const EvaluationInput in = sample_input(nominal, plan, i);
     const EvaluateParameters& ev = nominal.evaluate;

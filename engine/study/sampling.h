@@ -12,6 +12,12 @@
 //                    sample i takes u_ij = (pi_j(i) + v_ij) / n with v_ij from its own stream
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube).
+//
+// Memory: single, grid and Monte Carlo plans store nothing per sample; a sample's values and
+// stream key are computed when asked for (a grid index decomposed into its value positions, a
+// Monte Carlo sample's draws replayed from its counter-based stream: a few ns per draw), so a
+// sweep's memory does not grow with its sample count. Only a Latin hypercube keeps its n x P
+// values: its permutations couple all samples.
 
 #include <cstdint>
 #include <string>
@@ -21,21 +27,30 @@
 
 namespace buckle::study {
 
-struct SamplePlan {
+class SamplePlan {
+ public:
   SweepMethod method = SweepMethod::single;
   std::vector<std::string> names;   // primary paths, one per varied parameter (columns)
   std::vector<std::string> units;
   long long samples = 1;
-  std::vector<double> values;       // [samples x names.size()], row-major
-  std::vector<uint64_t> seeds;      // [samples] stream key of each sample
 
-  double value(long long sample, size_t parameter) const {
-    return values[static_cast<size_t>(sample) * names.size() + parameter];
-  }
+  // Value of `parameter` (column) in sample `sample` (0 <= sample < samples).
+  double value(long long sample, size_t parameter) const;
+  // All parameters of one sample, in column order.
+  std::vector<double> row(long long sample) const;
+  // Stream key of the sample: RandomStream(study seed, sample).key().
+  uint64_t seed(long long sample) const;
+  // Doubles the plan holds per sample (0 except for a Latin hypercube), for tests.
+  size_t stored_values() const { return stored_.size(); }
+
+ private:
+  friend SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long limit);
+  uint64_t study_seed_ = 0;
+  std::vector<SweepParameter> parameters_;  // grid values and distributions
+  std::vector<double> stored_;              // latin_hypercube: [samples x P], row-major
 };
 
-// limit > 0 overrides the sample count (see above). Throws StudyFileError-free
-// std::invalid_argument only on internal misuse; the sweep was validated when parsed.
+// limit > 0 overrides the sample count (see above). The sweep was validated when parsed.
 SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long limit = 0);
 
 }  // namespace buckle::study

@@ -134,7 +134,8 @@ TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
   for (int i = 0; i < 9; ++i)
     rows.push_back(row(i == 4 ? "error" : "ok", 3000 + i / 3.0 + (i % 2) * 7.1, i == 6 ? nan : 3100 - i / 7.0,
                        {i * 0.3, 5.0 - i * i / 11.0}));
-  SummaryColumns columns(12, 2);  // positions 9..11 are never completed
+  // positions 9..11 are never completed; the parameters come from the lookup (the plan's role)
+  SummaryColumns columns(12, 2, [&rows](std::size_t p, std::size_t j) { return rows.at(p).parameters.at(j); });
   for (int p : {8, 0, 5, 3, 1, 7, 2, 6, 4}) columns.set(static_cast<std::size_t>(p), rows[static_cast<std::size_t>(p)]);
   const SummaryData a = summarize(columns, {0.05, 0.5, 0.95});
   const SummaryData b = summarize(rows, 2, {0.05, 0.5, 0.95});
@@ -152,6 +153,26 @@ TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
   EXPECT_TRUE(columns.error(4));
   EXPECT_FALSE(columns.completed(10));
   EXPECT_THROW(columns.set(0, row("ok", 1, 1, {1})), std::invalid_argument);
+}
+
+TEST(Summary, ParametersComeFromTheLookupOnlyForRowsThatCount) {
+  // The columns keep no parameter values: Spearman reads them through the lookup, once per
+  // parameter for every ok row with a finite F_max or F_max_eigen, and never for other rows.
+  const double nan = kNotEvaluated;
+  const std::vector<SampleRow> rows{row("ok", 3000, nan, {0, 0}), row("ok", 3010, nan, {0, 0}),
+                                    row("error", 1, 1, {0, 0}), row("ok", 3020, nan, {0, 0}),
+                                    row("ok", nan, nan, {0, 0})};
+  std::vector<int> calls(rows.size() * 2, 0);
+  SummaryColumns columns(rows.size(), 2, [&](std::size_t p, std::size_t j) {
+    ++calls.at(p * 2 + j);
+    return j == 0 ? static_cast<double>(p) : -static_cast<double>(p);  // rising, falling
+  });
+  for (std::size_t p = 0; p < rows.size(); ++p) columns.set(p, rows[p]);
+  const SummaryData s = summarize(columns, {0.5});
+  EXPECT_NEAR(s.spearman_F_max[0], 1.0, kTol);
+  EXPECT_NEAR(s.spearman_F_max[1], -1.0, kTol);
+  EXPECT_TRUE(std::isnan(s.spearman_F_max_eigen[0]));
+  EXPECT_EQ(calls, (std::vector<int>{1, 1, 1, 1, 0, 0, 1, 1, 0, 0}));
 }
 
 TEST(Summary, RefusesInconsistentRows) {

@@ -267,6 +267,18 @@ TEST(ShardIndices, RoundRobinOverThePlan) {
   EXPECT_EQ(shard_indices(5, 1, 1), (std::vector<int64_t>{0, 1, 2, 3, 4}));
 }
 
+// /summary at a flush only while its rewrites take at most kSummaryShare (5 %) of the time
+// between them; the first flush always rewrites it (the last one does too: the run's end,
+// tested by the complete files above).
+TEST(SummaryRewrite, TakesAtMostAShareOfTheWritersTime) {
+  EXPECT_DOUBLE_EQ(kSummaryShare, 0.05);
+  EXPECT_TRUE(summary_due(0.0, -1.0));   // none written yet
+  EXPECT_TRUE(summary_due(2.0, 0.1));    // 0.1 s is 5 % of 2 s
+  EXPECT_FALSE(summary_due(1.99, 0.1));
+  EXPECT_FALSE(summary_due(0.0, 1e-6));
+  EXPECT_TRUE(summary_due(0.0, 0.0));    // a free summary: at every flush
+}
+
 // A grid with an invalid value: the bad sample is an error row naming the key, the others run.
 TEST(BatchRunnerFailures, InvalidGridValueIsAnErrorRowAndTheSweepGoesOn) {
   const StudyDefinition s = parse_study_text(

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,27 @@
 
 namespace buckle::study {
 namespace {
+
+// Every value of a plan in row-major order [samples x parameters], and every stream key.
+std::vector<double> all_values(const SamplePlan& plan) {
+  std::vector<double> v;
+  for (long long i = 0; i < plan.samples; ++i) {
+    const std::vector<double> r = plan.row(i);
+    v.insert(v.end(), r.begin(), r.end());
+  }
+  return v;
+}
+
+std::vector<uint64_t> all_seeds(const SamplePlan& plan) {
+  std::vector<uint64_t> v;
+  for (long long i = 0; i < plan.samples; ++i) v.push_back(plan.seed(i));
+  return v;
+}
+
+template <class T>
+bool is_prefix(const std::vector<T>& head, const std::vector<T>& whole) {
+  return head.size() <= whole.size() && std::equal(head.begin(), head.end(), whole.begin());
+}
 
 SweepParameter grid_parameter(const std::string& path, std::vector<double> values) {
   SweepParameter p;
@@ -52,7 +74,7 @@ TEST(GridPlan, IsTheCartesianProductWithTheLastParameterFastest) {
         ++i;
       }
   // Every sample has its own stream key, from (seed, index) only.
-  for (long long k = 0; k < plan.samples; ++k) EXPECT_EQ(plan.seeds[k], RandomStream(1, k).key());
+  for (long long k = 0; k < plan.samples; ++k) EXPECT_EQ(plan.seed(k), RandomStream(1, k).key());
 }
 
 TEST(GridPlan, SampleLimitTakesTheFirstPointsInPlanOrder) {
@@ -60,9 +82,9 @@ TEST(GridPlan, SampleLimitTakesTheFirstPointsInPlanOrder) {
   const SamplePlan full = build_plan(g, 3);
   const SamplePlan first5 = build_plan(g, 3, 5);
   ASSERT_EQ(first5.samples, 5);
-  ASSERT_EQ(first5.values.size(), 15u);
-  EXPECT_TRUE(std::equal(first5.values.begin(), first5.values.end(), full.values.begin()));
-  EXPECT_TRUE(std::equal(first5.seeds.begin(), first5.seeds.end(), full.seeds.begin()));
+  ASSERT_EQ(all_values(first5).size(), 15u);
+  EXPECT_TRUE(is_prefix(all_values(first5), all_values(full)));
+  EXPECT_TRUE(is_prefix(all_seeds(first5), all_seeds(full)));
   // A limit above the grid size does not invent points.
   EXPECT_EQ(build_plan(g, 3, 1000).samples, 24);
   // A single study is one sample whatever the limit.
@@ -188,14 +210,40 @@ TEST(MonteCarloPlan, ValuesOfASampleDoNotDependOnTheSampleCount) {
   const SamplePlan c = build_plan(big.sweep, 5, 37);  // --samples 37
   ASSERT_EQ(b.samples, 37);
   ASSERT_EQ(c.samples, 37);
-  EXPECT_TRUE(std::equal(b.values.begin(), b.values.end(), a.values.begin()));
-  EXPECT_EQ(b.values, c.values);
-  EXPECT_TRUE(std::equal(b.seeds.begin(), b.seeds.end(), a.seeds.begin()));
+  EXPECT_TRUE(is_prefix(all_values(b), all_values(a)));
+  EXPECT_EQ(all_values(b), all_values(c));
+  EXPECT_TRUE(is_prefix(all_seeds(b), all_seeds(a)));
   // --samples above the file's count extends the same sequence.
   const SamplePlan d = build_plan(small.sweep, 5, 1000);
-  EXPECT_EQ(d.values, a.values);
+  EXPECT_EQ(all_values(d), all_values(a));
   // A different seed changes the values.
-  EXPECT_NE(build_plan(big.sweep, 6).values, a.values);
+  EXPECT_NE(all_values(build_plan(big.sweep, 6)), all_values(a));
+}
+
+// A Monte Carlo or grid plan computes a sample's values when asked (sampling.h, Memory): a
+// plan of the largest allowed sample count holds nothing per sample, value() and row() agree,
+// and an index outside the plan is refused rather than read out of bounds.
+TEST(MonteCarloPlan, StoresNothingPerSampleAndComputesValuesOnDemand) {
+  const StudyDefinition s = parse_study_text(mc_study("monte_carlo", 1000), "mc.toml");
+  const SamplePlan huge = build_plan(s.sweep, 5, SweepDefinition::kMaxSamples);
+  ASSERT_EQ(huge.samples, SweepDefinition::kMaxSamples);
+  EXPECT_EQ(huge.stored_values(), 0u);
+  const SamplePlan small = build_plan(s.sweep, 5);
+  for (long long i : {0LL, 1LL, 999LL, SweepDefinition::kMaxSamples - 1}) {
+    const std::vector<double> r = huge.row(i);
+    ASSERT_EQ(r.size(), huge.names.size());
+    for (size_t j = 0; j < r.size(); ++j) EXPECT_EQ(huge.value(i, j), r[j]) << i << " " << j;
+    if (i < small.samples) {
+      EXPECT_EQ(small.row(i), r) << i;
+    }
+  }
+  EXPECT_THROW(huge.value(SweepDefinition::kMaxSamples, 0), std::out_of_range);
+  EXPECT_THROW(huge.value(0, huge.names.size()), std::out_of_range);
+  EXPECT_THROW(small.value(-1, 0), std::out_of_range);
+  EXPECT_EQ(build_plan(three_parameter_grid(), 3).stored_values(), 0u);
+  // A Latin hypercube keeps its values: its permutations couple all samples.
+  const StudyDefinition l = parse_study_text(mc_study("latin_hypercube", 50), "lhs.toml");
+  EXPECT_EQ(build_plan(l.sweep, 5).stored_values(), 50 * l.sweep.parameters.size());
 }
 
 // ---- Latin hypercube -------------------------------------------------------------------------
@@ -234,7 +282,7 @@ TEST(LatinHypercubePlan, SampleLimitIsAFreshHypercubeAndPlansAreReproducible) {
   const SamplePlan limited = build_plan(s.sweep, 9, 13);  // --samples 13: stratified for 13
   ASSERT_EQ(limited.samples, 13);
   expect_stratified(s, limited);
-  EXPECT_EQ(build_plan(s.sweep, 9).values, build_plan(s.sweep, 9).values);
+  EXPECT_EQ(all_values(build_plan(s.sweep, 9)), all_values(build_plan(s.sweep, 9)));
   // The permutations differ between parameters (else the columns would be rank-correlated 1):
   // for n = 200 two independent permutations coincide with probability 1/200!.
   const SamplePlan plan = build_plan(s.sweep, 9);
