@@ -29,6 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// HDF5's data sieve buffer, one per open dataset that is written row by row (default 64 KB: for
+// the ~20 per-row datasets ~1.3 MB once they hold 8,000 rows, so a run's memory grew with its
+// sample count up to there). 8 KB still gathers 1,000 consecutive rows of a double column.
+constexpr size_t kSieveBufferBytes = 8 * 1024;
+
 [[noreturn]] void fail(Reason reason, const std::string& path, const std::string& message) {
   throw ResultsFileError(reason, path, message);
 }
@@ -631,7 +636,9 @@ ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
   impl->path = path;
   impl->writable = writable;
   try {
-    impl->file.openFile(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY);
+    H5::FileAccPropList access;
+    access.setSieveBufSize(kSieveBufferBytes);
+    impl->file.openFile(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, access);
   } catch (const H5::Exception& e) {
     std::string detail = hdf5_detail(e);
     if (detail.find("lock") != std::string::npos)
