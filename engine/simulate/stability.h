@@ -31,7 +31,7 @@
 // the same form. Same decisions and tolerance: two of the default design's three narrowing
 // trials are proven unstable by one eigenvalue, four of the passive beam's eleven; the default
 // design's search went from 59.1 to 52.3 ms (dense LU, false-position trials only) and then to
-// 46.5 ms (README, Performance).
+// 46.5 ms (bench/PERFORMANCE_HISTORY.md).
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the
