@@ -108,14 +108,6 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
   return f;
 }
 
-}  // namespace
-
-bool summary_due(double since_last, double last_cost) {
-  return last_cost < 0 || since_last * kSummaryShare >= last_cost;
-}
-
-namespace {
-
 std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
 #ifdef BUCKLE_WITH_MPI
@@ -169,6 +161,10 @@ std::string default_output_path(const StudyDefinition& s) {
   if (!s.study.output.empty()) return s.study.output;
   const std::string base = s.file.empty() || s.file == "(defaults)" ? s.study.name : stem(s.file);
   return "results/" + base + ".h5";
+}
+
+bool summary_due(double since_last, double last_cost) {
+  return last_cost < 0 || since_last * kSummaryShare >= last_cost;
 }
 
 std::vector<int64_t> shard_indices(long long samples, int K, int N) {
@@ -268,9 +264,9 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
           ++report.computed;
           if (o.stop_after > 0 && report.computed >= o.stop_after) stop = true;
         }
-        const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
+        const auto now = std::chrono::steady_clock::now();
+        const double since = std::chrono::duration<double>(now - last_flush).count();
         if (since_flush >= o.flush_rows || since >= o.flush_seconds) {
-          const auto now = std::chrono::steady_clock::now();
           if (summary_due(std::chrono::duration<double>(now - last_summary).count(), summary_seconds)) {
             file->write_summary(summary());
             last_summary = std::chrono::steady_clock::now();
