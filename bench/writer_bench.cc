@@ -1,8 +1,8 @@
 // Throughput of the batch runner's single HDF5 writer (engine/io/results_file.h), for the
 // "how many ranks before the writer is the limit" estimate in the README (Running a study on a
 // cluster). What the writer thread does per finished sample: write_row; per flush (every
-// 64 rows or 10 s): write_summary(summarize(all completed rows)) and flush (H5Fflush, commit
-// flags, H5Fflush). The layout is stiffness_tolerance_mc.toml's: 14 parameters, 100,000 rows.
+// 64 rows or 10 s): flush (H5Fflush, commit flags, H5Fflush) and, when summary_due() says so,
+// write_summary(summarize(the committed rows, read back from the file)) and flush again. The layout is stiffness_tolerance_mc.toml's: 14 parameters, 100,000 rows.
 //   build/bin/writer_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -87,18 +87,18 @@ void BM_WriteRows(benchmark::State& state) {
 }
 BENCHMARK(BM_WriteRows)->Arg(1)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 
-// One flush of 64 new rows with the summary of range(0) completed rows, as the writer does it
-// (the summary is recomputed from every completed row at each flush).
+// The summary of range(0) committed rows as the writer computes it: read back from the file in
+// blocks, sorted in bounded memory (spilling to a temporary file beyond 4096 rows), written,
+// flushed.
 void BM_SummaryAndFlush(benchmark::State& state) {
   const std::string path = temp_path();
   {
     ResultsFile f = make_file(path);
     const int64_t done = state.range(0);
-    std::vector<SampleRow> rows;
-    for (int64_t k = 0; k < done; ++k) rows.push_back(row(k));
+    for (int64_t k = 0; k < done; ++k) f.write_row(k, row(k));
+    f.flush();
     for (auto _ : state) {
-      std::vector<SampleRow> copy = rows;  // the writer's summary() copies the completed rows
-      f.write_summary(summarize(copy, kParameters, f.layout().quantile_levels));
+      f.write_summary(summarize(CommittedRows(f), f.layout().quantile_levels));
       f.flush();
     }
   }

@@ -207,6 +207,21 @@ void read_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H
   dataset.read(buffer, memory, s.memory, s.file);
 }
 
+void read_column(const H5::DataSet& dataset, hsize_t first, hsize_t count, hsize_t column,
+                 const H5::DataType& memory, void* buffer) {
+  const std::vector<hsize_t> e = extents(dataset);
+  if (e.size() != 2 || first + count > e[0] || column >= e[1])
+    throw std::out_of_range("read_column: rows " + std::to_string(first) + " + " + std::to_string(count) +
+                            ", column " + std::to_string(column) + " outside the dataset");
+  if (count == 0) return;
+  H5::DataSpace file = dataset.getSpace();
+  const hsize_t start[2] = {first, column}, size[2] = {count, 1};
+  file.selectHyperslab(H5S_SELECT_SET, size, start);
+  const hsize_t memory_size[1] = {count};
+  const H5::DataSpace in_memory(1, memory_size);
+  dataset.read(buffer, memory, in_memory, file);
+}
+
 void create_attribute(H5::H5Object& object, const std::string& name, const Dtype& d,
                       const nlohmann::json& value) {
   const H5::DataSpace scalar(H5S_SCALAR);

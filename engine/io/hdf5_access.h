@@ -51,6 +51,9 @@ void write_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const 
                 const void* buffer);
 void read_rows(const H5::DataSet& dataset, hsize_t first, hsize_t count, const H5::DataType& memory,
                void* buffer);
+// Rows [first, first + count) of column `column` of a two-dimensional dataset; `count` may be 0.
+void read_column(const H5::DataSet& dataset, hsize_t first, hsize_t count, hsize_t column,
+                 const H5::DataType& memory, void* buffer);
 
 // Attributes (scalar). create_attribute writes `value` (a JSON number or string) at creation;
 // string attributes of dtype "string" get the exact length of the value.

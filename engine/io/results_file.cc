@@ -139,17 +139,12 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
     if (name.empty() || name.size() > kNameLength)
       refuse("optimization variable name '" + name + "' must have 1 to " + std::to_string(kNameLength) +
              " bytes");
-  if (!layout.sample_indices.empty()) {
-    if (static_cast<int64_t>(layout.sample_indices.size()) != layout.n_samples_in_file)
-      refuse("layout.sample_indices has " + std::to_string(layout.sample_indices.size()) + " entries for " +
-             std::to_string(layout.n_samples_in_file) + " rows");
-    std::set<int64_t> unique;
-    for (int64_t i : layout.sample_indices) {
-      if (i < 0 || i >= root.n_samples)
-        refuse("sample index " + std::to_string(i) + " is outside 0 .. n_samples-1 = " +
-               std::to_string(root.n_samples - 1));
-      if (!unique.insert(i).second) refuse("sample index " + std::to_string(i) + " appears twice");
-    }
+  if (layout.sample_index.given()) {
+    const SampleIndexRule& r = layout.sample_index;
+    if (r.step < 1) refuse("layout.sample_index.step = " + std::to_string(r.step) + " must be >= 1");
+    if (layout.n_samples_in_file > 0 && r.at(layout.n_samples_in_file - 1) >= root.n_samples)
+      refuse("sample index " + std::to_string(r.at(layout.n_samples_in_file - 1)) + " of the last row is outside 0 .. n_samples-1 = " +
+             std::to_string(root.n_samples - 1));
   }
   if (nominal.damping_ratios.size() != nominal.natural_frequencies_Hz.size())
     refuse("nominal.damping_ratios has " + std::to_string(nominal.damping_ratios.size()) + " entries for " +
@@ -309,8 +304,15 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
   write_doubles(file.openDataSet("/summary/F_max_eigen_N/quantile_levels"), layout.quantile_levels);
   if (layout.optimization_capacity > 0)
     write_strings(file.openDataSet("/optimization/history/variable_names"), layout.optimization_variable_names);
-  if (!layout.sample_indices.empty())
-    file.openDataSet("/samples/index").write(layout.sample_indices.data(), H5::PredType::NATIVE_INT64);
+  if (layout.sample_index.given()) {  // in blocks, so that nothing per row is held
+    const H5::DataSet ds = file.openDataSet("/samples/index");
+    std::vector<int64_t> block;
+    for (int64_t first = 0; first < layout.n_samples_in_file; first += kBlockRows) {
+      block.resize(static_cast<std::size_t>(std::min<int64_t>(kBlockRows, layout.n_samples_in_file - first)));
+      for (std::size_t k = 0; k < block.size(); ++k) block[k] = layout.sample_index.at(first + static_cast<int64_t>(k));
+      h5::write_rows(ds, first, block.size(), H5::PredType::NATIVE_INT64, block.data());
+    }
+  }
 }
 
 std::string temporary_name(const fs::path& target) {
@@ -388,8 +390,8 @@ struct ResultsFile::Impl {
   FileLayout layout;
   NominalInfo nominal;
   std::map<std::string, H5::DataSet> datasets;  // opened on first use
-  std::vector<uint8_t> completed;
-  std::vector<int64_t> indices;
+  // Nothing per row is kept: /samples/index and /samples/completed are read from the file where
+  // needed. pending_rows holds the rows written since the last flush only.
   std::vector<int64_t> pending_rows;
   struct SlotHeader {
     int64_t sample_index = -1;
@@ -442,7 +444,6 @@ struct ResultsFile::Impl {
   void write_completed(int64_t first, int64_t count, uint8_t value) {
     const std::vector<uint8_t> flags(static_cast<std::size_t>(count), value);
     h5::write_rows(dataset("/samples/completed"), first, count, H5::PredType::NATIVE_UINT8, flags.data());
-    std::fill_n(completed.begin() + first, count, value);
   }
 
   void write_double_row(const std::string& p, int64_t row, double v) {
@@ -467,7 +468,18 @@ struct ResultsFile::Impl {
     return h5::unpack(buffer, type.getSize()).at(0);
   }
 
-  void load();  // reads root, layout, nominal, completed, indices
+  std::vector<uint8_t> read_completed(int64_t first, int64_t count) {
+    std::vector<uint8_t> flags(static_cast<std::size_t>(count), 0);
+    h5::read_rows(dataset("/samples/completed"), first, count, H5::PredType::NATIVE_UINT8, flags.data());
+    return flags;
+  }
+  int64_t read_index(int64_t row) {
+    int64_t v = -1;
+    h5::read_rows(dataset("/samples/index"), row, 1, H5::PredType::NATIVE_INT64, &v);
+    return v;
+  }
+
+  void load();  // reads root, layout, nominal
 };
 
 void ResultsFile::Impl::load() {
@@ -519,11 +531,6 @@ void ResultsFile::Impl::load() {
 
   const H5::DataSet& index = dataset("/samples/index");
   layout.n_samples_in_file = static_cast<int64_t>(h5::extents(index).at(0));
-  indices.assign(static_cast<std::size_t>(layout.n_samples_in_file), -1);
-  if (!indices.empty()) index.read(indices.data(), H5::PredType::NATIVE_INT64);
-  layout.sample_indices = indices;
-  completed.assign(indices.size(), 0);
-  if (!completed.empty()) dataset("/samples/completed").read(completed.data(), H5::PredType::NATIVE_UINT8);
   layout.parameter_names = read_strings(dataset("/samples/parameter_names"));
   layout.parameter_units = read_strings(dataset("/samples/parameter_units"));
   const H5::Group traces = file.openGroup("/traces");
@@ -665,8 +672,61 @@ bool ResultsFile::writable() const { return impl_->writable; }
 const RootInfo& ResultsFile::root() const { return impl_->root; }
 const FileLayout& ResultsFile::layout() const { return impl_->layout; }
 const NominalInfo& ResultsFile::nominal() const { return impl_->nominal; }
-std::vector<uint8_t> ResultsFile::completed() const { return impl_->completed; }
-std::vector<int64_t> ResultsFile::sample_indices() const { return impl_->indices; }
+std::vector<uint8_t> ResultsFile::completed() const { return completed(0, impl_->layout.n_samples_in_file); }
+
+std::vector<uint8_t> ResultsFile::completed(int64_t first, int64_t count) const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (first < 0 || count < 0 || first + count > m.layout.n_samples_in_file)
+    m.refuse("rows " + std::to_string(first) + " + " + std::to_string(count) + " are outside 0 .. " +
+             std::to_string(m.layout.n_samples_in_file));
+  try {
+    return m.read_completed(first, count);
+  } catch (const H5::Exception& e) {
+    m.io_error("reading /samples/completed", e);
+  }
+}
+
+void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlock& b) const {
+  Impl& m = *impl_;
+  const std::vector<uint8_t> committed = completed(first, count);
+  if (parameter != RowSource::kNoParameter &&
+      (parameter < 0 || static_cast<std::size_t>(parameter) >= m.layout.parameter_names.size()))
+    m.refuse("parameter column " + std::to_string(parameter) + " does not exist");
+  const auto n = static_cast<std::size_t>(count);
+  b.state.assign(n, RowState::not_completed);
+  b.F_max_N.resize(n);
+  b.F_max_eigen_N.resize(n);
+  b.parameter.resize(parameter == RowSource::kNoParameter ? 0 : n);
+  if (n == 0) return;
+  try {
+    const H5::DataSet& status = m.dataset("/samples/status");
+    const H5::DataType type = status.getDataType();
+    std::vector<char> buffer(n * type.getSize());
+    h5::read_rows(status, first, count, type, buffer.data());
+    const std::vector<std::string> text = h5::unpack(buffer, type.getSize());
+    for (std::size_t k = 0; k < n; ++k)
+      if (committed[k]) b.state[k] = state_of_status(text[k]);
+    h5::read_rows(m.dataset("/samples/F_max_N"), first, count, H5::PredType::NATIVE_DOUBLE, b.F_max_N.data());
+    h5::read_rows(m.dataset("/samples/F_max_eigen_N"), first, count, H5::PredType::NATIVE_DOUBLE,
+                  b.F_max_eigen_N.data());
+    if (parameter != RowSource::kNoParameter)
+      h5::read_column(m.dataset("/samples/parameters"), first, count, static_cast<hsize_t>(parameter),
+                      H5::PredType::NATIVE_DOUBLE, b.parameter.data());
+  } catch (const H5::Exception& e) {
+    m.io_error("reading rows " + std::to_string(first) + " + " + std::to_string(count) + " of /samples", e);
+  }
+}
+std::vector<int64_t> ResultsFile::sample_indices() const {
+  Impl& m = *impl_;
+  std::vector<int64_t> v(static_cast<std::size_t>(m.layout.n_samples_in_file), -1);
+  try {
+    if (!v.empty()) m.dataset("/samples/index").read(v.data(), H5::PredType::NATIVE_INT64);
+  } catch (const H5::Exception& e) {
+    m.io_error("reading /samples/index", e);
+  }
+  return v;
+}
 
 void ResultsFile::write_row(int64_t position, const SampleRow& row) {
   Impl& m = *impl_;
@@ -679,7 +739,12 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
   if (row.index < 0 || row.index >= m.root.n_samples)
     m.refuse("row " + std::to_string(position) + ": sample index " + std::to_string(row.index) +
              " is outside 0 .. n_samples-1 = " + std::to_string(m.root.n_samples - 1));
-  const int64_t stored = m.indices[static_cast<std::size_t>(position)];
+  int64_t stored = -1;
+  try {
+    stored = m.read_index(position);
+  } catch (const H5::Exception& e) {
+    m.io_error("reading /samples/index of row " + std::to_string(position), e);
+  }
   if (stored >= 0 && stored != row.index)
     m.refuse("row " + std::to_string(position) + " belongs to sample " + std::to_string(stored) + ", not " +
              std::to_string(row.index));
@@ -692,7 +757,7 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
   if (row.status == "pending")
     m.refuse("row " + std::to_string(position) + ": a written row has status 'ok' or 'error', not 'pending'");
   try {
-    if (m.completed[static_cast<std::size_t>(position)]) {  // un-commit before overwriting
+    if (m.read_completed(position, 1)[0]) {  // un-commit before overwriting
       m.write_completed(position, 1, 0);
       m.flush_file(Durability::process_crash);
     }
@@ -717,7 +782,6 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
   } catch (const H5::Exception& e) {
     m.io_error("cannot write row " + std::to_string(position), e);
   }
-  m.indices[static_cast<std::size_t>(position)] = row.index;
   m.pending_rows.push_back(position);
 }
 

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "engine/io/results_records.h"
+#include "engine/io/row_source.h"
 
 namespace buckle::io {
 
@@ -76,7 +77,7 @@ enum class Durability { process_crash, power_loss };
 class ResultsFile {
  public:
   // Creates the file with the whole layout and writes root, /study_text and /nominal (and
-  // layout.sample_indices, quantile levels, names). Refuses an existing `path` unless `force`
+  // /samples/index by layout.sample_index, quantile levels, names). Refuses an existing `path` unless `force`
   // (the existing file is then replaced atomically by rename, never truncated in place).
   // Validates the inputs first (sizes, enums, string lengths, shard K/N). Returns the file
   // open for writing. Everything is allocated and filled now, so the file has its final size
@@ -100,11 +101,17 @@ class ResultsFile {
   const std::string& path() const;
   bool writable() const;
   const RootInfo& root() const;
-  const FileLayout& layout() const;    // as stored; sample_indices = /samples/index at open
+  // As stored, except sample_index, which is not read back (sample_indices() reads the rows').
+  const FileLayout& layout() const;
   const NominalInfo& nominal() const;
 
+  // These read the file each time: a ResultsFile keeps nothing per row in memory.
   std::vector<uint8_t> completed() const;      // [n_samples_in_file], 1 = committed
+  std::vector<uint8_t> completed(int64_t first, int64_t count) const;  // rows [first, first + count)
   std::vector<int64_t> sample_indices() const; // /samples/index (-1 where unknown)
+  // What /summary reads (row_source.h) of rows [first, first + count): committed rows by their
+  // status, the others RowState::not_completed (also rows written since the last flush).
+  void read_block(int64_t first, int64_t count, int parameter, RowBlock& block) const;
 
   // Writes row `position` (0-based row of this file); status must be "ok" or "error", the
   // index that of the row's sample (if /samples/index already has one for the row, the same).
@@ -138,6 +145,20 @@ class ResultsFile {
   struct Impl;
   explicit ResultsFile(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
+};
+
+// The rows of a results file as a RowSource, committed ones only (ResultsFile::read_block).
+class CommittedRows : public RowSource {
+ public:
+  explicit CommittedRows(const ResultsFile& file) : file_(file) {}
+  int64_t rows() const override { return file_.layout().n_samples_in_file; }
+  std::size_t n_parameters() const override { return file_.layout().parameter_names.size(); }
+  void read(int64_t first, int64_t count, int parameter, RowBlock& block) const override {
+    file_.read_block(first, count, parameter, block);
+  }
+
+ private:
+  const ResultsFile& file_;
 };
 
 // Cuts a message to at most `max_bytes` bytes at a UTF-8 character boundary, ending in "..."

@@ -130,6 +130,16 @@ struct OptimizationBest {
   double objective = kNotEvaluated;
 };
 
+// Which sample each row of a file holds, as arithmetic: row p holds sample first + p * step (a
+// shard K of N: first K - 1, step N; a whole study: 0, 1). first < 0: not given. A rule instead
+// of a list, so that creating a file keeps nothing per row in memory.
+struct SampleIndexRule {
+  int64_t first = -1;
+  int64_t step = 1;
+  bool given() const { return first >= 0; }
+  int64_t at(int64_t row) const { return first + row * step; }
+};
+
 // Sizes of everything pre-allocated at creation.
 struct FileLayout {
   int64_t n_samples_in_file = 0;                 // rows of /samples
@@ -140,10 +150,10 @@ struct FileLayout {
   std::vector<double> quantile_levels = {0.05, 0.25, 0.5, 0.75, 0.95};
   int optimization_capacity = 0;                 // 0: no /optimization group
   std::vector<std::string> optimization_variable_names;
-  // Optional: global sample index of each row, written at creation (resume then knows which
-  // sample a pending row is). Empty: /samples/index stays -1 until write_row sets it. When
-  // given, write_row refuses a row whose index differs.
-  std::vector<int64_t> sample_indices;
+  // Optional: the global sample index of each row, written at creation (resume then knows
+  // which sample a pending row is). Not given: /samples/index stays -1 until write_row sets it.
+  // When given, write_row refuses a row whose index differs.
+  SampleIndexRule sample_index;
 };
 
 }  // namespace buckle::io

@@ -2,138 +2,220 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace buckle::io {
+namespace {
 
-double quantile_linear(const std::vector<double>& sorted, double level) {
-  if (sorted.empty()) return kNotEvaluated;
-  const double h = (static_cast<double>(sorted.size()) - 1) * level;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  if (lo + 1 >= sorted.size()) return sorted.back();
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+// h = (n - 1) p and its floor: Q(p) interpolates between order statistics lo and lo + 1.
+struct QuantilePosition {
+  double h;
+  std::size_t lo;
+};
+QuantilePosition quantile_position(std::size_t n, double level) {
+  const double h = (static_cast<double>(n) - 1) * level;
+  return {h, static_cast<std::size_t>(std::floor(h))};
 }
 
-QuantityStats describe_values(std::vector<double> values, const std::vector<double>& levels) {
+// Statistics of the keys of a by_key sorter, two passes over it in sorted order.
+QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<double>& levels) {
   QuantityStats s;
   s.quantile_levels = levels;
   s.quantiles.assign(levels.size(), kNotEvaluated);
-  s.count = static_cast<int64_t>(values.size());
-  if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
-  const double n = static_cast<double>(values.size());
-  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / n;
-  if (values.size() >= 2) {
-    double ss = 0;  // two-pass: sum of squared deviations from the mean
-    for (double v : values) ss += (v - s.mean) * (v - s.mean);
-    s.std = std::sqrt(ss / (n - 1));
+  s.count = sorted.size();
+  if (s.count == 0) return s;
+  const auto n = static_cast<std::size_t>(s.count);
+  // The order statistics the quantiles need, ascending, and their values once passed.
+  std::vector<std::pair<std::size_t, double>> order;
+  for (double level : levels) {
+    const QuantilePosition q = quantile_position(n, level);
+    order.push_back({std::min(q.lo, n - 1), 0.0});
+    order.push_back({std::min(q.lo + 1, n - 1), 0.0});
   }
-  s.min = values.front();
-  s.max = values.back();
-  for (std::size_t k = 0; k < levels.size(); ++k) s.quantiles[k] = quantile_linear(values, levels[k]);
+  std::sort(order.begin(), order.end());
+  order.erase(std::unique(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
+              order.end());
+  double sum = 0;
+  std::size_t i = 0, next = 0;
+  for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next(), ++i) {
+    const double v = c.get().key;
+    sum += v;
+    if (i == 0) s.min = v;
+    s.max = v;
+    while (next < order.size() && order[next].first == i) order[next++].second = v;
+  }
+  s.mean = sum / static_cast<double>(n);
+  if (n >= 2) {
+    double ss = 0;  // two-pass: sum of squared deviations from the mean
+    for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next()) ss += (c.get().key - s.mean) * (c.get().key - s.mean);
+    s.std = std::sqrt(ss / (static_cast<double>(n) - 1));
+  }
+  auto value = [&](std::size_t k) {
+    return std::lower_bound(order.begin(), order.end(), std::make_pair(k, -HUGE_VAL))->second;
+  };
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const QuantilePosition q = quantile_position(n, levels[k]);
+    s.quantiles[k] = q.lo + 1 >= n ? s.max
+                                   : value(q.lo) + (q.h - static_cast<double>(q.lo)) * (value(q.lo + 1) - value(q.lo));
+  }
   return s;
 }
 
-std::vector<double> average_ranks(const std::vector<double>& values) {
-  std::vector<std::size_t> order(values.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
-  std::vector<double> ranks(values.size());
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i + 1;
-    while (j < order.size() && values[order[j]] == values[order[i]]) ++j;
-    const double rank = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1 .. j
-    for (std::size_t k = i; k < j; ++k) ranks[order[k]] = rank;
-    i = j;
+// The average ranks (1-based; ties share the mean of the ranks they span) of the records of a
+// by_key sorter, as a by_index sorter with the ranks as keys. A leading cursor counts each run
+// of equal keys, a trailing one hands out their rank.
+RecordSorter ranks_by_index(const RecordSorter& by_key, std::size_t run_records) {
+  RecordSorter ranks(SortOrder::by_index, run_records);
+  RecordSorter::Cursor trail = by_key.cursor(), lead = by_key.cursor();
+  int64_t below = 0;  // records with a smaller key
+  while (trail.valid()) {
+    const double key = trail.get().key;
+    int64_t equal = 0;
+    for (; lead.valid() && lead.get().key == key; lead.next()) ++equal;
+    const double rank = 0.5 * static_cast<double>(2 * below + equal + 1);  // mean of below+1 .. below+equal
+    for (int64_t k = 0; k < equal; ++k, trail.next()) ranks.push({rank, trail.get().index});
+    below += equal;
   }
+  ranks.finish();
   return ranks;
 }
 
-double spearman(const std::vector<double>& x, const std::vector<double>& y) {
-  if (x.size() != y.size()) throw std::invalid_argument("spearman: x and y differ in length");
-  if (x.size() < 2) return kNotEvaluated;
-  const std::vector<double> rx = average_ranks(x), ry = average_ranks(y);
-  const double n = static_cast<double>(x.size());
-  const double mx = std::accumulate(rx.begin(), rx.end(), 0.0) / n;
-  const double my = std::accumulate(ry.begin(), ry.end(), 0.0) / n;
+// Pearson correlation of two rank columns given as by_index sorters over the same indices
+// 0 .. n-1. The mean rank is (n + 1) / 2 exactly (ranks sum to n (n + 1) / 2 whatever the ties).
+double pearson_of_ranks(const RecordSorter& rx, const RecordSorter& ry) {
+  if (rx.size() != ry.size()) throw std::logic_error("spearman: rank columns differ in length");
+  if (rx.size() < 2) return kNotEvaluated;
+  const double m = 0.5 * static_cast<double>(rx.size() + 1);
   double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < rx.size(); ++i) {
-    sxy += (rx[i] - mx) * (ry[i] - my);
-    sxx += (rx[i] - mx) * (rx[i] - mx);
-    syy += (ry[i] - my) * (ry[i] - my);
+  RecordSorter::Cursor a = rx.cursor(), b = ry.cursor();
+  for (; a.valid() && b.valid(); a.next(), b.next()) {
+    if (a.get().index != b.get().index) throw std::logic_error("spearman: rank columns of different rows");
+    const double dx = a.get().key - m, dy = b.get().key - m;
+    sxy += dx * dy;
+    sxx += dx * dx;
+    syy += dy * dy;
   }
   if (sxx == 0 || syy == 0) return kNotEvaluated;
   return sxy / std::sqrt(sxx * syy);
 }
 
-SummaryColumns::SummaryColumns(std::size_t rows, std::size_t n_parameters, ParameterLookup parameters)
-    : n_parameters_(n_parameters),
-      parameters_(std::move(parameters)),
-      status_(rows, kNotCompleted),
-      F_max_(rows, kNotEvaluated),
-      F_max_eigen_(rows, kNotEvaluated) {}
-
-void SummaryColumns::set(std::size_t p, const SampleRow& r) {
-  if (r.parameters.size() != n_parameters_)
-    throw std::invalid_argument("summarize: sample " + std::to_string(r.index) + " has " +
-                                std::to_string(r.parameters.size()) + " parameters, expected " +
-                                std::to_string(n_parameters_));
-  status_.at(p) = r.status == "ok" ? kOk : r.status == "error" ? kError : kOther;
-  F_max_[p] = r.F_max_N;
-  F_max_eigen_[p] = r.F_max_eigen_N;
+RecordSorter sorted_values(const std::vector<double>& values, std::size_t run_records) {
+  RecordSorter s(SortOrder::by_key, run_records);
+  for (std::size_t i = 0; i < values.size(); ++i) s.push({values[i], static_cast<int64_t>(i)});
+  s.finish();
+  return s;
 }
 
-SummaryData summarize(const SummaryColumns& rows, const std::vector<double>& levels) {
+void check_levels(const std::vector<double>& levels) {
   for (double q : levels)
     if (!(q >= 0 && q <= 1)) throw std::invalid_argument("summarize: quantile level " + std::to_string(q) + " is not in [0, 1]");
+}
+
+double quantity(const RowBlock& b, std::size_t k, int q) { return q == 0 ? b.F_max_N[k] : b.F_max_eigen_N[k]; }
+bool counts(const RowBlock& b, std::size_t k, int q) {
+  return b.state[k] == RowState::ok && std::isfinite(quantity(b, k, q));
+}
+
+}  // namespace
+
+double quantile_linear(const std::vector<double>& sorted, double level) {
+  if (sorted.empty()) return kNotEvaluated;
+  const QuantilePosition q = quantile_position(sorted.size(), level);
+  if (q.lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[q.lo] + (q.h - static_cast<double>(q.lo)) * (sorted[q.lo + 1] - sorted[q.lo]);
+}
+
+QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& levels,
+                              std::size_t run_records) {
+  return describe_sorted(sorted_values(values, run_records), levels);
+}
+
+std::vector<double> average_ranks(const std::vector<double>& values, std::size_t run_records) {
+  const RecordSorter ranks = ranks_by_index(sorted_values(values, run_records), run_records);
+  std::vector<double> out(values.size());
+  for (RecordSorter::Cursor c = ranks.cursor(); c.valid(); c.next()) out[static_cast<std::size_t>(c.get().index)] = c.get().key;
+  return out;
+}
+
+double spearman(const std::vector<double>& x, const std::vector<double>& y, std::size_t run_records) {
+  if (x.size() != y.size()) throw std::invalid_argument("spearman: x and y differ in length");
+  if (x.size() < 2) return kNotEvaluated;
+  return pearson_of_ranks(ranks_by_index(sorted_values(x, run_records), run_records),
+                          ranks_by_index(sorted_values(y, run_records), run_records));
+}
+
+SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, std::size_t run_records) {
+  check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;
-  for (std::size_t p = 0; p < rows.rows(); ++p) {
-    if (!rows.completed(p)) continue;
-    ++s.n_completed;
-    if (rows.ok(p)) ++s.n_ok;
-    if (rows.error(p)) ++s.n_error;
-  }
-  using Field = double (SummaryColumns::*)(std::size_t) const;
-  const Field fields[2] = {&SummaryColumns::F_max_N, &SummaryColumns::F_max_eigen_N};
   QuantityStats* stats[2] = {&s.F_max_N, &s.F_max_eigen_N};
   std::vector<double>* rho[2] = {&s.spearman_F_max, &s.spearman_F_max_eigen};
-  auto counts = [&](std::size_t p, int q) { return rows.ok(p) && std::isfinite((rows.*fields[q])(p)); };
+
+  // One read for the counts and both quantities; rows are numbered densely among those that count.
+  std::vector<RecordSorter> values;
+  for (int q = 0; q < 2; ++q) values.emplace_back(SortOrder::by_key, run_records);
+  for_each_block(rows, RowSource::kNoParameter, [&](int64_t, const RowBlock& b) {
+    for (std::size_t k = 0; k < b.state.size(); ++k) {
+      if (b.state[k] == RowState::not_completed) continue;
+      ++s.n_completed;
+      if (b.state[k] == RowState::ok) ++s.n_ok;
+      if (b.state[k] == RowState::error) ++s.n_error;
+      for (int q = 0; q < 2; ++q)
+        if (counts(b, k, q)) values[q].push({quantity(b, k, q), values[q].size()});
+    }
+  });
+  // The quantity's ranks over all rows that count serve every parameter that is finite there.
+  std::vector<RecordSorter> quantity_ranks;
   for (int q = 0; q < 2; ++q) {
-    std::vector<double> values;
-    for (std::size_t p = 0; p < rows.rows(); ++p)
-      if (counts(p, q)) values.push_back((rows.*fields[q])(p));
-    *stats[q] = describe_values(std::move(values), levels);
+    values[q].finish();
+    *stats[q] = describe_sorted(values[q], levels);
+    quantity_ranks.push_back(ranks_by_index(values[q], run_records));
+    values[q] = RecordSorter(SortOrder::by_key, run_records);  // frees the sorted values
     rho[q]->assign(n_parameters, kNotEvaluated);
   }
-  // Per parameter one pass over the rows, each value looked up once for both quantities.
+
+  // Per parameter one read for both quantities.
   for (std::size_t j = 0; j < n_parameters; ++j) {
-    std::vector<double> x[2], y[2];
-    for (std::size_t p = 0; p < rows.rows(); ++p) {
-      const bool use[2] = {counts(p, 0), counts(p, 1)};
-      if (!use[0] && !use[1]) continue;
-      const double v = rows.parameter(p, j);
-      if (!std::isfinite(v)) continue;
-      for (int q = 0; q < 2; ++q)
-        if (use[q]) {
-          x[q].push_back(v);
-          y[q].push_back((rows.*fields[q])(p));
+    const int column = static_cast<int>(j);
+    std::vector<RecordSorter> x;
+    bool all_finite[2] = {true, true};
+    for (int q = 0; q < 2; ++q) x.emplace_back(SortOrder::by_key, run_records);
+    for_each_block(rows, column, [&](int64_t, const RowBlock& b) {
+      for (std::size_t k = 0; k < b.state.size(); ++k)
+        for (int q = 0; q < 2; ++q) {
+          if (!counts(b, k, q)) continue;
+          if (std::isfinite(b.parameter[k]))
+            x[q].push({b.parameter[k], x[q].size()});
+          else
+            all_finite[q] = false;
         }
+    });
+    for (int q = 0; q < 2; ++q) {
+      x[q].finish();
+      if (x[q].size() < 2) continue;
+      const RecordSorter rx = ranks_by_index(x[q], run_records);
+      x[q] = RecordSorter(SortOrder::by_key, run_records);
+      if (all_finite[q]) {
+        (*rho[q])[j] = pearson_of_ranks(rx, quantity_ranks[q]);
+        continue;
+      }
+      // Some values of this parameter are not finite: the quantity ranked over the other rows.
+      RecordSorter y(SortOrder::by_key, run_records);
+      for_each_block(rows, column, [&](int64_t, const RowBlock& b) {
+        for (std::size_t k = 0; k < b.state.size(); ++k)
+          if (counts(b, k, q) && std::isfinite(b.parameter[k])) y.push({quantity(b, k, q), y.size()});
+      });
+      y.finish();
+      (*rho[q])[j] = pearson_of_ranks(rx, ranks_by_index(y, run_records));
     }
-    for (int q = 0; q < 2; ++q) (*rho[q])[j] = spearman(x[q], y[q]);
   }
   return s;
 }
 
-SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
-                      const std::vector<double>& levels) {
-  SummaryColumns columns(rows.size(), n_parameters,
-                         [&rows](std::size_t p, std::size_t j) { return rows[p].parameters[j]; });
-  for (std::size_t p = 0; p < rows.size(); ++p) columns.set(p, rows[p]);
-  return summarize(columns, levels);
+SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters, const std::vector<double>& levels) {
+  return summarize(SampleRowsSource(rows, n_parameters), levels);
 }
 
 }  // namespace buckle::io

@@ -22,6 +22,7 @@
 #include "engine/study/interrupt.h"
 #include "engine/study/nominal.h"
 #include "engine/study/progress.h"
+#include "engine/study/row_ranges.h"
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sample_row.h"
 #include "engine/study/sampling.h"
@@ -66,16 +67,19 @@ struct TracePlan {
 // Traced samples: selection "first" = the samples with plan index < traces (so that the shards
 // of a run trace exactly what a single run traces; positions 0.. of the file as indices are
 // ascending), "worst" = up to `traces` samples of this file chosen after the sweep.
-TracePlan trace_plan(const StudyDefinition& s, const std::vector<int64_t>& indices) {
-  const size_t samples_in_file = indices.size();
+TracePlan trace_plan(const StudyDefinition& s, const ShardRows& shard) {
   TracePlan t;
   t.per_sample = traces_per_sample(s);
   if (t.per_sample == 0) return t;
-  if (s.evaluate.trace_selection == TraceSelection::first)
-    t.samples = static_cast<int>(std::count_if(indices.begin(), indices.end(),
-                                               [&](int64_t i) { return i < s.evaluate.traces; }));
-  else
-    t.samples = static_cast<int>(std::min<size_t>(s.evaluate.traces, samples_in_file));
+  const int64_t traces = s.evaluate.traces;
+  if (s.evaluate.trace_selection == TraceSelection::first) {
+    // Rows p with index first + p step < traces (ascending in p).
+    const int64_t first = shard.index.first, step = shard.index.step;
+    const int64_t below = traces <= first ? 0 : (traces - first + step - 1) / step;
+    t.samples = static_cast<int>(std::min(shard.rows, below));
+  } else {
+    t.samples = static_cast<int>(std::min(traces, shard.rows));
+  }
   const double samples = s.load.duration_s() * s.controller.sample_rate_Hz;
   t.capacity = static_cast<int64_t>(std::ceil(samples / s.simulation.decimation)) + 3;
   return t;
@@ -85,7 +89,7 @@ TracePlan trace_plan(const StudyDefinition& s, const std::vector<int64_t>& indic
 int slot_of(const TracePlan& t, int j, int k) { return j * t.per_sample + k; }
 
 io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string& path, long long plan_samples,
-                                const RunOptions& o, size_t samples_in_file) {
+                                const RunOptions& o, int64_t samples_in_file) {
   if (!std::filesystem::exists(path))
     throw RunInputError(path + ": --resume needs an existing results file (none there)");
   io::ResultsFile f = io::ResultsFile::open_existing(path, true);
@@ -102,7 +106,7 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
     throw RunInputError(path + ": is shard " + std::to_string(root.shard_index) + "/" +
                         std::to_string(root.shard_count) + ", this run asks for shard " +
                         std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
-  if (static_cast<size_t>(f.layout().n_samples_in_file) != samples_in_file)
+  if (f.layout().n_samples_in_file != samples_in_file)
     throw RunInputError(path + ": has " + std::to_string(f.layout().n_samples_in_file) + " rows, expected " +
                         std::to_string(samples_in_file));
   return f;
@@ -124,16 +128,15 @@ RunReport serve_run(const StudyDefinition& study, const SamplePlan& plan, const 
 }
 #endif
 
-io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePlan& plan,
-                                    const std::vector<int64_t>& indices, const TracePlan& traces,
-                                    const RunOptions& o, const std::string& path) {
+io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePlan& plan, const ShardRows& shard,
+                                    const TracePlan& traces, const RunOptions& o, const std::string& path) {
   io::FileLayout layout;
-  layout.n_samples_in_file = static_cast<int64_t>(indices.size());
+  layout.n_samples_in_file = shard.rows;
   layout.parameter_names = plan.names;
   layout.parameter_units = plan.units;
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
-  layout.sample_indices = indices;
+  layout.sample_index = shard.index;
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -167,10 +170,11 @@ bool summary_due(double since_last, double last_cost) {
   return last_cost < 0 || since_last * kSummaryShare >= last_cost;
 }
 
-std::vector<int64_t> shard_indices(long long samples, int K, int N) {
-  std::vector<int64_t> out;
-  for (long long i = K - 1; i < samples; i += N) out.push_back(i);
-  return out;
+ShardRows shard_rows(long long samples, int K, int N) {
+  ShardRows s;
+  s.rows = samples > K - 1 ? (samples - K + N) / N : 0;  // plan indices K-1, K-1+N, ... below samples
+  s.index = {K - 1, N};
+  return s;
 }
 
 RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
@@ -178,10 +182,10 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   RunReport report;
   report.output = o.output.empty() ? default_output_path(study) : o.output;
   const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), o.samples);
-  const std::vector<int64_t> indices = shard_indices(plan.samples, o.shard_index, o.shard_count);
-  const size_t rows = indices.size();
+  const ShardRows shard = shard_rows(plan.samples, o.shard_index, o.shard_count);
+  const int64_t rows = shard.rows;
   report.samples_in_file = static_cast<long long>(rows);
-  const TracePlan traces = trace_plan(study, indices);
+  const TracePlan traces = trace_plan(study, shard);
   const bool worst = study.evaluate.trace_selection == TraceSelection::worst;
 #ifdef BUCKLE_WITH_MPI
   // MPI (mpi_sample_pool.h): rank 0 runs this function with the file, the writer and its own
@@ -196,26 +200,22 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   if (o.resume)
     file.emplace(open_for_resume(study, report.output, plan.samples, o, rows));
   else
-    file.emplace(create_results_file(study, plan, indices, traces, o, report.output));
+    file.emplace(create_results_file(study, plan, shard, traces, o, report.output));
 
-  // Rows already committed (resume) count for the summary and are not recomputed. Of every
-  // completed row only what the summary and the trace selection read is kept (summary.h); its
-  // parameter values are the plan's, computed again when the summary asks (a resumed file's
-  // rows hold the same values: the study text and the sample count must match).
-  io::SummaryColumns done(rows, plan.names.size(), [&plan, &indices](std::size_t p, std::size_t j) {
-    return plan.value(indices[p], j);
-  });
-  const std::vector<uint8_t> completed = file->completed();
-  std::vector<int64_t> pending;
-  for (size_t p = 0; p < rows; ++p) {
-    if (completed[p]) {
-      done.set(p, file->read_row(static_cast<int64_t>(p)));
-      ++report.already_done;
-    } else {
-      pending.push_back(static_cast<int64_t>(p));
+  // Rows already committed (resume) are not recomputed; the rest, as ranges, read in blocks.
+  RowRanges pending;
+  for (int64_t first = 0; first < rows; first += io::kBlockRows) {
+    const std::vector<uint8_t> completed = file->completed(first, std::min(io::kBlockRows, rows - first));
+    for (std::size_t k = 0; k < completed.size(); ++k) {
+      if (completed[k])
+        ++report.already_done;
+      else
+        pending.append(first + static_cast<int64_t>(k));
     }
   }
-  auto summary = [&] { return io::summarize(done, file->layout().quantile_levels); };
+  // /summary covers the committed rows; the writer computes it after a flush.
+  auto summary = [&] { return io::summarize(io::CommittedRows(*file), file->layout().quantile_levels); };
+  io::SummaryData final_summary;
 
   install_interrupt_handler();
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
@@ -258,7 +258,6 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
             for (size_t k = 0; k < outcome.traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
               file->write_trace(slot_of(traces, static_cast<int>(p), static_cast<int>(k)),
                                 to_trace(outcome.traces[k], outcome.index));
-          done.set(static_cast<size_t>(p), row);
           ++since_flush;
           ++written;
           ++report.computed;
@@ -267,18 +266,21 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
         const auto now = std::chrono::steady_clock::now();
         const double since = std::chrono::duration<double>(now - last_flush).count();
         if (since_flush >= o.flush_rows || since >= o.flush_seconds) {
+          file->flush();
           if (summary_due(std::chrono::duration<double>(now - last_summary).count(), summary_seconds)) {
             file->write_summary(summary());
             last_summary = std::chrono::steady_clock::now();
             summary_seconds = std::chrono::duration<double>(last_summary - now).count();
+            file->flush();
           }
-          file->flush();
           since_flush = 0;
           last_flush = std::chrono::steady_clock::now();
         }
         progress.update(written);
       }
-      file->write_summary(summary());
+      file->flush();
+      final_summary = summary();
+      file->write_summary(final_summary);
       file->flush();
     } catch (...) {
       writer_error = std::current_exception();
@@ -287,13 +289,15 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   });
 
   progress.update(written);
-  const long long n_pending = static_cast<long long>(pending.size());
+  const long long n_pending = pending.size();
 #ifdef BUCKLE_WITH_MPI
   if (coordinator) {
-    std::vector<mpi::WorkItem> items;
-    for (const int64_t p : pending) items.push_back({indices[p], !worst && p < traces.samples, p});
     const long long left = coordinator->run(
-        items,
+        n_pending,
+        [&](int64_t j) {
+          const int64_t p = pending.at(j);
+          return mpi::WorkItem{shard.index.at(p), !worst && p < traces.samples, p};
+        },
         [&](const mpi::WorkItem& w, SampleOutcome&& outcome) {
           {
             std::lock_guard<std::mutex> lock(mutex);
@@ -309,9 +313,9 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (long long j = 0; j < n_pending; ++j) {
     if (stop.load(std::memory_order_relaxed) || interrupt_requested()) continue;
-    const int64_t p = pending[j];
+    const int64_t p = pending.at(j);
     const bool keep = !worst && p < traces.samples;
-    SampleOutcome outcome = evaluate_sample(study, plan, indices[p], keep, &cache);
+    SampleOutcome outcome = evaluate_sample(study, plan, shard.index.at(p), keep, &cache);
     {
       std::lock_guard<std::mutex> lock(mutex);
       queue.emplace_back(p, std::move(outcome));
@@ -328,16 +332,15 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   if (writer_error) std::rethrow_exception(writer_error);
   report.interrupted = interrupt_requested() || stop.load();
 
-  bool all_done = true;
-  for (size_t p = 0; p < rows; ++p) all_done = all_done && done.completed(p);
+  const bool all_done = written == rows;
   if (worst && all_done && traces.samples > 0) {
     // The worst rows (trace_selection.h): simulate them again with traces.
-    const std::vector<int64_t> order = worst_rows(done, traces.samples);
+    const std::vector<int64_t> order = worst_rows(io::CommittedRows(*file), traces.samples);
     std::vector<SampleOutcome> traced(order.size());
 #ifdef BUCKLE_WITH_MPI
     if (coordinator) {
       std::vector<mpi::WorkItem> items;
-      for (size_t j = 0; j < order.size(); ++j) items.push_back({indices[order[j]], true, static_cast<int64_t>(j)});
+      for (size_t j = 0; j < order.size(); ++j) items.push_back({shard.index.at(order[j]), true, static_cast<int64_t>(j)});
       coordinator->run(
           items, [&](const mpi::WorkItem& w, SampleOutcome&& outcome) { traced[w.slot] = std::move(outcome); },
           [] { return false; });
@@ -346,7 +349,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (long long j = 0; j < static_cast<long long>(order.size()); ++j)
-      traced[j] = evaluate_sample(study, plan, indices[order[j]], true, &cache);
+      traced[j] = evaluate_sample(study, plan, shard.index.at(order[j]), true, &cache);
     }
     for (size_t j = 0; j < traced.size(); ++j)
       for (size_t k = 0; k < traced[j].traces.size() && static_cast<int>(k) < traces.per_sample; ++k)
@@ -354,8 +357,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
                           to_trace(traced[j].traces[k], traced[j].index));
     file->flush();
   }
-  for (size_t p = 0; p < rows; ++p)
-    if (done.error(p)) ++report.failed;
+  report.failed = final_summary.n_error;
   file->close();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream tail;
@@ -369,10 +371,11 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 
 void write_single_result(const StudyDefinition& study, const SampleOutcome& outcome, const RunOptions& o) {
   const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), 1);
-  TracePlan traces = trace_plan(study, {outcome.index});
+  const ShardRows one{1, {outcome.index, 1}};
+  TracePlan traces = trace_plan(study, one);
   traces.samples = outcome.traces.empty() ? 0 : 1;
   traces.per_sample = static_cast<int>(outcome.traces.size());
-  io::ResultsFile file = create_results_file(study, plan, {outcome.index}, traces, o,
+  io::ResultsFile file = create_results_file(study, plan, one, traces, o,
                                              o.output.empty() ? default_output_path(study) : o.output);
   const io::SampleRow row = to_sample_row(outcome);
   file.write_row(0, row);
@@ -384,11 +387,11 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
 
 std::string describe_plan(const StudyDefinition& study, const RunOptions& o, bool time_one_sample) {
   const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), o.samples);
-  const std::vector<int64_t> indices = shard_indices(plan.samples, o.shard_index, o.shard_count);
+  const ShardRows shard = shard_rows(plan.samples, o.shard_index, o.shard_count);
   std::ostringstream s;
   s << "study      " << study.study.name << " (" << study.file << ")\n";
   s << "method     " << to_string(study.sweep.method) << ", " << plan.samples << " samples";
-  if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << indices.size();
+  if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << shard.rows;
   s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
     << ", traces of " << study.evaluate.traces << " sample(s)\n";
   s << "output     " << (o.output.empty() ? default_output_path(study) : o.output) << "\n";
@@ -400,13 +403,13 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
     for (const auto& t : p.tied) s << ", tied: " << t;
     s << "\n";
   }
-  if (time_one_sample && !indices.empty()) {
+  if (time_one_sample && shard.rows > 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    const SampleOutcome one = evaluate_sample(study, plan, indices.front(), false);
+    const SampleOutcome one = evaluate_sample(study, plan, shard.index.first, false);
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
-    s << "estimate   " << format_duration(t * static_cast<double>(indices.size()) / threads) << " on " << threads
-      << " thread(s) (sample " << indices.front() << " took " << format_duration(t)
+    s << "estimate   " << format_duration(t * static_cast<double>(shard.rows) / threads) << " on " << threads
+      << " thread(s) (sample " << shard.index.first << " took " << format_duration(t)
       << (one.ok ? "" : ", and failed: " + one.message) << "; samples that lose the beam early are faster)\n";
   }
   return s.str();

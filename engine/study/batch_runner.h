@@ -10,7 +10,8 @@
 // single writer thread through a queue; it writes each row at the row's position, and flushes
 // (io::ResultsFile commit protocol: the file is valid after every flush) every
 // `flush_rows` samples or `flush_seconds`, whichever comes first. /summary (all completed rows
-// again: O(n log n) in the rows done) is rewritten at a flush only when summary_due() says so,
+// again: O(n log n) in the rows done, read back from the file) is rewritten after a flush only
+// when summary_due() says so,
 // which keeps its share of the writer's time at most kSummaryShare however many samples a study
 // has (a 10,000-sample study flushes 156 times; rewriting /summary at each costs O(n^2 log n)
 // in all), and always at the last flush of a run.
@@ -21,6 +22,11 @@
 //
 // Resume: the file must come from the same study text (SHA-256), the same sample count and
 // the same shard; completed rows are kept and only the rest is computed.
+//
+// Memory: nothing per sample is held. Rows go to the file as they finish; the rows to compute
+// are ranges (row_ranges.h); /summary and the "worst" trace selection read the file in blocks
+// (io::CommittedRows) and sort in bounded memory (record_sort.h); under MPI, rank 0 makes each
+// work item when it hands it out.
 //
 // Shards: shard K of N holds the samples with plan index i = K-1 (mod N), in plan order —
 // round robin, so shards of a sweep whose cost grows along the plan stay balanced.
@@ -34,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/results_records.h"
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/study_definition.h"
 
@@ -87,8 +94,12 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
 // study.output if set, else results/<study file stem>.h5 (results/<study name>.h5 without file).
 std::string default_output_path(const StudyDefinition& study);
 
-// Plan indices of shard K of N.
-std::vector<int64_t> shard_indices(long long samples, int shard_index, int shard_count);
+// The rows of shard K of N: `rows` of them, row p holding plan index K - 1 + p N.
+struct ShardRows {
+  int64_t rows = 0;
+  io::SampleIndexRule index;
+};
+ShardRows shard_rows(long long samples, int shard_index, int shard_count);
 
 // `buckle run --dry-run`: the plan in words, with a time estimate from evaluating one sample.
 std::string describe_plan(const StudyDefinition& study, const RunOptions& options, bool time_one_sample);

@@ -126,19 +126,19 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   for (size_t k = 0; k < parts.size(); ++k) {
     const Part& p = parts[k];
     const io::RootInfo& r = p.file.root();
-    const std::vector<int64_t> expected = shard_indices(n, static_cast<int>(r.shard_index), static_cast<int>(N));
+    const ShardRows expected = shard_rows(n, static_cast<int>(r.shard_index), static_cast<int>(N));
     const std::vector<int64_t> stored = p.file.sample_indices();
-    if (stored.size() != expected.size()) {
+    if (static_cast<int64_t>(stored.size()) != expected.rows) {
       problems.push_back(p.path + ": has " + std::to_string(stored.size()) + " rows, shard " +
                          shard_name(r.shard_index, N) + " of " + std::to_string(n) + " samples has " +
-                         std::to_string(expected.size()));
+                         std::to_string(expected.rows));
       continue;
     }
     for (size_t j = 0; j < stored.size(); ++j)
-      if (stored[j] != expected[j]) {
+      if (stored[j] != expected.index.at(static_cast<int64_t>(j))) {
         problems.push_back(p.path + ": row " + std::to_string(j) + " holds sample " + std::to_string(stored[j]) +
-                           ", shard " + shard_name(r.shard_index, N) + " has sample " + std::to_string(expected[j]) +
-                           " there");
+                           ", shard " + shard_name(r.shard_index, N) + " has sample " +
+                           std::to_string(expected.index.at(static_cast<int64_t>(j))) + " there");
         break;
       }
     const std::vector<uint8_t> completed = p.file.completed();
@@ -152,9 +152,10 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
                          " rows not completed, finish it with " + hint.str());
       continue;
     }
-    for (size_t j = 0; j < expected.size(); ++j) {
-      rows[static_cast<size_t>(expected[j])] = p.file.read_row(static_cast<int64_t>(j));
-      owner[static_cast<size_t>(expected[j])] = static_cast<int>(k);
+    for (int64_t j = 0; j < expected.rows; ++j) {
+      const auto i = static_cast<size_t>(expected.index.at(j));
+      rows[i] = p.file.read_row(j);
+      owner[i] = static_cast<int>(k);
     }
   }
   if (!problems.empty()) throw MergeInputError(joined(problems, "; "));
@@ -228,7 +229,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.n_trace_slots = traced_samples * per_sample;
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;
-  for (int64_t i = 0; i < n; ++i) layout.sample_indices.push_back(i);
+  layout.sample_index = {0, 1};
 
   const fs::path target(output);
   std::string temp_name = ".";

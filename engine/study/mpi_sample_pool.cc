@@ -46,9 +46,16 @@ SampleCoordinator::~SampleCoordinator() { finish(); }
 
 long long SampleCoordinator::run(const std::vector<WorkItem>& items, const Deliver& deliver,
                                  const ShouldStop& should_stop) {
+  return run(
+      static_cast<int64_t>(items.size()), [&items](int64_t j) { return items[static_cast<size_t>(j)]; }, deliver,
+      should_stop);
+}
+
+long long SampleCoordinator::run(int64_t count, const std::function<WorkItem(int64_t)>& item, const Deliver& deliver,
+                                 const ShouldStop& should_stop) {
   const int ranks = parallel::size();
-  std::mutex mutex;  // guards todo
-  std::deque<WorkItem> todo(items.begin(), items.end());
+  std::mutex mutex;  // guards next: items next .. count - 1 are still to be handed out
+  int64_t next = 0;
   std::unordered_map<int64_t, WorkItem> remote;  // handed to a worker, by plan index (main thread only)
   long long dropped = 0;
   std::atomic<bool> local_done{false};
@@ -61,9 +68,8 @@ long long SampleCoordinator::run(const std::vector<WorkItem>& items, const Deliv
         WorkItem w;
         {
           std::lock_guard<std::mutex> lock(mutex);
-          if (todo.empty() || should_stop()) break;
-          w = todo.front();
-          todo.pop_front();
+          if (next == count || should_stop()) break;
+          w = item(next++);
         }
         deliver(w, evaluate_(w.index, w.keep_traces));
       }
@@ -109,12 +115,11 @@ long long SampleCoordinator::run(const std::vector<WorkItem>& items, const Deliv
       std::vector<int64_t> batch;
       {
         std::lock_guard<std::mutex> lock(mutex);
-        if (todo.empty()) break;
-        const long long share = std::max<long long>(1, static_cast<long long>(todo.size()) / ranks);
+        if (next == count) break;
+        const long long share = std::max<long long>(1, (count - next) / ranks);
         const long long n = std::min<long long>(wanted, share);
         for (long long k = 0; k < n; ++k) {
-          const WorkItem w = todo.front();
-          todo.pop_front();
+          const WorkItem w = item(next++);
           batch.push_back(w.index);
           batch.push_back(w.keep_traces ? 1 : 0);
           remote[w.index] = w;
@@ -131,7 +136,7 @@ long long SampleCoordinator::run(const std::vector<WorkItem>& items, const Deliv
   local.join();
   outbox.wait_all();
   std::lock_guard<std::mutex> lock(mutex);
-  return dropped + static_cast<long long>(todo.size());
+  return dropped + (count - next);
 }
 
 void SampleCoordinator::finish() {

@@ -61,6 +61,10 @@ class SampleCoordinator {
   // should_stop() is true, when nothing is in flight any more. Returns the number of items
   // that were not delivered (not started because of a stop, or dropped by a worker).
   long long run(const std::vector<WorkItem>& items, const Deliver& deliver, const ShouldStop& should_stop);
+  // The same for items item(0) .. item(count - 1), made when handed out (nothing per item is
+  // held but those in flight).
+  long long run(int64_t count, const std::function<WorkItem(int64_t)>& item, const Deliver& deliver,
+                const ShouldStop& should_stop);
 
   // Releases the workers (they return from serve_samples). Idempotent.
   void finish();

@@ -334,7 +334,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     }
   layout.optimization_capacity = opt.max_evaluations;
   layout.optimization_variable_names = variable_names(opt);
-  for (long long i = 0; i < layout.n_samples_in_file; ++i) layout.sample_indices.push_back(i);
+  layout.sample_index = {0, 1};
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;

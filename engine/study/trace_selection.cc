@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace buckle::study {
 
@@ -11,36 +12,41 @@ int traces_per_sample(const StudyDefinition& s) {
   return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
 }
 
-namespace {
-
-// The selection over n rows: ok(p) says whether row p may be chosen, F_max(p) / F_max_eigen(p)
-// its values.
-template <class Ok, class Fmax, class Feigen>
-std::vector<int64_t> worst_of(size_t n, const Ok& ok, const Fmax& F_max, const Feigen& F_max_eigen, int count) {
-  std::vector<int64_t> order;
-  for (size_t p = 0; p < n; ++p)
-    if (ok(p)) order.push_back(static_cast<int64_t>(p));
-  auto key = [&](int64_t p) {
-    const double f = F_max(static_cast<size_t>(p));
-    return std::isfinite(f) ? f : F_max_eigen(static_cast<size_t>(p));
+std::vector<int64_t> worst_rows(const io::RowSource& rows, int count) {
+  const std::size_t keep = static_cast<std::size_t>(std::max(0, count));
+  // (key, position), ordered by key with NaN after every number, then by position; `worst`
+  // is a max-heap of the `keep` smallest seen so far.
+  using Entry = std::pair<double, int64_t>;
+  auto before = [](const Entry& a, const Entry& b) {
+    const bool na = std::isnan(a.first), nb = std::isnan(b.first);
+    if (na != nb) return nb;
+    if (!na && a.first != b.first) return a.first < b.first;
+    return a.second < b.second;
   };
-  std::stable_sort(order.begin(), order.end(), [&](int64_t a, int64_t b) { return key(a) < key(b); });
-  order.resize(std::min<size_t>(order.size(), static_cast<size_t>(std::max(0, count))));
+  std::vector<Entry> worst;
+  if (keep == 0) return {};
+  io::for_each_block(rows, io::RowSource::kNoParameter, [&](int64_t first, const io::RowBlock& b) {
+    for (std::size_t k = 0; k < b.state.size(); ++k) {
+      if (b.state[k] != io::RowState::ok) continue;
+      const Entry e{std::isfinite(b.F_max_N[k]) ? b.F_max_N[k] : b.F_max_eigen_N[k], first + static_cast<int64_t>(k)};
+      if (worst.size() < keep) {
+        worst.push_back(e);
+        std::push_heap(worst.begin(), worst.end(), before);
+      } else if (before(e, worst.front())) {
+        std::pop_heap(worst.begin(), worst.end(), before);
+        worst.back() = e;
+        std::push_heap(worst.begin(), worst.end(), before);
+      }
+    }
+  });
+  std::sort_heap(worst.begin(), worst.end(), before);
+  std::vector<int64_t> order;
+  for (const Entry& e : worst) order.push_back(e.second);
   return order;
 }
 
-}  // namespace
-
-std::vector<int64_t> worst_rows(const io::SummaryColumns& rows, int count) {
-  return worst_of(
-      rows.rows(), [&](size_t p) { return rows.ok(p); }, [&](size_t p) { return rows.F_max_N(p); },
-      [&](size_t p) { return rows.F_max_eigen_N(p); }, count);
-}
-
 std::vector<int64_t> worst_rows(const std::vector<io::SampleRow>& rows, int count) {
-  return worst_of(
-      rows.size(), [&](size_t p) { return rows[p].status == "ok"; }, [&](size_t p) { return rows[p].F_max_N; },
-      [&](size_t p) { return rows[p].F_max_eigen_N; }, count);
+  return worst_rows(io::SampleRowsSource(rows, rows.empty() ? 0 : rows.front().parameters.size()), count);
 }
 
 }  // namespace buckle::study

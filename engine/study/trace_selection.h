@@ -7,15 +7,15 @@
 // is a controller).
 //
 // worst_rows, selection "worst": the `count` rows with status "ok" and the lowest F_max (the ramp's
-// F_max_N; F_max_eigen_N where the ramp was not run), ties by position; rows that failed are
-// never chosen. Shared by the batch runner (re-simulates them with traces after the sweep) and
+// F_max_N; F_max_eigen_N where the ramp was not run), ties by position, rows without either
+// last; rows that failed are never chosen. One read of the rows, keeping `count` of them. Shared by the batch runner (re-simulates them with traces after the sweep) and
 // merge (takes the traces from the shards that hold them), so both pick the same samples.
 
 #include <cstdint>
 #include <vector>
 
 #include "engine/io/results_records.h"
-#include "engine/io/summary.h"
+#include "engine/io/row_source.h"
 #include "engine/study/study_definition.h"
 
 namespace buckle::study {
@@ -23,7 +23,7 @@ namespace buckle::study {
 int traces_per_sample(const StudyDefinition& study);
 
 // Positions into `rows`, worst first; at most `count` (fewer if fewer rows are ok).
-std::vector<int64_t> worst_rows(const io::SummaryColumns& rows, int count);
+std::vector<int64_t> worst_rows(const io::RowSource& rows, int count);
 std::vector<int64_t> worst_rows(const std::vector<io::SampleRow>& rows, int count);
 
 }  // namespace buckle::study

@@ -83,12 +83,12 @@ TEST(ResultsFile, RoundTripsEveryField) {
   TempDir dir;
   const std::string path = dir.file("r.h5");
   FileLayout layout = test_layout(6);
-  layout.sample_indices = {1, 3, 5, 7, 8, 9};
-  const RootInfo root = test_root();
+  layout.sample_index = {1, 2};  // samples 1 3 5 7 9 11
+  const RootInfo root = test_root(12);
   const NominalInfo nominal = test_nominal();
 
   std::vector<SampleRow> rows;
-  for (int64_t k = 0; k < 6; ++k) rows.push_back(row_from(layout.sample_indices[static_cast<std::size_t>(k)], k));
+  for (int64_t k = 0; k < 6; ++k) rows.push_back(row_from(1 + 2 * k, k));
   rows[2].message = std::string(300, 'x');  // cut to 256 bytes ending in "..."
   const TraceData long_trace = trace_from(3, 2, 12);  // more rows than capacity 8
   const TraceData passive = trace_from(1, 5, 4, "passive");
@@ -130,7 +130,7 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(r.evaluate, root.evaluate);
   EXPECT_EQ(r.shard_index, 2);
   EXPECT_EQ(r.shard_count, 3);
-  EXPECT_EQ(r.n_samples, 10);
+  EXPECT_EQ(r.n_samples, 12);
   // layout
   EXPECT_EQ(f.layout().n_samples_in_file, 6);
   EXPECT_EQ(f.layout().parameter_names, layout.parameter_names);
@@ -140,7 +140,8 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(f.layout().quantile_levels, layout.quantile_levels);
   EXPECT_EQ(f.layout().optimization_capacity, 5);
   EXPECT_EQ(f.layout().optimization_variable_names, layout.optimization_variable_names);
-  EXPECT_EQ(f.sample_indices(), layout.sample_indices);
+  EXPECT_EQ(f.sample_indices(), (std::vector<int64_t>{1, 3, 5, 7, 9, 11}));
+  EXPECT_FALSE(f.layout().sample_index.given());  // not read back: sample_indices() reads the rows'
   // nominal
   const NominalInfo& n = f.nominal();
   EXPECT_EQ(n.F_cr_N, nominal.F_cr_N);
@@ -343,6 +344,13 @@ TEST(ResultsFile, ABadLayoutCreatesNothing) {
   layout.parameter_names[1] = std::string(kNameLength + 1, 'p');
   expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
                {"must have 1 to 128 bytes"});
+  layout = test_layout(4);
+  layout.sample_index = {1, 3};  // samples 1 4 7 10: 10 is outside 0 .. 9
+  expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
+               {"sample index 10 of the last row is outside 0 .. n_samples-1 = 9"});
+  layout.sample_index = {1, 0};
+  expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
+               {"layout.sample_index.step = 0 must be >= 1"});
   EXPECT_TRUE(dir.entries().empty());
 }
 
@@ -398,8 +406,8 @@ TEST(ResultsFile, ResumeRewritesTheRemainingRows) {
   TempDir dir;
   const std::string path = dir.file("r.h5");
   FileLayout layout = test_layout(6);
-  layout.sample_indices = {0, 2, 4, 6, 8, 9};
-  ResultsFile::create(path, layout, test_root(), test_nominal(), false).close();
+  layout.sample_index = {0, 2};  // samples 0 2 4 6 8 10
+  ResultsFile::create(path, layout, test_root(12), test_nominal(), false).close();
   ASSERT_EQ(in_child([&]() -> int {
               ResultsFile f = ResultsFile::open_existing(path, true);
               for (int64_t k : {0, 3, 4}) f.write_row(k, row_from(f.sample_indices()[static_cast<std::size_t>(k)], k));
@@ -423,7 +431,7 @@ TEST(ResultsFile, ResumeRewritesTheRemainingRows) {
   for (int64_t k = 0; k < 6; ++k) {
     const SampleRow r = f.read_row(k);
     EXPECT_EQ(row_inconsistency(r), "") << k;
-    EXPECT_EQ(r.index, layout.sample_indices[static_cast<std::size_t>(k)]);
+    EXPECT_EQ(r.index, 2 * k);
     EXPECT_EQ(r.parameters[0] - 0.5, (k == 0 || k == 3 || k == 4) ? k : 100 + k);
   }
 }

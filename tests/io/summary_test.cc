@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
 
 namespace buckle::io {
 namespace {
@@ -124,25 +127,46 @@ TEST(Summary, CountsOnlyOkRowsWithFiniteValues) {
   EXPECT_TRUE(std::isnan(s.spearman_F_max_eigen[1]));
 }
 
-TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
-  // SummaryColumns (summary.h): rows set by position, in any order, give bit-for-bit the
-  // summary of the completed rows listed by position; positions never set do not count.
-  // Values with rounding in their sums (thirds): summed in the order of setting below instead of
-  // by position, the squared deviations of F_max give another last bit (checked), so std shows it.
+// A source with rows not completed (as a results file during a run), counting what is read.
+class FakeSource : public RowSource {
+ public:
+  FakeSource(std::vector<SampleRow> rows, std::vector<bool> completed, std::size_t n_parameters)
+      : rows_(std::move(rows)), completed_(std::move(completed)), n_parameters_(n_parameters) {}
+  int64_t rows() const override { return static_cast<int64_t>(rows_.size()); }
+  std::size_t n_parameters() const override { return n_parameters_; }
+  void read(int64_t first, int64_t count, int parameter, RowBlock& b) const override {
+    EXPECT_LE(count, kBlockRows);
+    if (first == 0) ++passes[parameter + 1];
+    rows_read += count;
+    SampleRowsSource(rows_, n_parameters_).read(first, count, parameter, b);
+    for (int64_t k = 0; k < count; ++k)
+      if (!completed_[static_cast<std::size_t>(first + k)]) b.state[static_cast<std::size_t>(k)] = RowState::not_completed;
+  }
+  mutable std::vector<int> passes = std::vector<int>(8, 0);  // [0]: no parameter, [1 + j]: parameter j
+  mutable int64_t rows_read = 0;
+
+ private:
+  std::vector<SampleRow> rows_;
+  std::vector<bool> completed_;
+  std::size_t n_parameters_;
+};
+
+TEST(Summary, RowsNotCompletedDoNotCountAndRowsAreReadInBlocks) {
+  // Rows 9..11 are not completed: the summary equals that of rows 0..8 bit for bit. The rows
+  // are read once for the counts and once per parameter, in blocks.
   const double nan = kNotEvaluated;
   std::vector<SampleRow> rows;
-  for (int i = 0; i < 9; ++i)
+  for (int i = 0; i < 12; ++i)
     rows.push_back(row(i == 4 ? "error" : "ok", 3000 + i / 3.0 + (i % 2) * 7.1, i == 6 ? nan : 3100 - i / 7.0,
                        {i * 0.3, 5.0 - i * i / 11.0}));
-  // positions 9..11 are never completed; the parameters come from the lookup (the plan's role)
-  SummaryColumns columns(12, 2, [&rows](std::size_t p, std::size_t j) { return rows.at(p).parameters.at(j); });
-  for (int p : {8, 0, 5, 3, 1, 7, 2, 6, 4}) columns.set(static_cast<std::size_t>(p), rows[static_cast<std::size_t>(p)]);
-  const SummaryData a = summarize(columns, {0.05, 0.5, 0.95});
-  const SummaryData b = summarize(rows, 2, {0.05, 0.5, 0.95});
+  std::vector<bool> completed(12, true);
+  completed[9] = completed[10] = completed[11] = false;
+  const FakeSource source(rows, completed, 2);
+  const SummaryData a = summarize(source, {0.05, 0.5, 0.95});
+  const SummaryData b = summarize(std::vector<SampleRow>(rows.begin(), rows.begin() + 9), 2, {0.05, 0.5, 0.95});
   EXPECT_EQ(a.n_completed, 9);
   EXPECT_EQ(a.n_ok, 8);
   EXPECT_EQ(a.n_error, 1);
-  EXPECT_EQ(a.n_completed, b.n_completed);
   EXPECT_EQ(a.F_max_N.mean, b.F_max_N.mean);
   EXPECT_EQ(a.F_max_N.std, b.F_max_N.std);
   EXPECT_EQ(a.F_max_N.quantiles, b.F_max_N.quantiles);
@@ -150,29 +174,81 @@ TEST(Summary, ColumnsByPositionGiveTheRowsSummaryInAnyOrderOfCompletion) {
   EXPECT_EQ(a.F_max_eigen_N.mean, b.F_max_eigen_N.mean);
   EXPECT_EQ(a.spearman_F_max, b.spearman_F_max);
   EXPECT_EQ(a.spearman_F_max_eigen, b.spearman_F_max_eigen);
-  EXPECT_TRUE(columns.error(4));
-  EXPECT_FALSE(columns.completed(10));
-  EXPECT_THROW(columns.set(0, row("ok", 1, 1, {1})), std::invalid_argument);
+  EXPECT_EQ(source.passes, (std::vector<int>{1, 1, 1, 0, 0, 0, 0, 0}));
+  EXPECT_EQ(source.rows_read, 3 * 12);
 }
 
-TEST(Summary, ParametersComeFromTheLookupOnlyForRowsThatCount) {
-  // The columns keep no parameter values: Spearman reads them through the lookup, once per
-  // parameter for every ok row with a finite F_max or F_max_eigen, and never for other rows.
+// An independent reference: sorting a copy (quantiles), ranks by counting, O(n^2).
+double reference_rank(const std::vector<double>& v, double x) {
+  double below = 0, equal = 0;
+  for (double u : v) {
+    below += u < x;
+    equal += u == x;
+  }
+  return below + (equal + 1) / 2;
+}
+double reference_spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  const double n = static_cast<double>(x.size()), m = (n + 1) / 2;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double dx = reference_rank(x, x[i]) - m, dy = reference_rank(y, y[i]) - m;
+    sxy += dx * dy;
+    sxx += dx * dx;
+    syy += dy * dy;
+  }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
+  // 3000 rows with many ties (F_max on a 0.5 N grid, a parameter with 7 values), failed rows,
+  // non-finite quantities and a parameter that is NaN in some rows. Sorting in runs of 4 and 64
+  // records (spilled, two merge levels and one) gives bit for bit the in-memory summary, which
+  // matches an O(n^2) reference.
   const double nan = kNotEvaluated;
-  const std::vector<SampleRow> rows{row("ok", 3000, nan, {0, 0}), row("ok", 3010, nan, {0, 0}),
-                                    row("error", 1, 1, {0, 0}), row("ok", 3020, nan, {0, 0}),
-                                    row("ok", nan, nan, {0, 0})};
-  std::vector<int> calls(rows.size() * 2, 0);
-  SummaryColumns columns(rows.size(), 2, [&](std::size_t p, std::size_t j) {
-    ++calls.at(p * 2 + j);
-    return j == 0 ? static_cast<double>(p) : -static_cast<double>(p);  // rising, falling
-  });
-  for (std::size_t p = 0; p < rows.size(); ++p) columns.set(p, rows[p]);
-  const SummaryData s = summarize(columns, {0.5});
-  EXPECT_NEAR(s.spearman_F_max[0], 1.0, kTol);
-  EXPECT_NEAR(s.spearman_F_max[1], -1.0, kTol);
-  EXPECT_TRUE(std::isnan(s.spearman_F_max_eigen[0]));
-  EXPECT_EQ(calls, (std::vector<int>{1, 1, 1, 1, 0, 0, 1, 1, 0, 0}));
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(3600, 150);
+  std::vector<SampleRow> rows;
+  for (int i = 0; i < 3000; ++i) {
+    const double p0 = normal(rng), p1 = static_cast<double>(i % 7), p2 = i % 97 == 0 ? nan : std::sin(i * 1.0);
+    const double F = std::round(2 * (p0 + 40 * p1 + normal(rng) / 3)) / 2;
+    rows.push_back(row(i % 31 == 0 ? "error" : "ok", i % 53 == 0 ? nan : F, 3400 + p1 * 10 - p2, {p0, p1, p2}));
+  }
+  const std::vector<double> levels{0, 0.05, 0.25, 0.5, 0.75, 0.95, 1};
+  const SampleRowsSource source(rows, 3);
+  const SummaryData memory = summarize(source, levels, 1 << 16);
+  for (std::size_t run : {std::size_t{4}, std::size_t{64}}) {
+    const SummaryData spilled = summarize(source, levels, run);
+    for (auto [a, b] : {std::pair{&memory.F_max_N, &spilled.F_max_N}, std::pair{&memory.F_max_eigen_N, &spilled.F_max_eigen_N}}) {
+      EXPECT_EQ(a->count, b->count);
+      EXPECT_EQ(a->mean, b->mean);
+      EXPECT_EQ(a->std, b->std);
+      EXPECT_EQ(a->min, b->min);
+      EXPECT_EQ(a->max, b->max);
+      EXPECT_EQ(a->quantiles, b->quantiles);
+    }
+    EXPECT_EQ(memory.spearman_F_max, spilled.spearman_F_max) << run;
+    EXPECT_EQ(memory.spearman_F_max_eigen, spilled.spearman_F_max_eigen) << run;
+  }
+  // The reference, for F_max and each parameter.
+  std::vector<double> F;
+  for (const SampleRow& r : rows)
+    if (r.status == "ok" && std::isfinite(r.F_max_N)) F.push_back(r.F_max_N);
+  std::vector<double> sorted = F;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(memory.F_max_N.count, static_cast<int64_t>(F.size()));
+  for (std::size_t k = 0; k < levels.size(); ++k) EXPECT_EQ(memory.F_max_N.quantiles[k], quantile_linear(sorted, levels[k]));
+  for (std::size_t j = 0; j < 3; ++j) {
+    std::vector<double> x, y;
+    for (const SampleRow& r : rows)
+      if (r.status == "ok" && std::isfinite(r.F_max_N) && std::isfinite(r.parameters[j])) {
+        x.push_back(r.parameters[j]);
+        y.push_back(r.F_max_N);
+      }
+    EXPECT_NEAR(memory.spearman_F_max[j], reference_spearman(x, y), 1e-12) << j;
+  }
+  // F rises with p1: 40 sd(p1) = 80 N against the 150 N spread of p0, a correlation near
+  // 80 / sqrt(80^2 + 150^2) = 0.47.
+  EXPECT_NEAR(memory.spearman_F_max[1], 0.45, 0.05);
 }
 
 TEST(Summary, RefusesInconsistentRows) {

@@ -234,7 +234,9 @@ TEST_F(BatchRunner, ShardsHoldTheFullRunsRows) {
     run_study(*study_, o);
     EXPECT_TRUE(io::check_results_file(path).ok());
     const io::ResultsFile f = io::ResultsFile::open_existing(path, false);
-    EXPECT_EQ(f.sample_indices(), shard_indices(14, k, 3));
+    std::vector<int64_t> expected;
+    for (int64_t i = k - 1; i < 14; i += 3) expected.push_back(i);
+    EXPECT_EQ(f.sample_indices(), expected);
     for (int64_t p = 0; p < f.layout().n_samples_in_file; ++p) {
       const io::SampleRow r = f.read_row(p);
       EXPECT_EQ(r.index, k - 1 + 3 * p);
@@ -260,11 +262,21 @@ TEST_F(BatchRunner, ShardsHoldTheFullRunsRows) {
   EXPECT_EQ(rows, 14);
 }
 
-TEST(ShardIndices, RoundRobinOverThePlan) {
-  EXPECT_EQ(shard_indices(10, 1, 3), (std::vector<int64_t>{0, 3, 6, 9}));
-  EXPECT_EQ(shard_indices(10, 3, 3), (std::vector<int64_t>{2, 5, 8}));
-  EXPECT_EQ(shard_indices(2, 3, 3), std::vector<int64_t>{});
-  EXPECT_EQ(shard_indices(5, 1, 1), (std::vector<int64_t>{0, 1, 2, 3, 4}));
+// Every plan index in exactly one shard, round robin, compared with a direct enumeration.
+TEST(ShardRows, RoundRobinOverThePlan) {
+  for (long long samples : {0LL, 1LL, 2LL, 5LL, 10LL, 11LL})
+    for (int N = 1; N <= 4; ++N)
+      for (int K = 1; K <= N; ++K) {
+        std::vector<int64_t> expected;
+        for (long long i = K - 1; i < samples; i += N) expected.push_back(i);
+        const ShardRows s = shard_rows(samples, K, N);
+        std::vector<int64_t> got;
+        for (int64_t p = 0; p < s.rows; ++p) got.push_back(s.index.at(p));
+        EXPECT_EQ(got, expected) << samples << " samples, shard " << K << "/" << N;
+      }
+  const ShardRows s = shard_rows(10, 3, 3);
+  EXPECT_EQ(s.rows, 3);
+  EXPECT_EQ(s.index.at(2), 8);
 }
 
 // /summary at a flush only while its rewrites take at most kSummaryShare (5 %) of the time

@@ -1,0 +1,39 @@
+#include "engine/io/row_source.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace buckle::io {
+
+RowState state_of_status(const std::string& status) {
+  return status == "ok" ? RowState::ok : status == "error" ? RowState::error : RowState::other;
+}
+
+SampleRowsSource::SampleRowsSource(const std::vector<SampleRow>& rows, std::size_t n_parameters)
+    : rows_(rows), n_parameters_(n_parameters) {
+  for (const SampleRow& r : rows_)
+    if (r.parameters.size() != n_parameters_)
+      throw std::invalid_argument("summarize: sample " + std::to_string(r.index) + " has " +
+                                  std::to_string(r.parameters.size()) + " parameters, expected " +
+                                  std::to_string(n_parameters_));
+}
+
+void SampleRowsSource::read(int64_t first, int64_t count, int parameter, RowBlock& b) const {
+  if (first < 0 || count < 0 || first + count > rows())
+    throw std::out_of_range("SampleRowsSource: rows " + std::to_string(first) + " + " + std::to_string(count) +
+                            " outside 0 .. " + std::to_string(rows()));
+  const auto n = static_cast<std::size_t>(count);
+  b.state.resize(n);
+  b.F_max_N.resize(n);
+  b.F_max_eigen_N.resize(n);
+  b.parameter.resize(parameter == kNoParameter ? 0 : n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const SampleRow& r = rows_[static_cast<std::size_t>(first) + k];
+    b.state[k] = state_of_status(r.status);
+    b.F_max_N[k] = r.F_max_N;
+    b.F_max_eigen_N[k] = r.F_max_eigen_N;
+    if (parameter != kNoParameter) b.parameter[k] = r.parameters.at(static_cast<std::size_t>(parameter));
+  }
+}
+
+}  // namespace buckle::io

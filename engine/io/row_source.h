@@ -1,0 +1,67 @@
+#pragma once
+// The rows that /summary and the trace selection "worst" read, a block at a time: from a
+// results file (ResultsFile's CommittedRows, results_file.h) or from a list of SampleRows.
+// Reading blocks instead of keeping a copy of every row is what keeps a writer's memory
+// independent of the sample count.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/io/results_records.h"
+
+namespace buckle::io {
+
+enum class RowState : uint8_t { not_completed, ok, error, other };
+
+// Columns of rows [first, first + count) of a source.
+struct RowBlock {
+  std::vector<RowState> state;
+  std::vector<double> F_max_N, F_max_eigen_N;
+  std::vector<double> parameter;  // the column asked for; empty when none was
+};
+
+class RowSource {
+ public:
+  virtual ~RowSource() = default;
+  virtual int64_t rows() const = 0;
+  virtual std::size_t n_parameters() const = 0;
+  // Fills `block` (resized to count) for rows [first, first + count), 0 <= first,
+  // first + count <= rows(); with parameter j (0 <= j < n_parameters()) also that column, with
+  // parameter = kNoParameter not.
+  static constexpr int kNoParameter = -1;
+  virtual void read(int64_t first, int64_t count, int parameter, RowBlock& block) const = 0;
+};
+
+// Calls f(first, block) for consecutive blocks of at most kBlockRows rows, in row order.
+inline constexpr int64_t kBlockRows = 2048;
+template <class F>
+void for_each_block(const RowSource& source, int parameter, F&& f) {
+  RowBlock block;
+  for (int64_t first = 0; first < source.rows(); first += kBlockRows) {
+    const int64_t count = std::min<int64_t>(kBlockRows, source.rows() - first);
+    source.read(first, count, parameter, block);
+    f(first, static_cast<const RowBlock&>(block));
+  }
+}
+
+// A list of rows, all of them completed. Throws std::invalid_argument if a row has a parameter
+// count other than n_parameters.
+class SampleRowsSource : public RowSource {
+ public:
+  SampleRowsSource(const std::vector<SampleRow>& rows, std::size_t n_parameters);
+  int64_t rows() const override { return static_cast<int64_t>(rows_.size()); }
+  std::size_t n_parameters() const override { return n_parameters_; }
+  void read(int64_t first, int64_t count, int parameter, RowBlock& block) const override;
+
+ private:
+  const std::vector<SampleRow>& rows_;
+  std::size_t n_parameters_;
+};
+
+// "ok" / "error" / other as a RowState.
+RowState state_of_status(const std::string& status);
+
+}  // namespace buckle::io
