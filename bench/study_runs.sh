@@ -3,8 +3,8 @@
 #   mc       studies/stiffness_tolerance_mc.toml as it is: 1000 samples, ramp, on 2 threads and
 #            on 1 (goal: under 60 s on 2 threads, speed-up 1 -> 2 threads >= 1.85)
 #   memory   the same study with `mode = "eigen"`, no traces and the 7-node model (so that
-#            10,000 samples take ~20 s), at 1,000, 10,000 and 20,000 samples: peak RSS (goal:
-#            does not grow with the number of samples)
+#            10,000 samples take ~20 s), at 1,000, 10,000, 20,000 and 100,000 samples: peak
+#            RSS (goal: does not grow with the number of samples)
 # Wall time and peak RSS by /usr/bin/time, REPS rounds (in each, the runs one after the other),
 # outputs in a temporary folder. Not part of the test run.
 #
@@ -43,6 +43,6 @@ for rep in $(seq "$reps"); do
     one mc "$rep" "$study" 1000 1
   fi
   if [[ $what != mc ]]; then
-    for n in 1000 10000 20000; do one memory "$rep" "$work/eigen7.toml" "$n" 2; done
+    for n in 1000 10000 20000 100000; do one memory "$rep" "$work/eigen7.toml" "$n" 2; done
   fi
 done

@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <string_view>
 
 #include "engine/io/hdf5_access.h"
 #include "engine/io/results_schema.h"
@@ -695,18 +696,18 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     m.refuse("parameter column " + std::to_string(parameter) + " does not exist");
   const auto n = static_cast<std::size_t>(count);
   b.state.assign(n, RowState::not_completed);
-  b.F_max_N.resize(n);
-  b.F_max_eigen_N.resize(n);
-  b.parameter.resize(parameter == RowSource::kNoParameter ? 0 : n);
-  if (n == 0) return;
+  b.F_max_N.assign(n, kNotEvaluated);
+  b.F_max_eigen_N.assign(n, kNotEvaluated);
+  b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
+  if (std::find(committed.begin(), committed.end(), uint8_t{1}) == committed.end()) return;  // nothing to read
   try {
     const H5::DataSet& status = m.dataset("/samples/status");
     const H5::DataType type = status.getDataType();
-    std::vector<char> buffer(n * type.getSize());
+    const std::size_t length = type.getSize();
+    std::vector<char> buffer(n * length);
     h5::read_rows(status, first, count, type, buffer.data());
-    const std::vector<std::string> text = h5::unpack(buffer, type.getSize());
     for (std::size_t k = 0; k < n; ++k)
-      if (committed[k]) b.state[k] = state_of_status(text[k]);
+      if (committed[k]) b.state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
     h5::read_rows(m.dataset("/samples/F_max_N"), first, count, H5::PredType::NATIVE_DOUBLE, b.F_max_N.data());
     h5::read_rows(m.dataset("/samples/F_max_eigen_N"), first, count, H5::PredType::NATIVE_DOUBLE,
                   b.F_max_eigen_N.data());

@@ -5,7 +5,8 @@
 
 namespace buckle::io {
 
-RowState state_of_status(const std::string& status) {
+RowState state_of_status(std::string_view status) {
+  status = status.substr(0, status.find('\0'));
   return status == "ok" ? RowState::ok : status == "error" ? RowState::error : RowState::other;
 }
 

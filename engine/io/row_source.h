@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/io/results_records.h"
@@ -61,7 +62,7 @@ class SampleRowsSource : public RowSource {
   std::size_t n_parameters_;
 };
 
-// "ok" / "error" / other as a RowState.
-RowState state_of_status(const std::string& status);
+// "ok" / "error" / other as a RowState; a fixed-length field counts up to its first NUL.
+RowState state_of_status(std::string_view status);
 
 }  // namespace buckle::io

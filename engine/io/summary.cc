@@ -118,6 +118,16 @@ bool counts(const RowBlock& b, std::size_t k, int q) {
   return b.state[k] == RowState::ok && std::isfinite(quantity(b, k, q));
 }
 
+// Reads the blocks of rows that start at `firsts` (of for_each_block's partition).
+template <class F>
+void for_blocks(const RowSource& rows, const std::vector<int64_t>& firsts, int parameter, F&& f) {
+  RowBlock block;
+  for (const int64_t first : firsts) {
+    rows.read(first, std::min<int64_t>(kBlockRows, rows.rows() - first), parameter, block);
+    f(first, static_cast<const RowBlock&>(block));
+  }
+}
+
 }  // namespace
 
 double quantile_linear(const std::vector<double>& sorted, double level) {
@@ -154,9 +164,12 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
   std::vector<double>* rho[2] = {&s.spearman_F_max, &s.spearman_F_max_eigen};
 
   // One read for the counts and both quantities; rows are numbered densely among those that count.
+  // The per-parameter reads skip the blocks where no row counts (a run's early summaries).
   std::vector<RecordSorter> values;
   for (int q = 0; q < 2; ++q) values.emplace_back(SortOrder::by_key, run_records);
-  for_each_block(rows, RowSource::kNoParameter, [&](int64_t, const RowBlock& b) {
+  std::vector<int64_t> counted_blocks;
+  for_each_block(rows, RowSource::kNoParameter, [&](int64_t first, const RowBlock& b) {
+    const int64_t before = values[0].size() + values[1].size();
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] == RowState::not_completed) continue;
       ++s.n_completed;
@@ -165,6 +178,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
       for (int q = 0; q < 2; ++q)
         if (counts(b, k, q)) values[q].push({quantity(b, k, q), values[q].size()});
     }
+    if (values[0].size() + values[1].size() > before) counted_blocks.push_back(first);
   });
   // The quantity's ranks over all rows that count serve every parameter that is finite there.
   std::vector<RecordSorter> quantity_ranks;
@@ -182,7 +196,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
     std::vector<RecordSorter> x;
     bool all_finite[2] = {true, true};
     for (int q = 0; q < 2; ++q) x.emplace_back(SortOrder::by_key, run_records);
-    for_each_block(rows, column, [&](int64_t, const RowBlock& b) {
+    for_blocks(rows, counted_blocks, column, [&](int64_t, const RowBlock& b) {
       for (std::size_t k = 0; k < b.state.size(); ++k)
         for (int q = 0; q < 2; ++q) {
           if (!counts(b, k, q)) continue;
@@ -203,7 +217,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
       }
       // Some values of this parameter are not finite: the quantity ranked over the other rows.
       RecordSorter y(SortOrder::by_key, run_records);
-      for_each_block(rows, column, [&](int64_t, const RowBlock& b) {
+      for_blocks(rows, counted_blocks, column, [&](int64_t, const RowBlock& b) {
         for (std::size_t k = 0; k < b.state.size(); ++k)
           if (counts(b, k, q) && std::isfinite(b.parameter[k])) y.push({quantity(b, k, q), y.size()});
       });

@@ -17,7 +17,7 @@
 // and the order statistics and ranks come from bounded-memory external sorts (record_sort.h),
 // which spill to a temporary file beyond `sort_run_records` records; the results do not depend
 // on that size. Cost: O(n log n) per quantity and per parameter, one read of the rows for the
-// quantities and one per parameter.
+// quantities and one per parameter of the blocks that hold a row that counts.
 
 #include <cstddef>
 #include <cstdint>

@@ -178,6 +178,23 @@ TEST(Summary, RowsNotCompletedDoNotCountAndRowsAreReadInBlocks) {
   EXPECT_EQ(source.rows_read, 3 * 12);
 }
 
+TEST(Summary, PerParameterReadsSkipBlocksWithoutRowsThatCount) {
+  // Three blocks of rows; only the middle one has completed rows (a run's early summary over a
+  // file of many rows): the parameters are read for that block only.
+  const int64_t n = 3 * kBlockRows;
+  std::vector<SampleRow> rows;
+  std::vector<bool> completed;
+  for (int64_t i = 0; i < n; ++i) {
+    rows.push_back(row("ok", 3000 + static_cast<double>(i), kNotEvaluated, {static_cast<double>(i), 1.0}));
+    completed.push_back(i >= kBlockRows && i < kBlockRows + 100);
+  }
+  const FakeSource source(rows, completed, 2);
+  const SummaryData s = summarize(source, {0.5});
+  EXPECT_EQ(s.n_completed, 100);
+  EXPECT_NEAR(s.spearman_F_max[0], 1.0, kTol);
+  EXPECT_EQ(source.rows_read, n + 2 * kBlockRows);
+}
+
 // An independent reference: sorting a copy (quantiles), ranks by counting, O(n^2).
 double reference_rank(const std::vector<double>& v, double x) {
   double below = 0, equal = 0;
