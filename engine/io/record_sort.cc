@@ -121,7 +121,8 @@ struct RecordSorter::Cursor::Impl {
   bool heap_less(int a, int b) const { return less(order, sources[b].current(), sources[a].current()); }
 
   bool refill(Source& s) {
-    const std::size_t n = static_cast<std::size_t>(std::min<int64_t>(s.end - s.next, static_cast<int64_t>(buffer_records)));
+    const auto n =
+        static_cast<std::size_t>(std::min<int64_t>(s.end - s.next, static_cast<int64_t>(buffer_records)));
     if (n == 0) return false;
     s.buffer.resize(n);
     read_records(fd, s.next, n, s.buffer.data());
@@ -205,8 +206,9 @@ void RecordSorter::finish() {
     std::vector<KeyedIndex> out;
     out.reserve(run_records_);
     for (std::size_t g = 0; g < spill_->runs.size(); g += kFanIn) {
+      const std::size_t end = std::min(g + kFanIn, spill_->runs.size());
       const std::vector<Run> group(spill_->runs.begin() + static_cast<std::ptrdiff_t>(g),
-                                   spill_->runs.begin() + static_cast<std::ptrdiff_t>(std::min(g + kFanIn, spill_->runs.size())));
+                                   spill_->runs.begin() + static_cast<std::ptrdiff_t>(end));
       Cursor::Impl c;
       c.order = order_;
       c.fd = spill_->file->fd();

@@ -144,8 +144,8 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
     const SampleIndexRule& r = layout.sample_index;
     if (r.step < 1) refuse("layout.sample_index.step = " + std::to_string(r.step) + " must be >= 1");
     if (layout.n_samples_in_file > 0 && r.at(layout.n_samples_in_file - 1) >= root.n_samples)
-      refuse("sample index " + std::to_string(r.at(layout.n_samples_in_file - 1)) + " of the last row is outside 0 .. n_samples-1 = " +
-             std::to_string(root.n_samples - 1));
+      refuse("sample index " + std::to_string(r.at(layout.n_samples_in_file - 1)) +
+             " of the last row is outside 0 .. n_samples-1 = " + std::to_string(root.n_samples - 1));
   }
   if (nominal.damping_ratios.size() != nominal.natural_frequencies_Hz.size())
     refuse("nominal.damping_ratios has " + std::to_string(nominal.damping_ratios.size()) + " entries for " +
@@ -699,7 +699,7 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
   b.F_max_N.assign(n, kNotEvaluated);
   b.F_max_eigen_N.assign(n, kNotEvaluated);
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
-  if (std::find(committed.begin(), committed.end(), uint8_t{1}) == committed.end()) return;  // nothing to read
+  if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
     const H5::DataSet& status = m.dataset("/samples/status");
     const H5::DataType type = status.getDataType();

@@ -49,7 +49,10 @@ QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<doub
   s.mean = sum / static_cast<double>(n);
   if (n >= 2) {
     double ss = 0;  // two-pass: sum of squared deviations from the mean
-    for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next()) ss += (c.get().key - s.mean) * (c.get().key - s.mean);
+    for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next()) {
+      const double d = c.get().key - s.mean;
+      ss += d * d;
+    }
     s.std = std::sqrt(ss / (static_cast<double>(n) - 1));
   }
   auto value = [&](std::size_t k) {
@@ -145,7 +148,8 @@ QuantityStats describe_values(const std::vector<double>& values, const std::vect
 std::vector<double> average_ranks(const std::vector<double>& values, std::size_t run_records) {
   const RecordSorter ranks = ranks_by_index(sorted_values(values, run_records), run_records);
   std::vector<double> out(values.size());
-  for (RecordSorter::Cursor c = ranks.cursor(); c.valid(); c.next()) out[static_cast<std::size_t>(c.get().index)] = c.get().key;
+  for (RecordSorter::Cursor c = ranks.cursor(); c.valid(); c.next())
+    out[static_cast<std::size_t>(c.get().index)] = c.get().key;
   return out;
 }
 
