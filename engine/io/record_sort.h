@@ -7,7 +7,7 @@
 // since the callers' indices are unique); SortOrder::by_index sorts by index. Keys are compared
 // with <, so they must not be NaN (-0.0 and 0.0 are equal keys, ordered by index).
 //
-// Memory. At most `run_records` records are buffered. While all records fit they are sorted in
+// Memory. At most `run_records` records are buffered. Fewer records than that are sorted in
 // memory and nothing touches the disk. Beyond, each full buffer is sorted and appended as a run
 // to an unlinked temporary file in std::filesystem::temp_directory_path() ($TMPDIR, else /tmp);
 // finish() then merges the runs kFanIn at a time into longer runs until at most kFanIn remain.
@@ -53,7 +53,7 @@ class RecordSorter {
   void finish();
 
   int64_t size() const { return size_; }
-  // Whether runs went to the temporary file (n > run_records).
+  // Whether runs went to the temporary file (n >= run_records).
   bool spilled() const;
   // Merge levels written to the file (0 in memory); for tests.
   int merge_levels() const;
