@@ -36,6 +36,7 @@ class TempFile {
     std::error_code ec;
     directory_ = std::filesystem::temp_directory_path(ec).string();
     if (ec) throw std::runtime_error("summary sort: no temporary directory: " + ec.message());
+    // mkstemp's template: it replaces the six X with a unique name and creates the file.
     std::string name = (std::filesystem::path(directory_) / "buckle-sort-XXXXXX").string();
     fd_ = mkstemp(name.data());
     if (fd_ < 0)
@@ -96,6 +97,12 @@ struct RecordSorter::Spill {
   std::unique_ptr<TempFile> file = std::make_unique<TempFile>();
   std::vector<Run> runs;
   int levels = 1;
+
+  // Appends sorted records as one run.
+  void append_run(const std::vector<KeyedIndex>& sorted) {
+    runs.push_back({file->records(), static_cast<int64_t>(sorted.size())});
+    file->append(sorted.data(), sorted.size());
+  }
 };
 
 // In memory: a view of the sorted buffer. Spilled: a k-way merge of runs, each read through
@@ -184,8 +191,7 @@ void RecordSorter::push(const KeyedIndex& r) {
   if (buffer_.size() < run_records_) return;
   if (!spill_) spill_ = std::make_unique<Spill>();
   sort_records(order_, buffer_);
-  spill_->runs.push_back({spill_->file->records(), static_cast<int64_t>(buffer_.size())});
-  spill_->file->append(buffer_.data(), buffer_.size());
+  spill_->append_run(buffer_);
   buffer_.clear();
 }
 
@@ -194,10 +200,7 @@ void RecordSorter::finish() {
   finished_ = true;
   sort_records(order_, buffer_);
   if (!spill_) return;
-  if (!buffer_.empty()) {
-    spill_->runs.push_back({spill_->file->records(), static_cast<int64_t>(buffer_.size())});
-    spill_->file->append(buffer_.data(), buffer_.size());
-  }
+  if (!buffer_.empty()) spill_->append_run(buffer_);
   std::vector<KeyedIndex>().swap(buffer_);
   // Merge passes: groups of kFanIn runs into one run of a new file, until at most kFanIn are left.
   while (spill_->runs.size() > kFanIn) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -18,6 +19,10 @@ QuantilePosition quantile_position(std::size_t n, double level) {
   const double h = (static_cast<double>(n) - 1) * level;
   return {h, static_cast<std::size_t>(std::floor(h))};
 }
+// Q(p) from the order statistics x_lo and x_lo+1.
+double interpolate(const QuantilePosition& q, double x_lo, double x_next) {
+  return x_lo + (q.h - static_cast<double>(q.lo)) * (x_next - x_lo);
+}
 
 // Statistics of the keys of a by_key sorter, two passes over it in sorted order.
 QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<double>& levels) {
@@ -27,24 +32,22 @@ QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<doub
   s.count = sorted.size();
   if (s.count == 0) return s;
   const auto n = static_cast<std::size_t>(s.count);
-  // The order statistics the quantiles need, ascending, and their values once passed.
-  std::vector<std::pair<std::size_t, double>> order;
+  // The order statistics the quantiles need, by rank, filled in as the pass reaches them.
+  std::map<std::size_t, double> order;
   for (double level : levels) {
     const QuantilePosition q = quantile_position(n, level);
-    order.push_back({std::min(q.lo, n - 1), 0.0});
-    order.push_back({std::min(q.lo + 1, n - 1), 0.0});
+    order[std::min(q.lo, n - 1)] = kNotEvaluated;
+    order[std::min(q.lo + 1, n - 1)] = kNotEvaluated;
   }
-  std::sort(order.begin(), order.end());
-  order.erase(std::unique(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
-              order.end());
   double sum = 0;
-  std::size_t i = 0, next = 0;
+  std::size_t i = 0;
+  auto wanted = order.begin();
   for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next(), ++i) {
     const double v = c.get().key;
     sum += v;
     if (i == 0) s.min = v;
     s.max = v;
-    while (next < order.size() && order[next].first == i) order[next++].second = v;
+    if (wanted != order.end() && wanted->first == i) (wanted++)->second = v;
   }
   s.mean = sum / static_cast<double>(n);
   if (n >= 2) {
@@ -55,13 +58,9 @@ QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<doub
     }
     s.std = std::sqrt(ss / (static_cast<double>(n) - 1));
   }
-  auto value = [&](std::size_t k) {
-    return std::lower_bound(order.begin(), order.end(), std::make_pair(k, -HUGE_VAL))->second;
-  };
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const QuantilePosition q = quantile_position(n, levels[k]);
-    s.quantiles[k] = q.lo + 1 >= n ? s.max
-                                   : value(q.lo) + (q.h - static_cast<double>(q.lo)) * (value(q.lo + 1) - value(q.lo));
+    s.quantiles[k] = q.lo + 1 >= n ? s.max : interpolate(q, order.at(q.lo), order.at(q.lo + 1));
   }
   return s;
 }
@@ -137,7 +136,7 @@ double quantile_linear(const std::vector<double>& sorted, double level) {
   if (sorted.empty()) return kNotEvaluated;
   const QuantilePosition q = quantile_position(sorted.size(), level);
   if (q.lo + 1 >= sorted.size()) return sorted.back();
-  return sorted[q.lo] + (q.h - static_cast<double>(q.lo)) * (sorted[q.lo + 1] - sorted[q.lo]);
+  return interpolate(q, sorted[q.lo], sorted[q.lo + 1]);
 }
 
 QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& levels,

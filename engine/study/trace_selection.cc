@@ -13,7 +13,8 @@ int traces_per_sample(const StudyDefinition& s) {
 }
 
 std::vector<int64_t> worst_rows(const io::RowSource& rows, int count) {
-  const std::size_t keep = static_cast<std::size_t>(std::max(0, count));
+  if (count <= 0) return {};
+  const auto keep = static_cast<std::size_t>(count);
   // (key, position), ordered by key with NaN after every number, then by position; `worst`
   // is a max-heap of the `keep` smallest seen so far.
   using Entry = std::pair<double, int64_t>;
@@ -24,7 +25,6 @@ std::vector<int64_t> worst_rows(const io::RowSource& rows, int count) {
     return a.second < b.second;
   };
   std::vector<Entry> worst;
-  if (keep == 0) return {};
   io::for_each_block(rows, io::RowSource::kNoParameter, [&](int64_t first, const io::RowBlock& b) {
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] != io::RowState::ok) continue;
