@@ -1,8 +1,5 @@
 #include "engine/study/evaluate.h"
 
-#include <optional>
-#include <vector>
-
 namespace buckle::study {
 
 EvaluationInput evaluation_input(const StudyDefinition& s) {
@@ -35,26 +32,6 @@ simulate::RampSetup ramp_setup(const EvaluationInput& in) {
   s.sample_period_s = 1.0 / in.controller.sample_rate_Hz;
   s.simulation = in.simulation;
   return s;
-}
-
-RampOutcome run_ramps(const EvaluationInput& in, const simulate::TruthPlant& truth,
-                      const RampOptions& options) {
-  RampOutcome out;
-  out.F_cr_N = truth.model->F_cr_N;
-  const simulate::RampSetup setup = ramp_setup(in);
-  const bool controlled = options.controlled && in.controller.kind != control::ControllerKind::none;
-  std::optional<control::SampledController> controller;
-  std::vector<simulate::RampVariant> variants;
-  if (options.passive) variants.push_back({nullptr, options.passive_trace});
-  if (controlled) {
-    controller.emplace(in.controller, build_schedule(in));
-    variants.push_back({&*controller, options.controlled_trace});
-  }
-  // One pass over the load for both (closed_loop.h): each result is what it would be alone.
-  const std::vector<simulate::RampResult> results = simulate::simulate_ramps(truth, variants, setup);
-  if (options.passive) out.passive = results.front();
-  if (controlled) out.controlled = results.back();
-  return out;
 }
 
 }  // namespace buckle::study

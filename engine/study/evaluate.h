@@ -7,10 +7,8 @@
 // a single study both are the study's [model]; sweeps make them differ.
 
 #include <memory>
-#include <optional>
 
 #include "engine/control/gain_schedule.h"
-#include "engine/control/sampled_controller.h"
 #include "engine/model/structural_model.h"
 #include "engine/simulate/closed_loop.h"
 #include "engine/simulate/truth_plant.h"
@@ -46,21 +44,5 @@ simulate::TruthPlant build_truth(const EvaluationInput& in, TruthUse use = Truth
 std::shared_ptr<control::GainSchedule> build_schedule(const EvaluationInput& in);
 
 simulate::RampSetup ramp_setup(const EvaluationInput& in);
-
-struct RampOutcome {
-  double F_cr_N = 0;                         // truth model
-  std::optional<simulate::RampResult> passive;
-  std::optional<simulate::RampResult> controlled;
-};
-
-struct RampOptions {
-  bool passive = true;
-  bool controlled = true;
-  simulate::TraceSink passive_trace;
-  simulate::TraceSink controlled_trace;
-};
-
-RampOutcome run_ramps(const EvaluationInput& in, const simulate::TruthPlant& truth,
-                      const RampOptions& options);
 
 }  // namespace buckle::study
