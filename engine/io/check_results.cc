@@ -309,6 +309,25 @@ class Checker {
     }
   }
 
+  // /samples/status, an entry per row of /samples/completed; empty if there is no completed
+  // column or the status is missing, unreadable, or not a one-dimensional string dataset of that
+  // length.
+  std::vector<std::string> row_status() {
+    if (!have_completed_ || !h5::exists(file_, "/samples/status")) return {};
+    try {
+      const H5::DataSet d = file_.openDataSet("/samples/status");
+      const H5::DataType type = d.getDataType();
+      if (!h5::matches(type, Dtype{DtypeKind::string, 0}) || h5::extents(d).size() != 1 ||
+          h5::extents(d)[0] != completed_.size())
+        return {};
+      std::vector<char> buffer(completed_.size() * type.getSize());
+      if (!buffer.empty()) d.read(buffer.data(), type);
+      return h5::unpack(buffer, type.getSize());
+    } catch (const H5::Exception&) {
+      return {};
+    }
+  }
+
   int64_t root_int(const char* name, int64_t otherwise) {
     try {
       return h5::read_int64_attribute(file_.openGroup("/"), name);
@@ -352,22 +371,10 @@ class Checker {
                     "sample index " + std::to_string(index[i]) + " appears in more than one completed row");
         }
       }
-      if (h5::exists(file_, "/samples/status")) {
-        try {
-          const H5::DataSet d = file_.openDataSet("/samples/status");
-          const H5::DataType type = d.getDataType();
-          if (h5::matches(type, Dtype{DtypeKind::string, 0}) && h5::extents(d).size() == 1 &&
-              h5::extents(d)[0] == completed_.size()) {
-            std::vector<char> buffer(completed_.size() * type.getSize());
-            if (!buffer.empty()) d.read(buffer.data(), type);
-            const std::vector<std::string> status = h5::unpack(buffer, type.getSize());
-            for (std::size_t i = 0; i < status.size(); ++i)
-              if (completed_[i] == 1 && status[i] == "pending")
-                problem("/samples/status[" + std::to_string(i) + "]", "completed row has status 'pending'");
-          }
-        } catch (const H5::Exception&) {
-        }
-      }
+      const std::vector<std::string> status = row_status();
+      for (std::size_t i = 0; i < status.size(); ++i)
+        if (completed_[i] == 1 && status[i] == "pending")
+          problem("/samples/status[" + std::to_string(i) + "]", "completed row has status 'pending'");
     }
 
     // study_hash
@@ -415,23 +422,11 @@ class Checker {
   void describe() {
     int64_t n_completed = 0, n_ok = 0, n_error = 0;
     for (uint8_t c : completed_) n_completed += c == 1;
-    try {
-      if (have_completed_ && h5::exists(file_, "/samples/status")) {
-        const H5::DataSet d = file_.openDataSet("/samples/status");
-        const H5::DataType type = d.getDataType();
-        if (h5::matches(type, Dtype{DtypeKind::string, 0}) && h5::extents(d).size() == 1 &&
-            h5::extents(d)[0] == completed_.size()) {
-          std::vector<char> buffer(completed_.size() * type.getSize());
-          if (!buffer.empty()) d.read(buffer.data(), type);
-          const std::vector<std::string> status = h5::unpack(buffer, type.getSize());
-          for (std::size_t i = 0; i < status.size(); ++i) {
-            if (completed_[i] != 1) continue;
-            n_ok += status[i] == "ok";
-            n_error += status[i] == "error";
-          }
-        }
-      }
-    } catch (const H5::Exception&) {
+    const std::vector<std::string> status = row_status();
+    for (std::size_t i = 0; i < status.size(); ++i) {
+      if (completed_[i] != 1) continue;
+      n_ok += status[i] == "ok";
+      n_error += status[i] == "error";
     }
     auto dim = [&](const char* d) { return dims_.count(d) ? dims_[d] : int64_t{0}; };
     json& f = report_.facts;
