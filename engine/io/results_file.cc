@@ -368,6 +368,17 @@ int64_t read_scalar_int(const H5::DataSet& ds) {
   return v;
 }
 
+// Calls f(dataset name, column) for each column of a trace slot (TraceData or const TraceData).
+template <class Trace, class F>
+void for_each_trace_column(Trace& t, F&& f) {
+  f("t_s", t.t_s);
+  f("F_x_N", t.F_x_N);
+  f("v_c_m", t.v_c_m);
+  f("w_c_m", t.w_c_m);
+  f("u_N", t.u_N);
+  f("strain", t.strain);
+}
+
 }  // namespace
 
 std::string truncate_message(const std::string& message, std::size_t max_bytes) {
@@ -423,6 +434,10 @@ struct ResultsFile::Impl {
     return it->second;
   }
   std::string slot_path(int slot) const { return "/traces/" + slot_name(slot, layout.n_trace_slots); }
+  void require_slot(int slot) const {
+    if (slot < 0 || slot >= layout.n_trace_slots)
+      refuse("trace slot " + std::to_string(slot) + " is outside 0 .. " + std::to_string(layout.n_trace_slots - 1));
+  }
 
   void flush_file(Durability durability) {
     file.flush(H5F_SCOPE_GLOBAL);
@@ -822,16 +837,16 @@ SampleRow ResultsFile::read_row(int64_t position) const {
 void ResultsFile::write_trace(int slot, const TraceData& t) {
   Impl& m = *impl_;
   m.require_writable();
-  if (slot < 0 || slot >= m.layout.n_trace_slots)
-    m.refuse("trace slot " + std::to_string(slot) + " is outside 0 .. " + std::to_string(m.layout.n_trace_slots - 1));
+  m.require_slot(slot);
   const auto& kinds = attribute_enum("/traces/{slot}", "kind");
   if (t.kind.empty() || !in_enum(kinds, t.kind))
     m.refuse("trace kind '" + t.kind + "' is not 'controlled' or 'passive'");
   if (t.sample_index < 0 || t.sample_index >= m.root.n_samples)
     m.refuse("trace sample index " + std::to_string(t.sample_index) + " is outside 0 .. n_samples-1");
   const std::size_t n = t.t_s.size();
-  if (t.F_x_N.size() != n || t.v_c_m.size() != n || t.w_c_m.size() != n || t.u_N.size() != n || t.strain.size() != n)
-    m.refuse("trace columns t_s, F_x_N, v_c_m, w_c_m, u_N, strain must have the same length");
+  bool same_length = true;
+  for_each_trace_column(t, [&](const char*, const auto& column) { same_length = same_length && column.size() == n; });
+  if (!same_length) m.refuse("trace columns t_s, F_x_N, v_c_m, w_c_m, u_N, strain must have the same length");
   const int64_t length = std::min<int64_t>(static_cast<int64_t>(n), m.layout.trace_capacity);
   const std::string base = m.slot_path(slot);
   try {
@@ -843,15 +858,9 @@ void ResultsFile::write_trace(int slot, const TraceData& t) {
       h5::write_int64_attribute(group, "length", 0);
       m.flush_file(Durability::process_crash);
     }
-    auto column = [&](const char* name, const void* data) {
-      h5::write_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, data);
-    };
-    column("t_s", t.t_s.data());
-    column("F_x_N", t.F_x_N.data());
-    column("v_c_m", t.v_c_m.data());
-    column("w_c_m", t.w_c_m.data());
-    column("u_N", t.u_N.data());
-    column("strain", t.strain.data());
+    for_each_trace_column(t, [&](const char* name, const auto& column) {
+      h5::write_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, column.data());
+    });
   } catch (const H5::Exception& e) {
     m.io_error("cannot write trace slot " + base, e);
   }
@@ -861,8 +870,7 @@ void ResultsFile::write_trace(int slot, const TraceData& t) {
 TraceData ResultsFile::read_trace(int slot) const {
   Impl& m = *impl_;
   m.require_open();
-  if (slot < 0 || slot >= m.layout.n_trace_slots)
-    m.refuse("trace slot " + std::to_string(slot) + " is outside 0 .. " + std::to_string(m.layout.n_trace_slots - 1));
+  m.require_slot(slot);
   const std::string base = m.slot_path(slot);
   TraceData t;
   try {
@@ -870,22 +878,10 @@ TraceData ResultsFile::read_trace(int slot) const {
     t.sample_index = h5::read_int64_attribute(group, "sample_index");
     t.kind = h5::read_string_attribute(group, "kind");
     const int64_t length = std::clamp<int64_t>(h5::read_int64_attribute(group, "length"), 0, m.layout.trace_capacity);
-    const auto n = static_cast<std::size_t>(length);
-    t.t_s.resize(n);
-    t.F_x_N.resize(n);
-    t.v_c_m.resize(n);
-    t.w_c_m.resize(n);
-    t.u_N.resize(n);
-    t.strain.resize(n);
-    auto column = [&](const char* name, void* data) {
-      h5::read_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, data);
-    };
-    column("t_s", t.t_s.data());
-    column("F_x_N", t.F_x_N.data());
-    column("v_c_m", t.v_c_m.data());
-    column("w_c_m", t.w_c_m.data());
-    column("u_N", t.u_N.data());
-    column("strain", t.strain.data());
+    for_each_trace_column(t, [&](const char* name, auto& column) {
+      column.resize(static_cast<std::size_t>(length));
+      h5::read_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, column.data());
+    });
   } catch (const H5::Exception& e) {
     m.io_error("cannot read trace slot " + base, e);
   }
