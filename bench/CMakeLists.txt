@@ -5,3 +5,6 @@ foreach(src ${_bench_sources})
   target_link_libraries(${name} PRIVATE buckle_study benchmark::benchmark buckle_warnings)
 endforeach()
 target_compile_definitions(sample_bench PRIVATE BUCKLE_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
+# Not a Google benchmark: /summary's time and peak RSS for a synthetic file of many rows.
+add_executable(summary_memory summary_memory.cc)
+target_link_libraries(summary_memory PRIVATE buckle_io buckle_parallel buckle_warnings)

@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_main.h"
+#include "bench/synthetic_results.h"
 #include <unistd.h>
 
 #include <cmath>
@@ -23,7 +24,7 @@ namespace {
 using namespace buckle::io;
 
 constexpr int64_t kRows = 100'000;
-constexpr int kParameters = 14;
+constexpr int kParameters = buckle::bench::kSyntheticParameters;
 
 std::string temp_path() {
   return (std::filesystem::temp_directory_path() / ("buckle_writer_bench_" + std::to_string(::getpid()) + ".h5"))
@@ -31,20 +32,7 @@ std::string temp_path() {
 }
 
 ResultsFile make_file(const std::string& path) {
-  FileLayout l;
-  l.n_samples_in_file = kRows;
-  for (int j = 0; j < kParameters; ++j) {
-    l.parameter_names.push_back("model.parameter_" + std::to_string(j));
-    l.parameter_units.push_back("1");
-  }
-  RootInfo root;
-  root.study_name = "writer_bench";
-  root.study_kind = "monte_carlo";
-  root.study_text = "# bench\n";
-  root.n_samples = kRows;
-  NominalInfo nominal;
-  nominal.F_cr_N = 3206.2;
-  return ResultsFile::create(path, l, root, nominal, true);
+  return buckle::bench::create_synthetic_file(path, kRows, "writer_bench", "ramp");
 }
 
 SampleRow row(int64_t i) {
@@ -88,8 +76,7 @@ void BM_WriteRows(benchmark::State& state) {
 BENCHMARK(BM_WriteRows)->Arg(1)->Arg(64)->Arg(1024)->Unit(benchmark::kMicrosecond);
 
 // The summary of range(0) committed rows as the writer computes it: read back from the file in
-// blocks, sorted in bounded memory (spilling to a temporary file beyond 4096 rows), written,
-// flushed.
+// blocks, sorted in memory, written, flushed.
 void BM_SummaryAndFlush(benchmark::State& state) {
   const std::string path = temp_path();
   {

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 namespace buckle::io {
 namespace {
@@ -19,95 +17,86 @@ QuantilePosition quantile_position(std::size_t n, double level) {
   const double h = (static_cast<double>(n) - 1) * level;
   return {h, static_cast<std::size_t>(std::floor(h))};
 }
-// Q(p) from the order statistics x_lo and x_lo+1.
-double interpolate(const QuantilePosition& q, double x_lo, double x_next) {
-  return x_lo + (q.h - static_cast<double>(q.lo)) * (x_next - x_lo);
+// Q(p) of n >= 1 order statistics x(0) <= ... <= x(n - 1).
+template <class X>
+double quantile_of(std::size_t n, double level, X&& x) {
+  const QuantilePosition q = quantile_position(n, level);
+  if (q.lo + 1 >= n) return x(n - 1);
+  const double x_lo = x(q.lo);
+  return x_lo + (q.h - static_cast<double>(q.lo)) * (x(q.lo + 1) - x_lo);
 }
 
-// Statistics of the keys of a by_key sorter, two passes over it in sorted order.
-QuantityStats describe_sorted(const RecordSorter& sorted, const std::vector<double>& levels) {
+// A value and its position among the values it was sorted with.
+struct KeyedIndex {
+  double key;
+  std::size_t index;
+};
+
+// The values (none NaN) as records sorted by key, equal keys (-0.0 and 0.0 among them) by
+// index: a total order, so min, max and the order statistics do not depend on the sort.
+std::vector<KeyedIndex> sorted_values(const std::vector<double>& values) {
+  std::vector<KeyedIndex> s(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) s[i] = {values[i], i};
+  std::sort(s.begin(), s.end(), [](const KeyedIndex& a, const KeyedIndex& b) {
+    return a.key < b.key || (!(b.key < a.key) && a.index < b.index);
+  });
+  return s;
+}
+
+// Statistics of sorted records' keys, two passes in sorted order.
+QuantityStats describe_sorted(const std::vector<KeyedIndex>& sorted, const std::vector<double>& levels) {
   QuantityStats s;
   s.quantile_levels = levels;
   s.quantiles.assign(levels.size(), kNotEvaluated);
-  s.count = sorted.size();
-  if (s.count == 0) return s;
-  const auto n = static_cast<std::size_t>(s.count);
-  // The order statistics the quantiles need, by rank, filled in as the pass reaches them.
-  std::map<std::size_t, double> order;
-  for (double level : levels) {
-    const QuantilePosition q = quantile_position(n, level);
-    order[std::min(q.lo, n - 1)] = kNotEvaluated;
-    order[std::min(q.lo + 1, n - 1)] = kNotEvaluated;
-  }
+  s.count = static_cast<int64_t>(sorted.size());
+  if (sorted.empty()) return s;
+  const std::size_t n = sorted.size();
   double sum = 0;
-  std::size_t i = 0;
-  auto wanted = order.begin();
-  for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next(), ++i) {
-    const double v = c.get().key;
-    sum += v;
-    if (i == 0) s.min = v;
-    s.max = v;
-    if (wanted != order.end() && wanted->first == i) (wanted++)->second = v;
-  }
+  for (const KeyedIndex& r : sorted) sum += r.key;
+  s.min = sorted.front().key;
+  s.max = sorted.back().key;
   s.mean = sum / static_cast<double>(n);
   if (n >= 2) {
     double ss = 0;  // two-pass: sum of squared deviations from the mean
-    for (RecordSorter::Cursor c = sorted.cursor(); c.valid(); c.next()) {
-      const double d = c.get().key - s.mean;
+    for (const KeyedIndex& r : sorted) {
+      const double d = r.key - s.mean;
       ss += d * d;
     }
     s.std = std::sqrt(ss / (static_cast<double>(n) - 1));
   }
-  for (std::size_t k = 0; k < levels.size(); ++k) {
-    const QuantilePosition q = quantile_position(n, levels[k]);
-    s.quantiles[k] = q.lo + 1 >= n ? s.max : interpolate(q, order.at(q.lo), order.at(q.lo + 1));
-  }
+  for (std::size_t k = 0; k < levels.size(); ++k)
+    s.quantiles[k] = quantile_of(n, levels[k], [&](std::size_t i) { return sorted[i].key; });
   return s;
 }
 
-// The average ranks (1-based; ties share the mean of the ranks they span) of the records of a
-// by_key sorter, as a by_index sorter with the ranks as keys. A leading cursor counts each run
-// of equal keys, a trailing one hands out their rank.
-RecordSorter ranks_by_index(const RecordSorter& by_key, std::size_t run_records) {
-  RecordSorter ranks(SortOrder::by_index, run_records);
-  RecordSorter::Cursor trail = by_key.cursor(), lead = by_key.cursor();
-  int64_t below = 0;  // records with a smaller key
-  while (trail.valid()) {
-    const double key = trail.get().key;
-    int64_t equal = 0;
-    for (; lead.valid() && lead.get().key == key; lead.next()) ++equal;
-    const double rank = 0.5 * static_cast<double>(2 * below + equal + 1);  // mean of below+1 .. below+equal
-    for (int64_t k = 0; k < equal; ++k, trail.next()) ranks.push({rank, trail.get().index});
-    below += equal;
+// The average ranks (1-based; ties share the mean of the ranks they span) of sorted records,
+// by index.
+std::vector<double> ranks_by_index(const std::vector<KeyedIndex>& sorted) {
+  std::vector<double> ranks(sorted.size());
+  for (std::size_t first = 0, end = 0; first < sorted.size(); first = end) {
+    while (end < sorted.size() && sorted[end].key == sorted[first].key) ++end;
+    const double rank = 0.5 * static_cast<double>(first + end + 1);  // mean of first+1 .. end
+    for (std::size_t k = first; k < end; ++k) ranks[sorted[k].index] = rank;
   }
-  ranks.finish();
   return ranks;
 }
+std::vector<double> ranks_of(const std::vector<double>& values) { return ranks_by_index(sorted_values(values)); }
 
-// Pearson correlation of two rank columns given as by_index sorters over the same indices
-// 0 .. n-1. The mean rank is (n + 1) / 2 exactly (ranks sum to n (n + 1) / 2 whatever the ties).
-double pearson_of_ranks(const RecordSorter& rx, const RecordSorter& ry) {
+// Pearson correlation of two rank columns of the same rows. The mean rank is (n + 1) / 2
+// exactly (ranks sum to n (n + 1) / 2 whatever the ties).
+double pearson_of_ranks(const std::vector<double>& rx, const std::vector<double>& ry) {
   if (rx.size() != ry.size()) throw std::logic_error("spearman: rank columns differ in length");
   if (rx.size() < 2) return kNotEvaluated;
   const double m = 0.5 * static_cast<double>(rx.size() + 1);
   double sxy = 0, sxx = 0, syy = 0;
-  RecordSorter::Cursor a = rx.cursor(), b = ry.cursor();
-  for (; a.valid() && b.valid(); a.next(), b.next()) {
-    if (a.get().index != b.get().index) throw std::logic_error("spearman: rank columns of different rows");
-    const double dx = a.get().key - m, dy = b.get().key - m;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    const double dx = rx[i] - m, dy = ry[i] - m;
     sxy += dx * dy;
     sxx += dx * dx;
     syy += dy * dy;
   }
   if (sxx == 0 || syy == 0) return kNotEvaluated;
   return sxy / std::sqrt(sxx * syy);
-}
-
-RecordSorter sorted_values(const std::vector<double>& values, std::size_t run_records) {
-  RecordSorter s(SortOrder::by_key, run_records);
-  for (std::size_t i = 0; i < values.size(); ++i) s.push({values[i], static_cast<int64_t>(i)});
-  s.finish();
-  return s;
 }
 
 void check_levels(const std::vector<double>& levels) {
@@ -134,32 +123,22 @@ void for_blocks(const RowSource& rows, const std::vector<int64_t>& firsts, int p
 
 double quantile_linear(const std::vector<double>& sorted, double level) {
   if (sorted.empty()) return kNotEvaluated;
-  const QuantilePosition q = quantile_position(sorted.size(), level);
-  if (q.lo + 1 >= sorted.size()) return sorted.back();
-  return interpolate(q, sorted[q.lo], sorted[q.lo + 1]);
+  return quantile_of(sorted.size(), level, [&](std::size_t i) { return sorted[i]; });
 }
 
-QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& levels,
-                              std::size_t run_records) {
-  return describe_sorted(sorted_values(values, run_records), levels);
+QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& levels) {
+  return describe_sorted(sorted_values(values), levels);
 }
 
-std::vector<double> average_ranks(const std::vector<double>& values, std::size_t run_records) {
-  const RecordSorter ranks = ranks_by_index(sorted_values(values, run_records), run_records);
-  std::vector<double> out(values.size());
-  for (RecordSorter::Cursor c = ranks.cursor(); c.valid(); c.next())
-    out[static_cast<std::size_t>(c.get().index)] = c.get().key;
-  return out;
-}
+std::vector<double> average_ranks(const std::vector<double>& values) { return ranks_of(values); }
 
-double spearman(const std::vector<double>& x, const std::vector<double>& y, std::size_t run_records) {
+double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) throw std::invalid_argument("spearman: x and y differ in length");
   if (x.size() < 2) return kNotEvaluated;
-  return pearson_of_ranks(ranks_by_index(sorted_values(x, run_records), run_records),
-                          ranks_by_index(sorted_values(y, run_records), run_records));
+  return pearson_of_ranks(ranks_of(x), ranks_of(y));
 }
 
-SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, std::size_t run_records) {
+SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;
@@ -168,64 +147,50 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
 
   // One read for the counts and both quantities; rows are numbered densely among those that count.
   // The per-parameter reads skip the blocks where no row counts (a run's early summaries).
-  std::vector<RecordSorter> values;
-  for (int q = 0; q < 2; ++q) values.emplace_back(SortOrder::by_key, run_records);
+  std::vector<double> values[2];
   std::vector<int64_t> counted_blocks;
   for_each_block(rows, RowSource::kNoParameter, [&](int64_t first, const RowBlock& b) {
-    const int64_t before = values[0].size() + values[1].size();
+    const std::size_t before = values[0].size() + values[1].size();
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] == RowState::not_completed) continue;
       ++s.n_completed;
       if (b.state[k] == RowState::ok) ++s.n_ok;
       if (b.state[k] == RowState::error) ++s.n_error;
       for (int q = 0; q < 2; ++q)
-        if (counts(b, k, q)) values[q].push({quantity(b, k, q), values[q].size()});
+        if (counts(b, k, q)) values[q].push_back(quantity(b, k, q));
     }
     if (values[0].size() + values[1].size() > before) counted_blocks.push_back(first);
   });
   // The quantity's ranks over all rows that count serve every parameter that is finite there.
-  std::vector<RecordSorter> quantity_ranks;
+  std::vector<double> quantity_ranks[2];
   for (int q = 0; q < 2; ++q) {
-    values[q].finish();
-    *stats[q] = describe_sorted(values[q], levels);
-    quantity_ranks.push_back(ranks_by_index(values[q], run_records));
-    values[q] = RecordSorter(SortOrder::by_key, run_records);  // frees the sorted values
+    const std::vector<KeyedIndex> sorted = sorted_values(values[q]);
+    *stats[q] = describe_sorted(sorted, levels);
+    quantity_ranks[q] = ranks_by_index(sorted);
+    std::vector<double>().swap(values[q]);
     rho[q]->assign(n_parameters, kNotEvaluated);
   }
 
-  // Per parameter one read for both quantities.
+  // Per parameter one read for both quantities: the parameter where it is finite and the
+  // quantity there (ranked anew only if the parameter is not finite everywhere).
   for (std::size_t j = 0; j < n_parameters; ++j) {
-    const int column = static_cast<int>(j);
-    std::vector<RecordSorter> x;
-    bool all_finite[2] = {true, true};
-    for (int q = 0; q < 2; ++q) x.emplace_back(SortOrder::by_key, run_records);
-    for_blocks(rows, counted_blocks, column, [&](int64_t, const RowBlock& b) {
+    std::vector<double> x[2], y[2];
+    for (int q = 0; q < 2; ++q) {
+      x[q].reserve(quantity_ranks[q].size());
+      y[q].reserve(quantity_ranks[q].size());
+    }
+    for_blocks(rows, counted_blocks, static_cast<int>(j), [&](int64_t, const RowBlock& b) {
       for (std::size_t k = 0; k < b.state.size(); ++k)
-        for (int q = 0; q < 2; ++q) {
-          if (!counts(b, k, q)) continue;
-          if (std::isfinite(b.parameter[k]))
-            x[q].push({b.parameter[k], x[q].size()});
-          else
-            all_finite[q] = false;
-        }
+        for (int q = 0; q < 2; ++q)
+          if (counts(b, k, q) && std::isfinite(b.parameter[k])) {
+            x[q].push_back(b.parameter[k]);
+            y[q].push_back(quantity(b, k, q));
+          }
     });
     for (int q = 0; q < 2; ++q) {
-      x[q].finish();
       if (x[q].size() < 2) continue;
-      const RecordSorter rx = ranks_by_index(x[q], run_records);
-      x[q] = RecordSorter(SortOrder::by_key, run_records);
-      if (all_finite[q]) {
-        (*rho[q])[j] = pearson_of_ranks(rx, quantity_ranks[q]);
-        continue;
-      }
-      // Some values of this parameter are not finite: the quantity ranked over the other rows.
-      RecordSorter y(SortOrder::by_key, run_records);
-      for_blocks(rows, counted_blocks, column, [&](int64_t, const RowBlock& b) {
-        for (std::size_t k = 0; k < b.state.size(); ++k)
-          if (counts(b, k, q) && std::isfinite(b.parameter[k])) y.push({quantity(b, k, q), y.size()});
-      });
-      y.finish();
-      (*rho[q])[j] = pearson_of_ranks(rx, ranks_by_index(y, run_records));
+      const bool all_finite = x[q].size() == quantity_ranks[q].size();
+      (*rho[q])[j] = pearson_of_ranks(ranks_of(x[q]), all_finite ? quantity_ranks[q] : ranks_of(y[q]));
     }
   }
   return s;

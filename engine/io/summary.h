@@ -13,37 +13,34 @@
 // constant.
 // n_completed = the completed rows, n_ok / n_error count status.
 //
-// Memory does not grow with the row count: the rows are read a block at a time (row_source.h)
-// and the order statistics and ranks come from bounded-memory external sorts (record_sort.h),
-// which spill to a temporary file beyond `sort_run_records` records; the results do not depend
-// on that size. Cost: O(n log n) per quantity and per parameter, one read of the rows for the
-// quantities and one per parameter of the blocks that hold a row that counts.
+// The rows are read a block at a time (row_source.h): once for the quantities, then once per
+// parameter the blocks that hold a row that counts. Each column that counts is sorted in memory
+// (std::sort of (value, row) records; equal values, -0.0 and 0.0 among them, in row order).
+// Memory peaks in a parameter's pass: the parameter and the quantities where it is finite, one
+// sorted column (16 bytes a row) and the rank columns; measured, about 54 bytes per counted row
+// when one quantity counts and 77 when both do (bench/summary_memory.cc). Cost: O(n log n) per
+// quantity and per parameter.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "engine/io/record_sort.h"
 #include "engine/io/results_records.h"
 #include "engine/io/row_source.h"
 
 namespace buckle::io {
 
 // Throws std::invalid_argument if a level is outside [0, 1].
-SummaryData summarize(const RowSource& rows, const std::vector<double>& quantile_levels,
-                      std::size_t sort_run_records = RecordSorter::kDefaultRunRecords);
+SummaryData summarize(const RowSource& rows, const std::vector<double>& quantile_levels);
 // The same for a list of completed rows (all of them count). Throws std::invalid_argument if a
 // row has a parameter count other than n_parameters or a level is outside [0, 1].
 SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
                       const std::vector<double>& quantile_levels);
 
 // The pieces, for tests and other callers; they run the same sorts as summarize().
-QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& quantile_levels,
-                              std::size_t sort_run_records = RecordSorter::kDefaultRunRecords);
+QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& quantile_levels);
 double quantile_linear(const std::vector<double>& sorted, double level);  // sorted ascending, non-empty
-std::vector<double> average_ranks(const std::vector<double>& values,
-                                  std::size_t sort_run_records = RecordSorter::kDefaultRunRecords);  // 1-based
-double spearman(const std::vector<double>& x, const std::vector<double>& y,
-                std::size_t sort_run_records = RecordSorter::kDefaultRunRecords);
+std::vector<double> average_ranks(const std::vector<double>& values);  // 1-based
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
 
 }  // namespace buckle::io

@@ -23,11 +23,11 @@
 // Resume: the file must come from the same study text (SHA-256), the same sample count and
 // the same shard; completed rows are kept and only the rest is computed.
 //
-// Memory: nothing per sample is held (but a Latin hypercube plan's n x P values, sampling.h).
-// Rows go to the file as they finish; the rows to compute
+// Memory: nothing per sample is held (but a Latin hypercube plan's n x P values, sampling.h)
+// outside a /summary computation. Rows go to the file as they finish; the rows to compute
 // are ranges (row_ranges.h); /summary and the "worst" trace selection read the file in blocks
-// (io::CommittedRows) and sort in bounded memory (record_sort.h); under MPI, rank 0 makes each
-// work item when it hands it out.
+// (io::CommittedRows), and /summary sorts a column at a time in memory while it runs (summary.h:
+// up to ~80 bytes per counted row); under MPI, rank 0 makes each work item when it hands it out.
 //
 // Shards: shard K of N holds the samples with plan index i = K-1 (mod N), in plan order —
 // round robin, so shards of a sweep whose cost grows along the plan stay balanced.

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <utility>
 
 namespace buckle::io {
@@ -71,6 +72,20 @@ TEST(Summary, AverageRanksForTies) {
   EXPECT_EQ(average_ranks({10, 20, 20, 30}), (std::vector<double>{1, 2.5, 2.5, 4}));
   EXPECT_EQ(average_ranks({5, 5, 5}), (std::vector<double>{2, 2, 2}));
   EXPECT_EQ(average_ranks({3, 1, 2}), (std::vector<double>{3, 1, 2}));
+}
+
+TEST(Summary, EqualValuesStayInRowOrder) {
+  // -0.0 == 0.0: a tie, in row order, so min and max are the first and last zero's rows.
+  std::vector<double> zeros(300, 0.0);
+  zeros.front() = zeros.back() = -0.0;
+  const QuantityStats negative = describe_values(zeros, {0.5});
+  EXPECT_TRUE(std::signbit(negative.min));
+  EXPECT_TRUE(std::signbit(negative.max));
+  for (double& z : zeros) z = -z;
+  const QuantityStats positive = describe_values(zeros, {0.5});
+  EXPECT_FALSE(std::signbit(positive.min));
+  EXPECT_FALSE(std::signbit(positive.max));
+  EXPECT_EQ(average_ranks({0.0, -0.0, 1.0}), (std::vector<double>{1.5, 1.5, 3}));
 }
 
 TEST(Summary, SpearmanClosedFormWithoutTies) {
@@ -216,11 +231,9 @@ double reference_spearman(const std::vector<double>& x, const std::vector<double
   return sxy / std::sqrt(sxx * syy);
 }
 
-TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
+TEST(Summary, MatchesAReferenceWithTiesFailedRowsAndNonFiniteValues) {
   // 3000 rows with many ties (F_max on a 0.5 N grid, a parameter with 7 values), failed rows,
-  // non-finite quantities and a parameter that is NaN in some rows. Sorting in runs of 4 and 64
-  // records (spilled, two merge levels and one) gives bit for bit the in-memory summary, which
-  // matches an O(n^2) reference.
+  // non-finite quantities and a parameter that is NaN in some rows, against an O(n^2) reference.
   const double nan = kNotEvaluated;
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal(3600, 150);
@@ -231,41 +244,43 @@ TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
     rows.push_back(row(i % 31 == 0 ? "error" : "ok", i % 53 == 0 ? nan : F, 3400 + p1 * 10 - p2, {p0, p1, p2}));
   }
   const std::vector<double> levels{0, 0.05, 0.25, 0.5, 0.75, 0.95, 1};
-  const SampleRowsSource source(rows, 3);
-  const SummaryData memory = summarize(source, levels, 1 << 16);
-  for (std::size_t run : {std::size_t{4}, std::size_t{64}}) {
-    const SummaryData spilled = summarize(source, levels, run);
-    for (auto [a, b] : {std::pair{&memory.F_max_N, &spilled.F_max_N}, std::pair{&memory.F_max_eigen_N, &spilled.F_max_eigen_N}}) {
-      EXPECT_EQ(a->count, b->count);
-      EXPECT_EQ(a->mean, b->mean);
-      EXPECT_EQ(a->std, b->std);
-      EXPECT_EQ(a->min, b->min);
-      EXPECT_EQ(a->max, b->max);
-      EXPECT_EQ(a->quantiles, b->quantiles);
-    }
-    EXPECT_EQ(memory.spearman_F_max, spilled.spearman_F_max) << run;
-    EXPECT_EQ(memory.spearman_F_max_eigen, spilled.spearman_F_max_eigen) << run;
-  }
-  // The reference, for F_max and each parameter.
-  std::vector<double> F;
-  for (const SampleRow& r : rows)
-    if (r.status == "ok" && std::isfinite(r.F_max_N)) F.push_back(r.F_max_N);
-  std::vector<double> sorted = F;
-  std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(memory.F_max_N.count, static_cast<int64_t>(F.size()));
-  for (std::size_t k = 0; k < levels.size(); ++k) EXPECT_EQ(memory.F_max_N.quantiles[k], quantile_linear(sorted, levels[k]));
-  for (std::size_t j = 0; j < 3; ++j) {
-    std::vector<double> x, y;
+  const SummaryData s = summarize(SampleRowsSource(rows, 3), levels);
+  // The reference, for each quantity and each parameter (p2 not finite everywhere: the quantity
+  // ranked over the rows where it is).
+  for (const auto& [value, stats, rho] :
+       {std::tuple{&SampleRow::F_max_N, &s.F_max_N, &s.spearman_F_max},
+        std::tuple{&SampleRow::F_max_eigen_N, &s.F_max_eigen_N, &s.spearman_F_max_eigen}}) {
+    std::vector<double> sorted;
     for (const SampleRow& r : rows)
-      if (r.status == "ok" && std::isfinite(r.F_max_N) && std::isfinite(r.parameters[j])) {
-        x.push_back(r.parameters[j]);
-        y.push_back(r.F_max_N);
-      }
-    EXPECT_NEAR(memory.spearman_F_max[j], reference_spearman(x, y), 1e-12) << j;
+      if (r.status == "ok" && std::isfinite(r.*value)) sorted.push_back(r.*value);
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    double sum = 0, ss = 0;
+    for (double v : sorted) sum += v;
+    for (double v : sorted) ss += (v - sum / n) * (v - sum / n);
+    EXPECT_EQ(stats->count, static_cast<int64_t>(n));
+    EXPECT_NEAR(stats->mean, sum / n, 1e-12 * stats->mean);
+    EXPECT_NEAR(stats->std, std::sqrt(ss / (n - 1)), 1e-12 * stats->std);
+    EXPECT_EQ(stats->min, sorted.front());
+    EXPECT_EQ(stats->max, sorted.back());
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const double h = (n - 1) * levels[k];
+      const auto lo = static_cast<std::size_t>(h), hi = std::min(lo + 1, n - 1);
+      EXPECT_NEAR(stats->quantiles[k], sorted[lo] + (h - lo) * (sorted[hi] - sorted[lo]), 1e-12 * sorted[hi]) << levels[k];
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      std::vector<double> x, y;
+      for (const SampleRow& r : rows)
+        if (r.status == "ok" && std::isfinite(r.*value) && std::isfinite(r.parameters[j])) {
+          x.push_back(r.parameters[j]);
+          y.push_back(r.*value);
+        }
+      EXPECT_NEAR((*rho)[j], reference_spearman(x, y), 1e-12) << j;
+    }
   }
   // F rises with p1: 40 sd(p1) = 80 N against the 150 N spread of p0, a correlation near
   // 80 / sqrt(80^2 + 150^2) = 0.47.
-  EXPECT_NEAR(memory.spearman_F_max[1], 0.45, 0.05);
+  EXPECT_NEAR(s.spearman_F_max[1], 0.45, 0.05);
 }
 
 TEST(Summary, RefusesInconsistentRows) {
