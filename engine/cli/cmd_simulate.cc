@@ -9,6 +9,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/io/sample_outputs.h"
 #include "engine/study/batch_runner.h"
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
@@ -46,15 +47,10 @@ int run_simulate(const SimulateOptions& o) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const bool controlled = s.controller.kind != control::ControllerKind::none;
-    nlohmann::json j;
-    j["F_cr_N"] = r.F_cr_N;
-    j["F_adm_passive_N"] = number_or_null(r.F_adm_passive_N);
+    nlohmann::json j = io::sample_outputs_json(r);  // every per-sample output, as in the results file
     j["passive_status"] = r.passive_outcome;
-    j["F_max_N"] = number_or_null(r.F_max_N);
-    j["F_max_over_F_cr"] = number_or_null(r.F_max_N / r.F_cr_N);
     j["status"] = r.ramp_outcome;
     j["steps"] = r.ramp_steps;
-    j["wall_time_s"] = wall;
     if (o.json) {
       print_json(j);
       return int{kSuccess};
@@ -80,8 +76,9 @@ Handler add_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate",
       "One passive and one controlled ramp simulation of the study's truth model (sweeps are\n"
-      "ignored: that is `buckle run`). JSON keys: F_cr_N, F_adm_passive_N, F_max_N,\n"
-      "F_max_over_F_cr, status, steps, wall_time_s.\n"
+      "ignored: that is `buckle run`). JSON keys: the per-sample outputs of a results file's\n"
+      "/samples (F_cr_N, F_adm_passive_N, F_max_N, F_max_over_F_cr, ramp_outcome, wall_time_s,\n"
+      "...; null: not evaluated), passive_status, status (= ramp_outcome) and steps.\n"
       "Example: buckle simulate studies/paper_baseline.toml --json -o results/baseline_traces.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print JSON instead of a table");

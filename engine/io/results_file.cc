@@ -82,15 +82,69 @@ const std::vector<std::string>& attribute_enum(const std::string& object, const 
   throw std::logic_error("results schema: no attribute " + name + " on " + object);
 }
 
-bool in_enum(const std::vector<std::string>& values, const std::string& v) {
+// values: the schema's (std::vector<std::string>) or a sample output's (ChoiceValues).
+template <class Values>
+bool in_enum(const Values& values, const std::string& v) {
   return std::find(values.begin(), values.end(), v) != values.end();
 }
 
-std::string enum_list(const std::vector<std::string>& values) {
+template <class Values>
+std::string enum_list(const Values& values) {
   std::string s;
-  for (const auto& v : values) s += (s.empty() ? "" : " | ") + ("'" + v + "'");
+  for (const auto& v : values) {  // appends one by one: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+    if (!s.empty()) s += " | ";
+    s += '\'';
+    s += v;
+    s += '\'';
+  }
   return s;
 }
+
+std::string sample_path(const OutputInfo& o) { return "/samples/" + std::string(o.name); }
+
+// /summary/<spearman> of the summarised output `name`.
+std::string spearman_path(const std::string& name) {
+  for (const OutputDeclaration& d : sample_output_list())
+    if (d.info.name == name) return "/summary/" + std::string(d.info.spearman);
+  throw std::logic_error("no sample output " + name);
+}
+
+// Visitors of the per-sample outputs (sample_outputs.h) for write_row / read_row; M is
+// ResultsFile::Impl.
+template <class M>
+struct ChoiceCheck {
+  M& m;
+  void number(const OutputInfo&, double) {}
+  void integer(const OutputInfo&, int) {}
+  void choice(const OutputInfo& o, const std::string& v, ChoiceValues values) {
+    if (!in_enum(values, v)) m.refuse(sample_path(o) + " = '" + v + "' is not one of " + enum_list(values));
+  }
+};
+
+template <class M>
+struct OutputWriter {
+  M& m;
+  int64_t row;
+  void number(const OutputInfo& o, double v) { m.write_double_row(sample_path(o), row, v); }
+  void integer(const OutputInfo& o, int v) {
+    const int32_t x = v;
+    h5::write_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
+  }
+  void choice(const OutputInfo& o, const std::string& v, ChoiceValues) { m.write_string_row(sample_path(o), row, v); }
+};
+
+template <class M>
+struct OutputReader {
+  M& m;
+  int64_t row;
+  void number(const OutputInfo& o, double& v) { v = m.read_double_row(sample_path(o), row); }
+  void integer(const OutputInfo& o, int& v) {
+    int32_t x = 0;
+    h5::read_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
+    v = x;
+  }
+  void choice(const OutputInfo& o, std::string& v, ChoiceValues) { v = m.read_string_row(sample_path(o), row); }
+};
 
 // ---- validation of create() inputs (before anything touches the disk) ----
 
@@ -301,8 +355,8 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
   write_doubles(file.openDataSet("/nominal/gain_schedule/care_relative_residual"), g.care_relative_residual);
   write_strings(file.openDataSet("/samples/parameter_names"), layout.parameter_names);
   write_strings(file.openDataSet("/samples/parameter_units"), layout.parameter_units);
-  write_doubles(file.openDataSet("/summary/F_max_N/quantile_levels"), layout.quantile_levels);
-  write_doubles(file.openDataSet("/summary/F_max_eigen_N/quantile_levels"), layout.quantile_levels);
+  for (const std::string& name : summarised_outputs())
+    write_doubles(file.openDataSet("/summary/" + name + "/quantile_levels"), layout.quantile_levels);
   if (layout.optimization_capacity > 0)
     write_strings(file.openDataSet("/optimization/history/variable_names"), layout.optimization_variable_names);
   if (layout.sample_index.given()) {  // in blocks, so that nothing per row is held
@@ -537,7 +591,7 @@ void ResultsFile::Impl::load() {
   const H5::Group traces = file.openGroup("/traces");
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
-  layout.quantile_levels = read_doubles(dataset("/summary/F_max_N/quantile_levels"));
+  layout.quantile_levels = read_doubles(dataset("/summary/" + summarised_outputs().front() + "/quantile_levels"));
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -696,8 +750,8 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     m.refuse("parameter column " + std::to_string(parameter) + " does not exist");
   const auto n = static_cast<std::size_t>(count);
   b.state.assign(n, RowState::not_completed);
-  b.F_max_N.assign(n, kNotEvaluated);
-  b.F_max_eigen_N.assign(n, kNotEvaluated);
+  b.values.resize(summarised_outputs().size());
+  for (std::vector<double>& column : b.values) column.assign(n, kNotEvaluated);
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
@@ -708,9 +762,9 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     h5::read_rows(status, first, count, type, buffer.data());
     for (std::size_t k = 0; k < n; ++k)
       if (committed[k]) b.state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
-    h5::read_rows(m.dataset("/samples/F_max_N"), first, count, H5::PredType::NATIVE_DOUBLE, b.F_max_N.data());
-    h5::read_rows(m.dataset("/samples/F_max_eigen_N"), first, count, H5::PredType::NATIVE_DOUBLE,
-                  b.F_max_eigen_N.data());
+    for (std::size_t q = 0; q < b.values.size(); ++q)
+      h5::read_rows(m.dataset("/samples/" + summarised_outputs()[q]), first, count, H5::PredType::NATIVE_DOUBLE,
+                    b.values[q].data());
     if (parameter != RowSource::kNoParameter)
       h5::read_column(m.dataset("/samples/parameters"), first, count, static_cast<hsize_t>(parameter),
                       H5::PredType::NATIVE_DOUBLE, b.parameter.data());
@@ -749,12 +803,9 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
   if (stored >= 0 && stored != row.index)
     m.refuse("row " + std::to_string(position) + " belongs to sample " + std::to_string(stored) + ", not " +
              std::to_string(row.index));
-  const std::pair<const char*, const std::string*> enums[] = {{"/samples/status", &row.status},
-                                                              {"/samples/ramp_outcome", &row.ramp_outcome},
-                                                              {"/samples/eigen_outcome", &row.eigen_outcome}};
-  for (const auto& [p, v] : enums)
-    if (!in_enum(dataset_enum(p), *v))
-      m.refuse(std::string(p) + " = '" + *v + "' is not one of " + enum_list(dataset_enum(p)));
+  if (!in_enum(dataset_enum("/samples/status"), row.status))
+    m.refuse("/samples/status = '" + row.status + "' is not one of " + enum_list(dataset_enum("/samples/status")));
+  visit_sample_outputs(row, ChoiceCheck<Impl>{m});
   if (row.status == "pending")
     m.refuse("row " + std::to_string(position) + ": a written row has status 'ok' or 'error', not 'pending'");
   try {
@@ -767,19 +818,7 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
     h5::write_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, row.parameters.data());
     m.write_string_row("/samples/status", position, row.status);
     m.write_string_row("/samples/message", position, truncate_message(row.message));
-    m.write_double_row("/samples/F_max_N", position, row.F_max_N);
-    m.write_double_row("/samples/F_max_over_F_cr", position, row.F_max_over_F_cr);
-    m.write_double_row("/samples/F_max_eigen_N", position, row.F_max_eigen_N);
-    m.write_double_row("/samples/F_adm_passive_N", position, row.F_adm_passive_N);
-    m.write_double_row("/samples/F_cr_N", position, row.F_cr_N);
-    m.write_double_row("/samples/F_cr_reduced_N", position, row.F_cr_reduced_N);
-    m.write_string_row("/samples/ramp_outcome", position, row.ramp_outcome);
-    m.write_string_row("/samples/eigen_outcome", position, row.eigen_outcome);
-    m.write_double_row("/samples/unstable_frequency_Hz", position, row.unstable_frequency_Hz);
-    m.write_double_row("/samples/unstable_growth_rate_per_s", position, row.unstable_growth_rate_per_s);
-    const int32_t mode = row.unstable_mode;
-    h5::write_rows(m.dataset("/samples/unstable_mode"), position, 1, H5::PredType::NATIVE_INT32, &mode);
-    m.write_double_row("/samples/wall_time_s", position, row.wall_time_s);
+    visit_sample_outputs(row, OutputWriter<Impl>{m, position});
   } catch (const H5::Exception& e) {
     m.io_error("cannot write row " + std::to_string(position), e);
   }
@@ -799,20 +838,7 @@ SampleRow ResultsFile::read_row(int64_t position) const {
     h5::read_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, r.parameters.data());
     r.status = m.read_string_row("/samples/status", position);
     r.message = m.read_string_row("/samples/message", position);
-    r.F_max_N = m.read_double_row("/samples/F_max_N", position);
-    r.F_max_over_F_cr = m.read_double_row("/samples/F_max_over_F_cr", position);
-    r.F_max_eigen_N = m.read_double_row("/samples/F_max_eigen_N", position);
-    r.F_adm_passive_N = m.read_double_row("/samples/F_adm_passive_N", position);
-    r.F_cr_N = m.read_double_row("/samples/F_cr_N", position);
-    r.F_cr_reduced_N = m.read_double_row("/samples/F_cr_reduced_N", position);
-    r.ramp_outcome = m.read_string_row("/samples/ramp_outcome", position);
-    r.eigen_outcome = m.read_string_row("/samples/eigen_outcome", position);
-    r.unstable_frequency_Hz = m.read_double_row("/samples/unstable_frequency_Hz", position);
-    r.unstable_growth_rate_per_s = m.read_double_row("/samples/unstable_growth_rate_per_s", position);
-    int32_t mode = 0;
-    h5::read_rows(m.dataset("/samples/unstable_mode"), position, 1, H5::PredType::NATIVE_INT32, &mode);
-    r.unstable_mode = mode;
-    r.wall_time_s = m.read_double_row("/samples/wall_time_s", position);
+    visit_sample_outputs(r, OutputReader<Impl>{m, position});
   } catch (const H5::Exception& e) {
     m.io_error("cannot read row " + std::to_string(position), e);
   }
@@ -896,25 +922,33 @@ void ResultsFile::write_summary(const SummaryData& s) {
   Impl& m = *impl_;
   m.require_writable();
   const std::size_t p = m.layout.parameter_names.size(), q = m.layout.quantile_levels.size();
-  if (s.spearman_F_max.size() != p || s.spearman_F_max_eigen.size() != p)
-    m.refuse("summary: spearman_F_max and spearman_F_max_eigen need " + std::to_string(p) + " entries");
-  for (const QuantityStats* st : {&s.F_max_N, &s.F_max_eigen_N})
-    if (st->quantiles.size() != q || st->quantile_levels != m.layout.quantile_levels)
+  if (s.quantities.size() != summarised_outputs().size())
+    m.refuse("summary: " + std::to_string(s.quantities.size()) + " quantities, the summarised outputs are " +
+             std::to_string(summarised_outputs().size()));
+  for (std::size_t k = 0; k < s.quantities.size(); ++k) {
+    const SummarisedQuantity& sq = s.quantities[k];
+    if (sq.name != summarised_outputs()[k])
+      m.refuse("summary: quantity " + std::to_string(k) + " is '" + sq.name + "', not '" + summarised_outputs()[k] +
+               "'");
+    if (sq.spearman.size() != p)
+      m.refuse("summary: " + spearman_path(sq.name) + " needs " + std::to_string(p) + " entries (one per parameter)");
+    if (sq.stats.quantiles.size() != q || sq.stats.quantile_levels != m.layout.quantile_levels)
       m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
+  }
   try {
     auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
     auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
-    for (const auto& [name, st] : {std::pair{"F_max_N", &s.F_max_N}, std::pair{"F_max_eigen_N", &s.F_max_eigen_N}}) {
-      const std::string g = std::string("/summary/") + name;
+    for (const SummarisedQuantity& sq : s.quantities) {
+      const std::string g = "/summary/" + sq.name;
+      const QuantityStats* st = &sq.stats;
       put_int(g + "/count", st->count);
       put(g + "/mean", st->mean);
       put(g + "/std", st->std);
       put(g + "/min", st->min);
       put(g + "/max", st->max);
       write_doubles(m.dataset(g + "/quantiles"), st->quantiles);
+      write_doubles(m.dataset(spearman_path(sq.name)), sq.spearman);
     }
-    write_doubles(m.dataset("/summary/spearman_F_max"), s.spearman_F_max);
-    write_doubles(m.dataset("/summary/spearman_F_max_eigen"), s.spearman_F_max_eigen);
     put_int("/summary/n_completed", s.n_completed);
     put_int("/summary/n_ok", s.n_ok);
     put_int("/summary/n_error", s.n_error);
@@ -931,8 +965,9 @@ SummaryData ResultsFile::read_summary() const {
     s.n_completed = read_scalar_int(m.dataset("/summary/n_completed"));
     s.n_ok = read_scalar_int(m.dataset("/summary/n_ok"));
     s.n_error = read_scalar_int(m.dataset("/summary/n_error"));
-    for (const auto& [name, st] : {std::pair{"F_max_N", &s.F_max_N}, std::pair{"F_max_eigen_N", &s.F_max_eigen_N}}) {
-      const std::string g = std::string("/summary/") + name;
+    for (SummarisedQuantity& sq : s.quantities) {
+      const std::string g = "/summary/" + sq.name;
+      QuantityStats* st = &sq.stats;
       st->count = read_scalar_int(m.dataset(g + "/count"));
       st->mean = read_scalar(m.dataset(g + "/mean"));
       st->std = read_scalar(m.dataset(g + "/std"));
@@ -940,9 +975,8 @@ SummaryData ResultsFile::read_summary() const {
       st->max = read_scalar(m.dataset(g + "/max"));
       st->quantile_levels = read_doubles(m.dataset(g + "/quantile_levels"));
       st->quantiles = read_doubles(m.dataset(g + "/quantiles"));
+      sq.spearman = read_doubles(m.dataset(spearman_path(sq.name)));
     }
-    s.spearman_F_max = read_doubles(m.dataset("/summary/spearman_F_max"));
-    s.spearman_F_max_eigen = read_doubles(m.dataset("/summary/spearman_F_max_eigen"));
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);
   }

@@ -1,18 +1,19 @@
 #pragma once
 // The plain records of the results file (layout v1: results_schema/results.v1.json and its
 // README). The study layer converts its results into these; io knows nothing of control,
-// simulate or study. SI units, unit in the name; NaN (kNotEvaluated) = "not evaluated".
+// simulate or study. SI units, unit in the name; NaN (kNotEvaluated) = "not evaluated". The
+// per-sample outputs are declared once, in sample_outputs.h.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
-namespace buckle::io {
+#include "engine/io/sample_outputs.h"
 
-inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN();
+namespace buckle::io {
 
 // Byte lengths of the fixed-length (NUL-padded, UTF-8) string datasets and rewritable string
 // attributes. Enum values, names and units longer than their length are refused (exception);
@@ -60,25 +61,13 @@ struct NominalInfo {
   GainScheduleInfo gain_schedule;
 };
 
-// One row of /samples.
-struct SampleRow {
+// One row of /samples: the sample's bookkeeping and its outputs (sample_outputs.h).
+struct SampleRow : SampleOutputs {
   int64_t index = -1;                  // global sample index in the study's plan
   uint64_t seed = 0;
   std::vector<double> parameters;      // [n_parameters], units /samples/parameter_units
   std::string status = "pending";      // ok | error | pending
   std::string message;                 // cut to kMessageLength bytes when written
-  double F_max_N = kNotEvaluated;
-  double F_max_over_F_cr = kNotEvaluated;
-  double F_max_eigen_N = kNotEvaluated;
-  double F_adm_passive_N = kNotEvaluated;
-  double F_cr_N = kNotEvaluated;
-  double F_cr_reduced_N = kNotEvaluated;
-  std::string ramp_outcome;            // held | failed_deflection | failed_nonfinite | ""
-  std::string eigen_outcome;           // found | stable_to_end | unstable_at_start | ""
-  double unstable_frequency_Hz = kNotEvaluated;
-  double unstable_growth_rate_per_s = kNotEvaluated;
-  int unstable_mode = 0;               // 1-based structural mode, 0 if none
-  double wall_time_s = kNotEvaluated;
 };
 
 // One trace slot. All columns have the same length (rows); write_trace keeps the first
@@ -102,15 +91,29 @@ struct QuantityStats {
   std::vector<double> quantiles;       // [q] numpy 'linear'
 };
 
+// One summarised output (sample_outputs.h, Summary::statistics): /summary/<name>/ and its
+// Spearman correlations /summary/<spearman>.
+struct SummarisedQuantity {
+  std::string name;                    // the output, e.g. F_max_N
+  QuantityStats stats;
+  std::vector<double> spearman;        // [n_parameters]
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
   int64_t n_ok = 0;
   int64_t n_error = 0;
-  QuantityStats F_max_N;
-  QuantityStats F_max_eigen_N;
-  std::vector<double> spearman_F_max;        // [n_parameters]
-  std::vector<double> spearman_F_max_eigen;  // [n_parameters]
+  std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
+  // The quantity of output `name`; throws std::out_of_range if it is not summarised.
+  SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
+  const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
+
+  static std::vector<SummarisedQuantity> empty_quantities() {
+    std::vector<SummarisedQuantity> q;
+    for (const std::string& name : summarised_outputs()) q.push_back({name, {}, {}});
+    return q;
+  }
 };
 
 // One row of /optimization/history.

@@ -4,6 +4,21 @@
 #include <string>
 
 namespace buckle::io {
+namespace {
+
+// Copies row k's summarised outputs into their columns, in list order.
+struct SummarisedValues {
+  RowBlock& b;
+  std::size_t k;
+  std::size_t q = 0;
+  void number(const OutputInfo& o, double v) {
+    if (o.summary == Summary::statistics) b.values[q++][k] = v;
+  }
+  void integer(const OutputInfo&, int) {}
+  void choice(const OutputInfo&, const std::string&, ChoiceValues) {}
+};
+
+}  // namespace
 
 RowState state_of_status(std::string_view status) {
   status = status.substr(0, status.find('\0'));
@@ -25,14 +40,13 @@ void SampleRowsSource::read(int64_t first, int64_t count, int parameter, RowBloc
                             " outside 0 .. " + std::to_string(rows()));
   const auto n = static_cast<std::size_t>(count);
   b.state.resize(n);
-  b.F_max_N.resize(n);
-  b.F_max_eigen_N.resize(n);
+  b.values.resize(summarised_outputs().size());
+  for (std::vector<double>& column : b.values) column.resize(n);
   b.parameter.resize(parameter == kNoParameter ? 0 : n);
   for (std::size_t k = 0; k < n; ++k) {
     const SampleRow& r = rows_[static_cast<std::size_t>(first) + k];
     b.state[k] = state_of_status(r.status);
-    b.F_max_N[k] = r.F_max_N;
-    b.F_max_eigen_N[k] = r.F_max_eigen_N;
+    visit_sample_outputs(r, SummarisedValues{b, k});
     if (parameter != kNoParameter) b.parameter[k] = r.parameters.at(static_cast<std::size_t>(parameter));
   }
 }

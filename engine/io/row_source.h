@@ -20,8 +20,10 @@ enum class RowState : uint8_t { not_completed, ok, error, other };
 // Columns of rows [first, first + count) of a source.
 struct RowBlock {
   std::vector<RowState> state;
-  std::vector<double> F_max_N, F_max_eigen_N;
+  std::vector<std::vector<double>> values;  // [q][row]: the summarised outputs, summarised_outputs() order
   std::vector<double> parameter;  // the column asked for; empty when none was
+  // The column of summarised output `name` (throws std::out_of_range for another name).
+  const std::vector<double>& column(std::string_view name) const { return values.at(summarised_position(name)); }
 };
 
 class RowSource {

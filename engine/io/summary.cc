@@ -115,8 +115,8 @@ void check_levels(const std::vector<double>& levels) {
     if (!(q >= 0 && q <= 1)) throw std::invalid_argument("summarize: quantile level " + std::to_string(q) + " is not in [0, 1]");
 }
 
-double quantity(const RowBlock& b, std::size_t k, int q) { return q == 0 ? b.F_max_N[k] : b.F_max_eigen_N[k]; }
-bool counts(const RowBlock& b, std::size_t k, int q) {
+double quantity(const RowBlock& b, std::size_t k, std::size_t q) { return b.values[q][k]; }
+bool counts(const RowBlock& b, std::size_t k, std::size_t q) {
   return b.state[k] == RowState::ok && std::isfinite(quantity(b, k, q));
 }
 
@@ -162,46 +162,50 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y, std:
 SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, std::size_t run_records) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
-  SummaryData s;
-  QuantityStats* stats[2] = {&s.F_max_N, &s.F_max_eigen_N};
-  std::vector<double>* rho[2] = {&s.spearman_F_max, &s.spearman_F_max_eigen};
+  SummaryData s;  // one quantity per summarised output (sample_outputs.h)
+  const std::size_t n_quantities = s.quantities.size();
+  auto counted = [](const std::vector<RecordSorter>& v) {
+    int64_t n = 0;
+    for (const RecordSorter& r : v) n += r.size();
+    return n;
+  };
 
-  // One read for the counts and both quantities; rows are numbered densely among those that count.
+  // One read for the counts and all quantities; rows are numbered densely among those that count.
   // The per-parameter reads skip the blocks where no row counts (a run's early summaries).
   std::vector<RecordSorter> values;
-  for (int q = 0; q < 2; ++q) values.emplace_back(SortOrder::by_key, run_records);
+  for (std::size_t q = 0; q < n_quantities; ++q) values.emplace_back(SortOrder::by_key, run_records);
   std::vector<int64_t> counted_blocks;
   for_each_block(rows, RowSource::kNoParameter, [&](int64_t first, const RowBlock& b) {
-    const int64_t before = values[0].size() + values[1].size();
+    const int64_t before = counted(values);
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] == RowState::not_completed) continue;
       ++s.n_completed;
       if (b.state[k] == RowState::ok) ++s.n_ok;
       if (b.state[k] == RowState::error) ++s.n_error;
-      for (int q = 0; q < 2; ++q)
+      for (std::size_t q = 0; q < n_quantities; ++q)
         if (counts(b, k, q)) values[q].push({quantity(b, k, q), values[q].size()});
     }
-    if (values[0].size() + values[1].size() > before) counted_blocks.push_back(first);
+    if (counted(values) > before) counted_blocks.push_back(first);
   });
   // The quantity's ranks over all rows that count serve every parameter that is finite there.
   std::vector<RecordSorter> quantity_ranks;
-  for (int q = 0; q < 2; ++q) {
+  for (std::size_t q = 0; q < n_quantities; ++q) {
     values[q].finish();
-    *stats[q] = describe_sorted(values[q], levels);
+    s.quantities[q].stats = describe_sorted(values[q], levels);
     quantity_ranks.push_back(ranks_by_index(values[q], run_records));
     values[q] = RecordSorter(SortOrder::by_key, run_records);  // frees the sorted values
-    rho[q]->assign(n_parameters, kNotEvaluated);
+    s.quantities[q].spearman.assign(n_parameters, kNotEvaluated);
   }
 
-  // Per parameter one read for both quantities.
+  // Per parameter one read for all quantities.
   for (std::size_t j = 0; j < n_parameters; ++j) {
     const int column = static_cast<int>(j);
     std::vector<RecordSorter> x;
-    bool all_finite[2] = {true, true};
-    for (int q = 0; q < 2; ++q) x.emplace_back(SortOrder::by_key, run_records);
+    std::vector<bool> all_finite(n_quantities, true);
+    for (std::size_t q = 0; q < n_quantities; ++q) x.emplace_back(SortOrder::by_key, run_records);
     for_blocks(rows, counted_blocks, column, [&](int64_t, const RowBlock& b) {
       for (std::size_t k = 0; k < b.state.size(); ++k)
-        for (int q = 0; q < 2; ++q) {
+        for (std::size_t q = 0; q < n_quantities; ++q) {
           if (!counts(b, k, q)) continue;
           if (std::isfinite(b.parameter[k]))
             x[q].push({b.parameter[k], x[q].size()});
@@ -209,13 +213,13 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
             all_finite[q] = false;
         }
     });
-    for (int q = 0; q < 2; ++q) {
+    for (std::size_t q = 0; q < n_quantities; ++q) {
       x[q].finish();
       if (x[q].size() < 2) continue;
       const RecordSorter rx = ranks_by_index(x[q], run_records);
       x[q] = RecordSorter(SortOrder::by_key, run_records);
       if (all_finite[q]) {
-        (*rho[q])[j] = pearson_of_ranks(rx, quantity_ranks[q]);
+        s.quantities[q].spearman[j] = pearson_of_ranks(rx, quantity_ranks[q]);
         continue;
       }
       // Some values of this parameter are not finite: the quantity ranked over the other rows.
@@ -225,7 +229,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
           if (counts(b, k, q) && std::isfinite(b.parameter[k])) y.push({quantity(b, k, q), y.size()});
       });
       y.finish();
-      (*rho[q])[j] = pearson_of_ranks(rx, ranks_by_index(y, run_records));
+      s.quantities[q].spearman[j] = pearson_of_ranks(rx, ranks_by_index(y, run_records));
     }
   }
   return s;

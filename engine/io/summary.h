@@ -1,7 +1,8 @@
 #pragma once
 // Statistics of the completed rows of a results file for /summary (pure math, no HDF5).
 //
-// Over the rows with status "ok" and a finite value of the quantity (F_max_N, F_max_eigen_N):
+// For each summarised output (sample_outputs.h, Summary::statistics: F_max_N, F_max_eigen_N),
+// over the rows with status "ok" and a finite value of that quantity:
 //   count, mean, std = sample standard deviation (divisor count - 1; NaN if count < 2),
 //   min, max, and quantiles at the given levels by linear interpolation between order
 //   statistics, numpy.quantile's default method 'linear' (Hyndman & Fan 1996, type 7):

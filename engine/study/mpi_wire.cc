@@ -3,6 +3,24 @@
 #include <stdexcept>
 
 namespace buckle::study {
+namespace {
+
+// The per-sample outputs (io/sample_outputs.h) in list order.
+struct PutOutputs {
+  parallel::ByteWriter& w;
+  void number(const io::OutputInfo&, double v) { w.put(v); }
+  void integer(const io::OutputInfo&, int v) { w.put<int32_t>(v); }
+  void choice(const io::OutputInfo&, const std::string& v, io::ChoiceValues) { w.put_string(v); }
+};
+
+struct GetOutputs {
+  parallel::ByteReader& r;
+  void number(const io::OutputInfo&, double& v) { v = r.get<double>(); }
+  void integer(const io::OutputInfo&, int& v) { v = r.get<int32_t>(); }
+  void choice(const io::OutputInfo&, std::string& v, io::ChoiceValues) { v = r.get_string(); }
+};
+
+}  // namespace
 
 void encode_outcome(parallel::ByteWriter& w, const SampleOutcome& o) {
   w.put<int64_t>(o.index);
@@ -10,17 +28,7 @@ void encode_outcome(parallel::ByteWriter& w, const SampleOutcome& o) {
   w.put_vector(o.parameters);
   w.put<uint8_t>(o.ok ? 1 : 0);
   w.put_string(o.message);
-  w.put(o.F_cr_N);
-  w.put(o.F_cr_reduced_N);
-  w.put(o.F_max_N);
-  w.put(o.F_max_eigen_N);
-  w.put(o.F_adm_passive_N);
-  w.put_string(o.ramp_outcome);
-  w.put_string(o.eigen_outcome);
-  w.put(o.unstable_frequency_Hz);
-  w.put(o.unstable_growth_rate_per_s);
-  w.put<int32_t>(o.unstable_mode);
-  w.put(o.wall_time_s);
+  visit_sample_outputs(o, PutOutputs{w});
   w.put<int64_t>(o.ramp_steps);
   w.put_string(o.passive_outcome);
   w.put<uint64_t>(o.traces.size());
@@ -42,17 +50,7 @@ SampleOutcome decode_outcome(parallel::ByteReader& r) {
   o.parameters = r.get_vector<double>();
   o.ok = r.get<uint8_t>() != 0;
   o.message = r.get_string();
-  o.F_cr_N = r.get<double>();
-  o.F_cr_reduced_N = r.get<double>();
-  o.F_max_N = r.get<double>();
-  o.F_max_eigen_N = r.get<double>();
-  o.F_adm_passive_N = r.get<double>();
-  o.ramp_outcome = r.get_string();
-  o.eigen_outcome = r.get_string();
-  o.unstable_frequency_Hz = r.get<double>();
-  o.unstable_growth_rate_per_s = r.get<double>();
-  o.unstable_mode = r.get<int32_t>();
-  o.wall_time_s = r.get<double>();
+  visit_sample_outputs(o, GetOutputs{r});
   o.ramp_steps = r.get<int64_t>();
   o.passive_outcome = r.get_string();
   const uint64_t n = r.get<uint64_t>();

@@ -1,9 +1,9 @@
 #pragma once
 // The wire format of a SampleOutcome between MPI ranks (mpi_sample_pool.h, the optimizer):
 // every field, bit for bit (parallel/byte_buffer.h), traces included. Built in every
-// configuration (it needs no MPI) so that the round trip is tested everywhere. A field added
-// to SampleOutcome must be added here too (tests/parallel/mpi_wire_test.cc notices a changed
-// size of the struct).
+// configuration (it needs no MPI) so that the round trip is tested everywhere. The per-sample
+// outputs travel by their list (io/sample_outputs.h); any other field added to SampleOutcome
+// must be added here too (tests/parallel/mpi_wire_test.cc notices a changed size of the rest).
 
 #include "engine/parallel/byte_buffer.h"
 #include "engine/study/sample_evaluation.h"

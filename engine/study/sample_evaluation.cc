@@ -228,6 +228,7 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
     out.ok = false;
     out.message = e.what();
   }
+  out.F_max_over_F_cr = out.F_max_N / out.F_cr_N;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

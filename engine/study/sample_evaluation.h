@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/sample_outputs.h"
 #include "engine/study/evaluate.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
@@ -28,20 +29,14 @@ struct Trace {
   std::vector<std::array<double, 4>> u_N, strain;
 };
 
-struct SampleOutcome {
+// The per-sample outputs (io/sample_outputs.h; F_max_N: the controlled ramp, the passive one if
+// the controller is none) and what the evaluation reports beside them.
+struct SampleOutcome : io::SampleOutputs {
   long long index = 0;
   uint64_t seed = 0;
   std::vector<double> parameters;
   bool ok = true;
   std::string message;
-  double F_cr_N = NAN, F_cr_reduced_N = NAN;
-  double F_max_N = NAN;          // ramp (controlled; passive if the controller is none)
-  double F_max_eigen_N = NAN;
-  double F_adm_passive_N = NAN;
-  std::string ramp_outcome, eigen_outcome;
-  double unstable_frequency_Hz = NAN, unstable_growth_rate_per_s = NAN;
-  int unstable_mode = 0;
-  double wall_time_s = 0;
   long long ramp_steps = 0;      // samples of the main ramp (controlled, else passive)
   std::string passive_outcome;   // held | failed_deflection | failed_nonfinite | "" (not run)
   std::vector<Trace> traces;     // filled when asked for (passive first)

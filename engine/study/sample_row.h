@@ -1,7 +1,7 @@
 #pragma once
 // The /samples row of one evaluated sample (results_records.h): the batch runner's rows and the
-// optimizer's confirmation rows are the same conversion. F_max_over_F_cr = F_max_N / F_cr_N
-// (NaN where either is not evaluated); status "ok" | "error"; every other field is copied.
+// optimizer's confirmation rows are the same conversion. The outputs (io/sample_outputs.h) are
+// copied whole; status "ok" | "error"; index, seed, parameters and message are copied.
 
 #include "engine/io/results_records.h"
 #include "engine/study/sample_evaluation.h"

@@ -26,9 +26,11 @@ std::vector<int64_t> worst_rows(const io::RowSource& rows, int count) {
   };
   std::vector<Entry> worst;
   io::for_each_block(rows, io::RowSource::kNoParameter, [&](int64_t first, const io::RowBlock& b) {
+    const std::vector<double>& ramp = b.column("F_max_N");
+    const std::vector<double>& eigen = b.column("F_max_eigen_N");
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] != io::RowState::ok) continue;
-      const Entry e{std::isfinite(b.F_max_N[k]) ? b.F_max_N[k] : b.F_max_eigen_N[k], first + static_cast<int64_t>(k)};
+      const Entry e{std::isfinite(ramp[k]) ? ramp[k] : eigen[k], first + static_cast<int64_t>(k)};
       if (worst.size() < keep) {
         worst.push_back(e);
         std::push_heap(worst.begin(), worst.end(), before);

@@ -96,11 +96,11 @@ TEST(ResultsFile, RoundTripsEveryField) {
   summary.n_completed = 6;
   summary.n_ok = 5;
   summary.n_error = 1;
-  summary.F_max_N = {5, 3001.5, 2.25, 3000, 3004, layout.quantile_levels, {3000.2, 3001, 3002, 3003, 3003.8}};
-  summary.F_max_eigen_N = {0, kNotEvaluated, kNotEvaluated, kNotEvaluated, kNotEvaluated, layout.quantile_levels,
+  summary.at("F_max_N").stats = {5, 3001.5, 2.25, 3000, 3004, layout.quantile_levels, {3000.2, 3001, 3002, 3003, 3003.8}};
+  summary.at("F_max_eigen_N").stats = {0, kNotEvaluated, kNotEvaluated, kNotEvaluated, kNotEvaluated, layout.quantile_levels,
                            std::vector<double>(5, kNotEvaluated)};
-  summary.spearman_F_max = {1.0, -1.0, kNotEvaluated};
-  summary.spearman_F_max_eigen = {0.5, -0.5, 0.25};
+  summary.at("F_max_N").spearman = {1.0, -1.0, kNotEvaluated};
+  summary.at("F_max_eigen_N").spearman = {0.5, -0.5, 0.25};
   const OptimizationEntry e0{{1.5, 2.5}, -3100, 3100, "ok", 1.25};
   const OptimizationEntry e1{{1.75, 2.25}, kNotEvaluated, kNotEvaluated, "error", 0.5};
   const OptimizationBest best{{1.5, 2.5}, 3100, 3099.5, -3100};
@@ -178,20 +178,20 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(s.n_completed, 6);
   EXPECT_EQ(s.n_ok, 5);
   EXPECT_EQ(s.n_error, 1);
-  EXPECT_EQ(s.F_max_N.count, 5);
-  EXPECT_EQ(s.F_max_N.mean, 3001.5);
-  EXPECT_EQ(s.F_max_N.std, 2.25);
-  EXPECT_EQ(s.F_max_N.min, 3000);
-  EXPECT_EQ(s.F_max_N.max, 3004);
-  EXPECT_EQ(s.F_max_N.quantile_levels, layout.quantile_levels);
-  EXPECT_EQ(s.F_max_N.quantiles, summary.F_max_N.quantiles);
-  EXPECT_EQ(s.F_max_eigen_N.count, 0);
-  EXPECT_TRUE(std::isnan(s.F_max_eigen_N.mean));
-  EXPECT_TRUE(std::isnan(s.F_max_eigen_N.quantiles[2]));
-  EXPECT_EQ(s.spearman_F_max[0], 1.0);
-  EXPECT_EQ(s.spearman_F_max[1], -1.0);
-  EXPECT_TRUE(std::isnan(s.spearman_F_max[2]));
-  EXPECT_EQ(s.spearman_F_max_eigen, summary.spearman_F_max_eigen);
+  EXPECT_EQ(s.at("F_max_N").stats.count, 5);
+  EXPECT_EQ(s.at("F_max_N").stats.mean, 3001.5);
+  EXPECT_EQ(s.at("F_max_N").stats.std, 2.25);
+  EXPECT_EQ(s.at("F_max_N").stats.min, 3000);
+  EXPECT_EQ(s.at("F_max_N").stats.max, 3004);
+  EXPECT_EQ(s.at("F_max_N").stats.quantile_levels, layout.quantile_levels);
+  EXPECT_EQ(s.at("F_max_N").stats.quantiles, summary.at("F_max_N").stats.quantiles);
+  EXPECT_EQ(s.at("F_max_eigen_N").stats.count, 0);
+  EXPECT_TRUE(std::isnan(s.at("F_max_eigen_N").stats.mean));
+  EXPECT_TRUE(std::isnan(s.at("F_max_eigen_N").stats.quantiles[2]));
+  EXPECT_EQ(s.at("F_max_N").spearman[0], 1.0);
+  EXPECT_EQ(s.at("F_max_N").spearman[1], -1.0);
+  EXPECT_TRUE(std::isnan(s.at("F_max_N").spearman[2]));
+  EXPECT_EQ(s.at("F_max_eigen_N").spearman, summary.at("F_max_eigen_N").spearman);
   // optimization
   EXPECT_EQ(f.optimization_length(), 2);
   const OptimizationEntry r0 = f.read_optimization_entry(0), r1 = f.read_optimization_entry(1);

@@ -113,18 +113,18 @@ TEST(Summary, CountsOnlyOkRowsWithFiniteValues) {
   EXPECT_EQ(s.n_completed, 6);
   EXPECT_EQ(s.n_ok, 4);
   EXPECT_EQ(s.n_error, 1);
-  EXPECT_EQ(s.F_max_N.count, 3);  // 3000 3010 3030
-  EXPECT_NEAR(s.F_max_N.mean, 9040.0 / 3, 1e-9);
-  EXPECT_EQ(s.F_max_N.min, 3000);
-  EXPECT_EQ(s.F_max_N.max, 3030);
-  EXPECT_EQ(s.F_max_N.quantiles, std::vector<double>{3010});
-  EXPECT_EQ(s.F_max_eigen_N.count, 3);  // 3100 3120 3130
-  EXPECT_EQ(s.F_max_eigen_N.quantiles, std::vector<double>{3120});
+  EXPECT_EQ(s.at("F_max_N").stats.count, 3);  // 3000 3010 3030
+  EXPECT_NEAR(s.at("F_max_N").stats.mean, 9040.0 / 3, 1e-9);
+  EXPECT_EQ(s.at("F_max_N").stats.min, 3000);
+  EXPECT_EQ(s.at("F_max_N").stats.max, 3030);
+  EXPECT_EQ(s.at("F_max_N").stats.quantiles, std::vector<double>{3010});
+  EXPECT_EQ(s.at("F_max_eigen_N").stats.count, 3);  // 3100 3120 3130
+  EXPECT_EQ(s.at("F_max_eigen_N").stats.quantiles, std::vector<double>{3120});
   // parameter 0 grows with both quantities over the rows that count; parameter 1 is constant.
-  EXPECT_NEAR(s.spearman_F_max[0], 1.0, kTol);
-  EXPECT_TRUE(std::isnan(s.spearman_F_max[1]));
-  EXPECT_NEAR(s.spearman_F_max_eigen[0], 1.0, kTol);
-  EXPECT_TRUE(std::isnan(s.spearman_F_max_eigen[1]));
+  EXPECT_NEAR(s.at("F_max_N").spearman[0], 1.0, kTol);
+  EXPECT_TRUE(std::isnan(s.at("F_max_N").spearman[1]));
+  EXPECT_NEAR(s.at("F_max_eigen_N").spearman[0], 1.0, kTol);
+  EXPECT_TRUE(std::isnan(s.at("F_max_eigen_N").spearman[1]));
 }
 
 // A source with rows not completed (as a results file during a run), counting what is read.
@@ -167,13 +167,13 @@ TEST(Summary, RowsNotCompletedDoNotCountAndRowsAreReadInBlocks) {
   EXPECT_EQ(a.n_completed, 9);
   EXPECT_EQ(a.n_ok, 8);
   EXPECT_EQ(a.n_error, 1);
-  EXPECT_EQ(a.F_max_N.mean, b.F_max_N.mean);
-  EXPECT_EQ(a.F_max_N.std, b.F_max_N.std);
-  EXPECT_EQ(a.F_max_N.quantiles, b.F_max_N.quantiles);
-  EXPECT_EQ(a.F_max_eigen_N.count, 7);
-  EXPECT_EQ(a.F_max_eigen_N.mean, b.F_max_eigen_N.mean);
-  EXPECT_EQ(a.spearman_F_max, b.spearman_F_max);
-  EXPECT_EQ(a.spearman_F_max_eigen, b.spearman_F_max_eigen);
+  EXPECT_EQ(a.at("F_max_N").stats.mean, b.at("F_max_N").stats.mean);
+  EXPECT_EQ(a.at("F_max_N").stats.std, b.at("F_max_N").stats.std);
+  EXPECT_EQ(a.at("F_max_N").stats.quantiles, b.at("F_max_N").stats.quantiles);
+  EXPECT_EQ(a.at("F_max_eigen_N").stats.count, 7);
+  EXPECT_EQ(a.at("F_max_eigen_N").stats.mean, b.at("F_max_eigen_N").stats.mean);
+  EXPECT_EQ(a.at("F_max_N").spearman, b.at("F_max_N").spearman);
+  EXPECT_EQ(a.at("F_max_eigen_N").spearman, b.at("F_max_eigen_N").spearman);
   EXPECT_EQ(source.passes, (std::vector<int>{1, 1, 1, 0, 0, 0, 0, 0}));
   EXPECT_EQ(source.rows_read, 3 * 12);
 }
@@ -191,7 +191,7 @@ TEST(Summary, PerParameterReadsSkipBlocksWithoutRowsThatCount) {
   const FakeSource source(rows, completed, 2);
   const SummaryData s = summarize(source, {0.5});
   EXPECT_EQ(s.n_completed, 100);
-  EXPECT_NEAR(s.spearman_F_max[0], 1.0, kTol);
+  EXPECT_NEAR(s.at("F_max_N").spearman[0], 1.0, kTol);
   EXPECT_EQ(source.rows_read, n + 2 * kBlockRows);
 }
 
@@ -235,16 +235,16 @@ TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
   const SummaryData memory = summarize(source, levels, 1 << 16);
   for (std::size_t run : {std::size_t{4}, std::size_t{64}}) {
     const SummaryData spilled = summarize(source, levels, run);
-    for (auto [a, b] : {std::pair{&memory.F_max_N, &spilled.F_max_N}, std::pair{&memory.F_max_eigen_N, &spilled.F_max_eigen_N}}) {
+    for (const std::string& name : summarised_outputs()) {
+      const QuantityStats *a = &memory.at(name).stats, *b = &spilled.at(name).stats;
       EXPECT_EQ(a->count, b->count);
       EXPECT_EQ(a->mean, b->mean);
       EXPECT_EQ(a->std, b->std);
       EXPECT_EQ(a->min, b->min);
       EXPECT_EQ(a->max, b->max);
       EXPECT_EQ(a->quantiles, b->quantiles);
+      EXPECT_EQ(memory.at(name).spearman, spilled.at(name).spearman) << run;
     }
-    EXPECT_EQ(memory.spearman_F_max, spilled.spearman_F_max) << run;
-    EXPECT_EQ(memory.spearman_F_max_eigen, spilled.spearman_F_max_eigen) << run;
   }
   // The reference, for F_max and each parameter.
   std::vector<double> F;
@@ -252,8 +252,9 @@ TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
     if (r.status == "ok" && std::isfinite(r.F_max_N)) F.push_back(r.F_max_N);
   std::vector<double> sorted = F;
   std::sort(sorted.begin(), sorted.end());
-  EXPECT_EQ(memory.F_max_N.count, static_cast<int64_t>(F.size()));
-  for (std::size_t k = 0; k < levels.size(); ++k) EXPECT_EQ(memory.F_max_N.quantiles[k], quantile_linear(sorted, levels[k]));
+  EXPECT_EQ(memory.at("F_max_N").stats.count, static_cast<int64_t>(F.size()));
+  for (std::size_t k = 0; k < levels.size(); ++k)
+    EXPECT_EQ(memory.at("F_max_N").stats.quantiles[k], quantile_linear(sorted, levels[k]));
   for (std::size_t j = 0; j < 3; ++j) {
     std::vector<double> x, y;
     for (const SampleRow& r : rows)
@@ -261,11 +262,11 @@ TEST(Summary, SpilledSortsGiveTheSameSummaryAsInMemoryAndAsAReference) {
         x.push_back(r.parameters[j]);
         y.push_back(r.F_max_N);
       }
-    EXPECT_NEAR(memory.spearman_F_max[j], reference_spearman(x, y), 1e-12) << j;
+    EXPECT_NEAR(memory.at("F_max_N").spearman[j], reference_spearman(x, y), 1e-12) << j;
   }
   // F rises with p1: 40 sd(p1) = 80 N against the 150 N spread of p0, a correlation near
   // 80 / sqrt(80^2 + 150^2) = 0.47.
-  EXPECT_NEAR(memory.spearman_F_max[1], 0.45, 0.05);
+  EXPECT_NEAR(memory.at("F_max_N").spearman[1], 0.45, 0.05);
 }
 
 TEST(Summary, RefusesInconsistentRows) {
@@ -273,8 +274,8 @@ TEST(Summary, RefusesInconsistentRows) {
   EXPECT_THROW(summarize({}, 0, {1.5}), std::invalid_argument);
   const SummaryData empty = summarize({}, 3, {0.5});
   EXPECT_EQ(empty.n_completed, 0);
-  EXPECT_EQ(empty.spearman_F_max.size(), 3u);
-  EXPECT_TRUE(std::isnan(empty.F_max_N.quantiles[0]));
+  EXPECT_EQ(empty.at("F_max_N").spearman.size(), 3u);
+  EXPECT_TRUE(std::isnan(empty.at("F_max_N").stats.quantiles[0]));
 }
 
 }  // namespace

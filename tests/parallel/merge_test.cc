@@ -11,9 +11,11 @@
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/study/batch_runner.h"
+#include "engine/study/merge.h"
 #include "engine/study/study_definition.h"
 #include "tests/parallel/parallel_test_support.h"
 #include "tests/support/results_compare.h"
+#include "tests/support/sample_outputs_values.h"
 
 namespace buckle::test {
 namespace {
@@ -86,6 +88,48 @@ TEST(Merge, ThreeShardsEqualTheSingleRunWorstTraces) {
     ASSERT_EQ(f.layout().n_trace_slots, 6);  // 3 worst samples x (passive, controlled)
   }
   expect_merge_equals_single(s, s.dir.file("merged.h5"), "213");
+}
+
+// Every per-sample output of the list (io/sample_outputs.h) goes through merge, each with a
+// value of its own in every row: two shards written with the io API, merged in process.
+TEST(Merge, EveryOutputOfTheListIsMerged) {
+  TempDir dir;
+  const int64_t n = 5;
+  io::RootInfo root;
+  root.study_name = "parallel_test";
+  root.study_kind = "monte_carlo";
+  root.study_text = cheap_study(static_cast<int>(n), "[evaluate]\nmode = \"both\"\ntraces = 0\n");
+  root.evaluate = "both";
+  root.n_samples = n;
+  root.shard_count = 2;
+  std::vector<std::string> parts;
+  for (int K = 1; K <= 2; ++K) {
+    root.shard_index = K;
+    const study::ShardRows shard = study::shard_rows(n, K, 2);
+    io::FileLayout layout;
+    layout.n_samples_in_file = shard.rows;
+    layout.parameter_names = {"model.support_A.k_r_y", "imperfection.force_N"};
+    layout.parameter_units = {"N m/rad", "N"};
+    layout.sample_index = shard.index;
+    parts.push_back(dir.file("part-" + std::to_string(K) + ".h5"));
+    io::ResultsFile f = io::ResultsFile::create(parts.back(), layout, root, io::NominalInfo{}, false);
+    for (int64_t j = 0; j < shard.rows; ++j) {
+      const int64_t i = shard.index.at(j);
+      io::SampleRow r = distinct_outputs<io::SampleRow>(static_cast<int>(i));
+      r.index = i;
+      r.status = "ok";
+      r.parameters = {1.0 * static_cast<double>(i), 2.0 * static_cast<double>(i)};
+      f.write_row(j, r);
+    }
+    f.close();
+  }
+  study::merge_results(dir.file("merged.h5"), parts, {});
+  const io::ResultsFile merged = io::ResultsFile::open_existing(dir.file("merged.h5"), false);
+  for (int64_t i = 0; i < n; ++i)
+    EXPECT_EQ(output_values(merged.read_row(i)), output_values(distinct_outputs<io::SampleOutputs>(static_cast<int>(i))))
+        << "sample " << i;
+  const io::SummaryData summary = merged.read_summary();
+  for (const std::string& name : io::summarised_outputs()) EXPECT_EQ(summary.at(name).stats.count, n) << name;
 }
 
 TEST(Merge, MissingRepeatedUnfinishedAndForeignPartsAreRefused) {

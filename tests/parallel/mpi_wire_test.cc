@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 
+#include "tests/support/sample_outputs_values.h"
+
 namespace buckle::study {
 namespace {
 
@@ -74,14 +76,7 @@ TEST(MpiWire, EveryFieldSurvivesBitForBit) {
   expect_same(a.parameters, b.parameters);
   EXPECT_EQ(a.ok, b.ok);
   EXPECT_EQ(a.message, b.message);
-  for (auto [x, y] : {std::pair{a.F_cr_N, b.F_cr_N}, {a.F_cr_reduced_N, b.F_cr_reduced_N}, {a.F_max_N, b.F_max_N},
-                      {a.F_max_eigen_N, b.F_max_eigen_N}, {a.F_adm_passive_N, b.F_adm_passive_N},
-                      {a.unstable_frequency_Hz, b.unstable_frequency_Hz},
-                      {a.unstable_growth_rate_per_s, b.unstable_growth_rate_per_s}, {a.wall_time_s, b.wall_time_s}})
-    EXPECT_EQ(bits(x), bits(y));
-  EXPECT_EQ(a.ramp_outcome, b.ramp_outcome);
-  EXPECT_EQ(a.eigen_outcome, b.eigen_outcome);
-  EXPECT_EQ(a.unstable_mode, b.unstable_mode);
+  EXPECT_EQ(test::output_values(a), test::output_values(b));  // every per-sample output, bit for bit
   EXPECT_EQ(a.ramp_steps, b.ramp_steps);
   EXPECT_EQ(a.passive_outcome, b.passive_outcome);
   ASSERT_EQ(a.traces.size(), b.traces.size());
@@ -94,6 +89,14 @@ TEST(MpiWire, EveryFieldSurvivesBitForBit) {
     expect_same(a.traces[k].u_N, b.traces[k].u_N);
     expect_same(a.traces[k].strain, b.traces[k].strain);
   }
+}
+
+// Each output of the list (io/sample_outputs.h) with a value of its own crosses the wire.
+TEST(MpiWire, EveryOutputOfTheListCrossesTheWire) {
+  SampleOutcome a = example();
+  test::set_distinct_outputs(a, 5);
+  const SampleOutcome b = decode_outcome(encode_outcome(a));
+  EXPECT_EQ(test::output_values(b), test::output_values(test::distinct_outputs<io::SampleOutputs>(5)));
 }
 
 TEST(MpiWire, ConsecutiveOutcomesInOneMessage) {
@@ -123,11 +126,13 @@ TEST(MpiWire, TruncatedOrLongerMessagesAreRefused) {
   EXPECT_THROW(decode_outcome(huge_length), std::runtime_error);
 }
 
-// A tripwire: SampleOutcome changed size, so a field was probably added or removed. Add it to
-// encode_outcome / decode_outcome (engine/study/mpi_wire.cc) and to the test above, then
-// update the size here (GCC 12 / libstdc++ on x86-64, the project's toolchain).
+// A tripwire: SampleOutcome beside its outputs (which travel by their list) changed size, so a
+// field was probably added or removed. Add it to encode_outcome / decode_outcome
+// (engine/study/mpi_wire.cc) and to the test above, then update the size here (GCC 12 /
+// libstdc++ on x86-64, the project's toolchain).
 TEST(MpiWire, SampleOutcomeHasTheFieldsTheWireFormatKnows) {
-  EXPECT_EQ(sizeof(SampleOutcome), 280u) << "SampleOutcome changed: update engine/study/mpi_wire.cc";
+  EXPECT_EQ(sizeof(SampleOutcome) - sizeof(io::SampleOutputs), 144u)
+      << "SampleOutcome changed: update engine/study/mpi_wire.cc";
   EXPECT_EQ(sizeof(Trace), 176u) << "Trace changed: update engine/study/mpi_wire.cc";
 }
 

@@ -1,0 +1,124 @@
+#pragma once
+// The per-sample outputs: the one list of what an evaluated sample yields, each with its
+// /samples dataset name (SI unit in the name), units, kind and description. Every consumer
+// walks visit_sample_outputs(): the results file's write_row / read_row and read_block
+// (results_file.cc), /summary (summary.cc, for the outputs marked Summary::statistics), the MPI
+// wire format (study/mpi_wire.cc), the row conversion (study/sample_row.cc), merge (through
+// read_row / write_row) and `buckle simulate --json` (sample_outputs_json). The schema
+// results_schema/results.v1.json stays hand-written for its readers; tests/io/
+// sample_outputs_test.cc checks that it holds exactly these outputs, with these units, types,
+// fills and descriptions, and the writer, checker and summary lay them out from it.
+//
+// How to add a per-sample output:
+//  1. a field in SampleOutputs (default = its fill: kNotEvaluated, 0 or "") and one line for it
+//     in visit_sample_outputs below; Summary::statistics with a Spearman dataset name if
+//     /summary describes it (numbers only);
+//  2. its objects in results_schema/results.v1.json: /samples/<name> and, if summarised, the
+//     group /summary/<name> with its 7 datasets and /summary/<spearman>; the test
+//     SampleOutputs.ListAndSchemaAgree prints the missing objects as JSON lines;
+//  3. set it in study::evaluate_sample (engine/study/sample_evaluation.cc).
+//
+// Visitors implement, for each kind (the value is T& or const T& as the outputs are):
+//   v.number(info, double&)                        float64 dataset with units info.unit
+//   v.integer(info, int&)                          int32 dataset, no units
+//   v.choice(info, std::string&, ChoiceValues)     fixed-length string32 enum (kEnumLength
+//                                                  bytes), no units; the allowed values
+
+#include <cstddef>
+#include <initializer_list>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace buckle::io {
+
+inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN();
+
+// Whether /summary describes an output: statistics = the group /summary/<name> (count, mean,
+// std, min, max, quantiles over the ok rows with a finite value, summary.h) and the Spearman
+// correlation of each parameter with it in /summary/<spearman>.
+enum class Summary { none, statistics };
+
+struct OutputInfo {
+  std::string_view name;         // the dataset /samples/<name>
+  std::string_view unit;         // number: its units attribute (CF style, "1" dimensionless); else ""
+  std::string_view description;  // its description attribute
+  Summary summary = Summary::none;
+  std::string_view spearman = {};  // Summary::statistics: the dataset /summary/<spearman>
+};
+
+using ChoiceValues = std::initializer_list<std::string_view>;
+
+// The outputs of one sample; NaN (kNotEvaluated) = not evaluated. io::SampleRow and
+// study::SampleOutcome are a SampleOutputs plus their own bookkeeping.
+struct SampleOutputs {
+  double F_max_N = kNotEvaluated;
+  double F_max_over_F_cr = kNotEvaluated;
+  double F_max_eigen_N = kNotEvaluated;
+  double F_adm_passive_N = kNotEvaluated;
+  double F_cr_N = kNotEvaluated;
+  double F_cr_reduced_N = kNotEvaluated;
+  std::string ramp_outcome;     // held | failed_deflection | failed_nonfinite | ""
+  std::string eigen_outcome;    // found | stable_to_end | unstable_at_start | ""
+  double unstable_frequency_Hz = kNotEvaluated;
+  double unstable_growth_rate_per_s = kNotEvaluated;
+  int unstable_mode = 0;        // 1-based structural mode, 0 if none
+  double wall_time_s = kNotEvaluated;
+};
+
+// The list. Outputs: SampleOutputs or a type derived from it, const or not.
+template <class Outputs, class V>
+void visit_sample_outputs(Outputs& o, V&& v) {
+  v.number({"F_max_N", "N",
+            "largest axial load of the ramp at which the controlled beam still held (ramp evaluation)",
+            Summary::statistics, "spearman_F_max"},
+           o.F_max_N);
+  v.number({"F_max_over_F_cr", "1", "F_max_N divided by the sample's F_cr_N"}, o.F_max_over_F_cr);
+  v.number({"F_max_eigen_N", "N", "closed-loop stability boundary from eigenvalues (eigen evaluation)",
+            Summary::statistics, "spearman_F_max_eigen"},
+           o.F_max_eigen_N);
+  v.number({"F_adm_passive_N", "N",
+            "load at which the passive (uncontrolled) beam reached the admissible deflection on the same ramp"},
+           o.F_adm_passive_N);
+  v.number({"F_cr_N", "N", "ideal buckling load of the sample's truth model"}, o.F_cr_N);
+  v.number({"F_cr_reduced_N", "N", "critical load of the sample's reduced design model"}, o.F_cr_reduced_N);
+  v.choice({"ramp_outcome", "",
+            "how the controlled ramp ended: held to the end, deflection exceeded the admissible one, "
+            "non-finite state; '' if not simulated"},
+           o.ramp_outcome, {"held", "failed_deflection", "failed_nonfinite", ""});
+  v.choice({"eigen_outcome", "",
+            "stability boundary search: boundary found, stable over the whole load range, unstable already "
+            "at the start; '' if not evaluated"},
+           o.eigen_outcome, {"found", "stable_to_end", "unstable_at_start", ""});
+  v.number({"unstable_frequency_Hz", "Hz",
+            "frequency of the closed-loop pole that crosses into the right half plane at F_max_eigen_N (0 for "
+            "a real pole)"},
+           o.unstable_frequency_Hz);
+  v.number({"unstable_growth_rate_per_s", "1/s", "real part of that pole just beyond the boundary"},
+           o.unstable_growth_rate_per_s);
+  v.integer({"unstable_mode", "", "1-based structural mode the unstable pole belongs to (0 if none or unknown)"},
+            o.unstable_mode);
+  v.number({"wall_time_s", "s", "wall-clock time spent evaluating the sample"}, o.wall_time_s);
+}
+
+// The list as data, in visiting order (for code that needs it without a row).
+enum class OutputKind { number, integer, choice };
+struct OutputDeclaration {
+  OutputInfo info;
+  OutputKind kind = OutputKind::number;
+  std::vector<std::string_view> choices;  // choice: the allowed values
+};
+const std::vector<OutputDeclaration>& sample_output_list();
+
+// Names of the outputs with Summary::statistics, in list order: the quantities of /summary
+// (SummaryData::quantities) and the columns of a RowBlock.
+const std::vector<std::string>& summarised_outputs();
+// Position of `name` in summarised_outputs(); throws std::out_of_range if it is not summarised.
+std::size_t summarised_position(std::string_view name);
+
+// The outputs as a JSON object keyed by dataset name (NaN -> null), for the CLI.
+nlohmann::json sample_outputs_json(const SampleOutputs& outputs);
+
+}  // namespace buckle::io
