@@ -1,22 +1,19 @@
 #pragma once
-// The per-sample outputs: the one list of what an evaluated sample yields, each with its
-// /samples dataset name (SI unit in the name), units, kind and description. Every consumer
-// walks visit_sample_outputs(): the results file's write_row / read_row and read_block
-// (results_file.cc), /summary (summary.cc, for the outputs marked Summary::statistics), the MPI
-// wire format (study/mpi_wire.cc), the row conversion (study/sample_row.cc), merge (through
-// read_row / write_row) and `buckle simulate --json` (sample_outputs_json). The schema
-// results_schema/results.v1.json stays hand-written for its readers; tests/io/
-// sample_outputs_test.cc checks that it holds exactly these outputs, with these units, types,
-// fills and descriptions, and the writer, checker and summary lay them out from it.
+// The per-sample outputs, declared once: visit_sample_outputs() lists every output of a sample
+// with its /samples dataset name (SI unit in the name), units, kind (number | integer | choice),
+// description and whether /summary describes it. The results file (write_row, read_row,
+// read_block; merge goes through them), check-results (through the schema), /summary, the MPI
+// wire format (study/mpi_wire.cc), the row conversion (study/sample_row.cc) and `buckle simulate
+// --json` all walk this list. The schema results_schema/results.v1.json stays hand-written for
+// its readers; tests/io/sample_outputs_test.cc requires it to hold exactly these outputs.
 //
 // How to add a per-sample output:
-//  1. a field in SampleOutputs (default = its fill: kNotEvaluated, 0 or "") and one line for it
-//     in visit_sample_outputs below; Summary::statistics with a Spearman dataset name if
-//     /summary describes it (numbers only);
-//  2. its objects in results_schema/results.v1.json: /samples/<name> and, if summarised, the
-//     group /summary/<name> with its 7 datasets and /summary/<spearman>; the test
-//     SampleOutputs.ListAndSchemaAgree prints the missing objects as JSON lines;
-//  3. set it in study::evaluate_sample (engine/study/sample_evaluation.cc).
+//  1. a field in SampleOutputs (default = the dataset's fill: kNotEvaluated, 0 or "") and its
+//     line in visit_sample_outputs (Summary::statistics and a Spearman dataset name if /summary
+//     describes it; numbers only);
+//  2. its objects in results_schema/results.v1.json (the test SampleOutputs.ListAndSchemaAgree
+//     prints the missing ones as JSON lines to paste);
+//  3. its value in study::evaluate_sample (engine/study/sample_evaluation.cc).
 //
 // Visitors implement, for each kind (the value is T& or const T& as the outputs are):
 //   v.number(info, double&)                        float64 dataset with units info.unit

@@ -96,9 +96,10 @@ TEST(ResultsFile, RoundTripsEveryField) {
   summary.n_completed = 6;
   summary.n_ok = 5;
   summary.n_error = 1;
-  summary.at("F_max_N").stats = {5, 3001.5, 2.25, 3000, 3004, layout.quantile_levels, {3000.2, 3001, 3002, 3003, 3003.8}};
-  summary.at("F_max_eigen_N").stats = {0, kNotEvaluated, kNotEvaluated, kNotEvaluated, kNotEvaluated, layout.quantile_levels,
-                           std::vector<double>(5, kNotEvaluated)};
+  summary.at("F_max_N").stats = {5, 3001.5, 2.25, 3000, 3004, layout.quantile_levels,
+                                 {3000.2, 3001, 3002, 3003, 3003.8}};
+  summary.at("F_max_eigen_N").stats = {0, kNotEvaluated, kNotEvaluated, kNotEvaluated, kNotEvaluated,
+                                       layout.quantile_levels, std::vector<double>(5, kNotEvaluated)};
   summary.at("F_max_N").spearman = {1.0, -1.0, kNotEvaluated};
   summary.at("F_max_eigen_N").spearman = {0.5, -0.5, 0.25};
   const OptimizationEntry e0{{1.5, 2.5}, -3100, 3100, "ok", 1.25};

@@ -67,7 +67,9 @@ std::vector<ordered> summary_objects(const OutputDeclaration& d) {
                    {"fill", "NaN"}, {"units", d.info.unit}, {"written", "summary"}, {"description", description}};
   };
   return {
-      {{"path", g}, {"kind", "group"}, {"description", "Statistics of /samples/" + name + " over ok rows with a finite value."}},
+      {{"path", g},
+       {"kind", "group"},
+       {"description", "Statistics of /samples/" + name + " over ok rows with a finite value."}},
       {{"path", g + "/count"}, {"kind", "dataset"}, {"dtype", "int64"}, {"shape", ordered::array()}, {"fill", 0},
        {"written", "summary"}, {"description", "number of values the statistics are over"}},
       scalar("mean", "mean (NaN if count = 0)"),
@@ -96,7 +98,8 @@ std::map<std::string, nlohmann::json> schema_objects() {
   return by_path;
 }
 
-// Expects the schema to hold `expected` exactly (but the description, if only_names_output).
+// Expects the schema to hold `expected` exactly; with `output` given (a Spearman dataset) the
+// description need only name that output.
 void expect_in_schema(const std::map<std::string, nlohmann::json>& schema, const ordered& expected,
                       const std::string& output = "") {
   const std::string path = expected.at("path");
@@ -132,7 +135,8 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   }
   // ... and the schema has no per-sample output or summarised quantity the list does not declare.
   for (const auto& [path, o] : schema) {
-    const bool row_output = path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
+    const bool row_output =
+        path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
                                 path != "/summary/n_ok" && path != "/summary/n_error";
     if (row_output || summary_object) {
@@ -230,11 +234,13 @@ TEST(SampleOutputs, EveryOutputIsWrittenWithItsUnitsAndReadBack) {
         EXPECT_FALSE(h5::attribute_exists(ds, "units")) << where;
       EXPECT_EQ(h5::read_string_attribute(ds, "description"), d.info.description) << where;
       for (int64_t p = 0; p < kRows; ++p)
-        EXPECT_EQ(stored_value(ds, d, p), value_of(rows[static_cast<std::size_t>(p)], d.info.name)) << where << "[" << p << "]";
+        EXPECT_EQ(stored_value(ds, d, p), value_of(rows[static_cast<std::size_t>(p)], d.info.name))
+            << where << "[" << p << "]";
     }
   }
   const ResultsFile f = ResultsFile::open_existing(path, false);
-  for (int64_t p = 0; p < kRows; ++p) EXPECT_EQ(output_values(f.read_row(p)), output_values(rows[static_cast<std::size_t>(p)]));
+  for (int64_t p = 0; p < kRows; ++p)
+    EXPECT_EQ(output_values(f.read_row(p)), output_values(rows[static_cast<std::size_t>(p)])) << p;
 }
 
 TEST(SampleOutputs, AChoiceOutsideItsValuesIsRefused) {

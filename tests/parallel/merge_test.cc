@@ -125,9 +125,10 @@ TEST(Merge, EveryOutputOfTheListIsMerged) {
   }
   study::merge_results(dir.file("merged.h5"), parts, {});
   const io::ResultsFile merged = io::ResultsFile::open_existing(dir.file("merged.h5"), false);
-  for (int64_t i = 0; i < n; ++i)
-    EXPECT_EQ(output_values(merged.read_row(i)), output_values(distinct_outputs<io::SampleOutputs>(static_cast<int>(i))))
-        << "sample " << i;
+  for (int64_t i = 0; i < n; ++i) {
+    const io::SampleOutputs expected = distinct_outputs<io::SampleOutputs>(static_cast<int>(i));
+    EXPECT_EQ(output_values(merged.read_row(i)), output_values(expected)) << "sample " << i;
+  }
   const io::SummaryData summary = merged.read_summary();
   for (const std::string& name : io::summarised_outputs()) EXPECT_EQ(summary.at(name).stats.count, n) << name;
 }

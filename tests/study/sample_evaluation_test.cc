@@ -37,6 +37,7 @@ TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
     const double F_default = a.F_max_N, F_tight = b.F_max_N;
     std::printf("sample %lld: F_max %.4f N (tolerance 1e-7), %.4f N (1e-10)\n", i, F_default, F_tight);
     EXPECT_NEAR(F_default, F_tight, 0.5) << "sample " << i;
+    EXPECT_EQ(a.F_max_over_F_cr, a.F_max_N / a.F_cr_N) << "sample " << i;  // the /samples output
     EXPECT_GT(F_tight, 4100.0) << "sample " << i;  // past the boundary (~3700 N), as measured
   }
 }
