@@ -104,8 +104,8 @@ void check_levels(const std::vector<double>& levels) {
     if (!(q >= 0 && q <= 1)) throw std::invalid_argument("summarize: quantile level " + std::to_string(q) + " is not in [0, 1]");
 }
 
-double quantity(const RowBlock& b, std::size_t k, int q) { return q == 0 ? b.F_max_N[k] : b.F_max_eigen_N[k]; }
-bool counts(const RowBlock& b, std::size_t k, int q) {
+double quantity(const RowBlock& b, std::size_t k, std::size_t q) { return b.values[q][k]; }
+bool counts(const RowBlock& b, std::size_t k, std::size_t q) {
   return b.state[k] == RowState::ok && std::isfinite(quantity(b, k, q));
 }
 
@@ -141,56 +141,60 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
 SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
-  SummaryData s;
-  QuantityStats* stats[2] = {&s.F_max_N, &s.F_max_eigen_N};
-  std::vector<double>* rho[2] = {&s.spearman_F_max, &s.spearman_F_max_eigen};
+  SummaryData s;  // one quantity per summarised output (sample_outputs.h)
+  const std::size_t n_quantities = s.quantities.size();
 
-  // One read for the counts and both quantities; rows are numbered densely among those that count.
-  // The per-parameter reads skip the blocks where no row counts (a run's early summaries).
-  std::vector<double> values[2];
+  // One read for the counts and all quantities. The per-parameter reads skip the blocks where
+  // no row counts (a run's early summaries).
+  std::vector<std::vector<double>> values(n_quantities);
+  auto counted = [&values] {
+    std::size_t n = 0;
+    for (const std::vector<double>& v : values) n += v.size();
+    return n;
+  };
   std::vector<int64_t> counted_blocks;
   for_each_block(rows, RowSource::kNoParameter, [&](int64_t first, const RowBlock& b) {
-    const std::size_t before = values[0].size() + values[1].size();
+    const std::size_t before = counted();
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] == RowState::not_completed) continue;
       ++s.n_completed;
       if (b.state[k] == RowState::ok) ++s.n_ok;
       if (b.state[k] == RowState::error) ++s.n_error;
-      for (int q = 0; q < 2; ++q)
+      for (std::size_t q = 0; q < n_quantities; ++q)
         if (counts(b, k, q)) values[q].push_back(quantity(b, k, q));
     }
-    if (values[0].size() + values[1].size() > before) counted_blocks.push_back(first);
+    if (counted() > before) counted_blocks.push_back(first);
   });
   // The quantity's ranks over all rows that count serve every parameter that is finite there.
-  std::vector<double> quantity_ranks[2];
-  for (int q = 0; q < 2; ++q) {
+  std::vector<std::vector<double>> quantity_ranks(n_quantities);
+  for (std::size_t q = 0; q < n_quantities; ++q) {
     const std::vector<KeyedIndex> sorted = sorted_values(values[q]);
-    *stats[q] = describe_sorted(sorted, levels);
+    s.quantities[q].stats = describe_sorted(sorted, levels);
     quantity_ranks[q] = ranks_by_index(sorted);
     std::vector<double>().swap(values[q]);
-    rho[q]->assign(n_parameters, kNotEvaluated);
+    s.quantities[q].spearman.assign(n_parameters, kNotEvaluated);
   }
 
-  // Per parameter one read for both quantities: the parameter where it is finite and the
+  // Per parameter one read for all quantities: the parameter where it is finite and the
   // quantity there (ranked anew only if the parameter is not finite everywhere).
   for (std::size_t j = 0; j < n_parameters; ++j) {
-    std::vector<double> x[2], y[2];
-    for (int q = 0; q < 2; ++q) {
+    std::vector<std::vector<double>> x(n_quantities), y(n_quantities);
+    for (std::size_t q = 0; q < n_quantities; ++q) {
       x[q].reserve(quantity_ranks[q].size());
       y[q].reserve(quantity_ranks[q].size());
     }
     for_blocks(rows, counted_blocks, static_cast<int>(j), [&](int64_t, const RowBlock& b) {
       for (std::size_t k = 0; k < b.state.size(); ++k)
-        for (int q = 0; q < 2; ++q)
+        for (std::size_t q = 0; q < n_quantities; ++q)
           if (counts(b, k, q) && std::isfinite(b.parameter[k])) {
             x[q].push_back(b.parameter[k]);
             y[q].push_back(quantity(b, k, q));
           }
     });
-    for (int q = 0; q < 2; ++q) {
+    for (std::size_t q = 0; q < n_quantities; ++q) {
       if (x[q].size() < 2) continue;
       const bool all_finite = x[q].size() == quantity_ranks[q].size();
-      (*rho[q])[j] = pearson_of_ranks(ranks_of(x[q]), all_finite ? quantity_ranks[q] : ranks_of(y[q]));
+      s.quantities[q].spearman[j] = pearson_of_ranks(ranks_of(x[q]), all_finite ? quantity_ranks[q] : ranks_of(y[q]));
     }
   }
   return s;
