@@ -1,5 +1,5 @@
-# Pipeline order (DESIGN.md §2): model <- control <- simulate <- study <- cli; io and parallel
-# (MPI session, message encoding) are used by study and cli.
+# Pipeline order (docs/ARCHITECTURE.md#the-pipeline): model <- control <- simulate <- study <- cli;
+# io and parallel (MPI session, message encoding) are used by study and cli.
 add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(simulate)

@@ -1,6 +1,7 @@
 #pragma once
-// The field-list convention shared by every parameter struct (DESIGN.md §5: "the same field
-// list drives TOML parsing and the HDF5 echo").
+// The field-list convention shared by every parameter struct: the same field list drives the
+// TOML reader, the echo into results files and JSON, and the sweep-path registry
+// (docs/ARCHITECTURE.md#conventions).
 //
 // A parameter struct exposes `template <class V> void visit(V& v)` and calls, for each field,
 //   v.number(key, double&, unit, doc)        real value, SI unit string ("1" if dimensionless)
@@ -10,7 +11,8 @@
 //   v.number_list(key, std::vector<double>&, unit, doc)   list of reals
 //   v.table(key, [&](auto& sub) { member.visit(sub); })   nested table
 // Visitors (TOML reader, HDF5/JSON echo, sweep-path registry) implement these members; keys
-// are the snake_case study-file keys of DESIGN.md §3.
+// are the snake_case study-file keys
+// (docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on).
 
 #include <initializer_list>
 #include <string_view>

@@ -1,6 +1,7 @@
 #pragma once
-// The numbers `buckle model` reports for a truth model (DESIGN.md §3), in one struct so that
-// the CLI (JSON / table) and the results file (/nominal) report the same thing.
+// The numbers `buckle model` reports for a truth model, in one struct so that the CLI (JSON /
+// table) and the results file (/nominal) report the same thing
+// (docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on).
 
 #include <vector>
 

@@ -2,7 +2,7 @@
 // The assembled FE model together with what every dynamic analysis needs: the two bending
 // planes in canonical coordinates and their dense damping matrices. The same struct serves as
 // the *design* model (what the controller is designed on) and the *truth* model (what the
-// simulation integrates); DESIGN.md §1.
+// simulation integrates); docs/ARCHITECTURE.md#truth-and-design-models.
 
 #include <Eigen/Dense>
 #include <array>
