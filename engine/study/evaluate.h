@@ -2,9 +2,10 @@
 // "Evaluate one design": from parameter sets to F_max. Used by `buckle simulate`, `buckle
 // stability`, the batch runner and the optimizer.
 //
-// Two parameter sets travel through every evaluation (DESIGN.md §1): the *truth* model (what
-// the simulation integrates) and the *design* model (what the controller is designed on). For
-// a single study both are the study's [model]; sweeps make them differ.
+// Two parameter sets travel through every evaluation: the *truth* model (what the simulation
+// integrates) and the *design* model (what the controller is designed on). For a single study
+// both are the study's [model]; sweeps make them differ
+// (docs/ARCHITECTURE.md#truth-and-design-models).
 
 #include <memory>
 #include <optional>

@@ -1,5 +1,6 @@
 #pragma once
-// A study file (TOML) parsed and validated: every table of DESIGN.md §3 with its defaults.
+// A study file (TOML) parsed and validated: every table of the study file with its defaults
+// (docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on).
 //
 //   [study]         name, description, seed, output
 //   [model]         BeamColumnParameters (incl. [model.support_A], [model.support_B],
