@@ -1,6 +1,7 @@
 // buckle design [STUDY] [--json [--matrices]]: the controller design on the study's design model.
 //
-// JSON (DESIGN.md §3; SI units, unit in the key name):
+// JSON (SI units, unit in the key name;
+// docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on):
 //   kind                    "lqr" | "integral_lqr"
 //   F_cr_N                  critical load of the design FE model (eq. 25)
 //   F_cr_reduced_N          critical load of the reduced model of the first design point
