@@ -108,7 +108,7 @@ Handler add_model_command(CLI::App& app) {
       "frequencies, damping check, F_adm,static (paper defaults without a study file).\n"
       "Example: buckle model studies/paper_baseline.toml --json");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
-  cmd->add_flag("--json", o->json, "print JSON (keys of DESIGN.md §3) instead of a table");
+  cmd->add_flag("--json", o->json, "print JSON instead of a table");
   return [o] { return run_model(*o); };
 }
 
