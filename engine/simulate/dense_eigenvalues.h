@@ -7,18 +7,17 @@
 //   dgebal ('B': permutation and diagonal scaling by powers of two, exact),
 //   dgehrd (Householder reduction to upper Hessenberg form, hessenberg.h),
 //   dlahqr (Francis double-shift QR on the Hessenberg matrix, eigenvalues only).
-// dgeev reaches the QR algorithm through dhseqr, which for n > 75 switches to the multishift QR
-// with aggressive early deflation (dlaqr0); on these loops that is ~10 % slower than dlahqr
-// (measured on the 146-state loop of the default design at 9 loads: 10.4 vs 9.4 ms median,
-// 6.6 vs 6.0 ms minimum; spectral radii equal within 1.3e-14). Should dlahqr fail to converge
-// (info > 0), the spectrum comes from dgeev instead.
+// Why not dgeev itself: it reaches the QR algorithm through dhseqr, which for n > 75 switches to
+// the multishift QR with aggressive early deflation (dlaqr0); on these ~150-state loops that is
+// ~10 % slower than dlahqr, with spectral radii equal within 1.3e-14 (README, Performance).
+// Should dlahqr fail to converge (info > 0), the spectrum comes from dgeev instead.
 //
-// Balancing once for many matrices: the loops of one stability search differ only in their
-// load, so one diagonal scaling D (dgebal 'S' of the first loop) balances them all as well;
-// dgebal costs ~0.4 ms of a ~5.6 ms spectrum here (its sweeps of row and column norms), and the
-// spectral radii of the default design's loop at 0-5000 N with the scaling of 0 N against
-// each loop's own balancing differ by at most 4e-14. A similarity by powers of two is exact: the
-// scaling changes only the rounding of the QR iterations, never the eigenvalues.
+// Balancing once for many matrices: the loops of one stability search differ only in their load, so
+// one diagonal scaling D (dgebal 'S' of the first loop) balances them all as well, and dgebal's
+// sweeps of row and column norms (~7 % of a spectrum, README) run once per search instead of once
+// per loop; the spectral radii of the default design's loop at 0-5000 N with the scaling of 0 N
+// against each loop's own balancing differ by at most 4e-14. A similarity by powers of two is
+// exact: the scaling changes only the rounding of the QR iterations, never the eigenvalues.
 //
 // Eigenvalues come in LAPACK's order; complex pairs are adjacent, positive imaginary part first.
 

@@ -13,8 +13,8 @@
 //
 // All iterations run on the upper Hessenberg form H = Q^T A Q (hessenberg.h): a factorization
 // of H - sigma I and a solve cost O(n^2) (complex for a complex shift, real otherwise), so the
-// cost is that of the reduction (dgehrd, ~0.7 ms for the ~150-state loops of stability.cc),
-// which the stability search computes once per loop for the whole spectrum anyway. A vector
+// cost is that of the reduction (dgehrd, O(n^3)), which the stability search computes once per
+// loop for the whole spectrum anyway. A vector
 // of H is one of A as Q x. For eigenvalues of multiplicity > 1 the result is some vector of the
 // invariant subspace.
 
@@ -46,8 +46,8 @@ Eigen::VectorXcd eigenvector_for(const HessenbergForm& form, std::complex<double
 // let the first shift pull towards the eigenvalue nearest it before the Rayleigh quotient takes
 // over (which then converges quadratically or faster). Measured on the default design's loop
 // at 3750 N from the critical eigenvalue at 4000 N (the search's first bisection trial):
-// rounds of 2 steps converge after 9 solves, of 1 step after 8, of 4 steps after 13 (3 rounds
-// of 4, the default while each round cost a dense LU, did not converge). A sigma between two
+// rounds of 2 steps converge after 9 solves, of 1 step after 8, of 4 steps after 13; why not
+// fewer, longer rounds: 3 rounds of 4 steps do not converge there. A sigma between two
 // eigenvalues, or a real sigma between a complex pair, may not converge (converged = false).
 // A real sigma iterates in real arithmetic.
 inline constexpr int kNearestRounds = 8, kNearestStepsPerRound = 2;

@@ -16,24 +16,25 @@
 // radian between 0 and F_end), so its Chebyshev interpolant converges geometrically in the
 // number of nodes m. The nodes are Chebyshev points of the second kind (Chebyshev-Lobatto,
 // both ends of the interval included), which nest: the m = 2k - 1 points contain the k points,
-// so refining m = 5, 9, 17, 33 computes only the new nodes (5, 9, 17 expms in all, instead of
-// 5 + 8 + 12 with the non-nested first-kind points used before). The size of the last
-// Chebyshev coefficient c_(m-1) (relative to the largest entry of the map) estimates the
-// interpolation error from above; m grows until it is <= tolerance (default 1e-7) for every
+// so refining m = 5, 9, 17, 33 computes only the new nodes (5, 9, 17 expms in all; why not
+// Chebyshev points of the first kind: they do not nest, and 5 -> 9 -> 17 would cost 5 + 8 + 12).
+// The size of the last Chebyshev coefficient c_(m-1) (relative to the largest entry of the map)
+// estimates the interpolation error from above; m grows until it is <= tolerance (default 1e-7) for every
 // map the family hands out (single step and both lifted blocks: E^S varies up to S times
 // faster in F than E and decides m; Table 1 on 0-5000 N with S = 10 needs 9 nodes, the single
 // step alone 5). Tests compare against direct expm over the interval. A relative error of 1e-7
 // in E perturbs the frozen-load loop far less than a 1e-3 N change of load. For the ramp, what
 // matters is also how the error varies along F: this interpolant's error is smooth over the
 // whole interval and moves no ramp F_max of 300 Monte Carlo samples by more than 0.05 N
-// (against tolerance 1e-10), while a piecewise re-interpolation with errors of only 1e-10 to
-// 1e-8 that change from piece to piece moved single samples by up to 49 N (tried, reverted;
-// README "How exact a ramp F_max is"; tests/study/sample_evaluation_test.cc guards it).
+// (against tolerance 1e-10). Why not a piecewise re-interpolation at lower degree (faster per
+// segment): its errors of only 1e-10 to 1e-8 change from piece to piece and move single samples
+// by up to 49 N (README "How exact a ramp F_max is"; tests/study/sample_evaluation_test.cc).
 //
-// Why it is needed: one exact ZOH map of a 140-state plane costs ~2.5 ms (zoh_exponential.h)
-// and its lifting another ~0.6 ms; a ramp with the load frozen per 5 N segment has ~900
+// Why it is needed: one exact ZOH map of a 140-state plane is a 143 x 143 matrix exponential
+// (zoh_exponential.h) plus its lifting; a ramp with the load frozen per 5 N segment has ~900
 // segments, while evaluating the interpolant costs one pass over the m nodes' maps (shared by
-// four segments in the ramp loop: the batched evaluate_lifted).
+// four segments in the ramp loop: the batched evaluate_lifted). README, Performance, has the
+// times.
 // Families depend only on the truth model, T, S and the load interval and are shared between
 // samples that share them (study/sample_evaluation.h, PlantCache).
 //

@@ -1,15 +1,15 @@
 #pragma once
 // out = sum_j c_j a_j over m arrays of `size` doubles: the barycentric evaluation of a plant
 // family (plant_family.h), the ramp loop's most expensive step (9 lifted maps of 0.23 MB read
-// per load segment and plane; a single sum streams them from L3 at ~60 GB/s, so several sums
-// over the same terms share one pass: weighted_sums).
+// per load segment and plane; a single sum streams them from L3, so several sums over the same
+// terms share one pass: weighted_sums).
 //
 // The sum is associated in a fixed order, independent of the instruction set:
 //   r = (c_0 a_0 + c_1 a_1) + c_2 a_2                       (r = c_0 a_0 if m < 3)
 //   r = r + ((c_j a_j + c_j+1 a_j+1) + c_j+2 a_j+2)          for each further group of three
 //   r = r + c_j a_j                                          for the one or two left over
-// (the order Eigen's `out = c0 N0 + c1 N1 + c2 N2; out += ...` evaluates, which the families
-// used before, so every result stays the same to the last bit).
+// (the order in which Eigen evaluates `out = c0 N0 + c1 N1 + c2 N2; out += ...`, so the sum
+// has the bits of that Eigen expression).
 //
 // Two code paths, element-wise identical: the baseline x86-64 one (SSE2, what the build
 // targets: no -march in the presets) and one compiled for AVX, taken at run time when the CPU

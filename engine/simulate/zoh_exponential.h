@@ -27,8 +27,8 @@
 //     multiplied as scaled row copies; only the other rows go through dgemm. This applies to
 //     the products with A itself (A^2 and U = A (...)), not to its powers (which are dense).
 // Cost for the 140-state truth plane: 4 products, 2 half products, one LU solve and 9
-// squarings, 2.2-2.5 ms against 2.5-2.9 ms for Eigen's expm of the 143 x 143 augmented matrix
-// (one core). Accuracy: within 2e-12 to 6e-12 (relative to the largest entry) of a long-double
+// squarings, ~15 % less time than Eigen's expm of the 143 x 143 augmented matrix (README,
+// Performance). Accuracy: within 2e-12 to 6e-12 (relative to the largest entry) of a long-double
 // exponential, as Eigen's double expm is (3e-12 to 7e-12): the exponential of this stiff,
 // non-normal plant is that ill-conditioned; tests/simulate/zoh_exponential_test.cc.
 
