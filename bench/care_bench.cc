@@ -1,6 +1,6 @@
 // CARE solver cost (engine/control/care.h) on the 12-state integral-LQR design model: one solve,
 // and a 701-load gain schedule (0 .. 3500 N in 5 N steps) as the engine runs it per design.
-// Goal (issue): 701 CAREs of size 12 in under 100 ms on one core.
+// Goal: 701 CAREs of size 12 in under 100 ms on one core.
 //   build/bin/care_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // The model is the paper-like one of tests/control/paper_like_care.h (also used by
 // care_test.cc and tests/control/octave/care_reference.m).

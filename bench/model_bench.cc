@@ -1,4 +1,4 @@
-// Benchmarks of the FE model (issue #2): assembly alone, F_cr alone (both planes, sparse
+// Benchmarks of the FE model: assembly alone, F_cr alone (both planes, sparse
 // shift-invert Lanczos) and both together, for the paper's N = 35 and a fine N = 2001.
 // Goals (one core): N = 35 under 5 ms, N = 2001 under 1 s, assembly + F_cr.
 // Run through bench/run_benchmarks.sh (repetitions, medians, machine notes).

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Whole-run benchmarks of `buckle optimize` (the optimizer issue's performance goals, 2 cores):
+# Whole-run benchmarks of `buckle optimize` (the optimizer's performance goals, 2 cores):
 #   nominal  studies/optimize_q.toml with x_tolerance = 1e-12, so that BOBYQA runs towards its
 #            max_evaluations = 200 (4 variables, eigen objective; the study itself converges
-#            after 75; since 25f01f1 this run stops after 186, measured 2026-12-18); goal 200
+#            after 75; this run stops after 192 at bab1f15, README Performance); goal 200
 #            evaluations under 30 s
 #   robust   studies/optimize_q_robust.toml as it is (5 % quantile over 32 inner samples, then
 #            the confirming ramp and 2 x 64 fresh samples); goal under 5 min

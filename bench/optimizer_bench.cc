@@ -1,4 +1,4 @@
-// Benchmarks of engine/study/optimizer (issue 6): the cost of one objective evaluation of
+// Benchmarks of engine/study/optimizer: the cost of one objective evaluation of
 // `buckle optimize` for the paper default design (model N = 35, controller defaults), with the
 // design space of studies/optimize_q.toml (q1, q2, integral q1 tied over both planes, f_c;
 // load range 0 -> 5000 N, eigen objective: frozen-load stability boundary, scan 500 N +

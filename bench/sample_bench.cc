@@ -1,5 +1,5 @@
-// Benchmarks of one Monte Carlo sample of studies/stiffness_tolerance_mc.toml (issue: study
-// engine, 1000 samples on 2 threads under 60 s): sample 0 of the study's plan, whose drawn
+// Benchmarks of one Monte Carlo sample of studies/stiffness_tolerance_mc.toml (goal of the
+// study engine: the 1000 samples on 2 threads under 60 s): sample 0 of the study's plan, whose drawn
 // support stiffnesses make the two planes differ (two exact-ZOH families, load 0 -> 5000 N).
 //   BM_McSampleTruthBuild    truth plant of the sample (both planes, their families)
 //   BM_McSampleRampLoop      its controlled ramp on the prebuilt truth plant and schedule

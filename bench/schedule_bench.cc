@@ -1,7 +1,7 @@
 // Gain-schedule design cost (engine/control/gain_schedule.h) on the paper model (Table 1,
 // N = 35) with the default controller: the whole default schedule (8 design loads), and the
 // "recompute every 5 N up to 3500 N" schedule of 701 designs (paper §4.2 switches every 5 N).
-// Goal (issue "Controller"): 701 CAREs of size 12 under 100 ms on one core.
+// Goal: 701 CAREs of size 12 under 100 ms on one core.
 //   build/bin/schedule_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 // or bench/run_benchmarks.sh. The design model is built once, outside the timed loops (as the
 // engine does per sample); every design point computes its modal basis, reduction, modal

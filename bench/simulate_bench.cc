@@ -1,5 +1,5 @@
-// Benchmarks of engine/simulate (issue: simulate test suite + bench), paper model N = 35,
-// controller defaults, 10 kHz, load segments of 5 N, both planes:
+// Benchmarks of engine/simulate on the paper model N = 35, controller defaults, 10 kHz, load
+// segments of 5 N, both planes:
 //   BM_PassiveRamp           the paper case (F_imp = 2 N at 234 deg), passive, 0 -> 4000 N at
 //                            1000 N/s (stops at 0.5 mm, ~2860 N); ramp loop only
 //   BM_TruthPlantBuild/0     truth plant incl. the exact-ZOH family on [0, 4000] N (lift 10, for

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Whole-run benchmarks of `buckle run` (the study-engine issue's performance goals, 2 cores):
+# Whole-run benchmarks of `buckle run` (the study engine's performance goals, 2 cores):
 #   mc       studies/stiffness_tolerance_mc.toml as it is: 1000 samples, ramp, on 2 threads and
 #            on 1 (goal: under 60 s on 2 threads, speed-up 1 -> 2 threads >= 1.85)
 #   memory   the same study with `mode = "eigen"`, no traces and the 7-node model (so that
