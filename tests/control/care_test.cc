@@ -1,6 +1,6 @@
-// Tests of the CARE solver (engine/control/care.h), DESIGN.md §5 kinds: closed-form answers,
-// values from an independent tool (GNU Octave control / SLICOT, tests/data/care_reference.txt),
-// residual checks, and the refusals of ill-posed problems.
+// Tests of the CARE solver (engine/control/care.h), of the kinds in docs/ARCHITECTURE.md#tests:
+// closed-form answers, values from an independent tool (GNU Octave control / SLICOT,
+// tests/data/care_reference.txt), residual checks, and the refusals of ill-posed problems.
 
 #include "engine/control/care.h"
 
@@ -206,8 +206,8 @@ TEST(Care, DoubleIntegratorClosedForm) {
 
 // Sizes 2..12, three seeds each, 1..4 inputs: observed relative residuals 3e-16 .. 2e-12 (the
 // largest for n = 11 with a single input, cond(U11) ~ 2e5, where even exact Newton steps stall
-// at 1e-12: rounding in forming the residual of a P spanning 7 orders is the floor); 1e-10 is
-// the bar.
+// at 1e-12: rounding in forming the residual of a P spanning 7 orders is the floor); required:
+// 1e-10, two orders above the largest observed.
 TEST(Care, RandomStabilisableSystemsOfSize2To12) {
   double worst = 0.0;
   for (int n = 2; n <= 12; ++n) {
@@ -558,7 +558,7 @@ std::vector<ReferenceCase> read_reference(const std::string& path) {
   return cases;
 }
 
-// P and K against Octave's to 1e-8 relative (the bar), where both sides have relative
+// P and K against Octave's to 1e-8 relative, where both sides have relative
 // residuals of 1e-15 .. 1e-17: 1e-8 then allows a CARE condition number up to ~1e7, which
 // covers the nearly unstabilisable case (P ~ 1e8). Additionally, entry by entry relative to
 // sqrt(P_ii P_jj) (>= |P_ij| for P >= 0), so that small entries of the widely scaled cases are

@@ -256,7 +256,9 @@ double smallest_pencil_root(const Eigen::Matrix2d& ke, const Eigen::Matrix2d& kg
 }
 
 // F_cr,reduced of the unloaded basis (paper model, N = 35): 3291.5114 N, 2.7 % above the FE
-// model's F_cr = 3206.2 N (a two-mode Rayleigh-Ritz value is an upper bound). The tolerance
+// model's F_cr = 3206.2 N (a two-mode Rayleigh-Ritz value is an upper bound). Both are
+// regression pins: `buckle model --json` prints F_cr_reduced_N = 3291.5114284217 and F_cr_N =
+// 3206.2122449494 at 7749719 (the README states 3291.5 N and 3206.2 N). The tolerance
 // 5e-4 N (1.5e-7 relative) is the precision of the quoted number; numerical noise (eigensolver
 // ~1e-13, and the Ritz value is stationary in the basis) is orders below it, so only a change
 // of the model moves it. Independently: the 2 x 2 Ritz problem of one plane from the dense

@@ -101,7 +101,8 @@ TEST(BeamElement, GeometricStiffnessMatchesPaperEquation1Verbatim) {
     // sides compute the same fractions with at most two roundings each: 4 eps relative to the
     // largest entry (6/5 / l).
     EXPECT_MATRIX_NEAR(element_geometric_stiffness(l), P, 4 * kEps, 0.0);
-    // The sign pattern the issue singles out, exactly.
+    // The couplings whose sign differs between the planes (v-phi_z positive, w-phi_y negative),
+    // exactly.
     const Matrix8 G = element_geometric_stiffness(l);
     EXPECT_GT(G(0, 3), 0.0);  // K_g,el(1,4) = +l/10 (y plane, v-phi_z)
     EXPECT_LT(G(1, 2), 0.0);  // K_g,el(2,3) = -l/10 (z plane, w-phi_y)

@@ -134,15 +134,20 @@ Eigen::VectorXd plane_loads(const BeamColumnParameters& p, int count) {
 
 TEST(Buckling, PaperCriticalLoad) {
   // Paper §4.1: F_cr = 3206 N for N = 35. The paper prints 4 significant digits, so the value it
-  // computed lies within +-0.5 N (0.016 %, tighter than the issue's 0.05 %).
+  // computed lies within +-0.5 N (0.016 %; the README states 0.1 %).
   const FeModel m = assemble_fe_model(paper_parameters(35));
   const double F_cr = critical_load_N(m);
   std::printf("F_cr(N = 35) = %.6f N (paper 3206 N)\n", F_cr);
   EXPECT_NEAR(F_cr, 3206.0, 0.5);
-  // The continuous model's exact value rounds to the paper's number as well.
+  // Regression pin of the README's 3206.2 N, to the digit stated (3206.212245 N printed here and
+  // `buckle model --json` F_cr_N = 3206.2122449494 at 7749719).
+  EXPECT_NEAR(F_cr, 3206.2, 0.05);
+  // The continuous model's exact value rounds to the paper's number as well, and to the README's
+  // 3206.208 N ("the exact continuous solution"; 3206.208153558 N printed here at 7749719).
   const double exact = ExactColumn(paper_parameters()).roots(1)[0];
   std::printf("F_cr(exact continuous model) = %.9f N\n", exact);
   EXPECT_NEAR(exact, 3206.0, 0.5);
+  EXPECT_NEAR(exact, 3206.208, 0.0005);
 }
 
 TEST(Buckling, CriticalLoadConvergesMonotonicallyWithOrderFour) {
@@ -218,7 +223,7 @@ TEST(Buckling, PinnedPinnedEulerLoad) {
   std::printf("pinned-pinned: F = %.9f N, pi^2 EI/l^2 = %.9f N, rel. error %.4e (predicted %.4e)\n", F,
               F_euler, observed, predicted);
   EXPECT_NEAR(observed, predicted, 0.01 * predicted + 1e-12);
-  EXPECT_NEAR(F_euler, 940.0, 0.5);  // "~940 N for Table 1" (issue), 3 digits
+  EXPECT_NEAR(F_euler, 940.0, 0.5);  // Table 1's beam: pi^2 EI / l^2 = 940 N to 3 digits
   // Independence of k_l (exact for the symmetric mode): k_l = 1e9 gives the same load to the
   // eigen solver's tolerance (Lanczos 1e-12, times 10 for the differently conditioned K_e).
   const double F_soft = plane_loads(test::pinned_parameters(35, 1e9), 1)(0);
@@ -312,8 +317,8 @@ TEST(Buckling, ElasticMinusGeometricStiffnessIsSingularAtTheCriticalLoad) {
   const double relative = (Kx - Gx).norm() / Kx.norm();
   std::printf("buckling mode residual %.3e (scaled by ||K_e|| ||x||), %.3e (by ||K_e x||)\n", residual,
               relative);
-  // Observed 2e-19 resp. 6e-12. The first form is the issue's; a wrong load by dF changes it by
-  // only dF ||K_g x|| / (||K_e|| ||x||) ~ 1e-7 dF/F, so the second, scaled by ||K_e x|| (~ relative
+  // Observed 2e-19 resp. 6e-12. The first form is the conventional scaling by the matrix norm; a
+  // wrong load by dF changes it by only dF ||K_g x|| / (||K_e|| ||x||) ~ 1e-7 dF/F, so the second, scaled by ||K_e x|| (~ relative
   // eigenvalue error), is the sharp one: Lanczos stops at 1e-12 relative in the K inner product,
   // which in this 2-norm residual may grow by the conditioning between the norms: 1e-10.
   EXPECT_LT(residual, 1e-14);
@@ -453,8 +458,9 @@ TEST(Buckling, ImperfectionAngleOnlyRotatesTheDeflection) {
 TEST(Buckling, AdmissibleStaticLoadOfThePaper) {
   // Paper §4.2: |r_c| = 0.5 mm is reached at F_x,0.5 = 2858 N = 0.89 F_cr (F_imp = 2 N at
   // 234 deg). The paper's number comes from a slow-ramp simulation, ours from the static
-  // response, so it is not the same computation: the issue allows 0.3 %. The ratio is printed
-  // with 2 digits in the paper: |F/F_cr - 0.89| <= 0.005.
+  // response, so it is not the same computation; the README states that the passive load
+  // reproduces the paper to 0.1 % (static: 2859.8 N, +0.063 %). The ratio is printed with 2
+  // digits in the paper: |F/F_cr - 0.89| <= 0.005.
   const FeModel m = assemble_fe_model(paper_parameters());
   const ImperfectionParameters imp{2.0, 234.0};
   const AdmissibleLoad a = admissible_static_load(m, imp);
@@ -462,8 +468,11 @@ TEST(Buckling, AdmissibleStaticLoadOfThePaper) {
   std::printf("F_adm_static = %.6f N = %.5f F_cr (paper 2858 N = 0.89 F_cr), %d bisections\n", a.F_N,
               a.F_N / F_cr, a.iterations);
   EXPECT_TRUE(a.reached);
-  EXPECT_NEAR(a.F_N, 2858.0, 0.003 * 2858.0);
+  EXPECT_NEAR(a.F_N, 2858.0, 0.001 * 2858.0);
   EXPECT_NEAR(a.F_N / F_cr, 0.89, 0.005);
+  // Regression pin of the README's "static: 2859.8 N", to the digit stated (2859.796004 N printed
+  // here and `buckle model --json` F_adm_static_N = 2859.7960041802 at 7749719).
+  EXPECT_NEAR(a.F_N, 2859.8, 0.05);
   // Residual: at F_adm the midspan deflection is the admissible one. Bisection stops at
   // |dF| <= 1e-9 F; the deflection's sensitivity d ln|r| / d ln F = F / (F_cr - F) ~ 8 turns that
   // into ~1e-8 relative: tolerance 1e-7.

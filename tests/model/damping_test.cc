@@ -1,11 +1,11 @@
 // Tests of engine/model/damping: the Rayleigh fit of the paper (D = alpha M + beta K_e fitted to
 // zeta_1 = 1.5 %, zeta_2 = 0.45 %) examined mode by mode, its refusal, and the modal damping
-// model. DESIGN.md §4: "check what a Rayleigh fit to (zeta1, zeta2) does to every mode before
-// trusting it".
+// model: "check what a Rayleigh fit to (zeta1, zeta2) does to every mode before trusting it"
+// (docs/ARCHITECTURE.md#numerical-facts-to-honour).
 //
 // Oracles: the closed-form fit; Sylvester's law of inertia for counting modes below the zero
 // crossing (independent of the dense eigenvalues the engine uses); modal projections
-// Phi^T D Phi; the paper model's numbers quoted in the issue (rounding tolerances).
+// Phi^T D Phi; the paper model's numbers stated in the README (to the digits stated).
 
 #include "engine/model/damping.h"
 
@@ -93,21 +93,27 @@ TEST(Damping, PaperRayleighFitGivesMostModesNegativeDamping) {
   EXPECT_EQ(below, 3);
   EXPECT_EQ(c.negative_modes, total - below);
   EXPECT_EQ(c.first_negative_mode, below + 1);
-  // The issue's numbers for N = 35 (70 modes per plane): 67 negative, first = mode 4 at
-  // ~1830 Hz, zero crossing ~1294 Hz. Integers exactly; the zero crossing to half a unit of the
-  // last quoted digit (0.5 Hz); the mode-4 frequency (quoted truncated) as a 5-digit regression
-  // value, 1830.5 +- 0.05 Hz.
+  // The README's numbers for N = 35 (Modelling choices, damping; 70 modes per plane): alpha =
+  // 38.7 1/s, beta = -5.86e-7 s, 67 negative, first = mode 4 at 1830 Hz, zero crossing at
+  // 1294 Hz. Integers exactly; the others to half a unit of the last stated digit, but the mode-4
+  // frequency, a regression pin to 5 digits: 1830.5 Hz, printed by `model_tests
+  // --gtest_filter=Damping.PaperRayleighFitGivesMostModesNegativeDamping` at 7749719.
+  EXPECT_NEAR(c.fit.alpha_per_s, 38.7, 0.05);
+  EXPECT_NEAR(c.fit.beta_s, -5.86e-7, 0.005e-7);
   EXPECT_EQ(total, 70);
   EXPECT_EQ(c.negative_modes, 67);
   EXPECT_EQ(c.first_negative_mode, 4);
   EXPECT_NEAR(f0, 1294.0, 0.5);
   EXPECT_NEAR(plane_modes(plane, 4).omega_rad_per_s(3) / kTwoPi, 1830.5, 0.05);
   // With beta < 0 and alpha > 0, zeta(omega) decreases monotonically, so the lowest ratio is that
-  // of the highest mode (Lanczos, 1e-10): zeta_min = zeta(omega_max) ~ -4.48 at 2.44 MHz.
+  // of the highest mode (Lanczos, 1e-10): zeta_min = zeta(omega_max), the README's -4.5 at
+  // 2.4 MHz; the ratio as a regression pin to 3 digits (-4.4843 printed by the same test at
+  // 7749719).
   const double top = highest_omega_rad_per_s(plane);
   EXPECT_NEAR(c.omega_max, top, 1e-9 * top);
   EXPECT_NEAR(c.omega_at_lowest, c.omega_max, 0.0);
   EXPECT_NEAR(c.lowest_ratio, c.fit.ratio(top), 1e-9 * std::abs(c.lowest_ratio));
+  EXPECT_NEAR(c.omega_at_lowest / kTwoPi, 2.4e6, 0.05e6);
   EXPECT_NEAR(c.lowest_ratio, -4.48, 0.005);
   // The summary says so.
   EXPECT_NE(c.describe().find("67 modes negative damping"), std::string::npos) << c.describe();

@@ -122,7 +122,9 @@ TEST(ModalAnalysis, NaturalFrequenciesOfBothPlanesArePairedAndMatchPlaneModes) {
     EXPECT_NEAR(f(2 * j), modes.omega_rad_per_s(j) / (2 * kPi), 2e-12 * f(2 * j));
   }
   std::printf("paper model: f_1..3 = %.4f, %.4f, %.4f Hz\n", f(0), f(2), f(4));
-  EXPECT_NEAR(f(0), 200.42, 0.005);  // regression value, 5 digits
+  // Regression pin to 5 digits: 200.4228 Hz printed here, `buckle model --json`
+  // natural_frequencies_Hz[0] = 200.42281594107297 at 7749719.
+  EXPECT_NEAR(f(0), 200.42, 0.005);
 }
 
 TEST(ModalAnalysis, SparseAndDenseModesAgree) {

@@ -1,5 +1,6 @@
 #pragma once
-// The one matrix-compare helper of the test suite (DESIGN.md §5): prints both matrices on failure.
+// The one matrix-compare helper of the test suite (docs/ARCHITECTURE.md#tests): prints both
+// matrices on failure.
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
