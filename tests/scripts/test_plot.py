@@ -2,7 +2,7 @@
 
 Run with Debian's interpreter: /usr/bin/python3 -m pytest tests/scripts (scripts/test.sh does,
 after the C++ tests). The buckle binary is $BUCKLE_BIN, else build-ci/bin/buckle, else
-build/bin/buckle. The result files are made once per session (a few seconds): the paper's case
+build/bin/buckle. The result files are made once per pytest run (a few seconds): the paper's case
 with a coarser mesh and a faster ramp, a 3 x 3 imperfection grid, a Monte Carlo whose piezo
 stiffness distribution makes some samples fail, and an eigen-only grid of Q weights.
 

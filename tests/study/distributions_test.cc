@@ -47,8 +47,8 @@ const QuantileCase kQuantiles[] = {
 // 1e-14 relative: the references are exact to double precision; Acklam + one Halley step with
 // an accurate residual lands within a few ulp (2.2e-16) of them (measured: <= 2.3e-16 over this
 // set), so 1e-14 leaves a margin of ~45 ulp for libm differences in exp / erf / erfc / log and
-// still catches an unrefined Acklam value (error up to 1.2e-9) or a cancelling residual (the
-// upper tail was at 1e-9 before the symmetric evaluation).
+// still catches an unrefined Acklam value (error up to 1.2e-9) or a cancelling residual (why
+// the upper tail is evaluated symmetrically: directly it is only good to 1e-9).
 TEST(NormalQuantile, MatchesHighPrecisionValues) {
   for (const QuantileCase& c : kQuantiles) {
     const double x = normal_quantile(c.p);
@@ -158,10 +158,10 @@ TEST(Quantile, TruncatedNormalSatisfiesItsCdfEquation) {
   }
 }
 
-// Regression: an interval far above the mean (Phi(alpha) close to 1) used to give NaN for u
-// near 1 and values below `low` for u near 0 (Phi(alpha) + u (Phi(beta) - Phi(alpha)) rounded
-// to 1, resp. Phi^-1(Phi(alpha)) < alpha): with low = mean + 7 std, 9 NaN and 16 values below
-// `low` in 2e5 draws. Every u of the uniform grid, including the extremes open_uniform() can
+// An interval far above the mean (Phi(alpha) close to 1): evaluated naively, the quantile gives
+// NaN for u near 1 and values below `low` for u near 0 (Phi(alpha) + u (Phi(beta) - Phi(alpha))
+// rounds to 1, resp. Phi^-1(Phi(alpha)) < alpha): with low = mean + 7 std, 9 NaN and 16 values
+// below `low` in 2e5 draws. Every u of the uniform grid, including the extremes open_uniform() can
 // return, must give a finite value inside [low, high].
 TEST(Quantile, TruncatedNormalStaysInsideItsBoundsForEveryUniform) {
   for (double alpha : {-3.0, 0.0, 3.0, 5.0, 7.0}) {

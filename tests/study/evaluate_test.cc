@@ -55,9 +55,9 @@ TEST(Evaluate, FrozenLoadTruthGivesTheSameStabilityBoundary) {
   // direct expm). Required: the crossing (F_crossing_N, interpolated in the final bracket)
   // within 0.01 N, the same unstable mode. F_max_eigen itself is the stable end of a bracket
   // narrowed to 0.5 N, whose trial loads follow from the spectra: the two searches may stop at
-  // different ends within that tolerance (measured in the 6th session: 3709.966 vs 3710.081 N
-  // around a crossing at 3710.165 N in both; since the 7th both stop at 3709.841 N), so it must
-  // agree within the tolerance and lie below the crossing.
+  // different ends within that tolerance (at 206e4f9, whose narrowing took other trial loads:
+  // 3709.966 vs 3710.081 N around a crossing at 3710.165 N in both; at 7749719 both stop at
+  // 3709.841 N), so it must agree within the tolerance and lie below the crossing.
   const EvaluationInput in = paper_input();
   const simulate::StabilityBoundary a = boundary(in, build_truth(in, TruthUse::ramp));
   const simulate::StabilityBoundary b = boundary(in, build_truth(in, TruthUse::frozen_load));

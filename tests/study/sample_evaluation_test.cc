@@ -20,8 +20,8 @@ TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
   // Past the stability boundary the default design's loop grows an oscillation until the
   // deflection limit, and where that limit is met at one of its peaks the ramp F_max is
   // sensitive to perturbations of the plant maps that vary along the ramp: a piecewise
-  // lower-degree re-interpolation of the family with errors of ~1e-10 to 1e-8 (tried, reverted)
-  // moved these four stiffness_tolerance_mc samples by 39-49 N (11-23 N with a 10x smaller
+  // lower-degree re-interpolation of the family with errors of ~1e-10 to 1e-8 (ebe0dd6, README
+  // Performance: why not) moved these four stiffness_tolerance_mc samples by 39-49 N (11-23 N with a 10x smaller
   // error bound), about one period of that oscillation, while the family's own smooth errors
   // move them by < 0.05 N (300 samples: max 0.05 N). Any faster plant evaluation must keep
   // these four within 0.5 N of the tight family. Evaluated as the batch runner does.
