@@ -1,4 +1,5 @@
-// `buckle design` through the binary: the JSON interface (DESIGN.md §3, engine/cli/cmd_design.cc)
+// `buckle design` through the binary: the JSON interface (engine/cli/cmd_design.cc,
+// docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on)
 // against the same design computed in-process, and bad controller input in study files: exit
 // code 2 with a one-line message naming file:line:column, the key and the value (no crash, no
 // internal error). The study files are written into a fresh temporary directory.
@@ -70,9 +71,12 @@ TEST(DesignCli, JsonHasTheDocumentedKeysAndValues) {
                                                "state_order", "input_order", "schedule"}));
   EXPECT_EQ(j["kind"], "integral_lqr");
   EXPECT_NEAR(j["F_cr_N"].get<double>(), paper_plant().F_cr_N, 1e-14 * paper_plant().F_cr_N);
+  // Regression pins (as in modal_model_test.cc and gain_schedule_test.cc): `buckle design --json`
+  // at 7749719 prints F_cr_N = 3206.2122449494423 (pinned to the README's 3206.2 N),
+  // F_cr_reduced_N = 3291.511428421697 and modal_filter_condition = 3.2150616449256146.
   EXPECT_NEAR(j["F_cr_N"].get<double>(), 3206.2, 0.05);
-  EXPECT_NEAR(j["F_cr_reduced_N"].get<double>(), 3291.5114, 5e-4);          // modal_model_test.cc
-  EXPECT_NEAR(j["modal_filter_condition"].get<double>(), 3.2150616, 1e-6);  // gain_schedule_test.cc
+  EXPECT_NEAR(j["F_cr_reduced_N"].get<double>(), 3291.5114, 5e-4);
+  EXPECT_NEAR(j["modal_filter_condition"].get<double>(), 3.2150616, 1e-6);
   EXPECT_EQ(j["state_order"],
             nlohmann::json({"q1_y", "q1_z", "q2_y", "q2_z", "q1_dot_y", "q1_dot_z", "q2_dot_y", "q2_dot_z",
                             "integral_q1_y", "integral_q1_z", "integral_q2_y", "integral_q2_z"}));

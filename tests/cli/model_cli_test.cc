@@ -1,4 +1,5 @@
-// `buckle model` through the binary: the JSON interface of DESIGN.md §3 and bad input. Every
+// `buckle model` through the binary: the JSON interface
+// (docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on) and bad input. Every
 // bad study file must exit with code 2 and a one-line message naming file:line:column, the key
 // and the value; none may crash (signal / exit >= 128) or report an internal error (exit 3).
 // The bad study files are written into a fresh temporary directory by the test.
@@ -48,9 +49,9 @@ TEST(ModelCli, JsonHasExactlyTheDocumentedKeys) {
   ASSERT_TRUE(j["natural_frequencies_Hz"].is_array());
   EXPECT_EQ(j["natural_frequencies_Hz"].size(), 6u);
   EXPECT_TRUE(j["F_cr_reduced_N"].is_null() || j["F_cr_reduced_N"].is_number());
-  // damping: the four documented keys, plus the two the Rayleigh check adds (negative-mode count
-  // and zero crossing; DESIGN.md §3 lists only the four, so the set is pinned here to notice any
-  // change of the interface).
+  // damping: the six documented keys (the model, the Rayleigh fit, the lowest modal ratios, and
+  // the Rayleigh check's negative-mode count and zero crossing), pinned here to notice any change
+  // of the interface.
   const nlohmann::json& d = j["damping"];
   ASSERT_TRUE(d.is_object());
   std::set<std::string> dkeys;
@@ -66,7 +67,7 @@ TEST(ModelCli, JsonHasExactlyTheDocumentedKeys) {
   const double F_cr = model::critical_load_N(fe);
   EXPECT_NEAR(j["F_cr_N"].get<double>(), F_cr, 1e-14 * F_cr);
   EXPECT_NEAR(j["F_cr_N"].get<double>(), 3206.0, 0.5);  // paper, 4 digits
-  EXPECT_NEAR(j["F_adm_static_N"].get<double>(), 2858.0, 0.003 * 2858.0);
+  EXPECT_NEAR(j["F_adm_static_N"].get<double>(), 2858.0, 0.001 * 2858.0);  // paper, the README's 0.1 %
   EXPECT_EQ(j["admissible_deflection_m"].get<double>(), 0.5e-3);
 }
 
@@ -78,7 +79,8 @@ TEST(ModelCli, StudyFileChangesTheModel) {
   const nlohmann::json j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["nodes"], 67);
   EXPECT_EQ(j["dofs"], 268);
-  // h^4 convergence (buckling_test): N = 67 is 1.6e-6 relative below N = 35.
+  // h^4 convergence (buckling_test): N = 67 is 1.2e-6 relative below N = 35. A regression pin:
+  // F_cr_N = 3206.208409704355 from `buckle model n67.toml --json` (this file) at 7749719.
   EXPECT_NEAR(j["F_cr_N"].get<double>(), 3206.2084, 1e-3);
   // An empty study file is valid and gives the paper defaults (the positive control for the
   // bad-input cases below).
@@ -106,8 +108,8 @@ TEST_P(ModelCliBadInput, ExitsTwoWithFileLineColumnAndKey) {
   const BadInput& c = GetParam();
   const TempDir dir;
   const std::string file = dir.write(std::string(c.name) + ".toml", c.text);
-  // Address space capped at 2 GB: a study that tried to allocate for an absurd node count would
-  // die with bad_alloc (exit 3) instead of being refused up front (the paper model needs < 100 MB).
+  // Address space capped at 2 GB: an absurd node count that reached the allocation would make
+  // buckle die with bad_alloc (exit 3) instead of being refused up front (the paper model needs < 100 MB).
   const test::CommandResult r =
       test::run_command("ulimit -v 2000000; " + test::shell_quoted(test::buckle_binary()) + " model " + test::shell_quoted(file));
   EXPECT_EQ(r.exit_code, 2) << r.output;

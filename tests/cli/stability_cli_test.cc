@@ -1,5 +1,6 @@
 // Tests of `buckle stability` (engine/cli/cmd_stability.cc) through the binary: the JSON keys
-// of DESIGN.md §3 and that --threads (the scan's spectra in parallel) changes no number.
+// (docs/ARCHITECTURE.md#interfaces-that-scripts-and-tests-rely-on), that --threads (the scan's
+// spectra in parallel) changes no number, and the README's F_max_eigen.
 // The numbers themselves are tested in tests/simulate/stability_test.cc.
 
 #include <gtest/gtest.h>
@@ -28,7 +29,14 @@ TEST(StabilityCli, ThreadsChangeNoNumber) {
   for (const char* key : {"load_N", "frequency_Hz", "growth_rate_per_s", "structural_mode", "kind"})
     EXPECT_EQ(one.at("unstable_mode").at(key), two.at("unstable_mode").at(key)) << key;
   EXPECT_EQ(one.at("status"), "found");
-  EXPECT_NEAR(one.at("F_max_eigen_N").get<double>(), 3710, 5);  // README (the default design)
+  // A regression pin of the README's 3710 N = 1.157 F_cr, controlled mode 1 at 19 Hz (the
+  // default design), to the digits stated: `buckle stability studies/paper_baseline.toml --json`
+  // at 7749719 printed F_max_eigen_N = 3709.8409970656976, F_max_eigen_over_F_cr =
+  // 1.157079043319603, frequency_Hz = 19.28086279629687.
+  EXPECT_NEAR(one.at("F_max_eigen_N").get<double>(), 3710.0, 0.5);
+  EXPECT_NEAR(one.at("F_max_eigen_over_F_cr").get<double>(), 1.157, 0.0005);
+  EXPECT_EQ(one.at("unstable_mode").at("kind"), "controlled mode 1");
+  EXPECT_NEAR(one.at("unstable_mode").at("frequency_Hz").get<double>(), 19.0, 0.5);
 }
 
 TEST(StabilityCli, ZeroThreadsIsBadInput) {

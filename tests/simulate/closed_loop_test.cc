@@ -234,8 +234,8 @@ TEST(ClosedLoop, SegmentAndInterpolationConvergence) {
   // With exact ZOH there is no time-step error: the step is the controller's sample period, a
   // property of the design, not of the integration. What the simulation approximates is (a) the
   // load frozen per segment (load_segment_N, default 5 N) and (b) the interpolation of the
-  // exact maps in F (family_tolerance, default 1e-7). The issue's "F_max changes by less than
-  // 0.5 % when the step is halved" therefore becomes: halve the segment (5 -> 2.5 N; at
+  // exact maps in F (family_tolerance, default 1e-7). The usual convergence check of a time
+  // integrator, "F_max changes by less than 0.5 % when the step is halved", therefore becomes: halve the segment (5 -> 2.5 N; at
   // 1000 N/s a segment is a whole number of 1 N blocks, so 2.5 N is realised as 3 N, and a
   // 2 N run is added) and tighten the tolerance (1e-7 -> 1e-10), for the passive beam (F at
   // 0.5 mm) and the default controlled design (ramp F_max), 0 -> 4500 N at 1000 N/s.
@@ -426,7 +426,7 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
   // With a per-stack force limit L the support force is confined to the hexagon E [-L, L]^3
   // (actuators.h): 2L along the stacks (+-e_i, every 60 deg from the first stack at 0 deg),
   // sqrt(3) L between them (30 deg off). The controller pushes along the imperfection angle, so
-  // F_max now depends on it, with the hexagon's symmetry: period 60 deg, mirror at 0 and 30 deg.
+  // F_max then depends on it, with the hexagon's symmetry: period 60 deg, mirror at 0 and 30 deg.
   // L = 49.4 N is 60 % of the unlimited peak stack force in the paper case (82.3 N at 234 deg):
   // the stacks saturate while straightening the beam, the integral winds up, the beam is never
   // straightened (|r_c| ~0.3 mm after 0.5 s) and fails a little above the passive 2860 N.
@@ -470,7 +470,7 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
 TEST(ClosedLoop, SameStudyTwiceGivesBitIdenticalTraces) {
   // Everything built from scratch twice (model, truth plant with its family, gain schedule,
   // controller) and the controlled ramp run to failure with every sample traced: the traces
-  // must agree bit-for-bit (DESIGN.md §5: determinism).
+  // must agree bit-for-bit (docs/ARCHITECTURE.md#tests: determinism).
   auto once = [] {
     RampCase c = controlled_case();
     c.model = test_support::small_model(35);  // a fresh model, not the shared one

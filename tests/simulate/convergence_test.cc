@@ -49,8 +49,9 @@ TEST(Convergence, PassivePaperCase) {
   // ramp here: 100 N/s with 0.1 N load segments (the next test shows both are converged to
   // 0.01 N). It starts from static equilibrium at 2500 N: the ramp is quasi-static there, so the
   // state at 2500 N is the static one up to the dynamic lag (0.02 N at 100 N/s); checked at
-  // 1000 N/s, where a start at 0 is cheap: the same F to 1e-3 N. Tolerance 0.3 % (the paper
-  // prints 4 digits; its integrator and ramp are not given; measured 2859.82 N, +0.064 %).
+  // 1000 N/s, where a start at 0 is cheap: the same F to 1e-3 N. Tolerance 0.1 %, as the README
+  // states (the paper prints 4 digits; its integrator and ramp are not given; measured
+  // 2859.82 N, +0.064 %).
   const double from_0 = passive_F(0, 1000, 5), from_2500 = passive_F(2500, 1000, 5);
   std::printf("1000 N/s: from 0 N %.4f N, from 2500 N %.4f N\n", from_0, from_2500);
   EXPECT_NEAR(from_2500, from_0, 1e-3);
@@ -58,7 +59,7 @@ TEST(Convergence, PassivePaperCase) {
   const double F_cr = paper_model()->F_cr_N;
   std::printf("passive F at 0.5 mm (100 N/s) = %.3f N = %.4f F_cr (paper 2858 N = 0.89 F_cr); static %.3f N\n", F,
               F / F_cr, F_adm_static());
-  EXPECT_NEAR(F, 2858, 3e-3 * 2858);
+  EXPECT_NEAR(F, 2858, 1e-3 * 2858);
   EXPECT_NEAR(F / F_cr, 0.89, 0.005);  // the paper's two digits
 }
 

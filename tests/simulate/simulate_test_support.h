@@ -81,7 +81,8 @@ struct RampCase {
 };
 
 // As study::build_truth. Truth plants are read-only once built (truth_plant.h), so the tests
-// share them: a family of the paper model costs 0.1-0.4 s to build, a ramp 0.01-0.5 s.
+// share them: building a family of the paper model costs about as much as a controlled ramp
+// (README, Performance), and many tests run several ramps on one plant.
 inline std::shared_ptr<const TruthPlant> shared_truth_plant(const RampCase& c) {
   using Key = std::tuple<const void*, double, int, double, double, double, double, bool>;
   static std::map<Key, std::shared_ptr<const TruthPlant>> cache;

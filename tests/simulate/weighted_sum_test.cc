@@ -4,8 +4,8 @@
 // Oracles: a scalar loop written out here with the header's association (bit for bit: the
 // families' results must not depend on the path, the chunking or how many sums are formed in
 // one pass); the same sum in long
-// double (to rounding, a check that the association is a sum at all); the Eigen expression the
-// families used before (bit for bit, so no earlier result changed).
+// double (to rounding, a check that the association is a sum at all); the Eigen expression of
+// the same sum (bit for bit: the header's association is the one Eigen evaluates).
 
 #include "engine/simulate/weighted_sum.h"
 
