@@ -311,6 +311,11 @@ TEST(ClosedLoop, ControlledDefaultHoldsTheBeamAboveTheCriticalLoad) {
   EXPECT_EQ(run.result.status, RampStatus::failed_deflection);
   EXPECT_GE(F_max, 1.05 * F_cr());
   EXPECT_LT(worst, 0.1 * 0.5e-3);
+  // Regression pin of the README's headline, F_max = 4006 N = 1.249 F_cr, to the digits stated
+  // (`buckle simulate studies/paper_baseline.toml --json` at 7749719: F_max_N =
+  // 4006.145947352462; this run, 0 -> 4500 N instead of 5000 N, printed 4006.146 N = 1.2495 F_cr).
+  EXPECT_NEAR(F_max, 4006.0, 0.5);
+  EXPECT_NEAR(F_max / F_cr(), 1.249, 0.0005);
 }
 
 TEST(ClosedLoop, IntegralActionZeroesTheGaugeStrains) {
@@ -337,7 +342,10 @@ TEST(ClosedLoop, IntegralActionZeroesTheGaugeStrains) {
   const ZeroStrainState at0 = zero_strain_state(0.0, f);
   std::printf("initial |r_c| = %.3f um (static, passive); zero-strain equilibrium at 0 N: r_c = %+.3f um, u = %.2f N\n",
               1e6 * r0, 1e6 * at0.r_c, at0.u(0));
-  EXPECT_NEAR(r0, 54.7e-6, 0.05e-6);  // the static deflection quoted in the issue
+  // Regression pin to 3 digits: the static midspan deflection under F_imp at 0 N, 54.656 um
+  // printed by `simulate_tests --gtest_filter=ClosedLoop.IntegralActionZeroesTheGaugeStrains` at
+  // 7749719.
+  EXPECT_NEAR(r0, 54.7e-6, 0.05e-6);
   double t_below = -1;
   for (const TraceSample& s : run.trace)
     if (midspan(s) < 0.1 * r0) {
@@ -433,8 +441,10 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
   // Measured: F_max(0) = F_max(60) = 3117.73 N (along a stack, 2L available), F_max(30) =
   // F_max(90) = 3083.09 N (between stacks, sqrt(3) L), paper angle 234 deg (6 deg off a stack
   // direction) 3104.23 N. Asserted: the two symmetries to 1e-7 relative (as in the unlimited
-  // case; measured bit-identical), the ordering, and the values to 0.1 % (a regression check:
-  // saturation, windup and the instability interact with no closed form).
+  // case; measured bit-identical), the ordering, and the values to 0.1 % (regression pins:
+  // saturation, windup and the instability interact with no closed form; 3117.7273 and
+  // 3083.0866 N printed by `simulate_tests
+  // --gtest_filter=ClosedLoop.StackSaturationMakesFMaxDependOnTheAngle` at 7749719).
   auto F_max = [](double angle, double limit) {
     RampCase c = controlled_case();
     c.load = {0, 4500, 1000};
@@ -451,6 +461,7 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
         peak = std::max(peak, control::stack_forces(s.u_N.segment<2>(2 * support), 0.0).cwiseAbs().maxCoeff());
   const double L = 0.6 * peak;
   std::printf("unlimited peak stack force %.2f N -> limit %.2f N\n", peak, L);
+  // Regression pin: 82.28 N printed by this test at 7749719 (the command is named above).
   EXPECT_NEAR(peak, 82.3, 0.1);
   const double F0 = F_max(0, L).result.F_max_N, F30 = F_max(30, L).result.F_max_N;
   const double F60 = F_max(60, L).result.F_max_N, F90 = F_max(90, L).result.F_max_N;
