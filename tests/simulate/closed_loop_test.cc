@@ -234,8 +234,8 @@ TEST(ClosedLoop, SegmentAndInterpolationConvergence) {
   // With exact ZOH there is no time-step error: the step is the controller's sample period, a
   // property of the design, not of the integration. What the simulation approximates is (a) the
   // load frozen per segment (load_segment_N, default 5 N) and (b) the interpolation of the
-  // exact maps in F (family_tolerance, default 1e-7). The issue's "F_max changes by less than
-  // 0.5 % when the step is halved" therefore becomes: halve the segment (5 -> 2.5 N; at
+  // exact maps in F (family_tolerance, default 1e-7). The usual convergence check of a time
+  // integrator, "F_max changes by less than 0.5 % when the step is halved", therefore becomes: halve the segment (5 -> 2.5 N; at
   // 1000 N/s a segment is a whole number of 1 N blocks, so 2.5 N is realised as 3 N, and a
   // 2 N run is added) and tighten the tolerance (1e-7 -> 1e-10), for the passive beam (F at
   // 0.5 mm) and the default controlled design (ramp F_max), 0 -> 4500 N at 1000 N/s.
@@ -311,6 +311,11 @@ TEST(ClosedLoop, ControlledDefaultHoldsTheBeamAboveTheCriticalLoad) {
   EXPECT_EQ(run.result.status, RampStatus::failed_deflection);
   EXPECT_GE(F_max, 1.05 * F_cr());
   EXPECT_LT(worst, 0.1 * 0.5e-3);
+  // Regression pin of the README's headline, F_max = 4006 N = 1.249 F_cr, to the digits stated
+  // (`buckle simulate studies/paper_baseline.toml --json` at 7749719: F_max_N =
+  // 4006.145947352462; this run, 0 -> 4500 N instead of 5000 N, printed 4006.146 N = 1.2495 F_cr).
+  EXPECT_NEAR(F_max, 4006.0, 0.5);
+  EXPECT_NEAR(F_max / F_cr(), 1.249, 0.0005);
 }
 
 TEST(ClosedLoop, IntegralActionZeroesTheGaugeStrains) {
@@ -337,7 +342,10 @@ TEST(ClosedLoop, IntegralActionZeroesTheGaugeStrains) {
   const ZeroStrainState at0 = zero_strain_state(0.0, f);
   std::printf("initial |r_c| = %.3f um (static, passive); zero-strain equilibrium at 0 N: r_c = %+.3f um, u = %.2f N\n",
               1e6 * r0, 1e6 * at0.r_c, at0.u(0));
-  EXPECT_NEAR(r0, 54.7e-6, 0.05e-6);  // the static deflection quoted in the issue
+  // Regression pin to 3 digits: the static midspan deflection under F_imp at 0 N, 54.656 um
+  // printed by `simulate_tests --gtest_filter=ClosedLoop.IntegralActionZeroesTheGaugeStrains` at
+  // 7749719.
+  EXPECT_NEAR(r0, 54.7e-6, 0.05e-6);
   double t_below = -1;
   for (const TraceSample& s : run.trace)
     if (midspan(s) < 0.1 * r0) {
@@ -426,15 +434,17 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
   // With a per-stack force limit L the support force is confined to the hexagon E [-L, L]^3
   // (actuators.h): 2L along the stacks (+-e_i, every 60 deg from the first stack at 0 deg),
   // sqrt(3) L between them (30 deg off). The controller pushes along the imperfection angle, so
-  // F_max now depends on it, with the hexagon's symmetry: period 60 deg, mirror at 0 and 30 deg.
+  // F_max then depends on it, with the hexagon's symmetry: period 60 deg, mirror at 0 and 30 deg.
   // L = 49.4 N is 60 % of the unlimited peak stack force in the paper case (82.3 N at 234 deg):
   // the stacks saturate while straightening the beam, the integral winds up, the beam is never
   // straightened (|r_c| ~0.3 mm after 0.5 s) and fails a little above the passive 2860 N.
   // Measured: F_max(0) = F_max(60) = 3117.73 N (along a stack, 2L available), F_max(30) =
   // F_max(90) = 3083.09 N (between stacks, sqrt(3) L), paper angle 234 deg (6 deg off a stack
   // direction) 3104.23 N. Asserted: the two symmetries to 1e-7 relative (as in the unlimited
-  // case; measured bit-identical), the ordering, and the values to 0.1 % (a regression check:
-  // saturation, windup and the instability interact with no closed form).
+  // case; measured bit-identical), the ordering, and the values to 0.1 % (regression pins:
+  // saturation, windup and the instability interact with no closed form; 3117.7273 and
+  // 3083.0866 N printed by `simulate_tests
+  // --gtest_filter=ClosedLoop.StackSaturationMakesFMaxDependOnTheAngle` at 7749719).
   auto F_max = [](double angle, double limit) {
     RampCase c = controlled_case();
     c.load = {0, 4500, 1000};
@@ -451,6 +461,7 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
         peak = std::max(peak, control::stack_forces(s.u_N.segment<2>(2 * support), 0.0).cwiseAbs().maxCoeff());
   const double L = 0.6 * peak;
   std::printf("unlimited peak stack force %.2f N -> limit %.2f N\n", peak, L);
+  // Regression pin: 82.28 N printed by this test at 7749719 (the command is named above).
   EXPECT_NEAR(peak, 82.3, 0.1);
   const double F0 = F_max(0, L).result.F_max_N, F30 = F_max(30, L).result.F_max_N;
   const double F60 = F_max(60, L).result.F_max_N, F90 = F_max(90, L).result.F_max_N;
@@ -470,7 +481,7 @@ TEST(ClosedLoop, StackSaturationMakesFMaxDependOnTheAngle) {
 TEST(ClosedLoop, SameStudyTwiceGivesBitIdenticalTraces) {
   // Everything built from scratch twice (model, truth plant with its family, gain schedule,
   // controller) and the controlled ramp run to failure with every sample traced: the traces
-  // must agree bit-for-bit (DESIGN.md §5: determinism).
+  // must agree bit-for-bit (docs/ARCHITECTURE.md#tests: determinism).
   auto once = [] {
     RampCase c = controlled_case();
     c.model = test_support::small_model(35);  // a fresh model, not the shared one
