@@ -67,7 +67,7 @@ void BM_Recompute701DesignPoints(benchmark::State& state) {
 }
 BENCHMARK(BM_Recompute701DesignPoints)->Unit(benchmark::kMillisecond);
 
-// The same through the schedule as the simulation uses it: rule = recompute, strain_gain() at
+// The same through the schedule as the simulation uses it: rule = recompute, controller() at
 // 0, 5, ..., 3500 N on a fresh schedule (empty cache; its 8 design points included).
 void BM_Recompute701Schedule(benchmark::State& state) {
   const auto plant = paper_plant();
@@ -75,7 +75,7 @@ void BM_Recompute701Schedule(benchmark::State& state) {
   p.schedule.rule = control::SwitchingRule::recompute;
   for (auto _ : state) {
     control::GainSchedule s(plant, p);
-    for (int k = 0; k < kRecomputeLoads; ++k) benchmark::DoNotOptimize(s.strain_gain(5.0 * k).data());
+    for (int k = 0; k < kRecomputeLoads; ++k) benchmark::DoNotOptimize(s.controller(5.0 * k).planes[0].blocks.data());
   }
 }
 BENCHMARK(BM_Recompute701Schedule)->Unit(benchmark::kMillisecond);

@@ -28,6 +28,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/control/controller_kinds.h"
 #include "engine/control/integral_lqr.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/evaluate.h"
@@ -65,7 +66,7 @@ void add_matrices(nlohmann::json& point, const control::SchedulePoint& p,
                   const control::ControllerParameters& c) {
   const control::AugmentedSystem s = control::augment(p.reduced, p.load_N);
   const control::Matrix12 Q = control::state_weight_matrix(c.q);
-  const int n = c.kind == control::ControllerKind::lqr ? 8 : 12;
+  const int n = static_cast<int>(p.design.care.K.cols());  // 8 (lqr) or 12 (integral_lqr)
   point["A"] = matrix_json(s.A.topLeftCorner(n, n));
   point["B"] = matrix_json(s.B.topRows(n));
   point["Q"] = matrix_json(Q.topLeftCorner(n, n));
@@ -77,7 +78,7 @@ void add_matrices(nlohmann::json& point, const control::SchedulePoint& p,
 std::shared_ptr<control::GainSchedule> design_schedule(const study::StudyDefinition& s,
                                                        const study::EvaluationInput& in) {
   try {
-    if (in.controller.kind == control::ControllerKind::none)
+    if (!control::has_controller(in.controller))
       throw InvalidParameter("controller.kind", "\"none\"", "there is no controller to design");
     return study::build_schedule(in);
   } catch (const InvalidParameter& e) {
@@ -113,7 +114,7 @@ int run_design(const DesignOptions& o) {
     const control::SchedulePoint& first = schedule->points().front();
     if (o.json) {
       nlohmann::json j;
-      j["kind"] = in.controller.kind == control::ControllerKind::lqr ? "lqr" : "integral_lqr";
+      j["kind"] = control::kind_name(in.controller.kind);
       j["F_cr_N"] = schedule->plant().F_cr_N;
       j["F_cr_reduced_N"] = number_or_null(first.reduced.F_cr_reduced_N);
       j["modal_filter_condition"] = number_or_null(first.modal_filter_condition);
@@ -126,7 +127,7 @@ int run_design(const DesignOptions& o) {
     }
     std::printf("buckle design: %s (%s)\n", s.study.name.c_str(), s.file.c_str());
     std::printf("  controller %s; design model F_cr %.1f N\n",
-                in.controller.kind == control::ControllerKind::lqr ? "lqr" : "integral_lqr",
+                std::string(control::kind_name(in.controller.kind)).c_str(),
                 schedule->plant().F_cr_N);
     std::printf("  reduced model (basis F_b = %.0f N): F_cr,reduced %.1f N; modal filter cond(C_0 Phi) = %.4g\n",
                 first.reduced.basis_load_N, first.reduced.F_cr_reduced_N, first.modal_filter_condition);

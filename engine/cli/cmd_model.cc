@@ -7,6 +7,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/control/controller_kinds.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/control/gain_schedule.h"
 #include "engine/control/modal_model.h"
@@ -26,7 +27,7 @@ struct ModelOptions {
 // at the basis of the highest design load (where it matters: the gains beyond F_cr). Null for
 // a passive study.
 nlohmann::json reduced_critical_load(const study::StudyDefinition& study) {
-  if (study.controller.kind == control::ControllerKind::none) return nullptr;
+  if (!control::has_controller(study.controller)) return nullptr;
   const model::StructuralModel design = model::build_structural_model(study.model);
   const double F_top = study.controller.schedule.design_loads_N.back();
   const double F_b = control::basis_load_for(study.controller.modal_basis, F_top, design.F_cr_N);

@@ -9,6 +9,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/control/controller_kinds.h"
 #include "engine/study/batch_runner.h"
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
@@ -45,7 +46,7 @@ int run_simulate(const SimulateOptions& o) {
       study::write_single_result(s, r, ro);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const bool controlled = s.controller.kind != control::ControllerKind::none;
+    const bool controlled = control::has_controller(s.controller);
     nlohmann::json j;
     j["F_cr_N"] = r.F_cr_N;
     j["F_adm_passive_N"] = number_or_null(r.F_adm_passive_N);

@@ -7,6 +7,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/control/controller_kinds.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/evaluate.h"
 
@@ -29,7 +30,7 @@ int run_stability(const StabilityOptions& o) {
     const study::EvaluationInput in = study::evaluation_input(s);
     const simulate::TruthPlant truth = study::build_truth(in, study::TruthUse::frozen_load);
     std::shared_ptr<control::GainSchedule> schedule;
-    if (in.controller.kind != control::ControllerKind::none) schedule = study::build_schedule(in);
+    if (control::has_controller(in.controller)) schedule = study::build_schedule(in);
     simulate::BoundaryOptions bo;
     bo.F_start_N = in.load.start_N;
     bo.F_end_N = in.load.end_N;

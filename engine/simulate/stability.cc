@@ -10,16 +10,12 @@
 #include <optional>
 #include <vector>
 
-#include "engine/control/measurement.h"
 #include "engine/simulate/dense_eigenvalues.h"
 #include "engine/simulate/inverse_iteration.h"
 #include "engine/model/modal_analysis.h"
 
 namespace buckle::simulate {
 namespace {
-
-using control::ControllerKind;
-using control::FirstOrderSection;
 
 // The narrowing's shortcut (stability.h): residual of the inverse iteration relative to
 // ||L||_1 of the balanced loop, and the excess that counts as decisively unstable (relative
@@ -30,22 +26,6 @@ constexpr double kDecisiveExcess = 1e-9;
 // false-position trial with g at most this fraction of |h| at the end kept counts as near the root.
 constexpr double kNearRoot = 1e-2;
 
-struct PlaneGains {
-  Eigen::Matrix2d G_y, G_d, G_i;  // rows (u_A, u_B), cols (gauge 1, gauge 2)
-};
-
-PlaneGains plane_gains(const control::Gain& G, int p) {
-  PlaneGains g;
-  const int rows[2] = {p, p + 2};
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j) {
-      g.G_y(i, j) = G(rows[i], rows[j]);
-      g.G_d(i, j) = G(rows[i], 4 + rows[j]);
-      g.G_i(i, j) = G(rows[i], 8 + rows[j]);
-    }
-  return g;
-}
-
 double measure(const Eigen::VectorXcd& ev, TimeDomain domain, int* index = nullptr) {
   Eigen::Index k = 0;
   double v = domain == TimeDomain::discrete ? ev.cwiseAbs().maxCoeff(&k) : ev.real().maxCoeff(&k);
@@ -55,13 +35,10 @@ double measure(const Eigen::VectorXcd& ev, TimeDomain domain, int* index = nullp
 
 }  // namespace
 
-Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule,
-                                   const control::ControllerParameters& c, double F, int p,
-                                   TimeDomain domain, int& plant_states) {
+FrozenPlant frozen_plant(const TruthPlant& truth, int p, double F, TimeDomain domain) {
   const PlanarPlant& plant = truth.planes[p];
   const int n = plant.states;
-  plant_states = n;
-  Eigen::MatrixXd Ax, Bu;  // plant over one controller sample (discrete) or continuous
+  FrozenPlant f;
   if (domain == TimeDomain::discrete) {
     Eigen::MatrixXd EG(n, n + 3);
     if (truth.families[p] && F >= truth.families[p]->lo() && F <= truth.families[p]->hi()) {
@@ -70,57 +47,34 @@ Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedul
       const DiscretePlant d = discretize_exact(plant, F, truth.step_s);
       EG << d.E, d.G;
     }
-    Ax = EG.leftCols(n);
-    Bu = EG.middleCols(n, 2);
+    f.A = EG.leftCols(n);
+    f.B = EG.middleCols(n, 2);
   } else {
-    Ax = plant.system_matrix(F);
-    Bu = plant.B.leftCols(2);
+    f.A = plant.system_matrix(F);
+    f.B = plant.B.leftCols(2);
   }
-  if (c.kind == ControllerKind::none || !schedule) return Ax;
+  return f;
+}
 
-  const bool discrete = domain == TimeDomain::discrete;
-  const FirstOrderSection hp = discrete
-      ? control::highpass_differentiator_discrete(c.highpass_cutoff_Hz, c.sample_rate_Hz)
-      : control::highpass_differentiator_continuous(c.highpass_cutoff_Hz);
-  const FirstOrderSection in = discrete ? control::integrator_discrete(c.sample_rate_Hz)
-                                        : control::integrator_continuous();
-  const bool lowpass = c.command_lowpass_Hz > 0;
-  const FirstOrderSection lp = !lowpass ? FirstOrderSection{}
-                               : discrete ? control::lowpass_discrete(c.command_lowpass_Hz, c.sample_rate_Hz)
-                                          : control::lowpass_continuous(c.command_lowpass_Hz);
-  const bool integral = c.kind == ControllerKind::integral_lqr;
+Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule, double F, int p,
+                                   TimeDomain domain, int& plant_states) {
+  const PlanarPlant& plant = truth.planes[p];
+  const int n = plant.states;
+  plant_states = n;
+  const FrozenPlant f = frozen_plant(truth, p, F, domain);
+  if (!schedule) return f.A;  // no controller: the passive structure
 
-  const PlaneGains g = plane_gains(schedule->strain_gain(F), p);
-  const Eigen::MatrixXd C = plant.C_out.topRows(2);  // strains at the two gauges
-  const Eigen::MatrixXd Kx = (g.G_y + hp.d * g.G_d + (integral ? in.d : 0.0) * g.G_i) * C;  // [2 x n]
-  const Eigen::Matrix2d Kw = hp.c * g.G_d;
-  const Eigen::Matrix2d Ks = in.c * g.G_i;
-
-  const int iw = n, is = n + 2, il = n + (integral ? 4 : 2);
-  const int size = il + (lowpass ? 2 : 0);
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(size, size);
-  // u_c = -Kx x - Kw w - Ks s
-  auto add_command = [&](int row0, const Eigen::MatrixXd& into, double scale) {
-    L.block(row0, 0, into.rows(), n) -= scale * into * Kx;
-    L.block(row0, iw, into.rows(), 2) -= scale * into * Kw;
-    if (integral) L.block(row0, is, into.rows(), 2) -= scale * into * Ks;
-  };
-  L.topLeftCorner(n, n) = Ax;
-  if (lowpass) {
-    // u = c_l l + d_l u_c;  l+ = a_l l + b_l u_c
-    L.block(0, il, n, 2) = lp.c * Bu;
-    add_command(0, Bu, lp.d);
-    L.block(il, il, 2, 2) = lp.a * Eigen::Matrix2d::Identity();
-    add_command(il, Eigen::MatrixXd::Identity(2, 2), lp.b);
-  } else {
-    add_command(0, Bu, 1.0);
-  }
-  L.block(iw, 0, 2, n) = hp.b * C;
-  L.block(iw, iw, 2, 2) = hp.a * Eigen::Matrix2d::Identity();
-  if (integral) {
-    L.block(is, 0, 2, n) = in.b * C;
-    L.block(is, is, 2, 2) = in.a * Eigen::Matrix2d::Identity();
-  }
+  // The controller's law of this plane as one system (linear_controller.h, composed):
+  // x_c+ = A_c x_c + B_c y, u = C_c x_c + D_c y, with y = C x the plane's two gauge strains.
+  const control::StateSpace law = control::composed(schedule->controller(F, domain).planes[p]);
+  const Eigen::MatrixXd C = plant.C_out.topRows(2);  // strains at the two gauges [2 x n]
+  const int m = law.states();
+  Eigen::MatrixXd L(n + m, n + m);
+  L.topLeftCorner(n, n) = f.A;
+  L.topLeftCorner(n, n).noalias() += f.B * (law.D * C);
+  L.topRightCorner(n, m).noalias() = f.B * law.C;
+  L.bottomLeftCorner(m, n).noalias() = law.B * C;
+  L.bottomRightCorner(m, m) = law.A;
   return L;
 }
 
@@ -154,13 +108,12 @@ struct ReducedLoop {
   HessenbergForm form;    // of D^-1 L D
 };
 
-ReducedLoop reduced_loop(const TruthPlant& truth, control::GainSchedule* schedule,
-                         const control::ControllerParameters& c, double F, int p, TimeDomain domain,
-                         const Eigen::VectorXd& scale) {
+ReducedLoop reduced_loop(const TruthPlant& truth, control::GainSchedule* schedule, double F, int p,
+                         TimeDomain domain, const Eigen::VectorXd& scale) {
   ReducedLoop r;
   r.plane = p;
   int n = 0;
-  r.L = closed_loop_matrix(truth, schedule, c, F, p, domain, n);
+  r.L = closed_loop_matrix(truth, schedule, F, p, domain, n);
   r.scale = scale.size() == r.L.rows() ? scale : balancing_scale(r.L);
   r.form = hessenberg_form(balanced(r.L, r.scale));
   return r;
@@ -181,13 +134,10 @@ struct Spectrum {
 // truth planes alone are not enough: weights that differ between the planes (q1_z against q1_y,
 // or a design model with different planes) give the z loop its own boundary (a test:
 // symmetric truth, z weights 1e-3 of y, z unstable from ~3600 N while y holds to 3710 N).
-int planes_of(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
-              double F) {
+int planes_of(const TruthPlant& truth, control::GainSchedule* schedule, double F, TimeDomain domain) {
   if (!truth.model->planes_identical) return 2;
-  if (c.kind == ControllerKind::none || !schedule) return 1;
-  const control::Gain& G = schedule->strain_gain(F);
-  const PlaneGains y = plane_gains(G, 0), z = plane_gains(G, 1);
-  return y.G_y == z.G_y && y.G_d == z.G_d && y.G_i == z.G_i ? 1 : 2;
+  if (!schedule) return 1;
+  return control::planes_identical(schedule->controller(F, domain)) ? 1 : 2;
 }
 
 bool is_stable(double radius_or_abscissa, TimeDomain domain) {
@@ -199,12 +149,11 @@ bool is_stable(double radius_or_abscissa, TimeDomain domain) {
 // The planes are taken from `first_plane` on; with `decide` (a narrowing trial) the first
 // unstable plane ends it: it decides the trial, and the other plane's spectrum (~4 ms) would not
 // change the decision. Only a stable loop needs every plane.
-Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, const control::ControllerParameters& c,
-                     double F, TimeDomain domain, const Balancing* balancing = nullptr,
+Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, double F, TimeDomain domain, const Balancing* balancing = nullptr,
                      std::optional<ReducedLoop> reduced = std::nullopt, int first_plane = 0, bool decide = false) {
   Spectrum s;
   s.stability.radius_or_abscissa = -INFINITY;
-  const int planes = planes_of(truth, schedule, c, F);
+  const int planes = planes_of(truth, schedule, F, domain);
   s.planes.assign(planes, Eigen::VectorXcd());
   for (int i = 0; i < planes; ++i) {
     const int p = (first_plane + i) % planes;
@@ -213,13 +162,13 @@ Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, c
       loop = std::move(reduced);
       reduced.reset();
     } else if (balancing) {
-      loop = reduced_loop(truth, schedule, c, F, p, domain, (*balancing)[p]);
+      loop = reduced_loop(truth, schedule, F, p, domain, (*balancing)[p]);
     }
     if (loop) {
       s.planes[p] = eigenvalues_of(loop->form, loop->L);
     } else {
       int n = 0;
-      s.planes[p] = dense_eigenvalues(closed_loop_matrix(truth, schedule, c, F, p, domain, n));
+      s.planes[p] = dense_eigenvalues(closed_loop_matrix(truth, schedule, F, p, domain, n));
     }
     int k = 0;
     const double v = measure(s.planes[p], domain, &k);
@@ -304,16 +253,15 @@ std::optional<NearestEigenpair> proven_unstable(const ReducedLoop& loop, std::co
 
 }  // namespace
 
-LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
-                             const control::ControllerParameters& c, double F, TimeDomain domain) {
-  return spectrum_at(truth, schedule, c, F, domain).stability;
+LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule, double F,
+                             TimeDomain domain) {
+  return spectrum_at(truth, schedule, F, domain).stability;
 }
 
 std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
-                                                             const control::ControllerParameters& c, double F,
-                                                             int plane, std::complex<double> predicted,
+                                                             double F, int plane, std::complex<double> predicted,
                                                              TimeDomain domain) {
-  const ReducedLoop loop = reduced_loop(truth, schedule, c, F, plane, domain, Eigen::VectorXd());
+  const ReducedLoop loop = reduced_loop(truth, schedule, F, plane, domain, Eigen::VectorXd());
   const std::optional<NearestEigenpair> z = proven_unstable(loop, predicted, domain);
   if (!z) return std::nullopt;
   return z->value;
@@ -382,7 +330,7 @@ CriticalMode critical_mode(const TruthPlant& truth, control::GainSchedule* sched
   // Each loop balanced by its own scaling (an empty Balancing: reduced_loop) and reduced to
   // Hessenberg form, which the eigenvector then reuses (mode_of).
   const Balancing own;
-  return mode_of(truth, c, F, domain, spectrum_at(truth, schedule, c, F, domain, &own));
+  return mode_of(truth, c, F, domain, spectrum_at(truth, schedule, F, domain, &own));
 }
 
 StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSchedule* schedule,
@@ -393,13 +341,13 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // (A plane that only a later load needs, where the controller's plane gains part, balances
   // each of its loops by their own scaling: reduced_loop.)
   Balancing balancing;
-  for (int p = 0; p < planes_of(truth, schedule, c, o.F_start_N); ++p) {
+  for (int p = 0; p < planes_of(truth, schedule, o.F_start_N, o.domain); ++p) {
     int n = 0;
-    balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, c, o.F_start_N, p, o.domain, n));
+    balancing[p] = balancing_scale(closed_loop_matrix(truth, schedule, o.F_start_N, p, o.domain, n));
   }
   auto at = [&](double F) {
     ++b.evaluations;
-    return spectrum_at(truth, schedule, c, F, o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
+    return spectrum_at(truth, schedule, F, o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
   };
   // At the lowest load known to be unstable: its whole spectrum, or (shortcut) only the
   // eigenvalue that proved it unstable.
@@ -422,7 +370,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   for (double F = o.F_start_N + o.scan_step_N; F < o.F_end_N; F += o.scan_step_N) scan.push_back(F);
   for (double F : c.schedule.design_loads_N)
     if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
-  if (c.kind != control::ControllerKind::none)
+  if (schedule)
     for (double F : control::loads_before_gain_jumps(c.schedule))
       if (F > o.F_start_N && F < o.F_end_N) scan.push_back(F);
   scan.push_back(o.F_end_N);
@@ -436,14 +384,14 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
     std::vector<Spectrum> batch(count);
     std::vector<std::string> errors(count);  // an error counts where the serial scan would meet it
     if (count == 1) {
-      batch[0] = spectrum_at(truth, schedule, c, scan[i], o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
+      batch[0] = spectrum_at(truth, schedule, scan[i], o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
     } else {
-      if (schedule && c.kind != control::ControllerKind::none)
-        for (size_t k = 0; k < count; ++k) schedule->strain_gain(scan[i + k]);  // fill the cache first
+      if (schedule)
+        for (size_t k = 0; k < count; ++k) schedule->controller(scan[i + k], o.domain);  // fill the cache first
 #pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(count))
       for (size_t k = 0; k < count; ++k) {
         try {
-          batch[k] = spectrum_at(truth, schedule, c, scan[i + k], o.domain, &balancing, std::nullopt, 0,
+          batch[k] = spectrum_at(truth, schedule, scan[i + k], o.domain, &balancing, std::nullopt, 0,
                                  /*decide=*/true);
         } catch (const std::exception& e) {
           errors[k] = e.what();
@@ -542,7 +490,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       const std::complex<double> predicted =
           predicted_eigenvalue(z_lo, s_hi.critical, u, f_lo + u * (f_hi - f_lo), o.domain);
       const int plane = s_hi.stability.critical_plane;
-      loop = reduced_loop(truth, schedule, c, t, plane, o.domain, balancing[plane]);
+      loop = reduced_loop(truth, schedule, t, plane, o.domain, balancing[plane]);
       proof = proven_unstable(*loop, predicted, o.domain);
       if (proof) ++b.narrowing_by_one_eigenvalue;
     }
@@ -557,7 +505,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
       s.stability.stable = false;
     } else {
       // The critical plane first (its reduction reused); if it is unstable, the other is not needed.
-      s = spectrum_at(truth, schedule, c, t, o.domain, &balancing, std::move(loop), s_hi.stability.critical_plane,
+      s = spectrum_at(truth, schedule, t, o.domain, &balancing, std::move(loop), s_hi.stability.critical_plane,
                       /*decide=*/true);
     }
     if (g_of(s, o.domain) < 0) {

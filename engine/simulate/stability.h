@@ -1,19 +1,19 @@
 #pragma once
 // Closed-loop stability at a frozen axial load (the fast path to F_max; paper Fig. 4 reasons).
 //
-// At a frozen load F the truth plant of each plane, the sampled controller with the gain in
-// force at F (gain_schedule.h), the Tustin filters (measurement.h) and the optional command
-// low-pass form a linear time-invariant discrete system per plane (the planes are uncoupled;
-// saturation, being nonlinear, is ignored here):
-//   x+ = E x + G_u u,  u = c_l l + d_l u_c,  l+ = a_l l + b_l u_c           (plant, low-pass)
-//   u_c = -(G_y y + G_d (c_d w + d_d y) + G_i (c_i s + d_i y)),  y = C x    (controller)
-//   w+ = a_d w + b_d y,  s+ = a_i s + b_i y                                 (filters)
-// It is stable iff the spectral radius of its matrix is < 1. In continuous time (analysis
-// form, continuous filters) the same loop is stable iff the spectral abscissa is < 0. Both
-// planes are analysed unless their loops are the same matrix (truth planes bit-identical and
-// equal plane gains at that load: weights that differ between the planes give z its own
-// boundary even on a symmetric structure); a search decides an unstable load by the first plane
-// found unstable.
+// At a frozen load F the truth plant of each plane and the controller's law in force at F
+// (gain_schedule.h, linear_controller.h: the same law the ramp's sampled controller steps) form
+// a linear time-invariant system per plane (the planes are uncoupled):
+//   x+ = E x + G_u u,  y = C x                     (plant over one sample, gauge strains)
+//   x_c+ = A_c x_c + B_c y,  u = C_c x_c + D_c y   (controller)
+//   L = [E + G_u D_c C,  G_u C_c;  B_c C,  A_c]     states ordered plant x, controller x_c
+// The controller's nonlinear output stage (stack saturation, output_stage.h) is ignored here:
+// the analysis holds where the stacks are not saturated. The loop is stable iff the spectral
+// radius of L is < 1. In continuous time (the analysis form of the plant and of the law) the
+// same loop is stable iff the spectral abscissa is < 0. Both planes are analysed unless their
+// loops are the same matrix (truth planes bit-identical and the controller's plane laws equal at
+// that load: weights that differ between the planes give z its own boundary even on a symmetric
+// structure); a search decides an unstable load by the first plane found unstable.
 //
 // F_max_eigen is the lowest load at which the loop is unstable: a scan in load steps from the
 // ramp start (scan_step_N, default 500 N, with every design load added, and for the rules with
@@ -29,9 +29,8 @@
 // eigenvalue outside proves the loop unstable, as the whole spectrum would, at the cost of a
 // few O(n^2) solves); trials it does not prove unstable are decided by the whole spectrum of
 // the same form. Same decisions and tolerance: two of the default design's three narrowing
-// trials are proven unstable by one eigenvalue, four of the passive beam's eleven; the default
-// design's search went from 59.1 to 52.3 ms (dense LU, false-position trials only) and then to
-// 46.5 ms (bench/PERFORMANCE_HISTORY.md).
+// trials are proven unstable by one eigenvalue, four of the passive beam's eleven (the time
+// this saves: README, Performance).
 //
 // At the boundary the critical eigenvalue is reported with its frequency and growth rate and
 // the structural mode that dominates its eigenvector (by modal mass participation in the
@@ -47,11 +46,12 @@
 
 #include "engine/control/controller_parameters.h"
 #include "engine/control/gain_schedule.h"
+#include "engine/control/linear_controller.h"
 #include "engine/simulate/truth_plant.h"
 
 namespace buckle::simulate {
 
-enum class TimeDomain { discrete, continuous };
+using control::TimeDomain;
 
 struct CriticalMode {
   double load_N = 0;
@@ -71,27 +71,33 @@ struct LoopStability {
   int critical_plane = 0;
 };
 
-// The closed-loop matrix of plane p (0 = y, 1 = z) at load F (the system above, states ordered
-// plant x, differentiator w, integrator s, low-pass l); `plant_states` receives n.
-Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule,
-                                   const control::ControllerParameters& controller, double F_N, int plane,
+// Plane p's plant at load F in the analysis's domain: over one controller sample (A = E,
+// B = G_u, the exact ZOH maps, from the truth's family where F lies in its interval) or
+// continuous (A = the system matrix, B its support-force columns). [n x n], [n x 2].
+struct FrozenPlant {
+  Eigen::MatrixXd A, B;
+};
+FrozenPlant frozen_plant(const TruthPlant& truth, int plane, double F_N, TimeDomain domain);
+
+// The closed-loop matrix L of plane p (0 = y, 1 = z) at load F (the system above, states
+// ordered plant x, then the controller's); `plant_states` receives n. `schedule` null: the
+// passive plant.
+Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule, double F_N, int plane,
                                    TimeDomain domain, int& plant_states);
 
 // Stability of the closed loop at load F.
-LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule,
-                             const control::ControllerParameters& controller, double F_N,
+LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* schedule, double F_N,
                              TimeDomain domain = TimeDomain::discrete);
 
 // A proof of instability at load F from one eigenvalue: the eigenvalue of plane p's loop
 // nearest to `predicted`, by inverse iteration on the Hessenberg form of the balanced loop
 // matrix (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it
 // is an exact eigenvalue of a matrix that near L), returned only if it lies decisively outside
-// the stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). Costs a dgebal (0.28 ms), the
-// reduction (0.57 ms) and a few solves of 0.01-0.03 ms, against 3.4-3.8 ms more for the QR
-// algorithm on the same form (the search reuses its balancing and, where the proof fails, its
-// form); nullopt proves nothing (the eigenvalue found lies inside, or did not converge).
+// the stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). It costs a balancing, the
+// reduction and a few O(n^2) solves, against the QR algorithm on the same form (the search
+// reuses its balancing and, where the proof fails, its form); nullopt proves nothing (the
+// eigenvalue found lies inside, or did not converge).
 std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& truth, control::GainSchedule* schedule,
-                                                             const control::ControllerParameters& controller,
                                                              double F_N, int plane, std::complex<double> predicted,
                                                              TimeDomain domain = TimeDomain::discrete);
 

@@ -1,5 +1,6 @@
 #include "engine/study/evaluate.h"
 
+#include "engine/control/controller_kinds.h"
 #include <optional>
 #include <vector>
 
@@ -42,7 +43,7 @@ RampOutcome run_ramps(const EvaluationInput& in, const simulate::TruthPlant& tru
   RampOutcome out;
   out.F_cr_N = truth.model->F_cr_N;
   const simulate::RampSetup setup = ramp_setup(in);
-  const bool controlled = options.controlled && in.controller.kind != control::ControllerKind::none;
+  const bool controlled = options.controlled && control::has_controller(in.controller);
   std::optional<control::SampledController> controller;
   std::vector<simulate::RampVariant> variants;
   if (options.passive) variants.push_back({nullptr, options.passive_trace});

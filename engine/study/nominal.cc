@@ -1,5 +1,6 @@
 #include "engine/study/nominal.h"
 
+#include "engine/control/controller_kinds.h"
 #include "engine/model/model_summary.h"
 #include "engine/study/evaluate.h"
 
@@ -17,7 +18,7 @@ io::NominalInfo nominal_info(const StudyDefinition& study) {
       n.natural_frequencies_Hz.push_back(m.frequency_Hz);
       n.damping_ratios.push_back(m.damping_ratio);
     }
-    if (study.controller.kind != control::ControllerKind::none) {
+    if (control::has_controller(study.controller)) {
       const auto schedule = build_schedule(evaluation_input(study));
       n.F_cr_reduced_N = schedule->points().back().reduced.F_cr_reduced_N;
       for (const control::SchedulePoint& p : schedule->points()) {

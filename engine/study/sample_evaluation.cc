@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "engine/control/controller_kinds.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/parameter_paths.h"
@@ -165,7 +166,7 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
         cache ? cache->truth(in, use) : std::make_shared<const simulate::TruthPlant>(build_truth(in, use));
     out.F_cr_N = truth->model->F_cr_N;
     std::shared_ptr<const control::GainSchedule> schedule;
-    if (in.controller.kind != control::ControllerKind::none) {
+    if (control::has_controller(in.controller)) {
       schedule = cache ? cache->schedule(in) : build_schedule(in);
       out.F_cr_reduced_N = schedule->points().back().reduced.F_cr_reduced_N;
     }

@@ -1,5 +1,6 @@
 #include "engine/study/trace_selection.h"
 
+#include "engine/control/controller_kinds.h"
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -8,7 +9,7 @@ namespace buckle::study {
 
 int traces_per_sample(const StudyDefinition& s) {
   if (s.evaluate.mode == EvaluateMode::eigen) return 0;
-  const bool controlled = s.controller.kind != control::ControllerKind::none;
+  const bool controlled = control::has_controller(s.controller);
   return (s.evaluate.passive || !controlled ? 1 : 0) + (controlled ? 1 : 0);
 }
 

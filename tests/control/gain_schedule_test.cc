@@ -1,9 +1,11 @@
 // Tests of the gain schedule and the modal filter (engine/control/gain_schedule.h): the four
-// switching rules with quantisation and clamping, recompute against a fresh design, the
+// switching rules over the controller laws with quantisation and clamping, recompute against a
+// fresh design, the
 // strain-space gain G = K blkdiag(T, T, T), the modal filter of eq. (26) and its condition
 // number, and the refusals (singular modal filter, failed CARE) as DesignFailure.
 
 #include "engine/control/gain_schedule.h"
+#include "engine/control/lqr_controller.h"
 
 #include <gtest/gtest.h>
 
@@ -31,11 +33,11 @@ ControllerParameters with_rule(SwitchingRule rule,
   return p;
 }
 
-// Exact equality of two gains (same code path, deterministic arithmetic).
-::testing::AssertionResult same_gain(const Gain& a, const Gain& b) {
-  if (a == b) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "gains differ by " << (a - b).cwiseAbs().maxCoeff() << " (max |G| "
-                                       << b.cwiseAbs().maxCoeff() << ")";
+// Exact equality of two laws (same code path, deterministic arithmetic).
+::testing::AssertionResult laws_equal(const LinearController& a, const LinearController& b) {
+  if (control::same_law(a, b)) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "laws differ: D of plane y by "
+                                       << (composed(a.planes[0]).D - composed(b.planes[0]).D).cwiseAbs().maxCoeff();
 }
 
 // ---- switch load --------------------------------------------------------------------------
@@ -61,15 +63,15 @@ TEST(GainSchedule, SwitchLoadIsQuantisedDownToTheSwitchStep) {
 TEST(GainSchedule, BelowUsesTheLastDesignLoadAtOrBelowTheSwitchLoad) {
   GainSchedule s(paper_plant(), with_rule(SwitchingRule::below));
   const auto& pts = s.points();
-  EXPECT_TRUE(same_gain(s.strain_gain(1234.9), pts[2].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(1500.0), pts[3].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(1499.0), pts[2].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(0.0), pts[0].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(4000.0), pts[7].strain_gain));
+  EXPECT_TRUE(laws_equal(s.controller(1234.9), pts[2].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(1500.0), pts[3].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(1499.0), pts[2].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(0.0), pts[0].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(4000.0), pts[7].discrete));
   // A schedule that starts above zero: below the first design load, the first.
   GainSchedule late(paper_plant(), with_rule(SwitchingRule::below, {500, 1000}));
-  EXPECT_TRUE(same_gain(late.strain_gain(100.0), late.points()[0].strain_gain));
-  EXPECT_TRUE(same_gain(late.strain_gain(-3.0), late.points()[0].strain_gain));
+  EXPECT_TRUE(laws_equal(late.controller(100.0), late.points()[0].discrete));
+  EXPECT_TRUE(laws_equal(late.controller(-3.0), late.points()[0].discrete));
 }
 
 // nearest: the design load nearest to F_s, and the quantisation decides: with design loads
@@ -78,13 +80,13 @@ TEST(GainSchedule, BelowUsesTheLastDesignLoadAtOrBelowTheSwitchLoad) {
 TEST(GainSchedule, NearestUsesTheDesignLoadNearestToTheSwitchLoad) {
   GainSchedule s(paper_plant(), with_rule(SwitchingRule::nearest, {0, 1000, 1503}));
   const auto& pts = s.points();
-  EXPECT_TRUE(same_gain(s.strain_gain(1253.0), pts[1].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(1256.0), pts[2].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(400.0), pts[0].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(600.0), pts[1].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(9000.0), pts[2].strain_gain));
+  EXPECT_TRUE(laws_equal(s.controller(1253.0), pts[1].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(1256.0), pts[2].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(400.0), pts[0].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(600.0), pts[1].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(9000.0), pts[2].discrete));
   GainSchedule late(paper_plant(), with_rule(SwitchingRule::nearest, {500, 1000}));
-  EXPECT_TRUE(same_gain(late.strain_gain(100.0), late.points()[0].strain_gain));
+  EXPECT_TRUE(laws_equal(late.controller(100.0), late.points()[0].discrete));
 }
 
 // loads_before_gain_jumps: checked against the schedule itself. At each returned load the gain
@@ -101,38 +103,55 @@ TEST(GainSchedule, LoadsBeforeGainJumpsAreTheLastLoadsOnTheOldGain) {
     EXPECT_EQ(jumps, expected);
     GainSchedule s(paper_plant(), p);
     for (const double F : jumps) {
-      const Gain before = s.strain_gain(F);
-      EXPECT_TRUE(same_gain(s.strain_gain(F - p.schedule.switch_step_N), before)) << F;
-      EXPECT_FALSE(same_gain(s.strain_gain(F + p.schedule.switch_step_N), before)) << F;
+      const LinearController before = s.controller(F);
+      EXPECT_TRUE(laws_equal(s.controller(F - p.schedule.switch_step_N), before)) << F;
+      EXPECT_FALSE(laws_equal(s.controller(F + p.schedule.switch_step_N), before)) << F;
     }
   }
   EXPECT_TRUE(loads_before_gain_jumps(with_rule(SwitchingRule::interpolate).schedule).empty());
   EXPECT_TRUE(loads_before_gain_jumps(with_rule(SwitchingRule::recompute).schedule).empty());
 }
 
-// interpolate: linear between the neighbouring design loads at F_s, clamped at both ends.
-// F = 1234.9 -> F_s = 1230 -> weight (1230 - 1000) / 500 = 0.46 on the 1500 N gain. Same
-// formula as the schedule, so only rounding (1e-15 of max |G|); and it must differ from the
-// unquantised weight 0.4698 (else the test could not see a missing quantisation).
+// interpolate: block by block between the laws of the neighbouring design loads at F_s,
+// clamped at both ends. F = 1234.9 -> F_s = 1230 -> weight (1230 - 1000) / 500 = 0.46 on the
+// 1500 N law. The interpolated law is the law of the interpolated strain-space gain (the gain
+// block is -G, the other blocks do not depend on it: lqr_controller.h): composed, to rounding,
+// 1e-14 of the largest entry of each matrix. It must differ from the unquantised weight 0.4698 (else the test could not see a
+// missing quantisation).
 TEST(GainSchedule, InterpolateIsLinearAtTheSwitchLoadAndClampedAtTheEnds) {
-  GainSchedule s(paper_plant(), with_rule(SwitchingRule::interpolate));
+  const ControllerParameters p = with_rule(SwitchingRule::interpolate);
+  GainSchedule s(paper_plant(), p);
   const auto& pts = s.points();
-  const Gain& a = pts[2].strain_gain;  // 1000 N
-  const Gain& b = pts[3].strain_gain;  // 1500 N
+  const SchedulePoint& a = pts[2];  // 1000 N
+  const SchedulePoint& b = pts[3];  // 1500 N
   const double w = (1230.0 - 1000.0) / 500.0;
-  const Gain expected = (1.0 - w) * a + w * b;
-  const Gain got = s.strain_gain(1234.9);
-  EXPECT_TRUE(buckle::test::matrices_near(MatrixXd(got), MatrixXd(expected), 1e-15));
+  const LinearController& got = s.controller(1234.9);
+  EXPECT_TRUE(laws_equal(got, interpolate(a.discrete, b.discrete, w)));
+  EXPECT_EQ(got.load_N, 1230.0);
+  const Gain G = (1.0 - w) * a.strain_gain + w * b.strain_gain;
+  for (const TimeDomain domain : {TimeDomain::discrete, TimeDomain::continuous}) {
+    const LinearController of_gain = lqr_controller(G, p, domain, 1230.0);
+    const LinearController& law = s.controller(1234.9, domain);
+    for (int plane = 0; plane < 2; ++plane) {
+      const StateSpace x = composed(law.planes[plane]), y = composed(of_gain.planes[plane]);
+      EXPECT_TRUE(buckle::test::matrices_near(x.A, y.A, 1e-14));
+      EXPECT_TRUE(buckle::test::matrices_near(x.B, y.B, 1e-14));
+      EXPECT_TRUE(buckle::test::matrices_near(x.C, y.C, 1e-14));
+      EXPECT_TRUE(buckle::test::matrices_near(x.D, y.D, 1e-14));
+    }
+  }
   const double w_raw = (1234.9 - 1000.0) / 500.0;
-  const Gain unquantised = (1.0 - w_raw) * a + w_raw * b;
-  EXPECT_GT((got - unquantised).cwiseAbs().maxCoeff(), 1e-3 * (a - b).cwiseAbs().maxCoeff());
-  // At a design load: that design's gain (w = 0 of the next interval).
-  EXPECT_TRUE(same_gain(s.strain_gain(1500.0), b));
-  EXPECT_TRUE(same_gain(s.strain_gain(3500.0), pts[7].strain_gain));
-  EXPECT_TRUE(same_gain(s.strain_gain(5000.0), pts[7].strain_gain));
+  const LinearController unquantised = interpolate(a.discrete, b.discrete, w_raw);
+  const auto D = [](const LinearController& c) { return composed(c.planes[0]).D; };
+  EXPECT_GT((D(got) - D(unquantised)).cwiseAbs().maxCoeff(), 1e-3 * (D(a.discrete) - D(b.discrete)).cwiseAbs().maxCoeff());
+  // At a design load: that design's law (w = 0 of the next interval).
+  EXPECT_TRUE(laws_equal(s.controller(1500.0), b.discrete));
+  EXPECT_TRUE(laws_equal(s.controller(1500.0, TimeDomain::continuous), b.continuous));
+  EXPECT_TRUE(laws_equal(s.controller(3500.0), pts[7].discrete));
+  EXPECT_TRUE(laws_equal(s.controller(5000.0), pts[7].discrete));
   GainSchedule late(paper_plant(), with_rule(SwitchingRule::interpolate, {500, 1000}));
-  EXPECT_TRUE(same_gain(late.strain_gain(100.0), late.points()[0].strain_gain));
-  EXPECT_TRUE(same_gain(late.strain_gain(-3.0), late.points()[0].strain_gain));
+  EXPECT_TRUE(laws_equal(late.controller(100.0), late.points()[0].discrete));
+  EXPECT_TRUE(laws_equal(late.controller(-3.0), late.points()[0].discrete));
 }
 
 // recompute: a fresh design at F_s, bit-identical to design_point(F_s) (deterministic solver),
@@ -140,12 +159,12 @@ TEST(GainSchedule, InterpolateIsLinearAtTheSwitchLoadAndClampedAtTheEnds) {
 TEST(GainSchedule, RecomputeIsAFreshDesignAtTheSwitchLoad) {
   const ControllerParameters p = with_rule(SwitchingRule::recompute);
   GainSchedule s(paper_plant(), p);
-  const Gain& g = s.strain_gain(1234.9);
-  EXPECT_TRUE(same_gain(g, design_point(*paper_plant(), p, 1230.0).strain_gain));
-  const Gain raw = design_point(*paper_plant(), p, 1234.9).strain_gain;
-  EXPECT_GT((g - raw).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_EQ(&s.strain_gain(1232.0), &g) << "same switch step: the cached gain";
-  EXPECT_TRUE(same_gain(s.strain_gain(3333.0), design_point(*paper_plant(), p, 3330.0).strain_gain));
+  const LinearController& g = s.controller(1234.9);
+  EXPECT_TRUE(laws_equal(g, design_point(*paper_plant(), p, 1230.0).discrete));
+  const LinearController raw = design_point(*paper_plant(), p, 1234.9).discrete;
+  EXPECT_FALSE(laws_equal(g, raw));
+  EXPECT_EQ(&s.controller(1232.0), &g) << "same switch step: the cached law";
+  EXPECT_TRUE(laws_equal(s.controller(3333.0), design_point(*paper_plant(), p, 3330.0).discrete));
 }
 
 // recompute reuses a design point's reduced model when the basis load is the same (unloaded,
@@ -161,7 +180,7 @@ TEST(GainSchedule, RecomputeWithEveryModalBasisIsDesignPoint) {
     GainSchedule s(paper_plant(), *p);
     for (const double F : {1230.0, 2885.0, 3210.0, 3495.0}) {
       SCOPED_TRACE("basis mode " + std::to_string(static_cast<int>(p->modal_basis.mode)) + ", F = " + std::to_string(F));
-      EXPECT_TRUE(same_gain(s.strain_gain(F), design_point(*paper_plant(), *p, F).strain_gain));
+      EXPECT_TRUE(laws_equal(s.controller(F), design_point(*paper_plant(), *p, F).discrete));
     }
   }
 }

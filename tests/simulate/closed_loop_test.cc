@@ -68,7 +68,7 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
   auto outputs = [&](int p) -> Eigen::Vector3d { return truth.planes[p].C_out * x[p]; };
   if (controller) {
     const Eigen::Vector3d o0 = outputs(0), o1 = outputs(1);
-    controller->reset(Eigen::Vector4d(o0(0), o1(0), o0(1), o1(1)));
+    controller->reset(Eigen::Vector4d(o0(0), o1(0), o0(1), o1(1)), ramp.start_N);
   }
   std::map<double, DiscretePlant> maps[2];
   ReferenceRun run;

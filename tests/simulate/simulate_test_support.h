@@ -17,6 +17,7 @@
 #include <tuple>
 #include <vector>
 
+#include "engine/control/controller_kinds.h"
 #include "engine/control/controller_parameters.h"
 #include "engine/control/gain_schedule.h"
 #include "engine/control/sampled_controller.h"
@@ -99,7 +100,7 @@ inline const TruthPlant& truth_plant(const RampCase& c) { return *shared_truth_p
 
 // As study::build_schedule, with the truth model as design model. Null for kind none.
 inline std::shared_ptr<control::GainSchedule> schedule(const RampCase& c) {
-  if (c.controller.kind == control::ControllerKind::none) return nullptr;
+  if (!control::has_controller(c.controller)) return nullptr;
   return std::make_shared<control::GainSchedule>(c.model_ptr(), c.controller);
 }
 

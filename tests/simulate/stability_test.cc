@@ -47,7 +47,7 @@ CriticalMode mode_at(const RampCase& c, double F, TimeDomain domain = TimeDomain
 
 bool stable_at(const RampCase& c, double F, TimeDomain domain = TimeDomain::discrete) {
   auto gains = test_support::schedule(c);
-  return loop_stability(truth_plant(c), gains.get(), c.controller, F, domain).stable;
+  return loop_stability(truth_plant(c), gains.get(), F, domain).stable;
 }
 
 TEST(Stability, PassiveBoundaryIsTheCriticalLoad) {
@@ -138,7 +138,7 @@ Eigen::VectorXd participation_by_eigensolver(const RampCase& c, double F, int pl
   auto gains = test_support::schedule(c);
   const TruthPlant& truth = truth_plant(c);
   int n = 0;
-  const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), c.controller, F, plane, TimeDomain::discrete, n);
+  const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), F, plane, TimeDomain::discrete, n);
   const Eigen::VectorXd D = balancing_scale(L);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(balanced(L, D));
   Eigen::Index k = 0;
@@ -236,13 +236,13 @@ TEST(Stability, FalsePositionFindsTheBisectionBoundaryInFewerEvaluations) {
     ASSERT_EQ(b.status, BoundaryStatus::found);
     const double step = 500.0;  // scan step of test_support::boundary (the default)
     double lo = std::floor(b.F_max_eigen_N / step) * step, hi = lo + step;
-    ASSERT_TRUE(loop_stability(truth_plant(c), gains.get(), c.controller, lo).stable);
-    ASSERT_FALSE(loop_stability(truth_plant(c), gains.get(), c.controller, hi).stable);
+    ASSERT_TRUE(loop_stability(truth_plant(c), gains.get(), lo).stable);
+    ASSERT_FALSE(loop_stability(truth_plant(c), gains.get(), hi).stable);
     int bisections = 0;
     while (hi - lo > kTolerance) {
       const double mid = 0.5 * (lo + hi);
       ++bisections;
-      (loop_stability(truth_plant(c), gains.get(), c.controller, mid).stable ? lo : hi) = mid;
+      (loop_stability(truth_plant(c), gains.get(), mid).stable ? lo : hi) = mid;
     }
     std::printf("%s: false position %.4f N (crossing %.4f N) in %d evaluations, bisection %.4f N in %d\n",
                 controlled ? "controlled" : "passive", b.F_max_eigen_N, b.F_crossing_N, b.narrowing_evaluations, lo,
@@ -275,8 +275,8 @@ TEST(Stability, OneEigenvalueProvesInstabilityOnlyWhereTheWholeSpectrumDoes) {
     double worst_excess = -INFINITY;
     for (double F = b.F_max_eigen_N - 2.0; F <= b.F_max_eigen_N + 2.0; F += 0.1) {
       const std::optional<std::complex<double>> z =
-          unstable_eigenvalue_near(truth, gains.get(), c.controller, F, b.mode.plane, b.mode.eigenvalue);
-      const LoopStability whole = loop_stability(truth, gains.get(), c.controller, F);
+          unstable_eigenvalue_near(truth, gains.get(), F, b.mode.plane, b.mode.eigenvalue);
+      const LoopStability whole = loop_stability(truth, gains.get(), F);
       unstable += !whole.stable;
       if (z) {
         ++proofs;
@@ -334,11 +334,11 @@ TEST(Stability, TheShortcutKeepsTheBoundaryOfTheWholeSpectrumSearch) {
 
 // Stable iff both planes' loops are, each from its own whole spectrum (the oracle below; it
 // does not share the search's choice of which planes to analyse).
-bool both_planes_stable(const TruthPlant& truth, control::GainSchedule* gains, const control::ControllerParameters& c,
+bool both_planes_stable(const TruthPlant& truth, control::GainSchedule* gains,
                         double F, int* unstable_plane = nullptr) {
   for (int p = 0; p < 2; ++p) {
     int n = 0;
-    const Eigen::MatrixXd L = closed_loop_matrix(truth, gains, c, F, p, TimeDomain::discrete, n);
+    const Eigen::MatrixXd L = closed_loop_matrix(truth, gains, F, p, TimeDomain::discrete, n);
     if (dense_eigenvalues(L).cwiseAbs().maxCoeff() >= 1.0) {
       if (unstable_plane) *unstable_plane = p;
       return false;
@@ -378,23 +378,23 @@ TEST(Stability, PlanesThatDifferGiveTheBoundaryOfTheWholeLoop) {
     ASSERT_EQ(b.status, BoundaryStatus::found);
     const double step = 500.0;
     double lo = std::floor(b.F_max_eigen_N / step) * step, hi = lo + step;
-    ASSERT_TRUE(both_planes_stable(truth, gains.get(), c->controller, lo));
-    ASSERT_FALSE(both_planes_stable(truth, gains.get(), c->controller, hi));
+    ASSERT_TRUE(both_planes_stable(truth, gains.get(), lo));
+    ASSERT_FALSE(both_planes_stable(truth, gains.get(), hi));
     while (hi - lo > kTolerance) {
       const double mid = 0.5 * (lo + hi);
-      (both_planes_stable(truth, gains.get(), c->controller, mid) ? lo : hi) = mid;
+      (both_planes_stable(truth, gains.get(), mid) ? lo : hi) = mid;
     }
     int unstable_plane = -1;
-    EXPECT_FALSE(both_planes_stable(truth, gains.get(), c->controller, b.mode.load_N, &unstable_plane));
+    EXPECT_FALSE(both_planes_stable(truth, gains.get(), b.mode.load_N, &unstable_plane));
     std::printf("%s: search %.4f N (%d evaluations, plane %d), bisection %.4f N, unstable plane there %d\n",
                 c == &weights ? "weights" : "truth", b.F_max_eigen_N, b.evaluations, b.mode.plane, lo, unstable_plane);
     EXPECT_LT(std::abs(b.F_max_eigen_N - lo), kTolerance);
-    EXPECT_TRUE(both_planes_stable(truth, gains.get(), c->controller, b.F_max_eigen_N));
+    EXPECT_TRUE(both_planes_stable(truth, gains.get(), b.F_max_eigen_N));
     EXPECT_EQ(b.mode.plane, unstable_plane);
     if (c == &weights) {
       EXPECT_EQ(b.mode.plane, 1);
       int n = 0;  // y still stable at the scan load above the boundary
-      const Eigen::MatrixXd L0 = closed_loop_matrix(truth, gains.get(), c->controller, std::floor(b.F_max_eigen_N / step) * step + step, 0, TimeDomain::discrete, n);
+      const Eigen::MatrixXd L0 = closed_loop_matrix(truth, gains.get(), std::floor(b.F_max_eigen_N / step) * step + step, 0, TimeDomain::discrete, n);
       EXPECT_LT(dense_eigenvalues(L0).cwiseAbs().maxCoeff(), 1.0);
     }
   }
@@ -506,6 +506,124 @@ TEST(Stability, WindowsOfInstabilityBetweenGainJumpsAreFound) {
       EXPECT_TRUE(stable_at(c, 3500));  // the window closes at the next design load
     }
   }
+}
+
+// ---- the loop matrix against the time-domain loop -----------------------------------------
+
+// The time-domain loop the frozen-load analysis stands for: plane y's plant over one sample
+// (frozen_plant: the maps the loop matrix is built from) stepped with the ramp's own sampled
+// controller (which steps the schedule's laws), the z gauges reading zero. The controller
+// starts as on the ramp, from a constant measurement of the start state x0 (reset). Returns
+// the joint state [x; x_c] at the start and after each of `steps` samples.
+std::vector<Eigen::VectorXd> step_frozen_loop(const TruthPlant& truth, const std::shared_ptr<control::GainSchedule>& gains,
+                                              const control::ControllerParameters& c, double F,
+                                              const Eigen::VectorXd& x0, int steps) {
+  const FrozenPlant plant = frozen_plant(truth, 0, F, TimeDomain::discrete);
+  const Eigen::MatrixXd C = truth.planes[0].C_out.topRows(2);
+  control::SampledController controller(c, gains);
+  Eigen::VectorXd x = x0;
+  Eigen::Vector2d y = C * x;
+  controller.reset(Eigen::Vector4d(y(0), 0.0, y(1), 0.0), F);
+  auto joint = [&] {
+    Eigen::VectorXd z(x.size() + controller.state(0).size());
+    z << x, controller.state(0);
+    return z;
+  };
+  std::vector<Eigen::VectorXd> states{joint()};
+  for (int k = 0; k < steps; ++k) {
+    const Eigen::Vector4d u = controller.step(Eigen::Vector4d(y(0), 0.0, y(1), 0.0), F);
+    x = plant.A * x + plant.B * Eigen::Vector2d(u(0), u(2));
+    y = C * x;
+    states.push_back(joint());
+  }
+  return states;
+}
+
+// After k samples the time-domain loop's joint state equals L^k [x0; x_c0], L the loop matrix of
+// the analysis (closed_loop_matrix), on a stable load and on one just above the boundary, from
+// the static deflection under a unit force at midspan: per block (plant, controller; their
+// scales differ by ~1e6) to 1e-10 of the block's largest value over the run (the two orders of
+// the same products round apart, and the rounding is carried along).
+TEST(Stability, LoopMatrixIsTheTimeDomainLoopAtAFrozenLoad) {
+  const RampCase c = on_ramp(controlled_case());
+  const TruthPlant& truth = truth_plant(c);
+  auto gains = test_support::schedule(c);
+  const StabilityBoundary b = boundary(c, truth);
+  ASSERT_EQ(b.status, BoundaryStatus::found);
+  for (const double F : {3000.0, b.mode.load_N}) {
+    SCOPED_TRACE("F = " + std::to_string(F));
+    const Eigen::VectorXd x0 = truth.planes[0].static_state(F, 1.0);
+    const int steps = 400;
+    const std::vector<Eigen::VectorXd> run = step_frozen_loop(truth, gains, c.controller, F, x0, steps);
+    int n = 0;
+    const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), F, 0, TimeDomain::discrete, n);
+    const int m = static_cast<int>(L.rows()) - n;
+    ASSERT_EQ(m, 6);
+    Eigen::VectorXd z = run.front();
+    double plant_scale = 0, controller_scale = 0;
+    for (const Eigen::VectorXd& r : run) {
+      plant_scale = std::max(plant_scale, r.head(n).cwiseAbs().maxCoeff());
+      controller_scale = std::max(controller_scale, r.tail(m).cwiseAbs().maxCoeff());
+    }
+    ASSERT_GT(controller_scale, 0.0);
+    for (int k = 1; k <= steps; ++k) {
+      z = L * z;
+      ASSERT_LE((z.head(n) - run[k].head(n)).cwiseAbs().maxCoeff(), 1e-10 * plant_scale) << "k = " << k;
+      ASSERT_LE((z.tail(m) - run[k].tail(m)).cwiseAbs().maxCoeff(), 1e-10 * controller_scale) << "k = " << k;
+    }
+  }
+}
+
+// The growth rate the time-domain loop shows just above the boundary is the eigenvalue's:
+// the amplitude of the critical mode, a_k = w^T z_k with w the left eigenvector of the loop
+// matrix (Eigen's EigenSolver on L^T, nearest the reported eigenvalue), grows as |z|^k. Over
+// 0.4 s (4000 samples) ln|a_K / a_0| / (K T) matches ln|z| / T of that eigenvalue to 1e-6
+// relative (the other modes' share in a_k through the left vector's rounding; seen: 4e-8), and
+// the phase turns by its angle. The reported eigenvalue (b.mode, from inverse iteration) is an
+// exact eigenvalue of a matrix within 1e-12 ||B||_1 of the balanced loop B = D^-1 L D
+// (stability.h), so to first order |dz| <= kappa 1e-12 ||B||_1 with kappa = |u| |v| / |u^T v|
+// the eigenvalue's condition number in B (its left and right vectors), and its growth rate
+// ln|z| / T is known to |dz| / T; seen: 9e-6 relative (5e-7 1/s of 0.055 1/s), inside it.
+TEST(Stability, TimeDomainGrowthAtTheBoundaryIsTheReportedEigenvalue) {
+  const RampCase c = on_ramp(controlled_case());
+  const TruthPlant& truth = truth_plant(c);
+  auto gains = test_support::schedule(c);
+  const StabilityBoundary b = boundary(c, truth);
+  ASSERT_EQ(b.status, BoundaryStatus::found);
+  ASSERT_EQ(b.mode.plane, 0);
+  const double F = b.mode.load_N, T = c.T();
+  int n = 0;
+  const Eigen::MatrixXd L = closed_loop_matrix(truth, gains.get(), F, 0, TimeDomain::discrete, n);
+  const Eigen::EigenSolver<Eigen::MatrixXd> left(L.transpose());
+  Eigen::Index k = 0;
+  (left.eigenvalues().array() - b.mode.eigenvalue).abs().minCoeff(&k);
+  ASSERT_LT(std::abs(left.eigenvalues()(k) - b.mode.eigenvalue), 1e-9);
+  const Eigen::VectorXcd w = left.eigenvectors().col(k);
+  const int steps = 4000;
+  const std::vector<Eigen::VectorXd> run =
+      step_frozen_loop(truth, gains, c.controller, F, truth.planes[0].static_state(F, 1.0), steps);
+  const std::complex<double> a0 = w.transpose() * run.front().cast<std::complex<double>>();
+  const std::complex<double> aK = w.transpose() * run.back().cast<std::complex<double>>();
+  ASSERT_GT(std::abs(a0), 0.0);
+  const double growth = std::log(std::abs(aK / a0)) / (steps * T);
+  const std::complex<double> z = left.eigenvalues()(k);
+  const double of_spectrum = std::log(std::abs(z)) / T;
+  const Eigen::MatrixXd B = balanced(L, balancing_scale(L));
+  const Eigen::EigenSolver<Eigen::MatrixXd> right_B(B), left_B(B.transpose());
+  Eigen::Index i = 0, j = 0;
+  (right_B.eigenvalues().array() - z).abs().minCoeff(&i);
+  (left_B.eigenvalues().array() - z).abs().minCoeff(&j);
+  const Eigen::VectorXcd v = right_B.eigenvectors().col(i), u = left_B.eigenvectors().col(j);
+  const double kappa = u.norm() * v.norm() / std::abs(u.dot(v.conjugate()));
+  const double residual_bound = kappa * 1e-12 * B.cwiseAbs().colwise().sum().maxCoeff() / T;
+  std::printf("growth rate: time domain %.9f 1/s, spectrum %.9f 1/s, reported %.9f 1/s (bound %.2g, kappa %.3g), %.4f Hz\n",
+              growth, of_spectrum, b.mode.growth_rate_per_s, residual_bound, kappa, b.mode.frequency_Hz);
+  EXPECT_GT(growth, 0.0);
+  EXPECT_NEAR(growth, of_spectrum, 1e-6 * of_spectrum);
+  EXPECT_NEAR(b.mode.growth_rate_per_s, growth, residual_bound);
+  const double turn = std::arg(aK / a0), expected_turn = std::arg(std::pow(z, steps));
+  EXPECT_NEAR(std::remainder(turn - expected_turn, 2 * std::numbers::pi), 0.0, 1e-6);
+  EXPECT_NEAR(b.mode.frequency_Hz, std::abs(std::arg(z)) / (2 * std::numbers::pi * T), 1e-6 * b.mode.frequency_Hz);
 }
 
 }  // namespace
