@@ -16,6 +16,8 @@
 
 namespace buckle::control {
 
+// The kinds; each has its line in the table of controller_kinds.cc (name and design function)
+// and its name in the `kind` choice list of ControllerParameters::visit below.
 enum class ControllerKind {
   none,          // passive structure, u = 0
   lqr,           // LQR on the 8 modal states (eq. 14), no integral action

@@ -124,8 +124,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       s.next[p].resize(n[p]);
     }
     // The beam has been at rest under F_imp for all time: the controller starts from that
-    // constant measurement (differentiator at its steady state, zero output), not from zero
-    // filter states, which would read the initial strain as a step and kick the beam.
+    // constant measurement (its start state, linear_controller.h), not from a zero state,
+    // which would read the initial strain as a step and kick the beam.
     if (s.variant->controller)
       s.variant->controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)), ramp.start_N);
   }

@@ -12,8 +12,8 @@
 // come from the lifted maps (plant_family.h), which is the same recursion re-associated.
 // F_seg is the midpoint load of the load segment holding the block; a segment is a whole
 // number of blocks, round(load_segment_N / (rate T S)) >= 1. The beam starts in static
-// equilibrium at F_start under F_imp with u = 0; the controller's differentiator starts at
-// steady state.
+// equilibrium at F_start under F_imp with u = 0; the controller starts in the state its law
+// gives for that constant measurement (linear_controller.h).
 //
 // F_max is the load at the first exceedance, interpolated linearly in |r_c| between the last
 // sample below and the first above; status `held` if the ramp end is reached (F_max is then

@@ -147,7 +147,7 @@ bool is_stable(double radius_or_abscissa, TimeDomain domain) {
 // With `balancing` (a search) every plane's loop is reduced with its scaling and the critical
 // plane's reduction kept; `reduced` is one plane's reduction already computed (a failed proof).
 // The planes are taken from `first_plane` on; with `decide` (a narrowing trial) the first
-// unstable plane ends it: it decides the trial, and the other plane's spectrum (~4 ms) would not
+// unstable plane ends it: it decides the trial, and the other plane's spectrum would not
 // change the decision. Only a stable loop needs every plane.
 Spectrum spectrum_at(const TruthPlant& truth, control::GainSchedule* schedule, double F, TimeDomain domain, const Balancing* balancing = nullptr,
                      std::optional<ReducedLoop> reduced = std::nullopt, int first_plane = 0, bool decide = false) {
@@ -197,10 +197,10 @@ double excess(std::complex<double> z, TimeDomain domain) {
 // One eigenvalue followed from load to load: the one nearest to `reference` in `plane`, and for
 // a complex reference the nearest of those on the same side of the real axis. An oscillating
 // mode stays complex across a bracket, while the loops have real eigenvalues just inside z = 1
-// (the integral states) that never cross: nearest in the plane, one of them was taken for the
-// crossing pair of a Monte Carlo sample (|z - ref| 0.0121 against 0.0128), and false position
-// on its flat excess took 7 trials instead of 4. Its excess h <= g, and h = g where the
-// followed eigenvalue is the critical one.
+// (the integral states) that never cross. Why not simply the nearest in the plane: in a Monte
+// Carlo sample that is one of those real eigenvalues (|z - ref| 0.0121 against 0.0128 for the
+// crossing pair), and false position on its flat excess needs 7 trials instead of 4. Its
+// excess h <= g, and h = g where the followed eigenvalue is the critical one.
 std::complex<double> followed(const Spectrum& s, int plane, std::complex<double> reference) {
   if (s.planes.empty()) return reference;
   const Eigen::VectorXcd& ev = s.planes[std::min<size_t>(plane, s.planes.size() - 1)];
@@ -270,8 +270,8 @@ std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& t
 namespace {
 
 // The critical mode at F from the spectrum there: the eigenvector of the critical eigenvalue by
-// inverse iteration on the loop matrix of its plane (inverse_iteration.h; ~2 ms against 14-24 ms
-// for Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
+// inverse iteration on the loop matrix of its plane (inverse_iteration.h; several times cheaper
+// than Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
 // iteration failed), then its modal participation.
 // `spectrum` carries its critical plane's reduced loop (spectrum_at with a balancing, or a proof).
 CriticalMode mode_of(const TruthPlant& truth, const control::ControllerParameters& c, double F, TimeDomain domain,
@@ -430,9 +430,9 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // bracket but landed near the root is followed by false position instead: where g at the
   // trial is at most kNearRoot of |h| at the end it kept (under a linear h the root then lies
   // within 1 % of the width of the trial; on the stable side h can be as small far from the
-  // root, held just below 0 by a lightly damped mode). The default design's root estimate missed by ~0.3 N of the 0.5 N
-  // tolerance (a trial 0.2 N past it fell on the unstable side), and the bisection that used to
-  // follow was a whole spectrum spent 105 N away. Same bracket and tolerance as plain
+  // root, held just below 0 by a lightly damped mode). Why: the default design's root estimate
+  // misses by ~0.3 N of the 0.5 N tolerance (a trial 0.2 N past it falls on the unstable side),
+  // and a bisection there would spend a whole spectrum 105 N away. Same bracket and tolerance as plain
   // bisection; the default design needs 3 instead of 10 evaluations from a 500 N bracket, the
   // passive beam about as many as bisection. Like bisection, it finds
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window

@@ -10,6 +10,10 @@
 
 #include <complex>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "engine/control/controller_kinds.h"
 #include "engine/control/design_failure.h"
@@ -154,8 +158,32 @@ TEST(LinearController, InterpolationIsEntryByEntry) {
                std::invalid_argument);
 }
 
+// Collects the [controller] kind choices of ControllerParameters::visit (the study-file names).
+struct KindChoices {
+  std::vector<std::pair<std::string, ControllerKind>> kinds;
+  void number(std::string_view, double&, std::string_view, std::string_view) {}
+  void integer(std::string_view, int&, std::string_view, std::string_view) {}
+  void flag(std::string_view, bool&, std::string_view) {}
+  void number_list(std::string_view, std::vector<double>&, std::string_view, std::string_view) {}
+  template <class E>
+  void choice(std::string_view key, E&, ChoiceList<E> choices, std::string_view) {
+    if constexpr (std::is_same_v<E, ControllerKind>)
+      if (key == "kind")
+        for (const auto& [name, kind] : choices) kinds.emplace_back(name, kind);
+  }
+  template <class F>
+  void table(std::string_view, F&& f) {
+    f(*this);
+  }
+};
+
 // Every kind is in the registry under its study-file name; only "none" has no controller.
 TEST(ControllerKinds, RegistryNamesEveryKind) {
+  KindChoices choices;
+  ControllerParameters parameters;
+  parameters.visit(choices);
+  ASSERT_EQ(choices.kinds.size(), 3u);
+  for (const auto& [name, kind] : choices.kinds) EXPECT_EQ(kind_name(kind), name);
   EXPECT_EQ(kind_name(ControllerKind::none), "none");
   EXPECT_EQ(kind_name(ControllerKind::lqr), "lqr");
   EXPECT_EQ(kind_name(ControllerKind::integral_lqr), "integral_lqr");
