@@ -9,6 +9,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/control/controller_kinds.h"
 #include "engine/io/sample_outputs.h"
 #include "engine/study/batch_runner.h"
 #include "engine/study/sample_evaluation.h"
@@ -46,7 +47,7 @@ int run_simulate(const SimulateOptions& o) {
       study::write_single_result(s, r, ro);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const bool controlled = s.controller.kind != control::ControllerKind::none;
+    const bool controlled = control::has_controller(s.controller);
     nlohmann::json j = io::sample_outputs_json(r);  // every per-sample output, as in the results file
     j["passive_status"] = r.passive_outcome;
     j["status"] = r.ramp_outcome;
