@@ -67,7 +67,7 @@ int summarize_file(const std::string& path) {
   f.flush();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%lld completed rows, %lld F_max_eigen_N values: summary %.2f s\n", static_cast<long long>(s.n_completed),
-              static_cast<long long>(s.F_max_eigen_N.count), seconds);
+              static_cast<long long>(s.at("F_max_eigen_N").stats.count), seconds);
   f.close();
   return 0;
 }
