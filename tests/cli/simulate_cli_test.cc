@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "engine/io/sample_outputs.h"
 #include "tests/support/paths.h"
 
 namespace buckle {
@@ -23,8 +24,12 @@ TEST(SimulateCli, PaperBaselineGivesTheReadmeNumbers) {
   const nlohmann::json j = nlohmann::json::parse(r.output);
   std::set<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.insert(k);
-  EXPECT_EQ(keys, (std::set<std::string>{"F_cr_N", "F_adm_passive_N", "passive_status", "F_max_N", "F_max_over_F_cr",
-                                         "status", "steps", "wall_time_s"}));
+  // The keys the CLI documents (docs/ARCHITECTURE.md), then every per-sample output of the
+  // results file under its dataset name (io/sample_outputs.h), and nothing else.
+  std::set<std::string> expected{"F_cr_N", "F_adm_passive_N", "passive_status", "F_max_N", "F_max_over_F_cr",
+                                 "status", "steps", "wall_time_s"};
+  for (const io::OutputDeclaration& d : io::sample_output_list()) expected.insert(std::string(d.info.name));
+  EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["passive_status"], "failed_deflection");
   EXPECT_EQ(j["status"], "failed_deflection");
   const double F_cr = j["F_cr_N"].get<double>(), F_adm = j["F_adm_passive_N"].get<double>();
