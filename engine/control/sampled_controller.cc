@@ -1,6 +1,7 @@
 #include "engine/control/sampled_controller.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace buckle::control {
 namespace {
@@ -8,44 +9,85 @@ namespace {
 // Plane p's two channels of an interleaved [y, z, y, z] vector (eq. 4, 6).
 Eigen::Vector2d plane_part(const Eigen::Vector4d& v, int p) { return {v(p), v(p + 2)}; }
 
-// row r of M x + N v, the sum in index order: M's terms, then N's.
-double row_sum(const Eigen::MatrixXd& M, const double* x, const Eigen::MatrixXd& N, const double* v, Eigen::Index r) {
-  double acc = 0.0;
-  for (Eigen::Index k = 0; k < M.cols(); ++k) acc += M(r, k) * x[k];
-  for (Eigen::Index k = 0; k < N.cols(); ++k) acc += N(r, k) * v[k];
-  return acc;
-}
-
 }  // namespace
 
 SampledController::SampledController(const ControllerParameters& p, std::shared_ptr<GainSchedule> schedule)
     : schedule_(std::move(schedule)), output_(OutputStage::from(p.actuator)) {}
 
+void SampledController::compile(const LinearController& law) {
+  compiled_ = &law;
+  for (int p = 0; p < 2; ++p) {
+    const PlaneLaw& l = law.planes[p];
+    Plane& plane = plane_[p];
+    const int n = l.states();
+    if (plane.states != n) throw std::logic_error("SampledController: laws of one schedule differ in their states");
+    plane.rows.clear();
+    plane.terms.clear();
+    int state = 0, input = n, slot = n + 2;  // first state of the block, its input, the next free slot
+    for (const LinearBlock& b : l.blocks) {
+      auto add_row = [&](int target, const Eigen::MatrixXd& M, const Eigen::MatrixXd& N, Eigen::Index r) {
+        const int begin = static_cast<int>(plane.terms.size());
+        for (Eigen::Index k = 0; k < M.cols(); ++k)
+          if (M(r, k) != 0.0) plane.terms.push_back({state + static_cast<int>(k), M(r, k)});
+        for (Eigen::Index k = 0; k < N.cols(); ++k)
+          if (N(r, k) != 0.0) plane.terms.push_back({input + static_cast<int>(k), N(r, k)});
+        plane.rows.push_back({target, begin, static_cast<int>(plane.terms.size())});
+      };
+      const int outputs = static_cast<int>(b.D.rows());
+      for (int r = 0; r < outputs; ++r) add_row(slot + r, b.C, b.D, r);
+      for (int r = 0; r < b.states(); ++r) add_row(-1 - (state + r), b.A, b.B, r);  // next state, placed below
+      state += b.states();
+      input = slot;
+      slot += outputs;
+    }
+    plane.output = input;
+    plane.next = slot;
+    for (Row& row : plane.rows)
+      if (row.target < 0) row.target = plane.next + (-1 - row.target);
+    std::vector<double> slots(static_cast<std::size_t>(slot + n), 0.0);
+    std::copy(plane.slots.begin(), plane.slots.begin() + std::min<std::size_t>(n, plane.slots.size()), slots.begin());
+    plane.slots = std::move(slots);
+  }
+}
+
 void SampledController::reset(const Eigen::Vector4d& y0, double F) {
   if (!schedule_) return;
   const LinearController& law = schedule_->controller(F);
-  for (int p = 0; p < 2; ++p) x_[p] = start_state(law.planes[p], plane_part(y0, p));
+  for (int p = 0; p < 2; ++p) {
+    plane_[p].states = law.planes[p].states();
+    plane_[p].slots.assign(plane_[p].states, 0.0);
+  }
+  compile(law);
+  compiled_switch_load_ = schedule_->switch_load(F);
+  for (int p = 0; p < 2; ++p) {
+    const Eigen::VectorXd x0 = start_state(law.planes[p], plane_part(y0, p));
+    std::copy(x0.data(), x0.data() + x0.size(), plane_[p].slots.begin());
+  }
 }
 
 Eigen::Vector4d SampledController::step(const Eigen::Vector4d& y, double F) {
   if (!schedule_) return Eigen::Vector4d::Zero();
-  const LinearController& law = schedule_->controller(F);
+  // The law changes only from one switch step to the next: looked up in the schedule then.
+  const double F_s = schedule_->switch_load(F);
+  if (F_s != compiled_switch_load_) {
+    const LinearController& law = schedule_->controller(F);
+    if (&law != compiled_) compile(law);
+    compiled_switch_load_ = F_s;
+  }
   Eigen::Vector4d u;
   for (int p = 0; p < 2; ++p) {
-    signal_.assign({y(p), y(p + 2)});
-    double* x = x_[p].data();
-    for (const LinearBlock& b : law.planes[p].blocks) {
-      const Eigen::Index n = b.A.rows(), outputs = b.D.rows();
-      next_signal_.resize(outputs);  // within capacity after the first samples: no allocation
-      next_state_.resize(n);
-      for (Eigen::Index r = 0; r < outputs; ++r) next_signal_[r] = row_sum(b.C, x, b.D, signal_.data(), r);
-      for (Eigen::Index r = 0; r < n; ++r) next_state_[r] = row_sum(b.A, x, b.B, signal_.data(), r);
-      std::copy(next_state_.begin(), next_state_.end(), x);
-      x += n;
-      signal_.swap(next_signal_);
+    Plane& plane = plane_[p];
+    double* slot = plane.slots.data();
+    slot[plane.states] = y(p);
+    slot[plane.states + 1] = y(p + 2);
+    for (const Row& row : plane.rows) {
+      double acc = 0.0;
+      for (int t = row.begin; t < row.end; ++t) acc += plane.terms[t].coefficient * slot[plane.terms[t].source];
+      slot[row.target] = acc;
     }
-    u(p) = signal_[0];
-    u(p + 2) = signal_[1];
+    std::copy(slot + plane.next, slot + plane.next + plane.states, slot);
+    u(p) = slot[plane.output];
+    u(p + 2) = slot[plane.output + 1];
   }
   return output_.apply(u);
 }

@@ -4,14 +4,16 @@
 // blocks in series from y_p = [eps_gauge1, eps_gauge2]_p,
 //   out_j = C_j x_j + D_j in_j,   x_j <- A_j x_j + B_j in_j,   in_j+1 = out_j,   u_p = out_last
 // then the output stage (output_stage.h: stack saturation, if configured) over both planes.
-// Every sum runs in index order (the state's terms, then the input's), so a block with one
-// non-zero per row costs and rounds like the scalar recursion it stands for.
+// Every sum runs in index order (the state's terms, then the input's) over the non-zero
+// entries only, so a block with one non-zero per row costs and rounds like the scalar
+// recursion it stands for. Those terms are collected once per law (each switch step).
 // The returned forces are held over the next sample interval (zero-order hold). Actuator
 // bandwidth is hardware and lives in the plant (simulate/), not here.
 //
 // Units: strains [-], loads and forces [N].
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -35,13 +37,33 @@ class SampledController {
   Eigen::Vector4d step(const Eigen::Vector4d& strain, double measured_load_N);
 
   // Plane p's controller state (the composed law's state order) after the last step or reset.
-  const Eigen::VectorXd& state(int plane) const { return x_[plane]; }
+  Eigen::Map<const Eigen::VectorXd> state(int plane) const {
+    return {plane_[plane].slots.data(), plane_[plane].states};
+  }
 
  private:
+  // One plane's law as the list of its non-zero terms, row by row in block order, over one
+  // array of slots: [states | y | each block's output | the states' next values].
+  struct Term {
+    int source;
+    double coefficient;
+  };
+  struct Row {
+    int target, begin, end;  // slot written; its terms [begin, end)
+  };
+  struct Plane {
+    int states = 0, output = 0, next = 0;  // slots of u and of the next states
+    std::vector<double> slots;
+    std::vector<Row> rows;
+    std::vector<Term> terms;
+  };
+  void compile(const LinearController& law);
+
   std::shared_ptr<GainSchedule> schedule_;
   OutputStage output_;
-  Eigen::VectorXd x_[2];
-  std::vector<double> signal_, next_signal_, next_state_;  // scratch of one block step
+  const LinearController* compiled_ = nullptr;  // the law the planes' terms are of
+  double compiled_switch_load_ = NAN;           // and the switch load it is in force at
+  Plane plane_[2];
 };
 
 }  // namespace buckle::control
