@@ -544,11 +544,16 @@ std::vector<Eigen::VectorXd> step_frozen_loop(const TruthPlant& truth, const std
 // the static deflection under a unit force at midspan: per block (plant, controller; their
 // scales differ by ~1e6) to 1e-10 of the block's largest value over the run (the two orders of
 // the same products round apart, and the rounding is carried along).
-TEST(Stability, LoopMatrixIsTheTimeDomainLoopAtAFrozenLoad) {
-  const RampCase c = on_ramp(controlled_case());
+// The default design over the default ramp's loads, its truth plant, schedule and boundary.
+struct DefaultDesign {
+  RampCase c = on_ramp(controlled_case());
   const TruthPlant& truth = truth_plant(c);
-  auto gains = test_support::schedule(c);
-  const StabilityBoundary b = boundary(c, truth);
+  std::shared_ptr<control::GainSchedule> gains = test_support::schedule(c);
+  StabilityBoundary b = boundary(c, truth);
+};
+
+TEST(Stability, LoopMatrixIsTheTimeDomainLoopAtAFrozenLoad) {
+  const auto [c, truth, gains, b] = DefaultDesign{};
   ASSERT_EQ(b.status, BoundaryStatus::found);
   for (const double F : {3000.0, b.mode.load_N}) {
     SCOPED_TRACE("F = " + std::to_string(F));
@@ -585,10 +590,7 @@ TEST(Stability, LoopMatrixIsTheTimeDomainLoopAtAFrozenLoad) {
 // the eigenvalue's condition number in B (its left and right vectors), and its growth rate
 // ln|z| / T is known to |dz| / T; seen: 9e-6 relative (5e-7 1/s of 0.055 1/s), inside it.
 TEST(Stability, TimeDomainGrowthAtTheBoundaryIsTheReportedEigenvalue) {
-  const RampCase c = on_ramp(controlled_case());
-  const TruthPlant& truth = truth_plant(c);
-  auto gains = test_support::schedule(c);
-  const StabilityBoundary b = boundary(c, truth);
+  const auto [c, truth, gains, b] = DefaultDesign{};
   ASSERT_EQ(b.status, BoundaryStatus::found);
   ASSERT_EQ(b.mode.plane, 0);
   const double F = b.mode.load_N, T = c.T();
