@@ -80,7 +80,8 @@ Eigen::VectorXd start_state(const PlaneLaw& law, const Eigen::VectorXd& in0) {
     const Eigen::VectorXd x0 = b.S.lazyProduct(in).cwiseQuotient(b.s);
     x.segment(offset, n) = x0;
     offset += n;
-    in = b.C.lazyProduct(x0) + b.D.lazyProduct(in);
+    Eigen::VectorXd out = b.C.lazyProduct(x0) + b.D.lazyProduct(in);  // not into `in`: a lazy product
+    in = std::move(out);                                                // would read it while resizing it
   }
   return x;
 }
