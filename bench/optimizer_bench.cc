@@ -30,6 +30,7 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 
 namespace {
 

@@ -32,6 +32,7 @@
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/evaluate.h"
 #include "engine/study/study_file_error.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

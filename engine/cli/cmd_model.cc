@@ -13,6 +13,7 @@
 #include "engine/model/model_summary.h"
 #include "engine/model/structural_model.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

@@ -9,6 +9,7 @@
 #include "engine/cli/commands.h"
 #include "engine/parallel/mpi_session.h"
 #include "engine/study/optimizer.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

@@ -10,6 +10,7 @@
 #include "engine/cli/commands.h"
 #include "engine/parallel/mpi_session.h"
 #include "engine/study/batch_runner.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

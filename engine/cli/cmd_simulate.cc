@@ -12,6 +12,7 @@
 #include "engine/study/batch_runner.h"
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

@@ -9,6 +9,7 @@
 #include "engine/cli/commands.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/evaluate.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

@@ -13,6 +13,7 @@
 #include "engine/io/summary.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "engine/study/trace_selection.h"
 
 namespace buckle::study {

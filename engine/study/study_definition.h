@@ -89,10 +89,7 @@ auto with_study_positions(const StudyDefinition& study, Fn&& fn) -> decltype(fn(
   }
 }
 
-// Parses and validates. Throws StudyFileError (syntax errors, unknown keys, wrong types,
-// invalid values) and std::runtime_error if the file cannot be read.
-StudyDefinition parse_study_text(const std::string& text, const std::string& file_name);
-StudyDefinition parse_study_file(const std::string& path);
+// Read from a TOML study file by parse_study_text / parse_study_file (study_parser.h).
 
 // The paper's defaults, validated (for `buckle model` without a file).
 StudyDefinition default_study();

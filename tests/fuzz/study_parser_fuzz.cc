@@ -11,6 +11,7 @@
 #include <string>
 
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -12,6 +12,7 @@
 #include "engine/io/results_file.h"
 #include "engine/study/batch_runner.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "tests/parallel/parallel_test_support.h"
 #include "tests/support/results_compare.h"
 

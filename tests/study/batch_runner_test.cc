@@ -23,6 +23,7 @@
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/temp_dir.h"
 

@@ -27,6 +27,7 @@
 #include "engine/study/sample_evaluation.h"
 #include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/temp_dir.h"
 

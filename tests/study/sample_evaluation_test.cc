@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "tests/support/paths.h"
 
 namespace buckle::study {

@@ -17,6 +17,7 @@
 #include "engine/study/distributions.h"
 #include "engine/study/random_stream.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::study {
 namespace {

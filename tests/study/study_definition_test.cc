@@ -1,4 +1,4 @@
-// Tests of engine/study/study_definition and toml_reader: parsing [model] (and the tables the
+// Tests of engine/study/study_definition, study_parser and toml_reader: parsing [model] (and the tables the
 // model summary reads) into the parameter structs, and bad input reported as StudyFileError with
 // file, line:column, key and value.
 
@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "engine/study/study_parser.h"
 
 namespace buckle::study {
 namespace {
