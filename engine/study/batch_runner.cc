@@ -122,7 +122,9 @@ RunReport serve_run(const StudyDefinition& study, const SamplePlan& plan, const 
   install_interrupt_handler();
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
   PlantCache cache;
-  mpi::serve_samples(threads, [&](int64_t i, bool keep) { return evaluate_sample(study, plan, i, keep, &cache); });
+  mpi::serve_samples(
+      threads, [&](int64_t i, bool keep) { return evaluate_sample(study, plan, i, keep, &cache); },
+      interrupt_requested);
   report.samples_in_file = 0;
   return report;
 }

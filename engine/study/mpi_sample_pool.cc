@@ -15,7 +15,6 @@
 
 #include "engine/parallel/mpi_messages.h"
 #include "engine/parallel/mpi_session.h"
-#include "engine/study/interrupt.h"
 #include "engine/study/mpi_wire.h"
 
 namespace buckle::study::mpi {
@@ -161,7 +160,7 @@ void SampleCoordinator::finish() {
   outbox.wait_all();
 }
 
-void serve_samples(int threads, const Evaluate& evaluate) {
+void serve_samples(int threads, const Evaluate& evaluate, const ShouldStop& should_stop) {
   threads = std::max(1, threads);
   std::mutex mutex;
   std::condition_variable work_ready;
@@ -197,7 +196,7 @@ void serve_samples(int threads, const Evaluate& evaluate) {
     std::deque<parallel::Bytes> ready;
     size_t queued = 0;
     std::vector<int64_t> drop;
-    const bool interrupted = interrupt_requested();
+    const bool interrupted = should_stop();
     {
       std::lock_guard<std::mutex> lock(mutex);
       ready.swap(done);

@@ -76,8 +76,9 @@ class SampleCoordinator {
   bool finished_ = false;
 };
 
-// Ranks > 0: evaluates what rank 0 sends until FINISH.
-void serve_samples(int threads, const Evaluate& evaluate);
+// Ranks > 0: evaluates what rank 0 sends until FINISH. Once should_stop() is true (this rank's
+// Ctrl-C), it asks for no more work and drops what it has queued but not started.
+void serve_samples(int threads, const Evaluate& evaluate, const ShouldStop& should_stop);
 
 }  // namespace buckle::study::mpi
 
