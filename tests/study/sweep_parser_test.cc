@@ -1,8 +1,9 @@
-// Tests of engine/study/sweep_parser and the truth/design split of sample_evaluation
-// (sample_input): tolerance strings, grids (values, linspace, logspace), distributions resolved
-// against the study's nominal values, tie, applies_to, and bad [sweep] input reported as
-// StudyFileError with file, line:column, key and value.
+// Tests of engine/study/sweep_parser: tolerance strings, grids (values, linspace, logspace),
+// distributions resolved against the study's nominal values, and bad [sweep] input reported as
+// StudyFileError with file, line:column, key and value (what tie and applies_to change in a
+// sample: tests/study/sample_evaluation_test.cc).
 
+#include "engine/study/study_parser.h"
 #include "engine/study/sweep_parser.h"
 
 #include <gtest/gtest.h>
@@ -10,11 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "engine/model/invalid_parameter.h"
-#include "engine/study/sample_evaluation.h"
-#include "engine/study/sampling.h"
 #include "engine/study/study_definition.h"
-#include "engine/study/study_parser.h"
 
 namespace buckle::study {
 namespace {
@@ -121,108 +118,6 @@ TEST(SweepParser, DistributionsAroundTheNominal) {
   EXPECT_NEAR(distribution_std(p[6].distribution), 15e6, 1e-13 * 15e6);
   // Descriptions for --dry-run name the range.
   EXPECT_NE(p[0].description.find("190 .. 210"), std::string::npos) << p[0].description;
-}
-
-// ---- tie and applies_to: what a sample changes ------------------------------------------------
-
-EvaluationInput first_sample(const StudyDefinition& s) {
-  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
-  return sample_input(s, plan, 0);
-}
-
-std::string one_value_grid(const std::string& path, double value, const std::string& extra = "") {
-  return "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"" + path + "\"\nvalues = [" +
-         std::to_string(value) + "]\n" + extra;
-}
-
-TEST(TruthDesignSplit, TieGivesEveryTiedPathTheSameValue) {
-  const StudyDefinition s = parse(one_value_grid(
-      "model.support_A.k_r_y", 150.0, "tie = [\"model.support_A.k_r_z\", \"model.support_B.k_r_y\"]\n"));
-  const EvaluationInput in = first_sample(s);
-  EXPECT_EQ(in.truth.support_A.k_r_y, 150.0);
-  EXPECT_EQ(in.truth.support_A.k_r_z, 150.0);
-  EXPECT_EQ(in.truth.support_B.k_r_y, 150.0);
-  EXPECT_EQ(in.truth.support_B.k_r_z, 192.4);  // not tied: nominal
-  // Tied keys are not extra columns.
-  EXPECT_EQ(build_plan(s.sweep, 1).names, std::vector<std::string>{"model.support_A.k_r_y"});
-}
-
-TEST(TruthDesignSplit, AppliesToSelectsTruthDesignOrBoth) {
-  const model::BeamColumnParameters nominal;
-  {  // default: truth only, the controller stays designed on the nominal model
-    const EvaluationInput in = first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6)));
-    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
-    EXPECT_EQ(in.design.support_A.k_p_y, nominal.support_A.k_p_y);
-  }
-  {
-    const EvaluationInput in =
-        first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6, "applies_to = \"truth\"\n")));
-    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
-    EXPECT_EQ(in.design.support_A.k_p_y, nominal.support_A.k_p_y);
-  }
-  {
-    const EvaluationInput in =
-        first_sample(parse(one_value_grid("model.support_A.k_p_y", 25e6, "applies_to = \"design\"\n")));
-    EXPECT_EQ(in.truth.support_A.k_p_y, nominal.support_A.k_p_y);
-    EXPECT_EQ(in.design.support_A.k_p_y, 25e6);
-  }
-  {
-    const EvaluationInput in = first_sample(parse(one_value_grid(
-        "model.support_A.k_p_y", 25e6, "applies_to = \"both\"\ntie = [\"model.support_A.k_p_z\"]\n")));
-    EXPECT_EQ(in.truth.support_A.k_p_y, 25e6);
-    EXPECT_EQ(in.design.support_A.k_p_y, 25e6);
-    EXPECT_EQ(in.truth.support_A.k_p_z, 25e6);  // ties follow applies_to
-    EXPECT_EQ(in.design.support_A.k_p_z, 25e6);
-  }
-  {  // everything else of the truth and design models stays the file's
-    const EvaluationInput in = first_sample(parse("[model]\nbeam_radius_m = 4.1e-3\n" +
-                                                  one_value_grid("model.support_A.k_p_y", 25e6)));
-    EXPECT_EQ(in.truth.beam_radius_m, 4.1e-3);
-    EXPECT_EQ(in.design.beam_radius_m, 4.1e-3);
-  }
-}
-
-TEST(TruthDesignSplit, KeysOutsideTheModelApplyToTheirEvaluation) {
-  const StudyDefinition s = parse(
-      "[sweep]\nmethod = \"grid\"\n"
-      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\nvalues = [4.5]\n"
-      "[[sweep.parameter]]\npath = \"load.end_N\"\nvalues = [4200.0]\n"
-      "[[sweep.parameter]]\npath = \"controller.q.q1_y\"\nvalues = [3e11]\n"
-      "[[sweep.parameter]]\npath = \"controller.sample_rate_Hz\"\nvalues = [8000.0]\n"
-      "[[sweep.parameter]]\npath = \"simulation.decimation\"\nvalues = [7]\n");
-  const EvaluationInput in = first_sample(s);
-  EXPECT_EQ(in.imperfection.force_N, 4.5);
-  EXPECT_EQ(in.load.end_N, 4200.0);
-  EXPECT_EQ(in.controller.q.q1_y, 3e11);
-  EXPECT_EQ(in.controller.sample_rate_Hz, 8000.0);
-  EXPECT_EQ(in.simulation.decimation, 7);
-  const model::BeamColumnParameters nominal;
-  EXPECT_EQ(in.truth.support_A.k_r_y, nominal.support_A.k_r_y);
-}
-
-TEST(TruthDesignSplit, InvalidSampleValuesThrowInvalidParameterNamingTheKey) {
-  // A grid value the model refuses (negative stiffness) and a non-integral value of an integer
-  // key: sample_input throws (evaluate_sample turns it into an error row).
-  {
-    const StudyDefinition s = parse(one_value_grid("model.support_A.k_r_y", -5.0));
-    try {
-      first_sample(s);
-      FAIL() << "no InvalidParameter";
-    } catch (const InvalidParameter& e) {
-      EXPECT_EQ(e.field(), "model.support_A.k_r_y");
-      EXPECT_NE(e.reason().find(">= 0"), std::string::npos) << e.what();
-    }
-  }
-  {
-    const StudyDefinition s = parse(one_value_grid("model.nodes", 36.5));
-    try {
-      first_sample(s);
-      FAIL() << "no InvalidParameter";
-    } catch (const InvalidParameter& e) {
-      EXPECT_EQ(e.field(), "model.nodes");
-      EXPECT_NE(e.reason().find("integer"), std::string::npos) << e.what();
-    }
-  }
 }
 
 // ---- bad [sweep] input -------------------------------------------------------------------------
