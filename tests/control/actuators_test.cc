@@ -7,26 +7,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
 #include <numbers>
-#include <random>
 #include <string>
+
+#include "tests/support/uniform_random.h"
 
 namespace buckle::control {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// Uniform in [-1, 1) from std::mt19937_64 (output sequence fixed by the standard), as in
-// care_test.cc.
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
-  double next() { return static_cast<double>(engine_() >> 11) * 0x1.0p-52 - 1.0; }
-
- private:
-  std::mt19937_64 engine_;
-};
+using test::Uniform;
 
 Eigen::Vector2d direction(double deg) { return {std::cos(deg * kDeg), std::sin(deg * kDeg)}; }
 

@@ -11,15 +11,15 @@
 #include <complex>
 #include <cstdint>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "tests/control/control_test_support.h"
 #include "tests/control/paper_like_care.h"
+#include "tests/support/balancing.h"
 #include "tests/support/matrix_compare.h"
 #include "tests/support/paths.h"
+#include "tests/support/uniform_random.h"
 
 namespace buckle::control {
 namespace {
@@ -29,22 +29,7 @@ using Eigen::VectorXd;
 
 // ---- helpers ------------------------------------------------------------------------------
 
-// Uniform entries in [-1, 1) from std::mt19937_64, whose output sequence the C++ standard fixes
-// (unlike std::uniform_real_distribution's), so the "random" systems are the same everywhere.
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
-  double next() { return static_cast<double>(engine_() >> 11) * 0x1.0p-52 - 1.0; }
-  MatrixXd matrix(Eigen::Index rows, Eigen::Index cols) {
-    MatrixXd X(rows, cols);
-    for (Eigen::Index i = 0; i < rows; ++i)
-      for (Eigen::Index j = 0; j < cols; ++j) X(i, j) = next();
-    return X;
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using test::Uniform;
 
 struct System {
   MatrixXd A, B, Q, R;
@@ -59,7 +44,7 @@ double residual_of(const System& s, const MatrixXd& P) {
          (s.Q.norm() + 2.0 * AtP.norm() + PGP.norm());
 }
 
-using test_support::balanced;  // Parlett-Reinsch balancing for Eigen's eigenvalue solver
+using test::balanced;  // Parlett-Reinsch balancing for Eigen's eigenvalue solver
 
 // Everything status == ok promises (care.h), checked from the outside. The closed-loop poles
 // are compared with Eigen's eigenvalues of the balanced A - B K to pole_tol times the spectral

@@ -11,6 +11,7 @@
 #include "engine/control/modal_model.h"
 #include "engine/model/beam_column_parameters.h"
 #include "engine/model/structural_model.h"
+#include "tests/support/balancing.h"
 
 namespace buckle::control::test_support {
 
@@ -32,28 +33,7 @@ inline const ReducedModel& unloaded_reduced() {
 inline int plane_of_state(int j) { return j % 2; }
 inline int plane_of_input(int i) { return i % 2; }
 
-// Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations), so that Eigen's non-balancing eigenvalue solver is accurate on the closed-loop
-// matrices, whose entries span 1 .. 1e7.
-inline Eigen::MatrixXd balanced(Eigen::MatrixXd X) {
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) {
-      double c = X.col(i).cwiseAbs().sum() - std::abs(X(i, i));
-      double r = X.row(i).cwiseAbs().sum() - std::abs(X(i, i));
-      if (c == 0.0 || r == 0.0) continue;
-      const double s = c + r;
-      double f = 1.0;
-      while (c < r / 2) c *= 2, r /= 2, f *= 2;
-      while (c >= r * 2) c /= 2, r *= 2, f /= 2;
-      if (c + r < 0.95 * s) {
-        X.col(i) *= f;
-        X.row(i) /= f;
-        changed = true;
-      }
-    }
-  }
-  return X;
-}
+using ::buckle::test::balanced;  // tests/support/balancing.h
 
 // Eigenvalues of a real square matrix (balanced first).
 inline Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& X) {

@@ -20,13 +20,13 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tests/simulate/simulate_test_support.h"
+#include "tests/support/uniform_random.h"
 
 namespace buckle::simulate {
 namespace {
 
-// Seeded, entries uniform in [-1, 1) (simulate_test_support.h).
-Eigen::MatrixXd random_matrix(int n, unsigned seed) { return test_support::Uniform(seed).matrix(n, n); }
+// Seeded, entries uniform in [-1, 1) (tests/support/uniform_random.h).
+Eigen::MatrixXd random_matrix(int n, unsigned seed) { return test::Uniform(seed).matrix(n, n); }
 
 // Largest distance between the two spectra under a one-to-one matching that takes, for each
 // eigenvalue of `a` in turn, the nearest eigenvalue of `b` not yet taken.

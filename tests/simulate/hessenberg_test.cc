@@ -11,12 +11,12 @@
 
 #include <cmath>
 
-#include "tests/simulate/simulate_test_support.h"
+#include "tests/support/uniform_random.h"
 
 namespace buckle::simulate {
 namespace {
 
-Eigen::MatrixXd random_matrix(int n, unsigned seed) { return test_support::Uniform(seed).matrix(n, n); }
+Eigen::MatrixXd random_matrix(int n, unsigned seed) { return test::Uniform(seed).matrix(n, n); }
 
 TEST(Hessenberg, TheFormIsSimilarToTheMatrixAndHasItsEigenvalues) {
   const int n = 70;

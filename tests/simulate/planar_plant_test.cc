@@ -22,6 +22,7 @@
 
 #include "engine/model/modal_analysis.h"
 #include "tests/simulate/simulate_test_support.h"
+#include "tests/simulate/zoh_reference.h"
 #include "tests/support/matrix_compare.h"
 
 namespace buckle::simulate {
@@ -32,6 +33,8 @@ using Eigen::MatrixXd;
 using Eigen::VectorXcd;
 using test_support::kEps;
 using test_support::paper_model;
+using test::expect_close;
+using test::reference_EG;
 
 constexpr double kT = 1e-4;  // the default controller sample period (10 kHz)
 
@@ -364,6 +367,28 @@ TEST(PlanarPlant, ActuatorLagStatesHaveTheFirstOrderClosedForm) {
   // The structure is driven only through the lag: no direct feedthrough of u into the
   // structural states in the continuous B.
   EXPECT_TRUE(plant.B.topLeftCorner(2 * n, 2).isZero(0.0));
+}
+
+TEST(PlanarPlant, ZeroOrderHoldMatchesTheLongDoubleExponential) {
+  // The truth plane of Table 1 (140 states, ||A T||_1 = 3153, spectral radius 1532, so
+  // s = 9): 70 kinematic rows take the row-copy path. Its exponential is ill-conditioned
+  // enough that Eigen's double expm is itself off by 3e-12 to 7e-12 here; tolerance 2e-11.
+  const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::y, 0.0);
+  for (double F : {0.0, 2500.0, 3300.0, 5000.0}) {
+    const MatrixXd A = plant.system_matrix(F);
+    const ZeroOrderHold z = zero_order_hold(A, plant.B, kT);
+    char what[64];
+    std::snprintf(what, sizeof what, "paper plant at %.0f N", F);
+    expect_close(z, reference_EG(A, plant.B, kT), 2e-11, what);
+  }
+}
+
+TEST(PlanarPlant, ZeroOrderHoldWithActuatorLagMatchesTheLongDoubleExponential) {
+  // With f_a > 0 the two lag rows (da/dt = omega_a (u - a)) are single-entry rows too, and B
+  // acts through them.
+  const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::z, 2000.0);
+  const MatrixXd A = plant.system_matrix(3000.0);
+  expect_close(zero_order_hold(A, plant.B, kT), reference_EG(A, plant.B, kT), 2e-11, "paper plant with lag");
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <random>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -25,6 +24,7 @@
 #include "engine/simulate/closed_loop.h"
 #include "engine/simulate/stability.h"
 #include "engine/simulate/truth_plant.h"
+#include "tests/support/uniform_random.h"
 
 namespace buckle::simulate::test_support {
 
@@ -48,22 +48,7 @@ inline std::shared_ptr<const model::StructuralModel> small_model(int nodes) {
   return std::make_shared<const model::StructuralModel>(model::build_structural_model(paper_parameters(nodes)));
 }
 
-// Uniform entries in [-1, 1) from std::mt19937_64 (whose output sequence the standard fixes),
-// as in tests/control/care_test.cc.
-class Uniform {
- public:
-  explicit Uniform(std::uint64_t seed) : engine_(seed) {}
-  double next() { return static_cast<double>(engine_() >> 11) * 0x1.0p-52 - 1.0; }
-  Eigen::MatrixXd matrix(Eigen::Index rows, Eigen::Index cols) {
-    Eigen::MatrixXd X(rows, cols);
-    for (Eigen::Index i = 0; i < rows; ++i)
-      for (Eigen::Index j = 0; j < cols; ++j) X(i, j) = next();
-    return X;
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
+using ::buckle::test::Uniform;  // tests/support/uniform_random.h
 
 // One ramp study: what the [model] (fixed: the paper model unless `model` is set), [load],
 // [imperfection], [controller] and [simulation] tables of a study file hold.

@@ -1,84 +1,34 @@
 // Tests of engine/simulate/zoh_exponential: [E G] = top rows of expm([A B; 0 0] T) by block
 // scaling and squaring with r13, kinematic rows multiplied as row copies, and the squaring
-// count of Al-Mohy & Higham 2009.
+// count of Al-Mohy & Higham 2009 (on the paper's truth plane: tests/simulate/planar_plant_test.cc).
 //
-// Oracle: Eigen's MatrixFunctions expm of the whole augmented matrix in long double (64-bit
-// significand, 11 bits more than double): another implementation (Higham 2005, its own
-// squaring count, no block or row structure), whose own error is ~2^-11 of a double
-// computation's, so the comparison measures this double computation's error. Closed forms:
-// the scalar case, a nilpotent Jordan block, a diagonal A.
+// Oracle: Eigen's MatrixFunctions expm of the whole augmented matrix in long double
+// (tests/simulate/zoh_reference.h), another implementation whose own error is ~2^-11 of a double
+// computation's. Closed forms: the scalar case, a nilpotent Jordan block, a diagonal A.
 
 #include "engine/simulate/zoh_exponential.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
-#include <unsupported/Eigen/MatrixFunctions>
 
-#include "engine/simulate/planar_plant.h"
-#include "tests/simulate/simulate_test_support.h"
+#include "tests/simulate/zoh_reference.h"
+#include "tests/support/uniform_random.h"
 
 namespace buckle::simulate {
 namespace {
 
 using Eigen::MatrixXd;
-using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-using test_support::paper_model;
-
-constexpr double kT = 1e-4;  // the default controller sample period (10 kHz)
-
-// [E G] in long double: Eigen's expm of [A B; 0 0] T.
-MatrixXd reference_EG(const MatrixXd& A, const MatrixXd& B, double T) {
-  const Eigen::Index n = A.rows(), m = B.cols();
-  MatrixXld Z = MatrixXld::Zero(n + m, n + m);
-  Z.topLeftCorner(n, n) = A.cast<long double>() * static_cast<long double>(T);
-  Z.topRightCorner(n, m) = B.cast<long double>() * static_cast<long double>(T);
-  const MatrixXld e = Z.exp();
-  return e.topRows(n).cast<double>();
-}
-
-// Largest entry error of each block, relative to that block's largest entry.
-void expect_close(const ZeroOrderHold& z, const MatrixXd& reference, double tolerance, const char* what) {
-  const Eigen::Index n = z.E.rows(), m = z.G.cols();
-  const MatrixXd rE = reference.leftCols(n), rG = reference.rightCols(m);
-  const double eE = (z.E - rE).cwiseAbs().maxCoeff() / rE.cwiseAbs().maxCoeff();
-  EXPECT_LE(eE, tolerance) << what << ": E";
-  double eG = 0;
-  if (m > 0 && rG.cwiseAbs().maxCoeff() > 0) {
-    eG = (z.G - rG).cwiseAbs().maxCoeff() / rG.cwiseAbs().maxCoeff();
-    EXPECT_LE(eG, tolerance) << what << ": G";
-  }
-  std::printf("%s: relative error E %.2e, G %.2e\n", what, eE, eG);
-}
-
-TEST(ZeroOrderHold, PaperPlantMatchesTheLongDoubleExponential) {
-  // The truth plane of Table 1 (140 states, ||A T||_1 = 3153, spectral radius 1532, so
-  // s = 9): 70 kinematic rows take the row-copy path. Its exponential is ill-conditioned
-  // enough that Eigen's double expm is itself off by 3e-12 to 7e-12 here; tolerance 2e-11.
-  const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::y, 0.0);
-  for (double F : {0.0, 2500.0, 3300.0, 5000.0}) {
-    const MatrixXd A = plant.system_matrix(F);
-    const ZeroOrderHold z = zero_order_hold(A, plant.B, kT);
-    char what[64];
-    std::snprintf(what, sizeof what, "paper plant at %.0f N", F);
-    expect_close(z, reference_EG(A, plant.B, kT), 2e-11, what);
-  }
-}
-
-TEST(ZeroOrderHold, ActuatorLagPlantMatchesTheLongDoubleExponential) {
-  // With f_a > 0 the two lag rows (da/dt = omega_a (u - a)) are single-entry rows too, and B
-  // acts through them.
-  const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::z, 2000.0);
-  const MatrixXd A = plant.system_matrix(3000.0);
-  expect_close(zero_order_hold(A, plant.B, kT), reference_EG(A, plant.B, kT), 2e-11, "paper plant with lag");
-}
+using test::expect_close;
+using test::reference_EG;
 
 TEST(ZeroOrderHold, RandomMatricesOfEveryNormMatchTheLongDoubleExponential) {
   // Dense random A (no single-entry rows) and a random A with zero, single-entry and dense
   // rows mixed, scaled from ||A T|| ~ 1e-3 (s = 0) to ~300; m = 0, 1 and 3 input columns.
-  test_support::Uniform random(13);
+  test::Uniform random(13);
   for (int structured = 0; structured < 2; ++structured)
     for (double scale : {1e-3, 0.5, 4.0, 30.0, 300.0})
       for (int m : {0, 1, 3}) {

@@ -1,5 +1,6 @@
 #include "tests/support/matrix_compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -22,5 +23,9 @@ namespace buckle::test {
 }
 
 double relative_difference(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+double distance_up_to_sign(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return std::min((a - b).norm(), (a + b).norm()) / b.norm();
+}
 
 }  // namespace buckle::test

@@ -14,6 +14,10 @@ namespace buckle::test {
 // Relative difference |a - b| / |b| for scalars, for messages.
 double relative_difference(double actual, double expected);
 
+// min(|a - b|, |a + b|) / |b|: the distance of two vectors up to sign (eigenvectors), relative to
+// the second.
+double distance_up_to_sign(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+
 }  // namespace buckle::test
 
 #define EXPECT_MATRIX_NEAR(a, b, rel, abs) EXPECT_TRUE(::buckle::test::matrices_near((a), (b), (rel), (abs)))
