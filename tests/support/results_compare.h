@@ -1,8 +1,9 @@
 #pragma once
-// Byte-wise comparison of two buckle results files, for the determinism tests (tests/study,
-// tests/cli, tests/parallel): every dataset and every attribute of every object is read with its stored type
-// (no conversion) and compared as raw bytes. Bytes, not values: NaN equals NaN only if the bit
-// patterns agree, -0 differs from +0, and fixed-length strings compare with their padding.
+// Byte-wise comparison of two buckle results files, for the determinism tests (batch runs,
+// merged shards, optimizer runs, the CLI and MPI runs): every dataset and every attribute of
+// every object is read with its stored type (no conversion) and compared as raw bytes. Bytes,
+// not values: NaN equals NaN only if the bit patterns agree, -0 differs from +0, and
+// fixed-length strings compare with their padding.
 //
 // Excluded by name (the caller passes them): wall-clock measurements such as
 // /samples/wall_time_s and the creation time attribute /@created_utc (wall_clock_objects()).
