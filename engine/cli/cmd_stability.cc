@@ -10,6 +10,7 @@
 #include "engine/control/controller_kinds.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/evaluate.h"
+#include "engine/study/study_parser.h"
 
 namespace buckle::cli {
 namespace {

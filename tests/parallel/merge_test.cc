@@ -13,6 +13,7 @@
 #include "engine/study/batch_runner.h"
 #include "engine/study/merge.h"
 #include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
 #include "tests/parallel/parallel_test_support.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/sample_outputs_values.h"
