@@ -2,7 +2,7 @@ file(GLOB _bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.c
 foreach(src ${_bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE buckle_study benchmark::benchmark buckle_warnings)
+  target_link_libraries(${name} PRIVATE buckle_optimize benchmark::benchmark buckle_warnings)
 endforeach()
 target_compile_definitions(sample_bench PRIVATE BUCKLE_STUDIES_DIR="${PROJECT_SOURCE_DIR}/studies")
 # Not a Google benchmark: /summary's time and peak RSS for a synthetic file of many rows.

@@ -1,8 +1,8 @@
-// CARE solver cost (engine/control/care.h) on the 12-state integral-LQR design model: one solve,
+// CARE solver cost (engine/numerics/care.h) on the 12-state integral-LQR design model: one solve,
 // and a 701-load gain schedule (0 .. 3500 N in 5 N steps) as the engine runs it per design.
 // Goal: 701 CAREs of size 12 in under 100 ms on one core.
 //   build/bin/care_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
-// The model is the paper-like one of tests/control/paper_like_care.h (also used by
+// The model is the paper-like one of tests/numerics/paper_like_care.h (also used by
 // care_test.cc and tests/control/octave/care_reference.m).
 
 #include <benchmark/benchmark.h>
@@ -14,8 +14,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/control/care.h"
-#include "tests/control/paper_like_care.h"
+#include "engine/numerics/care.h"
+#include "tests/numerics/paper_like_care.h"
 
 namespace {
 

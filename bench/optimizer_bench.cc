@@ -1,4 +1,4 @@
-// Benchmarks of engine/study/optimizer: the cost of one objective evaluation of
+// Benchmarks of engine/optimize/optimizer: the cost of one objective evaluation of
 // `buckle optimize` for the paper default design (model N = 35, controller defaults), with the
 // design space of studies/optimize_q.toml (q1, q2, integral q1 tied over both planes, f_c;
 // load range 0 -> 5000 N, eigen objective: frozen-load stability boundary, scan 500 N +
@@ -25,10 +25,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/study/evaluate.h"
-#include "engine/study/optimizer.h"
-#include "engine/study/sample_evaluation.h"
-#include "engine/study/sampling.h"
+#include "engine/evaluation/evaluate.h"
+#include "engine/optimize/optimizer.h"
+#include "engine/evaluation/sample_evaluation.h"
+#include "engine/sampling/sampling.h"
 #include "engine/study/study_definition.h"
 #include "engine/study/study_parser.h"
 

@@ -15,9 +15,9 @@
 
 #include "engine/control/sampled_controller.h"
 #include "engine/simulate/closed_loop.h"
-#include "engine/study/evaluate.h"
-#include "engine/study/sample_evaluation.h"
-#include "engine/study/sampling.h"
+#include "engine/evaluation/evaluate.h"
+#include "engine/evaluation/sample_evaluation.h"
+#include "engine/sampling/sampling.h"
 #include "engine/study/study_definition.h"
 #include "engine/study/study_parser.h"
 

@@ -4,7 +4,7 @@
 //                            1000 N/s (stops at 0.5 mm, ~2860 N); ramp loop only
 //   BM_TruthPlantBuild/0     truth plant incl. the exact-ZOH family on [0, 4000] N (lift 10, for
 //                            the ramp); /1: the frozen-load plant (lift 1, for buckle stability
-//                            and eigen-only studies; study/evaluate.h TruthUse)
+//                            and eigen-only studies; evaluation/evaluate.h TruthUse)
 //   BM_GainScheduleDesign    the 8-point gain schedule on the design model (model build excluded)
 //   BM_ControlledRampLoop    the controlled ramp 0 -> 4000 N at 1000 N/s (fails at ~4003 N; runs
 //                            to the first exceedance), truth and schedule prebuilt
@@ -24,7 +24,7 @@
 
 #include "engine/model/structural_model.h"
 #include "engine/simulate/stability.h"
-#include "engine/study/evaluate.h"
+#include "engine/evaluation/evaluate.h"
 
 namespace {
 

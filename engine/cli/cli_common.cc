@@ -6,7 +6,7 @@
 
 #include "engine/control/gain_schedule.h"
 #include "engine/io/results_file.h"
-#include "engine/study/batch_runner.h"
+#include "engine/runner/batch_runner.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/study/study_file_error.h"
 

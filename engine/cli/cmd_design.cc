@@ -32,7 +32,7 @@
 #include "engine/control/controller_kinds.h"
 #include "engine/control/integral_lqr.h"
 #include "engine/model/invalid_parameter.h"
-#include "engine/study/evaluate.h"
+#include "engine/evaluation/evaluate.h"
 #include "engine/study/study_file_error.h"
 #include "engine/study/study_parser.h"
 

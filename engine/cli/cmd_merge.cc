@@ -1,5 +1,5 @@
 // buckle merge OUT.h5 IN.h5... [--force] [--quiet]: the shards of one study (buckle run
-// --shard K/N) joined into one results file equal to a single run's (engine/study/merge.h).
+// --shard K/N) joined into one results file equal to a single run's (engine/runner/merge.h).
 
 #include <cstdio>
 #include <string>
@@ -8,7 +8,7 @@
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
 #include "engine/parallel/mpi_session.h"
-#include "engine/study/merge.h"
+#include "engine/runner/merge.h"
 
 namespace buckle::cli {
 namespace {

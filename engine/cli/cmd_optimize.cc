@@ -8,7 +8,7 @@
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
 #include "engine/parallel/mpi_session.h"
-#include "engine/study/optimizer.h"
+#include "engine/optimize/optimizer.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {

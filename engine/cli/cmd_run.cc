@@ -9,7 +9,7 @@
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
 #include "engine/parallel/mpi_session.h"
-#include "engine/study/batch_runner.h"
+#include "engine/runner/batch_runner.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {

@@ -11,9 +11,9 @@
 #include "engine/cli/commands.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/io/sample_outputs.h"
-#include "engine/study/batch_runner.h"
-#include "engine/study/sample_evaluation.h"
-#include "engine/study/sampling.h"
+#include "engine/runner/batch_runner.h"
+#include "engine/evaluation/sample_evaluation.h"
+#include "engine/sampling/sampling.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {

@@ -9,7 +9,7 @@
 #include "engine/cli/commands.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/simulate/stability.h"
-#include "engine/study/evaluate.h"
+#include "engine/evaluation/evaluate.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {

@@ -1,1 +1,1 @@
-buckle_library(NAME control DEPS buckle_model)
+buckle_library(NAME control DEPS buckle_model buckle_numerics)

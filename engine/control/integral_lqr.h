@@ -12,7 +12,7 @@
 
 #include <Eigen/Dense>
 
-#include "engine/control/care.h"
+#include "engine/numerics/care.h"
 #include "engine/control/controller_parameters.h"
 #include "engine/control/modal_model.h"
 

@@ -24,7 +24,7 @@
 #include <optional>
 #include <vector>
 
-#include "engine/control/care.h"
+#include "engine/numerics/care.h"
 
 namespace buckle::control {
 
@@ -46,7 +46,7 @@ std::optional<PlanePartition> plane_partition(const Eigen::Ref<const Eigen::Matr
 // solve_care() on each plane if the problem decouples, else on the whole (the same result up to
 // rounding; the same acceptance checks, each applied per plane). The combined CareResult:
 //   P, K, closed_loop_poles   the planes' assembled (poles: y plane's first);
-//   relative_residual         of the assembled P for the whole CARE (care.h definition);
+//   relative_residual         of the assembled P for the whole CARE (numerics/care.h definition);
 //   schur_residual, condition_estimate, asymmetry, newton_steps: the larger of the planes';
 //   stability_margin, axis_clearance: the smaller (each relative to its plane's ||H_bal||).
 // A plane whose CARE fails makes the whole fail with that plane's status, its message prefixed

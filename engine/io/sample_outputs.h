@@ -3,7 +3,7 @@
 // with its /samples dataset name (SI unit in the name), units, kind (number | integer | choice),
 // description and whether /summary describes it. The results file (write_row, read_row,
 // read_block; merge goes through them), check-results (through the schema), /summary, the MPI
-// wire format (study/mpi_wire.cc), the row conversion (study/sample_row.cc) and `buckle simulate
+// wire format (parallel/mpi_wire.cc), the row conversion (evaluation/sample_row.cc) and `buckle simulate
 // --json` all walk this list. The schema results_schema/results.v1.json stays hand-written for
 // its readers; tests/io/sample_outputs_test.cc requires it to hold exactly these outputs.
 //
@@ -13,7 +13,7 @@
 //     describes it; numbers only);
 //  2. its objects in results_schema/results.v1.json (the test SampleOutputs.ListAndSchemaAgree
 //     prints the missing ones as JSON lines to paste);
-//  3. its value in study::evaluate_sample (engine/study/sample_evaluation.cc).
+//  3. its value in study::evaluate_sample (engine/evaluation/sample_evaluation.cc).
 //
 // Visitors implement, for each kind (the value is T& or const T& as the outputs are):
 //   v.number(info, double&)                        float64 dataset with units info.unit

@@ -1,1 +1,1 @@
-buckle_library(NAME model DEPS Eigen3::Eigen Spectra::Spectra buckle_cholmod buckle_blas)
+buckle_library(NAME model DEPS buckle_numerics Eigen3::Eigen buckle_cholmod buckle_blas)

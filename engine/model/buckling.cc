@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "engine/model/sparse_eigen.h"
+#include "engine/numerics/sparse_eigen.h"
 
 namespace buckle::model {
 

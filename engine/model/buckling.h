@@ -15,7 +15,7 @@
 
 namespace buckle::model {
 
-// Lowest `count` buckling loads [N] of one plane (sparse shift-invert, sparse_eigen.h).
+// Lowest `count` buckling loads [N] of one plane (sparse shift-invert, numerics/sparse_eigen.h).
 Eigen::VectorXd plane_buckling_loads_N(const PlaneModel& plane, int count);
 
 // Lowest `count` buckling loads [N] of the full model, both planes merged and sorted (a

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/model/sparse_eigen.h"
+#include "engine/numerics/sparse_eigen.h"
 
 namespace buckle::model {
 

@@ -15,7 +15,7 @@ struct PlaneModes {
 };
 
 // Lowest `count` modes of one plane at axial load F (F below the plane's critical load), by
-// sparse shift-invert (sparse_eigen.h). Throws std::runtime_error if K_e - F K_g is not
+// sparse shift-invert (numerics/sparse_eigen.h). Throws std::runtime_error if K_e - F K_g is not
 // positive definite.
 PlaneModes plane_modes(const PlaneModel& plane, int count, double axial_load_N = 0.0);
 

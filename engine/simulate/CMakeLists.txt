@@ -1,1 +1,1 @@
-buckle_library(NAME simulate DEPS buckle_control OpenMP::OpenMP_CXX)
+buckle_library(NAME simulate DEPS buckle_control buckle_numerics OpenMP::OpenMP_CXX)

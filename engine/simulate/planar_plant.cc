@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/model/sparse_eigen.h"
+#include "engine/numerics/sparse_eigen.h"
 
 extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi,
                         double* scale, int* info);

@@ -23,7 +23,7 @@
 #include <Eigen/Dense>
 
 #include "engine/model/structural_model.h"
-#include "engine/simulate/zoh_exponential.h"
+#include "engine/numerics/zoh_exponential.h"
 
 namespace buckle::simulate {
 
@@ -52,7 +52,7 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
 
 // Exact zero-order-hold discretisation over T at a frozen load: x[k+1] = E x[k] + G w[k],
 // w = (u_A, u_B, f_imp) held constant over the interval; [E G] = top rows of
-// expm([A B; 0 0] T) (Van Loan 1978), by zero_order_hold (zoh_exponential.h); E [n x n],
+// expm([A B; 0 0] T) (Van Loan 1978), by zero_order_hold (numerics/zoh_exponential.h); E [n x n],
 // G [n x 3].
 using DiscretePlant = ZeroOrderHold;
 DiscretePlant discretize_exact(const PlanarPlant& plant, double axial_load_N, double T_s);

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/simulate/weighted_sum.h"
+#include "engine/numerics/weighted_sum.h"
 
 namespace buckle::simulate {
 
@@ -136,7 +136,7 @@ std::vector<double> DiscretePlantFamily::barycentric(double F, int& exact_node) 
 void DiscretePlantFamily::combine(const std::vector<double>& c, Eigen::MatrixXd Node::*map,
                                   Eigen::MatrixXd& out) const {
   // One pass over all nodes, AVX where the CPU has it, the same bits on every path
-  // (weighted_sum.h).
+  // (numerics/weighted_sum.h).
   const Eigen::MatrixXd& first = nodes_[0].*map;
   out.resize(first.rows(), first.cols());
   std::vector<const double*> terms(c.size());

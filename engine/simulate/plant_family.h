@@ -28,15 +28,15 @@
 // whole interval and moves no ramp F_max of 300 Monte Carlo samples by more than 0.05 N
 // (against tolerance 1e-10). Why not a piecewise re-interpolation at lower degree (faster per
 // segment): its errors of only 1e-10 to 1e-8 change from piece to piece and move single samples
-// by up to 49 N (README "How exact a ramp F_max is"; tests/study/sample_evaluation_test.cc).
+// by up to 49 N (README "How exact a ramp F_max is"; tests/evaluation/sample_evaluation_test.cc).
 //
 // Why it is needed: one exact ZOH map of a 140-state plane is a 143 x 143 matrix exponential
-// (zoh_exponential.h) plus its lifting; a ramp with the load frozen per 5 N segment has ~900
+// (numerics/zoh_exponential.h) plus its lifting; a ramp with the load frozen per 5 N segment has ~900
 // segments, while evaluating the interpolant costs one pass over the m nodes' maps (shared by
 // four segments in the ramp loop: the batched evaluate_lifted). README, Performance, has the
 // times.
 // Families depend only on the truth model, T, S and the load interval and are shared between
-// samples that share them (study/sample_evaluation.h, PlantCache).
+// samples that share them (evaluation/sample_evaluation.h, PlantCache).
 //
 // Evaluation: barycentric Lagrange formula for Chebyshev points of the second kind
 // (Berrut & Trefethen 2004, eq. 5.4), weights w_j = (-1)^j, halved at both ends; a load that
@@ -65,7 +65,7 @@ class DiscretePlantFamily {
   // The lifted block maps at load F (clamped).
   void evaluate_lifted(double axial_load_N, LiftedPlant& block) const;
   // The same at `count` loads in one pass over the nodes' maps (weighted_sums in
-  // weighted_sum.h): each block bit-identical to evaluate_lifted at its load.
+  // numerics/weighted_sum.h): each block bit-identical to evaluate_lifted at its load.
   void evaluate_lifted(const double* axial_loads_N, int count, LiftedPlant* blocks) const;
 
   int nodes() const { return static_cast<int>(loads_.size()); }

@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "engine/simulate/dense_eigenvalues.h"
-#include "engine/simulate/inverse_iteration.h"
+#include "engine/numerics/dense_eigenvalues.h"
+#include "engine/numerics/inverse_iteration.h"
 #include "engine/model/modal_analysis.h"
 
 namespace buckle::simulate {
@@ -95,11 +95,11 @@ const char* to_string(BoundaryStatus s) {
 namespace {
 
 // Per plane, the diagonal scaling that balances the loop matrices of one search
-// (dense_eigenvalues.h: that of the first load serves all); empty: each matrix its own.
+// (numerics/dense_eigenvalues.h: that of the first load serves all); empty: each matrix its own.
 using Balancing = std::array<Eigen::VectorXd, 2>;
 
 // Plane p's loop at F, balanced by the search's scaling and reduced to Hessenberg form: what a
-// one-eigenvalue proof and the whole spectrum share (hessenberg.h), so that a proof that fails
+// one-eigenvalue proof and the whole spectrum share (numerics/hessenberg.h), so that a proof that fails
 // costs only its O(n^2) solves.
 struct ReducedLoop {
   int plane = 0;
@@ -270,7 +270,7 @@ std::optional<std::complex<double>> unstable_eigenvalue_near(const TruthPlant& t
 namespace {
 
 // The critical mode at F from the spectrum there: the eigenvector of the critical eigenvalue by
-// inverse iteration on the loop matrix of its plane (inverse_iteration.h; several times cheaper
+// inverse iteration on the loop matrix of its plane (numerics/inverse_iteration.h; several times cheaper
 // than Eigen's EigenSolver with vectors, which remains the fallback should the residual say the
 // iteration failed), then its modal participation.
 // `spectrum` carries its critical plane's reduced loop (spectrum_at with a balancing, or a proof).

@@ -24,7 +24,7 @@
 // stable loads above it in that step, can be missed (the search then reports a later crossing
 // in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
 // Every loop of one search is balanced with the scaling of the loop at the start load
-// (dense_eigenvalues.h) and reduced to Hessenberg form (hessenberg.h), and every trial of the
+// (numerics/dense_eigenvalues.h) and reduced to Hessenberg form (numerics/hessenberg.h), and every trial of the
 // narrowing is first tried by one eigenvalue on that form (unstable_eigenvalue_near: an
 // eigenvalue outside proves the loop unstable, as the whole spectrum would, at the cost of a
 // few O(n^2) solves); trials it does not prove unstable are decided by the whole spectrum of
@@ -91,7 +91,7 @@ LoopStability loop_stability(const TruthPlant& truth, control::GainSchedule* sch
 
 // A proof of instability at load F from one eigenvalue: the eigenvalue of plane p's loop
 // nearest to `predicted`, by inverse iteration on the Hessenberg form of the balanced loop
-// matrix (inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it
+// matrix (numerics/inverse_iteration.h, eigenpair_near: converged to a residual <= 1e-12 ||L||_1, so it
 // is an exact eigenvalue of a matrix that near L), returned only if it lies decisively outside
 // the stability region (|z| - 1, or Re s, > 1e-9 ||L||_1). It costs a balancing, the
 // reduction and a few O(n^2) solves, against the QR algorithm on the same form (the search

@@ -1,1 +1,2 @@
-buckle_library(NAME study DEPS buckle_simulate buckle_io buckle_parallel tomlplusplus::tomlplusplus NLopt::nlopt OpenMP::OpenMP_CXX)
+# engine/study: the study definition (study_definition.h) and its parsing from TOML.
+buckle_library(NAME study DEPS buckle_simulate tomlplusplus::tomlplusplus NLopt::nlopt)

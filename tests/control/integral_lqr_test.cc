@@ -344,10 +344,10 @@ const char* const kRegenerate =
 //    1 ulp error, observed 1.4e-16 relative; the sparse eigensolver's noise, ~1e-12 of omega_2^2
 //    in K~_e's off-diagonal, may differ between builds; anything larger is a model change and
 //    the reference must be regenerated).
-//  * K to 1e-8 column-relative (as in care_test.cc; observed 1e-10 .. 1.2e-9, the largest at 3500 N,
+//  * K to 1e-8 column-relative (as in tests/numerics/care_test.cc; observed 1e-10 .. 1.2e-9, the largest at 3500 N,
 //    with OpenBLAS or the reference BLAS alike: both solutions have residuals
 //    of 1e-16, and the difference is the CARE's conditioning times rounding).
-//  * P entrywise relative to sqrt(P_ii P_jj) (>= |P_ij| for P >= 0), 1e-8, as in care_test.cc.
+//  * P entrywise relative to sqrt(P_ii P_jj) (>= |P_ij| for P >= 0), 1e-8, as in tests/numerics/care_test.cc.
 //  * Octave's own residual below 1e-13 (the reference is a solution).
 TEST(PaperGains, AgreeWithTheOctaveReference) {
   const Reference ref = read_reference(test::source_dir() + "/tests/data/paper_gains_reference.txt");

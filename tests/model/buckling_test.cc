@@ -20,7 +20,7 @@
 #include <numbers>
 #include <vector>
 
-#include "engine/model/sparse_eigen.h"
+#include "engine/numerics/sparse_eigen.h"
 #include "tests/model/model_test_cases.h"
 #include "tests/support/matrix_compare.h"
 

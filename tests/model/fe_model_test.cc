@@ -1,5 +1,5 @@
 // Tests of engine/model/fe_model: assembly of M, K_e, K_g, B_0, b_imp, C_0 (paper eq. 2-6,
-// Fig. 2b) and the per-plane extraction, whose pencils the sparse eigensolver (sparse_eigen.h)
+// Fig. 2b) and the per-plane extraction, whose pencils the sparse eigensolver (engine/numerics/sparse_eigen.h)
 // and its dense reference solve alike.
 //
 // Oracles: closed-form energies of rigid-body fields (total mass, spring stiffness), exact
@@ -17,7 +17,7 @@
 #include <string>
 
 #include "engine/model/invalid_parameter.h"
-#include "engine/model/sparse_eigen.h"
+#include "engine/numerics/sparse_eigen.h"
 #include "tests/model/model_test_cases.h"
 #include "tests/support/matrix_compare.h"
 
@@ -421,7 +421,7 @@ TEST_P(SparseVsDense, AgreeOnThePaperModel) {
     for (const GeneralizedEigenpairs* e : {&s, &d}) {
       const Eigen::VectorXd x = e->vectors.col(j);
       EXPECT_NEAR(x.dot(Bd * x), 1.0, 1e-12);
-      // Same sign convention (sparse_eigen.h): sum_i (i + 1) x_i > 0.
+      // Same sign convention (engine/numerics/sparse_eigen.h): sum_i (i + 1) x_i > 0.
       EXPECT_GT((Eigen::VectorXd::LinSpaced(x.size(), 1.0, static_cast<double>(x.size()))).dot(x), 0.0);
       // Residual relative to ||K x||: 1e-10 (as in buckling_test).
       EXPECT_LT((Kd * x - e->values(j) * Bd * x).norm() / (Kd * x).norm(), 1e-10);

@@ -1,8 +1,8 @@
-// The wire format of a SampleOutcome between MPI ranks (engine/study/mpi_wire.h): every field
+// The wire format of a SampleOutcome between MPI ranks (engine/parallel/mpi_wire.h): every field
 // survives bit for bit, traces included; a truncated message is refused. Built and run in
 // every configuration (the encoding needs no MPI).
 
-#include "engine/study/mpi_wire.h"
+#include "engine/parallel/mpi_wire.h"
 
 #include <gtest/gtest.h>
 
@@ -128,12 +128,12 @@ TEST(MpiWire, TruncatedOrLongerMessagesAreRefused) {
 
 // A tripwire: SampleOutcome beside its outputs (which travel by their list) changed size, so a
 // field was probably added or removed. Add it to encode_outcome / decode_outcome
-// (engine/study/mpi_wire.cc) and to the test above, then update the size here (GCC 12 /
+// (engine/parallel/mpi_wire.cc) and to the test above, then update the size here (GCC 12 /
 // libstdc++ on x86-64, the project's toolchain).
 TEST(MpiWire, SampleOutcomeHasTheFieldsTheWireFormatKnows) {
   EXPECT_EQ(sizeof(SampleOutcome) - sizeof(io::SampleOutputs), 144u)
-      << "SampleOutcome changed: update engine/study/mpi_wire.cc";
-  EXPECT_EQ(sizeof(Trace), 176u) << "Trace changed: update engine/study/mpi_wire.cc";
+      << "SampleOutcome changed: update engine/parallel/mpi_wire.cc";
+  EXPECT_EQ(sizeof(Trace), 176u) << "Trace changed: update engine/parallel/mpi_wire.cc";
 }
 
 }  // namespace

@@ -22,7 +22,7 @@
 
 #include "engine/model/modal_analysis.h"
 #include "tests/simulate/simulate_test_support.h"
-#include "tests/simulate/zoh_reference.h"
+#include "tests/numerics/zoh_reference.h"
 #include "tests/support/matrix_compare.h"
 
 namespace buckle::simulate {

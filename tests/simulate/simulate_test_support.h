@@ -2,7 +2,7 @@
 // Shared fixtures of the engine/simulate tests (tests/simulate/*_test.cc): the paper model
 // (Table 1, N = 35, built once per test binary), truth plants over a load interval, the gain
 // schedule, and one ramp run with its trace kept in memory. Everything here mirrors
-// engine/study/evaluate.cc (which simulate_tests does not link) in a few lines, so the tests
+// engine/evaluation/evaluate.cc (which simulate_tests does not link) in a few lines, so the tests
 // exercise engine/simulate exactly as `buckle simulate` / `buckle stability` do.
 
 #include <Eigen/Dense>

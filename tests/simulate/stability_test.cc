@@ -19,7 +19,7 @@
 #include <optional>
 
 #include "engine/model/modal_analysis.h"
-#include "engine/simulate/dense_eigenvalues.h"
+#include "engine/numerics/dense_eigenvalues.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {

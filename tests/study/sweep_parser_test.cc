@@ -1,7 +1,7 @@
 // Tests of engine/study/sweep_parser: tolerance strings, grids (values, linspace, logspace),
 // distributions resolved against the study's nominal values, and bad [sweep] input reported as
 // StudyFileError with file, line:column, key and value (what tie and applies_to change in a
-// sample: tests/study/sample_evaluation_test.cc).
+// sample: tests/evaluation/sample_evaluation_test.cc).
 
 #include "engine/study/study_parser.h"
 #include "engine/study/sweep_parser.h"

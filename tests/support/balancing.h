@@ -2,7 +2,7 @@
 // Parlett-Reinsch power-of-two balancing D^-1 X D (EISPACK balanc without permutations), so
 // that Eigen's non-balancing eigenvalue solver is accurate on matrices whose entries span many
 // orders of magnitude (the closed-loop matrices of the controller tests: 1 .. 1e7). An
-// implementation independent of engine/simulate/dense_eigenvalues' balancing, for oracles.
+// implementation independent of engine/numerics/dense_eigenvalues' balancing, for oracles.
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,0 +1,497 @@
+#include "engine/optimize/optimizer.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "engine/io/results_file.h"
+#include "engine/io/summary.h"
+#include "engine/simulate/stability.h"
+#include "engine/runner/batch_runner.h"
+#include "engine/runner/interrupt.h"
+#include "engine/optimize/nlopt_driver.h"
+#include "engine/evaluation/nominal.h"
+#include "engine/study/parameter_paths.h"
+#include "engine/runner/progress.h"
+#include "engine/evaluation/sample_evaluation.h"
+#include "engine/evaluation/sample_row.h"
+#include "engine/sampling/sampling.h"
+
+#ifdef BUCKLE_WITH_MPI
+#include <optional>
+
+#include "engine/parallel/mpi_session.h"
+#include "engine/parallel/mpi_design_group.h"
+#include "engine/parallel/mpi_wire.h"
+#endif
+
+namespace buckle::study {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// F_max of one evaluation input by the objective's quantity; `threads` for the stability scan
+// (the nominal objective: one design at a time; inner samples are parallel already and use 1).
+double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache, int threads = 1) {
+  const auto truth =
+      cache.truth(in, objective == OptimizeObjective::ramp ? TruthUse::ramp : TruthUse::frozen_load);
+  const auto schedule = cache.schedule(in);  // throws control::DesignFailure
+  if (objective == OptimizeObjective::ramp) {
+    control::SampledController controller(in.controller, std::make_shared<control::GainSchedule>(*schedule));
+    return simulate::simulate_ramp(*truth, &controller, ramp_setup(in)).F_max_N;
+  }
+  control::GainSchedule own(*schedule);
+  simulate::BoundaryOptions bo;
+  bo.F_start_N = in.load.start_N;
+  bo.F_end_N = in.load.end_N;
+  bo.threads = threads;
+  return simulate::stability_boundary(*truth, &own, in.controller, bo).F_crossing_N;
+}
+
+double aggregate(std::vector<double> v, RobustMeasure m, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  switch (m) {
+    case RobustMeasure::none:
+    case RobustMeasure::mean: {
+      double s = 0;
+      for (double x : v) s += x;
+      return s / static_cast<double>(v.size());
+    }
+    case RobustMeasure::quantile: return io::quantile_linear(v, q);
+    case RobustMeasure::min: return v.front();
+  }
+  return NAN;
+}
+
+// The design objective with its caches: the inner Monte Carlo (drawn once: common random
+// numbers) and the truth plants of the inner samples, which do not change between evaluations.
+class DesignObjective {
+ public:
+  DesignObjective(const StudyDefinition& study, int threads)
+      : study_(study), threads_(threads),
+        cache_(static_cast<size_t>(std::max(4, study.optimize.robust == RobustMeasure::none
+                                                   ? 4 : study.optimize.inner_samples + 4))) {
+    if (study.optimize.robust != RobustMeasure::none)
+      inner_ = build_plan(study.sweep, static_cast<uint64_t>(study.optimize.seed), study.optimize.inner_samples);
+  }
+
+  EvaluationRecord operator()(const std::vector<double>& values) {
+    const auto t0 = Clock::now();
+    EvaluationRecord r;
+    r.variables = values;
+    const StudyDefinition s = with_design(study_, values);
+    const OptimizeDefinition& o = study_.optimize;
+    try {
+      if (o.robust == RobustMeasure::none) {
+        StudyDefinition single = s;
+        single.sweep = SweepDefinition{};
+        const SamplePlan plan = build_plan(single.sweep, 0);
+        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, cache_, threads_);
+      } else {
+        const long long n = inner_.samples;
+        std::vector<double> values_i(static_cast<size_t>(n), NAN);
+        std::vector<std::string> errors(static_cast<size_t>(n));
+#ifdef BUCKLE_WITH_MPI
+        if (distributed_) {
+          inner_on_ranks(s, values, values_i, errors);
+        } else
+#endif
+        {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+        for (long long i = 0; i < n; ++i) {
+          try {
+            values_i[i] = design_quantity(sample_input(s, inner_, i), o.objective, cache_);
+          } catch (const std::exception& e) {
+            errors[i] = e.what();
+          }
+        }
+        }
+        // A failed inner sample counts as the start load (the design lost the beam at once).
+        for (long long i = 0; i < n; ++i)
+          if (!errors[i].empty()) {
+            values_i[i] = study_.load.start_N;
+            if (r.message.empty()) r.message = "inner sample " + std::to_string(i) + ": " + errors[i];
+          }
+        r.objective = aggregate(values_i, o.robust, o.quantile);
+      }
+      if (!std::isfinite(r.objective)) throw std::runtime_error("non-finite objective");
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.message = e.what();
+      r.objective = study_.load.start_N;
+    }
+    r.F_max_N = r.objective;
+    r.time_s = elapsed(t0);
+    return r;
+  }
+
+#ifdef BUCKLE_WITH_MPI
+  // Robust objectives split their inner Monte Carlo over the MPI ranks (parallel/mpi_design_group.h).
+  void distribute() { distributed_ = true; }
+
+ private:
+  // Rank 0 announces the design; every rank evaluates its share; rank 0 collects the values
+  // and errors of all (the other ranks' vectors keep only their own share).
+  void inner_on_ranks(const StudyDefinition& s, const std::vector<double>& design, std::vector<double>& values_i,
+                      std::vector<std::string>& errors) {
+    if (parallel::rank() == 0) mpi::send_design_command(mpi::DesignCommand::evaluate, design);
+    const std::vector<long long> mine = mpi::share_of_rank(inner_.samples);
+    const long long m = static_cast<long long>(mine.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+    for (long long k = 0; k < m; ++k) {
+      const long long i = mine[k];
+      try {
+        values_i[i] = design_quantity(sample_input(s, inner_, i), study_.optimize.objective, cache_);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+    parallel::ByteWriter w;
+    for (const long long i : mine) {
+      w.put<int64_t>(i);
+      w.put<double>(values_i[i]);
+      w.put_string(errors[i]);
+    }
+    const std::vector<parallel::Bytes> parts = mpi::gather_bytes(w.take());
+    for (size_t r = 1; r < parts.size(); ++r) {
+      parallel::ByteReader in(parts[r]);
+      while (!in.at_end()) {
+        const int64_t i = in.get<int64_t>();
+        values_i.at(static_cast<size_t>(i)) = in.get<double>();
+        errors.at(static_cast<size_t>(i)) = in.get_string();
+      }
+    }
+  }
+  bool distributed_ = false;
+#endif
+
+ private:
+  const StudyDefinition& study_;
+  int threads_;
+  PlantCache cache_;
+  SamplePlan inner_;
+};
+
+// The design as the confirmation runs it: ramp (and eigen for an eigen objective), no passive.
+StudyDefinition confirmation_study(const StudyDefinition& study, const std::vector<double>& values) {
+  StudyDefinition s = with_design(study, values);
+  s.evaluate.mode = study.optimize.objective == OptimizeObjective::eigen ? EvaluateMode::both : EvaluateMode::ramp;
+  s.evaluate.passive = false;
+  return s;
+}
+
+#ifdef BUCKLE_WITH_MPI
+// The fresh-sample confirmation of a robust run split over the ranks: rank r evaluates the
+// samples i = r, r + P, ...; rank 0 receives every outcome (bit for bit, parallel/mpi_wire.h).
+void fresh_on_ranks(const StudyDefinition& s, const SamplePlan& fresh, int threads, std::vector<SampleOutcome>& outcomes) {
+  const std::vector<long long> mine = mpi::share_of_rank(fresh.samples);
+  const long long m = static_cast<long long>(mine.size());
+  PlantCache cache(8);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long long k = 0; k < m; ++k) outcomes[mine[k]] = evaluate_sample(s, fresh, mine[k], false, &cache);
+  parallel::ByteWriter w;
+  for (const long long i : mine) {
+    w.put<int64_t>(i);
+    encode_outcome(w, outcomes[i]);
+  }
+  const std::vector<parallel::Bytes> parts = mpi::gather_bytes(w.take());
+  for (size_t r = 1; r < parts.size(); ++r) {
+    parallel::ByteReader in(parts[r]);
+    while (!in.at_end()) {
+      const int64_t i = in.get<int64_t>();
+      outcomes.at(static_cast<size_t>(i)) = decode_outcome(in);
+    }
+  }
+}
+
+// Ranks > 0 of `mpirun buckle optimize`: evaluate shares until rank 0 says stop.
+OptimizeReport serve_design(const StudyDefinition& study, const SamplePlan& fresh, int threads) {
+  parallel::wait_for_setup();
+  DesignObjective objective(study, threads);
+  objective.distribute();
+  for (;;) {
+    std::vector<double> values;
+    const mpi::DesignCommand command = mpi::receive_design_command(values);
+    if (command == mpi::DesignCommand::evaluate) {
+      objective(values);  // this rank's share; rank 0 keeps the record
+    } else if (command == mpi::DesignCommand::confirm) {
+      std::vector<SampleOutcome> outcomes(static_cast<size_t>(fresh.samples));
+      fresh_on_ranks(confirmation_study(study, values), fresh, threads, outcomes);
+    } else {
+      break;
+    }
+  }
+  return OptimizeReport{};
+}
+
+// Rank 0: tells the other ranks to stop when the optimisation ends (also by an exception).
+struct StopDesignGroup {
+  ~StopDesignGroup() { mpi::send_design_command(mpi::DesignCommand::stop, {}); }
+};
+#endif
+
+std::vector<std::string> variable_names(const OptimizeDefinition& o) {
+  std::vector<std::string> v;
+  for (const auto& x : o.variables) v.push_back(x.path);
+  return v;
+}
+
+void set_path(toml::table& root, const std::string& path, double value, bool integer) {
+  toml::table* t = &root;
+  size_t start = 0;
+  for (;;) {
+    const size_t dot = path.find('.', start);
+    if (dot == std::string::npos) break;
+    const std::string key = path.substr(start, dot - start);
+    toml::node* next = t->get(key);
+    if (!next || !next->is_table()) {
+      t->insert_or_assign(key, toml::table{});
+      next = t->get(key);
+    }
+    t = next->as_table();
+    start = dot + 1;
+  }
+  const std::string leaf = path.substr(start);
+  if (integer) t->insert_or_assign(leaf, static_cast<int64_t>(std::llround(value)));
+  else t->insert_or_assign(leaf, value);
+}
+
+}  // namespace
+
+StudyDefinition with_design(const StudyDefinition& study, const std::vector<double>& values) {
+  StudyDefinition s = study;
+  auto fields = numeric_fields(s);
+  for (size_t j = 0; j < study.optimize.variables.size(); ++j) {
+    const OptimizeVariable& v = study.optimize.variables[j];
+    fields.at(v.path).set(values[j]);
+    for (const auto& t : v.tied) fields.at(t).set(values[j]);
+  }
+  return s;
+}
+
+EvaluationRecord evaluate_design(const StudyDefinition& study, const std::vector<double>& values, int threads) {
+  DesignObjective objective(study, threads > 0 ? threads : omp_get_num_procs());
+  return objective(values);
+}
+
+std::string study_text_with(const StudyDefinition& study, const std::vector<double>& values,
+                            const std::string& comment) {
+  toml::table root = toml::parse(study.text, study.file);
+  StudyDefinition probe = study;
+  const auto fields = numeric_fields(probe);
+  for (size_t j = 0; j < study.optimize.variables.size(); ++j) {
+    const OptimizeVariable& v = study.optimize.variables[j];
+    std::vector<std::string> paths = v.tied;
+    paths.insert(paths.begin(), v.path);
+    for (const auto& p : paths) set_path(root, p, values[j], fields.at(p).is_integer);
+  }
+  std::ostringstream out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
+  out << "\n" << root << "\n";  // toml++ prints doubles so that they round-trip
+  return out.str();
+}
+
+OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOptions& o) {
+  const auto t0 = Clock::now();
+  const OptimizeDefinition& opt = study.optimize;
+  if (!opt.present) throw RunInputError(study.file + ": has no [optimize] table");
+  OptimizeReport report;
+  report.output = !o.output.empty() ? o.output : "results/" + study.study.name + "_optimize.h5";
+  const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+  const bool robust = opt.robust != RobustMeasure::none;
+  const size_t nv = opt.variables.size();
+
+  // The results file: /optimization (history, best) and /samples = confirmation rows.
+  SamplePlan fresh;
+  if (robust) fresh = build_plan(study.sweep, static_cast<uint64_t>(opt.seed) + 1000003, opt.fresh_samples);
+#ifdef BUCKLE_WITH_MPI
+  // MPI (parallel/mpi_design_group.h): rank 0 goes on below; the others serve inner samples.
+  const bool distributed = parallel::active();
+  if (distributed && parallel::rank() != 0) return serve_design(study, fresh, threads);
+  std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
+  if (distributed) gate.emplace();
+#endif
+  const long long rows_per_design = robust ? fresh.samples : 1;
+  io::FileLayout layout;
+  layout.n_samples_in_file = 2 * rows_per_design;
+  layout.parameter_names = variable_names(opt);
+  for (const auto& v : opt.variables) layout.parameter_units.push_back(v.unit);
+  if (robust)
+    for (size_t j = 0; j < fresh.names.size(); ++j) {
+      layout.parameter_names.push_back(fresh.names[j]);
+      layout.parameter_units.push_back(fresh.units[j]);
+    }
+  layout.optimization_capacity = opt.max_evaluations;
+  layout.optimization_variable_names = variable_names(opt);
+  layout.sample_index = {0, 1};
+  io::RootInfo root;
+  root.buckle_version = o.buckle_version;
+  root.git_commit = o.git_commit;
+  root.study_name = study.study.name;
+  root.study_kind = "optimization";
+  root.study_file = study.file;
+  root.study_text = study.text;
+  root.seed = opt.seed;
+  root.evaluate = opt.objective == OptimizeObjective::eigen ? "eigen" : "ramp";
+  root.n_samples = layout.n_samples_in_file;
+  {
+    const std::filesystem::path parent = std::filesystem::path(report.output).parent_path();
+    std::error_code ec;
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  }
+  io::ResultsFile file = io::ResultsFile::create(report.output, layout, root, nominal_info(study), o.force);
+
+  DesignObjective objective(study, threads);
+#ifdef BUCKLE_WITH_MPI
+  std::optional<StopDesignGroup> stop_group;
+  if (distributed) {
+    gate->open();
+    stop_group.emplace();
+    if (robust) objective.distribute();
+  }
+#endif
+  std::vector<double> start(nv);
+  NloptProblem problem;
+  problem.algorithm = opt.algorithm;
+  problem.local_algorithm = opt.local_algorithm;
+  problem.max_evaluations = opt.max_evaluations;
+  problem.max_time_s = opt.max_time_s;
+  problem.x_tolerance = opt.x_tolerance;
+  problem.seed = static_cast<unsigned long>(opt.seed);
+  for (size_t j = 0; j < nv; ++j) {
+    const OptimizeVariable& v = opt.variables[j];
+    start[j] = v.start;
+    problem.variables.push_back(NloptVariable{v.low, v.high, v.start, v.log_scale});
+  }
+  install_interrupt_handler();
+  Progress progress("evaluations", opt.max_evaluations, o.quiet);
+  auto record = [&](const EvaluationRecord& r) {
+    const int64_t k = static_cast<int64_t>(report.history.size());
+    report.history.push_back(r);
+    if (report.best < 0 || (r.ok && (!report.history[report.best].ok || r.objective > report.history[report.best].objective)))
+      report.best = static_cast<int>(k);
+    io::OptimizationEntry e;
+    e.variables = r.variables;
+    e.objective = r.objective;
+    e.F_max_N = r.F_max_N;
+    e.status = r.ok ? "ok" : "error";
+    e.time_s = r.time_s;
+    file.write_optimization_entry(k, e);
+    const EvaluationRecord& b = report.history[report.best];
+    io::OptimizationBest best;
+    best.variables = b.variables;
+    best.F_max_N = b.F_max_N;
+    best.objective = b.objective;
+    file.write_optimization_best(best);
+    if ((k + 1) % o.flush_every == 0) file.flush();
+    char tail[96];
+    std::snprintf(tail, sizeof tail, "best %.1f N = %.3f F_cr", b.objective, b.objective / file.nominal().F_cr_N);
+    progress.update(k + 1, tail);
+  };
+
+  try {
+    report.nlopt_result =
+        maximize(problem, [&](const std::vector<double>& values) {
+          const EvaluationRecord r = objective(values);
+          record(r);
+          return r.objective;
+        }, interrupt_requested).result;
+  } catch (const std::invalid_argument& e) {
+    std::string m = study.file;
+    m += ": optimize.algorithm = \"";
+    m += opt.algorithm;
+    m += "\" cannot run this problem: ";
+    m += e.what();
+    throw RunInputError(m);
+  }
+  report.interrupted = interrupt_requested();
+  if (report.history.empty()) throw RunInputError("the optimizer made no evaluation");
+  report.start_objective = report.history.front().objective;
+  const EvaluationRecord& best = report.history[report.best];
+
+  // Confirmation: ramp simulation of the best (and the start) design on the nominal truth
+  // model; robust runs add a fresh Monte Carlo (new seed) for both designs.
+  auto confirm = [&](const std::vector<double>& values, long long first_row) {
+    StudyDefinition s = confirmation_study(study, values);
+    // The ramp on the nominal truth model (robust runs too: F_max_confirmed_N is nominal).
+    StudyDefinition single = s;
+    single.sweep = SweepDefinition{};
+    const SampleOutcome nominal = evaluate_sample(single, build_plan(single.sweep, 0), 0, false);
+    std::vector<SampleOutcome> outcomes;
+    if (!robust) {
+      outcomes.push_back(nominal);
+    } else {
+      outcomes.resize(static_cast<size_t>(fresh.samples));
+#ifdef BUCKLE_WITH_MPI
+      if (distributed) {
+        mpi::send_design_command(mpi::DesignCommand::confirm, values);
+        fresh_on_ranks(s, fresh, threads, outcomes);
+      } else
+#endif
+      {
+      PlantCache cache(8);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+      for (long long i = 0; i < fresh.samples; ++i) outcomes[i] = evaluate_sample(s, fresh, i, false, &cache);
+      }
+    }
+    std::vector<double> quantity;
+    for (size_t i = 0; i < outcomes.size(); ++i) {
+      SampleOutcome& so = outcomes[i];
+      std::vector<double> params = values;
+      params.insert(params.end(), so.parameters.begin(), so.parameters.end());
+      so.parameters = params;
+      so.index = first_row + static_cast<long long>(i);
+      const io::SampleRow row = to_sample_row(so);
+      file.write_row(so.index, row);
+      const double v = opt.objective == OptimizeObjective::eigen ? so.F_max_eigen_N : so.F_max_N;
+      quantity.push_back(so.ok && std::isfinite(v) ? v : study.load.start_N);
+    }
+    return std::make_pair(nominal.F_max_N, aggregate(quantity, robust ? opt.robust : RobustMeasure::mean, opt.quantile));
+  };
+  const auto start_confirmation = confirm(start, 0);
+  const auto best_confirmation = confirm(best.variables, rows_per_design);
+  report.start_F_max_ramp_N = start_confirmation.first;
+  report.F_max_confirmed_N = best_confirmation.first;
+  report.fresh_start = start_confirmation.second;
+  report.fresh_best = best_confirmation.second;
+
+  io::OptimizationBest b;
+  b.variables = best.variables;
+  b.F_max_N = best.F_max_N;
+  b.objective = best.objective;
+  b.F_max_confirmed_N = report.F_max_confirmed_N;
+  file.write_optimization_best(b);
+  file.flush();
+  std::vector<io::SampleRow> committed;
+  for (long long i = 0; i < layout.n_samples_in_file; ++i) committed.push_back(file.read_row(i));
+  file.write_summary(io::summarize(committed, layout.parameter_names.size(), layout.quantile_levels));
+  file.close();
+
+  // The best design as a study file next to the results.
+  std::filesystem::path best_path(report.output);
+  best_path.replace_filename(best_path.stem().string() + "_best.toml");
+  report.best_study = best_path.string();
+  std::ostringstream comment;
+  comment << "Best design found by `buckle optimize " << study.file << "` (" << opt.algorithm << ", "
+          << report.history.size() << " evaluations, " << report.nlopt_result << ").\n"
+          << "Objective " << best.objective << " N (start " << report.start_objective << " N); "
+          << "confirming ramp F_max " << report.F_max_confirmed_N << " N.\n"
+          << "Re-run: buckle stability " << report.best_study << "   or   buckle simulate " << report.best_study;
+  std::ofstream(report.best_study) << study_text_with(study, best.variables, comment.str());
+  report.wall_time_s = elapsed(t0);
+  progress.finish(report.nlopt_result);
+  return report;
+}
+
+}  // namespace buckle::study

@@ -1,0 +1,89 @@
+#include "engine/sampling/sampling.h"
+
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "engine/sampling/random_stream.h"
+
+namespace buckle::study {
+namespace {
+
+// Position of parameter j's value in grid point i (the last parameter varying fastest).
+size_t grid_position(const std::vector<SweepParameter>& parameters, long long i, size_t j) {
+  long long rest = i;
+  for (size_t k = parameters.size(); k-- > j + 1;) rest /= static_cast<long long>(parameters[k].values.size());
+  return static_cast<size_t>(rest % static_cast<long long>(parameters[j].values.size()));
+}
+
+}  // namespace
+
+uint64_t SamplePlan::seed(long long sample) const {
+  return RandomStream(study_seed_, static_cast<uint64_t>(sample)).key();
+}
+
+double SamplePlan::value(long long i, size_t j) const {
+  if (i < 0 || i >= samples || j >= names.size())
+    throw std::out_of_range("sample plan: no value for sample " + std::to_string(i) + ", parameter " +
+                            std::to_string(j));
+  switch (method) {
+    case SweepMethod::single: return parameters_[j].nominal;
+    case SweepMethod::grid: return parameters_[j].values[grid_position(parameters_, i, j)];
+    case SweepMethod::monte_carlo: {
+      RandomStream s(seed(i));
+      double u = 0;
+      for (size_t k = 0; k <= j; ++k) u = s.open_uniform();  // draw j of the sample's stream
+      return quantile(parameters_[j].distribution, u);
+    }
+    case SweepMethod::latin_hypercube: return stored_[static_cast<size_t>(i) * names.size() + j];
+  }
+  return 0.0;
+}
+
+std::vector<double> SamplePlan::row(long long i) const {
+  std::vector<double> r(names.size());
+  if (method == SweepMethod::monte_carlo && i >= 0 && i < samples) {  // one pass over the stream
+    RandomStream s(seed(i));
+    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, s.open_uniform());
+    return r;
+  }
+  for (size_t j = 0; j < r.size(); ++j) r[j] = value(i, j);
+  return r;
+}
+
+SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long limit) {
+  SamplePlan plan;
+  plan.method = sweep.method;
+  plan.study_seed_ = seed;
+  plan.parameters_ = sweep.parameters;
+  for (const auto& p : sweep.parameters) {
+    plan.names.push_back(p.path);
+    plan.units.push_back(p.unit);
+  }
+  const size_t P = plan.names.size();
+  long long n = sweep.sample_count();
+  if (limit > 0) n = std::min(n, limit);
+  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single) n = limit;
+  plan.samples = n;
+  if (sweep.method != SweepMethod::latin_hypercube) return plan;
+
+  plan.stored_.assign(static_cast<size_t>(n) * P, 0.0);
+  for (size_t j = 0; j < P; ++j) {
+    std::vector<long long> perm(n);
+    std::iota(perm.begin(), perm.end(), 0);
+    RandomStream shuffle(seed, (uint64_t{1} << 62) + j);
+    for (long long k = n - 1; k > 0; --k) {
+      const long long r = static_cast<long long>(shuffle.next_u64() % static_cast<uint64_t>(k + 1));
+      std::swap(perm[k], perm[r]);
+    }
+    for (long long i = 0; i < n; ++i) {
+      RandomStream s(plan.seed(i));
+      for (size_t skip = 0; skip < j; ++skip) s.next_u64();  // draw j of the sample's stream
+      const double u = (static_cast<double>(perm[i]) + s.open_uniform()) / static_cast<double>(n);
+      plan.stored_[static_cast<size_t>(i) * P + j] = quantile(sweep.parameters[j].distribution, u);
+    }
+  }
+  return plan;
+}
+
+}  // namespace buckle::study

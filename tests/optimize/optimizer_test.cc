@@ -1,0 +1,416 @@
+// Tests of engine/optimize/optimizer (run_optimization, evaluate_design, study_text_with) in
+// process: the report, the results file and the written best study agree with each other, a
+// run is repeatable, the robust objective uses common random numbers, the confirmation is the
+// ramp F_max of the best design, and bad [optimize] input is refused with file, key and value.
+//
+// The studies are small and cheap on purpose (7 nodes, load range 2000 -> 6000 N, two design
+// variables, a few evaluations, a robust run with 4 inner and 3 fresh samples): the physics is
+// not the point, the bookkeeping is (which NLopt finds the optimum is nlopt_driver_test.cc).
+//
+// Comparisons are bit for bit where the same computation runs twice (doubles through TOML
+// round-trip: toml++ prints the shortest text that parses back to the same double).
+
+#include "engine/optimize/optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/io/results_file.h"
+#include "engine/runner/batch_runner.h"
+#include "engine/study/parameter_paths.h"
+#include "engine/evaluation/sample_evaluation.h"
+#include "engine/sampling/sampling.h"
+#include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
+#include "tests/support/results_compare.h"
+#include "tests/support/temp_dir.h"
+
+namespace buckle::study {
+namespace {
+
+using test::TempDir;
+
+uint64_t bits(double x) { return std::bit_cast<uint64_t>(x); }
+
+// Two design variables (both on a log scale: a weight tied over both planes and a cutoff in
+// Hz), BOBYQA for 9 evaluations (fewer than it needs to converge: the budget ends the search).
+const char* kNominal = R"(
+[study]
+name = "optimizer_test"
+seed = 3
+[model]
+nodes = 7
+[load]
+start_N = 2000.0
+end_N = 6000.0
+ramp_rate_N_per_s = 4000.0
+[optimize]
+algorithm = "LN_BOBYQA"
+objective = "eigen"
+max_evaluations = 9
+x_tolerance = 1e-4
+seed = 5
+[[optimize.variable]]
+path = "controller.q.q1_y"
+tie = ["controller.q.q1_z"]
+low = 1e10
+high = 1e14
+[[optimize.variable]]
+path = "controller.highpass_cutoff_Hz"
+low = 50.0
+high = 500.0
+)";
+
+// The same design space, robust: the 25 % quantile over 4 inner samples of two support
+// stiffness tolerances; 3 fresh samples confirm.
+std::string robust_text(int optimize_seed) {
+  std::string s = R"(
+[study]
+name = "optimizer_robust_test"
+seed = 3
+[model]
+nodes = 7
+[load]
+start_N = 2000.0
+end_N = 6000.0
+ramp_rate_N_per_s = 4000.0
+[optimize]
+algorithm = "LN_COBYLA"
+objective = "eigen"
+robust = "quantile"
+quantile = 0.25
+inner_samples = 4
+fresh_samples = 3
+max_evaluations = 4
+seed = )";
+  s += std::to_string(optimize_seed);
+  s += R"(
+[[optimize.variable]]
+path = "controller.q.q1_y"
+tie = ["controller.q.q1_z"]
+low = 1e10
+high = 1e14
+[[optimize.variable]]
+path = "controller.highpass_cutoff_Hz"
+low = 50.0
+high = 500.0
+[sweep]
+method = "monte_carlo"
+samples = 4
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+distribution = "uniform"
+tolerance = "± 20 %"
+[[sweep.parameter]]
+path = "model.support_B.k_l_z"
+distribution = "uniform"
+tolerance = "± 20 %"
+)";
+  return s;
+}
+
+OptimizeOptions options(const std::string& output) {
+  OptimizeOptions o;
+  o.output = output;
+  o.quiet = true;
+  o.threads = 2;
+  o.flush_every = 2;
+  return o;
+}
+
+// The study's own values of its design variables (the starting point).
+std::vector<double> start_values(const StudyDefinition& s) {
+  std::vector<double> v;
+  for (const auto& x : s.optimize.variables) v.push_back(x.start);
+  return v;
+}
+
+// The nominal single-sample study of a design with the given evaluation mode (no passive run).
+StudyDefinition single(StudyDefinition s, EvaluateMode mode) {
+  s.sweep = SweepDefinition{};
+  s.evaluate.mode = mode;
+  s.evaluate.passive = false;
+  return s;
+}
+
+class Optimizer : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    study_ = new StudyDefinition(parse_study_text(kNominal, dir_->write("optimizer_test.toml", kNominal)));
+    first_ = run_optimization(*study_, options(dir_->file("first.h5")));
+    second_ = run_optimization(*study_, options(dir_->file("second.h5")));
+    robust_study_ = new StudyDefinition(parse_study_text(robust_text(7), "optimizer_robust_test.toml"));
+    robust_ = run_optimization(*robust_study_, options(dir_->file("robust.h5")));
+  }
+  static void TearDownTestSuite() {
+    delete robust_study_;
+    delete study_;
+    delete dir_;
+  }
+  static TempDir* dir_;
+  static StudyDefinition* study_;
+  static StudyDefinition* robust_study_;
+  static OptimizeReport first_, second_, robust_;
+};
+TempDir* Optimizer::dir_ = nullptr;
+StudyDefinition* Optimizer::study_ = nullptr;
+StudyDefinition* Optimizer::robust_study_ = nullptr;
+OptimizeReport Optimizer::first_, Optimizer::second_, Optimizer::robust_;
+
+TEST_F(Optimizer, HistoryHasOneRecordPerEvaluation) {
+  EXPECT_EQ(first_.nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_FALSE(first_.interrupted);
+  ASSERT_EQ(first_.history.size(), 9u);
+  EXPECT_EQ(robust_.history.size(), 4u);
+  // BOBYQA starts at the study's own design (10^log10(x): equal to rounding).
+  const std::vector<double> start = start_values(*study_);
+  for (size_t j = 0; j < start.size(); ++j)
+    EXPECT_NEAR(first_.history[0].variables[j], start[j], std::abs(start[j]) * 1e-14);
+  EXPECT_EQ(bits(first_.start_objective), bits(first_.history[0].objective));
+  // Every evaluation of this design space is a valid design with a finite objective in range
+  // (BOBYQA tries q1 near 1e14, unstable at the start load: the objective is F_start then).
+  for (const EvaluationRecord& r : first_.history) {
+    EXPECT_TRUE(r.ok) << r.message;
+    EXPECT_GE(r.objective, study_->load.start_N);
+    EXPECT_LE(r.objective, study_->load.end_N);
+    EXPECT_EQ(bits(r.F_max_N), bits(r.objective));  // nominal: F_max is the objective
+    EXPECT_GE(r.time_s, 0.0);
+  }
+}
+
+TEST_F(Optimizer, BestIsTheArgmaxOfTheHistory) {
+  for (const OptimizeReport* r : {&first_, &robust_}) {
+    ASSERT_FALSE(r->history.empty());
+    size_t argmax = 0;
+    for (size_t k = 1; k < r->history.size(); ++k)
+      if (r->history[k].ok && r->history[k].objective > r->history[argmax].objective) argmax = k;
+    EXPECT_EQ(r->best, static_cast<int>(argmax));
+    EXPECT_GE(r->history[static_cast<size_t>(r->best)].objective, r->start_objective);
+  }
+  // The search moved: some evaluation differs from the start (else argmax is trivially 0).
+  bool moved = false;
+  for (const EvaluationRecord& r : first_.history) moved = moved || r.objective != first_.start_objective;
+  EXPECT_TRUE(moved);
+}
+
+TEST_F(Optimizer, ResultsFileHistoryAndBestEqualTheReport) {
+  for (const OptimizeReport* r : {&first_, &robust_}) {
+    const io::ResultsFile f = io::ResultsFile::open_existing(r->output, false);
+    ASSERT_EQ(f.optimization_length(), static_cast<int64_t>(r->history.size())) << r->output;
+    for (size_t k = 0; k < r->history.size(); ++k) {
+      const io::OptimizationEntry e = f.read_optimization_entry(static_cast<int64_t>(k));
+      const EvaluationRecord& h = r->history[k];
+      ASSERT_EQ(e.variables.size(), h.variables.size());
+      for (size_t j = 0; j < h.variables.size(); ++j) EXPECT_EQ(bits(e.variables[j]), bits(h.variables[j])) << k;
+      EXPECT_EQ(bits(e.objective), bits(h.objective)) << k;
+      EXPECT_EQ(bits(e.F_max_N), bits(h.F_max_N)) << k;
+      EXPECT_EQ(e.status, h.ok ? "ok" : "error") << k;
+      EXPECT_EQ(bits(e.time_s), bits(h.time_s)) << k;
+    }
+    const io::OptimizationBest b = f.read_optimization_best();
+    const EvaluationRecord& best = r->history[static_cast<size_t>(r->best)];
+    ASSERT_EQ(b.variables.size(), best.variables.size());
+    for (size_t j = 0; j < b.variables.size(); ++j) EXPECT_EQ(bits(b.variables[j]), bits(best.variables[j]));
+    EXPECT_EQ(bits(b.objective), bits(best.objective));
+    EXPECT_EQ(bits(b.F_max_N), bits(best.F_max_N));
+    EXPECT_EQ(bits(b.F_max_confirmed_N), bits(r->F_max_confirmed_N));
+  }
+}
+
+TEST_F(Optimizer, WrittenBestStudyReEvaluatesToTheBestObjective) {
+  ASSERT_EQ(first_.best_study, dir_->file("first_best.toml"));
+  const StudyDefinition best_study = parse_study_file(first_.best_study);
+  const EvaluationRecord& best = first_.history[static_cast<size_t>(first_.best)];
+  // The file's own design is the best design (the values round-trip through the TOML text),
+  // with the tie applied ...
+  const std::vector<double> values = start_values(best_study);
+  ASSERT_EQ(values.size(), best.variables.size());
+  for (size_t j = 0; j < values.size(); ++j) EXPECT_EQ(bits(values[j]), bits(best.variables[j])) << j;
+  StudyDefinition probe = best_study;
+  EXPECT_EQ(bits(numeric_fields(probe).at("controller.q.q1_z").get()), bits(best.variables[0]));
+  // ... and evaluates to the same objective, bit for bit: the same computation on the same
+  // doubles (no randomness in a nominal objective; the thread count does not enter it).
+  const EvaluationRecord again = evaluate_design(best_study, values, 1);
+  EXPECT_TRUE(again.ok) << again.message;
+  EXPECT_EQ(bits(again.objective), bits(best.objective)) << again.objective << " vs " << best.objective;
+  // The rest of the study is kept: the same model, load and [optimize] table.
+  EXPECT_EQ(best_study.model.nodes, 7);
+  EXPECT_EQ(best_study.load.end_N, 6000.0);
+  EXPECT_EQ(best_study.optimize.algorithm, "LN_BOBYQA");
+  EXPECT_EQ(best_study.optimize.max_evaluations, 9);
+}
+
+TEST_F(Optimizer, TheSameSeedGivesIdenticalHistoriesAndFiles) {
+  ASSERT_EQ(first_.history.size(), second_.history.size());
+  for (size_t k = 0; k < first_.history.size(); ++k) {
+    const EvaluationRecord &a = first_.history[k], &b = second_.history[k];
+    for (size_t j = 0; j < a.variables.size(); ++j) EXPECT_EQ(bits(a.variables[j]), bits(b.variables[j])) << k;
+    EXPECT_EQ(bits(a.objective), bits(b.objective)) << k;
+    EXPECT_EQ(a.ok, b.ok) << k;
+  }
+  EXPECT_EQ(first_.best, second_.best);
+  EXPECT_EQ(bits(first_.F_max_confirmed_N), bits(second_.F_max_confirmed_N));
+  // Every stored byte but the wall-clock times.
+  EXPECT_EQ(test::differences_text(first_.output, second_.output), "");
+}
+
+TEST_F(Optimizer, ConfirmationIsTheRampFMaxOfTheBestStudy) {
+  ASSERT_TRUE(std::isfinite(first_.F_max_confirmed_N));
+  ASSERT_TRUE(std::isfinite(first_.start_F_max_ramp_N));
+  EXPECT_GT(first_.F_max_confirmed_N, study_->load.start_N);
+  EXPECT_LE(first_.F_max_confirmed_N, study_->load.end_N);
+  // A ramp run of the written best study (and of the start study) gives the same F_max.
+  const StudyDefinition best_study = single(parse_study_file(first_.best_study), EvaluateMode::both);
+  const SampleOutcome ramp = evaluate_sample(best_study, build_plan(best_study.sweep, 0), 0, false);
+  ASSERT_TRUE(ramp.ok) << ramp.message;
+  EXPECT_EQ(bits(ramp.F_max_N), bits(first_.F_max_confirmed_N)) << ramp.F_max_N << " vs " << first_.F_max_confirmed_N;
+  const StudyDefinition start_study = single(*study_, EvaluateMode::ramp);
+  const SampleOutcome start_ramp = evaluate_sample(start_study, build_plan(start_study.sweep, 0), 0, false);
+  EXPECT_EQ(bits(start_ramp.F_max_N), bits(first_.start_F_max_ramp_N));
+  // The objective is the interpolated stability crossing: inside the final bracket
+  // above the last stable load F_max_eigen (stability.h), at most one tolerance above it.
+  ASSERT_EQ(ramp.eigen_outcome, "found");
+  const double objective = first_.history[static_cast<size_t>(first_.best)].objective;
+  EXPECT_GE(objective, ramp.F_max_eigen_N);
+  EXPECT_LE(objective, ramp.F_max_eigen_N + best_study.evaluate.eigen_tolerance_N);
+  // The file's confirmation rows: 0 = start, 1 = best design, with the design variables first.
+  const io::ResultsFile f = io::ResultsFile::open_existing(first_.output, false);
+  const io::SampleRow start_row = f.read_row(0), best_row = f.read_row(1);
+  EXPECT_EQ(bits(start_row.F_max_N), bits(first_.start_F_max_ramp_N));
+  EXPECT_EQ(bits(best_row.F_max_N), bits(first_.F_max_confirmed_N));
+  EXPECT_EQ(bits(best_row.F_max_eigen_N), bits(ramp.F_max_eigen_N));
+  EXPECT_EQ(best_row.status, "ok");
+  ASSERT_EQ(best_row.parameters.size(), 2u);
+  EXPECT_EQ(bits(best_row.parameters[0]), bits(first_.history[static_cast<size_t>(first_.best)].variables[0]));
+}
+
+TEST_F(Optimizer, RobustObjectiveUsesCommonRandomNumbers) {
+  const std::vector<double> start = start_values(*robust_study_);
+  const EvaluationRecord a = evaluate_design(*robust_study_, start, 1);
+  const EvaluationRecord b = evaluate_design(*robust_study_, start, 2);
+  ASSERT_TRUE(a.ok) << a.message;
+  // The same inner samples at every evaluation (and for any thread count): the same value.
+  EXPECT_EQ(bits(a.objective), bits(b.objective));
+  // ... and the same as inside the run, for the start and for the best design.
+  for (const size_t k : {size_t{0}, static_cast<size_t>(robust_.best)}) {
+    const EvaluationRecord& h = robust_.history[k];
+    EXPECT_EQ(bits(evaluate_design(*robust_study_, h.variables, 2).objective), bits(h.objective)) << k;
+  }
+  // The inner samples come from optimize.seed: another seed draws other truth models.
+  const StudyDefinition other = parse_study_text(robust_text(8), "optimizer_robust_test.toml");
+  EXPECT_NE(bits(evaluate_design(other, start, 2).objective), bits(a.objective));
+  // The perturbed truth models matter: the quantile is not the nominal objective.
+  EXPECT_NE(bits(a.objective), bits(evaluate_design(*study_, start, 1).objective));
+}
+
+TEST_F(Optimizer, RobustRunConfirmsOnFreshSamples) {
+  EXPECT_TRUE(std::isfinite(robust_.fresh_start));
+  EXPECT_TRUE(std::isfinite(robust_.fresh_best));
+  EXPECT_TRUE(std::isfinite(robust_.F_max_confirmed_N));
+  // F_max_confirmed_N is the ramp on the NOMINAL truth model, not on a fresh sample.
+  const StudyDefinition best_study = single(parse_study_file(robust_.best_study), EvaluateMode::ramp);
+  const SampleOutcome ramp = evaluate_sample(best_study, build_plan(best_study.sweep, 0), 0, false);
+  ASSERT_TRUE(ramp.ok) << ramp.message;
+  EXPECT_EQ(bits(ramp.F_max_N), bits(robust_.F_max_confirmed_N)) << ramp.F_max_N << " vs " << robust_.F_max_confirmed_N;
+  const StudyDefinition start_study = single(*robust_study_, EvaluateMode::ramp);
+  const SampleOutcome start_ramp = evaluate_sample(start_study, build_plan(start_study.sweep, 0), 0, false);
+  EXPECT_EQ(bits(start_ramp.F_max_N), bits(robust_.start_F_max_ramp_N));
+  const io::ResultsFile f = io::ResultsFile::open_existing(robust_.output, false);
+  ASSERT_EQ(f.layout().n_samples_in_file, 6);  // 3 fresh samples for the start, 3 for the best
+  // Rows carry the design variables then the drawn tolerances: rows 0-2 the study's own design
+  // (exactly: not the first evaluation, which is 10^log10 of it), rows 3-5 the best design,
+  // both on the same fresh samples.
+  const std::vector<double> start = start_values(*robust_study_);
+  const std::vector<double>& best = robust_.history[static_cast<size_t>(robust_.best)].variables;
+  for (int64_t i = 0; i < 6; ++i) {
+    const io::SampleRow row = f.read_row(i);
+    EXPECT_EQ(row.status, "ok") << row.message;
+    ASSERT_EQ(row.parameters.size(), 4u);
+    const std::vector<double>& design = i < 3 ? start : best;
+    for (size_t j = 0; j < 2; ++j) EXPECT_EQ(bits(row.parameters[j]), bits(design[j])) << i;
+    const io::SampleRow twin = f.read_row(i < 3 ? i + 3 : i - 3);
+    for (size_t j = 2; j < 4; ++j) EXPECT_EQ(bits(row.parameters[j]), bits(twin.parameters[j])) << i;
+  }
+}
+
+// Bad [optimize] input: StudyFileError naming the file, the key and the value.
+struct BadCase {
+  const char* name;
+  std::string from, to;  // replaced in kNominal
+  std::string key, value, reason;
+};
+
+TEST(OptimizerInput, BadOptimizeTablesAreRefusedWithFileKeyAndValue) {
+  const std::vector<BadCase> cases = {
+      {"unknown algorithm", "algorithm = \"LN_BOBYQA\"", "algorithm = \"LN_BOBYQ\"", "optimize.algorithm",
+       "\"LN_BOBYQ\"", "did you mean"},
+      {"gradient algorithm", "algorithm = \"LN_BOBYQA\"", "algorithm = \"LD_MMA\"", "optimize.algorithm",
+       "\"LD_MMA\"", "valid: "},
+      {"unknown local algorithm", "algorithm = \"LN_BOBYQA\"",
+       "algorithm = \"GN_MLSL_LDS\"\nlocal_algorithm = \"LN_FOO\"", "optimize.local_algorithm", "\"LN_FOO\"",
+       "is not a derivative-free NLopt algorithm"},
+      {"bounds inverted", "low = 50.0\nhigh = 500.0", "low = 500.0\nhigh = 50.0", "optimize.variable[1].high",
+       "50", "bounds inverted"},
+      {"log scale, zero bound", "low = 50.0", "low = 0.0", "optimize.variable[1].low", "0", "> 0 on a log scale"},
+      {"log scale, negative bound", "low = 1e10", "low = -1.0", "optimize.variable[0].low", "-1",
+       "> 0 on a log scale"},
+      {"unknown path", "path = \"controller.highpass_cutoff_Hz\"", "path = \"controller.highpas_cutoff_Hz\"",
+       "optimize.variable[1].path", "\"controller.highpas_cutoff_Hz\"", "unknown study key"},
+      {"unknown tie", "tie = [\"controller.q.q1_z\"]", "tie = [\"controller.q.q9_z\"]", "optimize.variable[0].tie",
+       "\"controller.q.q9_z\"", "unknown study key"},
+      {"non-numeric path", "path = \"controller.highpass_cutoff_Hz\"", "path = \"evaluate.mode\"",
+       "optimize.variable[1].path", "\"evaluate.mode\"", "not a numeric key"},
+      {"structure path", "path = \"controller.highpass_cutoff_Hz\"", "path = \"model.beam_radius_m\"",
+       "optimize.variable[1].path", "\"model.beam_radius_m\"", "not of the design"},
+      {"structure tie", "tie = [\"controller.q.q1_z\"]", "tie = [\"load.end_N\"]", "optimize.variable[0].tie",
+       "\"load.end_N\"", "not of the design"},
+      {"key optimised twice", "path = \"controller.highpass_cutoff_Hz\"", "path = \"controller.q.q1_z\"",
+       "optimize.variable[1].path", "\"controller.q.q1_z\"", "already optimised"},
+      {"infinite bound", "high = 500.0", "high = inf", "optimize.variable[1].high", "inf", "must be finite"},
+      {"start outside the bounds", "low = 50.0\nhigh = 500.0", "low = 400.0\nhigh = 500.0",
+       "optimize.variable[1].path", "\"controller.highpass_cutoff_Hz\"", "outside [low, high]"},
+      {"zero budget", "max_evaluations = 9", "max_evaluations = 0", "optimize.max_evaluations", "0",
+       "zero budget"},
+      {"unknown scale", "low = 50.0", "scale = \"cubic\"\nlow = 50.0", "optimize.variable[1].scale", "\"cubic\"",
+       "log or linear"},
+  };
+  for (const BadCase& c : cases) {
+    std::string text = kNominal;
+    const size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.name;
+    text.replace(at, c.from.size(), c.to);
+    try {
+      parse_study_text(text, "bad_optimize.toml");
+      ADD_FAILURE() << c.name << ": accepted";
+    } catch (const StudyFileError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind("bad_optimize.toml:", 0), 0u) << c.name << ": " << m;
+      EXPECT_GT(e.position().line, 0) << c.name << ": " << m;
+      EXPECT_EQ(e.key(), c.key) << c.name << ": " << m;
+      EXPECT_NE(e.value().find(c.value), std::string::npos) << c.name << ": " << m;
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << c.name << ": " << m;
+    }
+  }
+}
+
+TEST(OptimizerInput, AStudyWithoutOptimizeTableIsRefusedByTheRun) {
+  const StudyDefinition s = parse_study_text("[study]\nname = \"plain\"\n[model]\nnodes = 7\n", "plain.toml");
+  TempDir dir;
+  try {
+    run_optimization(s, options(dir.file("plain.h5")));
+    FAIL() << "accepted";
+  } catch (const RunInputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plain.toml: has no [optimize] table"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+}  // namespace
+}  // namespace buckle::study

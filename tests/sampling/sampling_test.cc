@@ -1,0 +1,299 @@
+// Tests of engine/sampling/sampling (build_plan): grid order, --samples overrides, Monte Carlo
+// statistics against the distributions' own moments and CDFs, Latin hypercube stratification,
+// and the independence of a sample's values from the plan size. Plan generation only: nothing
+// is evaluated, so 20000-sample plans take milliseconds.
+
+#include "engine/sampling/sampling.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/study/distributions.h"
+#include "engine/sampling/random_stream.h"
+#include "engine/study/study_definition.h"
+#include "engine/study/study_parser.h"
+
+namespace buckle::study {
+namespace {
+
+// Every value of a plan in row-major order [samples x parameters], and every stream key.
+std::vector<double> all_values(const SamplePlan& plan) {
+  std::vector<double> v;
+  for (long long i = 0; i < plan.samples; ++i) {
+    const std::vector<double> r = plan.row(i);
+    v.insert(v.end(), r.begin(), r.end());
+  }
+  return v;
+}
+
+std::vector<uint64_t> all_seeds(const SamplePlan& plan) {
+  std::vector<uint64_t> v;
+  for (long long i = 0; i < plan.samples; ++i) v.push_back(plan.seed(i));
+  return v;
+}
+
+template <class T>
+bool is_prefix(const std::vector<T>& head, const std::vector<T>& whole) {
+  return head.size() <= whole.size() && std::equal(head.begin(), head.end(), whole.begin());
+}
+
+SweepParameter grid_parameter(const std::string& path, std::vector<double> values) {
+  SweepParameter p;
+  p.path = path;
+  p.unit = "1";
+  p.values = std::move(values);
+  return p;
+}
+
+SweepDefinition three_parameter_grid() {
+  SweepDefinition g;
+  g.method = SweepMethod::grid;
+  g.parameters = {grid_parameter("a", {1, 2}), grid_parameter("b", {10, 20, 30}),
+                  grid_parameter("c", {100, 200, 300, 400})};
+  return g;
+}
+
+TEST(GridPlan, IsTheCartesianProductWithTheLastParameterFastest) {
+  const SweepDefinition g = three_parameter_grid();
+  ASSERT_EQ(g.sample_count(), 24);
+  const SamplePlan plan = build_plan(g, 1);
+  ASSERT_EQ(plan.samples, 24);
+  EXPECT_EQ(plan.names, (std::vector<std::string>{"a", "b", "c"}));
+  long long i = 0;
+  for (double a : g.parameters[0].values)
+    for (double b : g.parameters[1].values)
+      for (double c : g.parameters[2].values) {  // nested loops in the order written
+        EXPECT_EQ(plan.value(i, 0), a) << i;
+        EXPECT_EQ(plan.value(i, 1), b) << i;
+        EXPECT_EQ(plan.value(i, 2), c) << i;
+        ++i;
+      }
+  // Every sample has its own stream key, from (seed, index) only.
+  for (long long k = 0; k < plan.samples; ++k) EXPECT_EQ(plan.seed(k), RandomStream(1, k).key());
+}
+
+TEST(GridPlan, SampleLimitTakesTheFirstPointsInPlanOrder) {
+  const SweepDefinition g = three_parameter_grid();
+  const SamplePlan full = build_plan(g, 3);
+  const SamplePlan first5 = build_plan(g, 3, 5);
+  ASSERT_EQ(first5.samples, 5);
+  ASSERT_EQ(all_values(first5).size(), 15u);
+  EXPECT_TRUE(is_prefix(all_values(first5), all_values(full)));
+  EXPECT_TRUE(is_prefix(all_seeds(first5), all_seeds(full)));
+  // A limit above the grid size does not invent points.
+  EXPECT_EQ(build_plan(g, 3, 1000).samples, 24);
+  // A single study is one sample whatever the limit.
+  EXPECT_EQ(build_plan(SweepDefinition{}, 3, 10).samples, 1);
+}
+
+// ---- Monte Carlo statistics ------------------------------------------------------------------
+
+// A monte_carlo study over four parameters, one per distribution, parsed like a user's file.
+std::string mc_study(const std::string& method, long long samples) {
+  return "[study]\nseed = 20240611\n"
+         "[sweep]\nmethod = \"" + method + "\"\nsamples = " + std::to_string(samples) + "\n"
+         "[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\ndistribution = \"uniform\"\n"
+         "tolerance = \"± 5 %\"\n"
+         "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\n"
+         "relative_std = 0.03\n"
+         "[[sweep.parameter]]\npath = \"model.beam_youngs_modulus_Pa\"\n"
+         "distribution = \"truncated_normal\"\nrelative_std = 0.01\nlow = 75.0e9\nhigh = 77.0e9\n"
+         "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"lognormal\"\n"
+         "relative_std = 0.5\n";
+}
+
+// CDF of a parsed distribution (closed forms; independent of quantile()).
+double cdf(const DistributionSpec& d, double x) {
+  switch (d.kind) {
+    case Distribution::uniform: return (x - d.low) / (d.high - d.low);
+    case Distribution::normal: return normal_cdf((x - d.mean) / d.std);
+    case Distribution::truncated_normal: {
+      const double a = normal_cdf((d.low - d.mean) / d.std), b = normal_cdf((d.high - d.mean) / d.std);
+      return (normal_cdf((x - d.mean) / d.std) - a) / (b - a);
+    }
+    case Distribution::lognormal: return normal_cdf(std::log(x / d.median) / d.sigma_ln);
+  }
+  return NAN;
+}
+
+// Kurtosis E[(x - mu)^4] / sigma^4 (closed forms), for the standard error of a sample std.
+double kurtosis(const DistributionSpec& d) {
+  switch (d.kind) {
+    case Distribution::uniform: return 1.8;
+    case Distribution::normal: return 3.0;
+    case Distribution::truncated_normal: return 3.0;  // bounded by the normal's for a central truncation
+    case Distribution::lognormal: {
+      const double s2 = d.sigma_ln * d.sigma_ln;
+      return std::exp(4 * s2) + 2 * std::exp(3 * s2) + 3 * std::exp(2 * s2) - 3;
+    }
+  }
+  return NAN;
+}
+
+std::vector<double> column(const SamplePlan& plan, size_t j) {
+  std::vector<double> c(static_cast<size_t>(plan.samples));
+  for (long long i = 0; i < plan.samples; ++i) c[static_cast<size_t>(i)] = plan.value(i, j);
+  return c;
+}
+
+TEST(MonteCarloPlan, SampleMomentsAndDistributionsMatchTheSpecification) {
+  const long long n = 20000;
+  const StudyDefinition s = parse_study_text(mc_study("monte_carlo", n), "mc.toml");
+  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  ASSERT_EQ(plan.samples, n);
+  ASSERT_EQ(plan.names.size(), 4u);
+
+  // "± 5 %" of the nominal 192.4 N m/rad: uniform on [182.78, 202.02].
+  const DistributionSpec& uni = s.sweep.parameters[0].distribution;
+  EXPECT_EQ(uni.kind, Distribution::uniform);
+  EXPECT_NEAR(uni.low, 192.4 * 0.95, 1e-12 * 192.4);
+  EXPECT_NEAR(uni.high, 192.4 * 1.05, 1e-12 * 192.4);
+  // Parsed distribution moments against closed forms of the study's numbers (1e-12 relative:
+  // a few roundings).
+  EXPECT_NEAR(distribution_mean(uni), 192.4, 1e-12 * 192.4);
+  EXPECT_NEAR(distribution_std(uni), 2 * 0.05 * 192.4 / std::sqrt(12.0), 1e-12 * 5.6);
+  EXPECT_NEAR(distribution_mean(s.sweep.parameters[1].distribution), 22e6, 1e-12 * 22e6);
+  EXPECT_NEAR(distribution_std(s.sweep.parameters[1].distribution), 0.03 * 22e6, 1e-12 * 0.66e6);
+  EXPECT_NEAR(distribution_mean(s.sweep.parameters[3].distribution), 2.0, 1e-12 * 2.0);
+  EXPECT_NEAR(distribution_std(s.sweep.parameters[3].distribution), 1.0, 1e-12);
+
+  for (size_t j = 0; j < 4; ++j) {
+    const DistributionSpec& d = s.sweep.parameters[j].distribution;
+    SCOPED_TRACE(plan.names[j]);
+    std::vector<double> x = column(plan, j);
+    double sum = 0;
+    for (double v : x) sum += v;
+    const double mean = sum / n;
+    double ss = 0;
+    for (double v : x) ss += (v - mean) * (v - mean);
+    const double sd = std::sqrt(ss / (n - 1));
+    const double mu = distribution_mean(d), sigma = distribution_std(d);
+    // Five standard errors: se(mean) = sigma / sqrt(n), se(std) = sigma sqrt((kurtosis - 1) /
+    // (4 n)) (delta method). A correct sampler exceeds 5 se with probability ~6e-7 per check
+    // (over seeds; with the fixed seed the outcome is fixed); a wrong scale (e.g. variance for
+    // std, a tolerance taken as absolute) or a shifted centre is many se off at n = 20000
+    // (se(mean) = 0.7 % of sigma).
+    EXPECT_NEAR(mean, mu, 5 * sigma / std::sqrt(static_cast<double>(n)));
+    EXPECT_NEAR(sd, sigma, 5 * sigma * std::sqrt((kurtosis(d) - 1) / (4.0 * n)));
+    // The whole distribution: Kolmogorov-Smirnov distance to the specified CDF below the 0.1 %
+    // critical value 1.949 / sqrt(n) (asymptotic Kolmogorov distribution).
+    std::sort(x.begin(), x.end());
+    double D = 0;
+    for (long long i = 0; i < n; ++i) {
+      const double F = cdf(d, x[static_cast<size_t>(i)]);
+      D = std::max({D, F - static_cast<double>(i) / n, static_cast<double>(i + 1) / n - F});
+    }
+    EXPECT_LT(D, 1.949 / std::sqrt(static_cast<double>(n)));
+    // Support: uniform and truncated values inside their bounds, lognormal positive.
+    if (d.kind == Distribution::uniform || d.kind == Distribution::truncated_normal) {
+      EXPECT_GE(x.front(), d.low);
+      EXPECT_LE(x.back(), d.high);
+    }
+    if (d.kind == Distribution::lognormal) {
+      EXPECT_GT(x.front(), 0.0);
+    }
+  }
+}
+
+// Sample i's values come from stream (seed, i) alone: the first N samples of a larger plan are
+// the same numbers, bit for bit, whether the count comes from the file or from --samples.
+TEST(MonteCarloPlan, ValuesOfASampleDoNotDependOnTheSampleCount) {
+  const StudyDefinition big = parse_study_text(mc_study("monte_carlo", 1000), "mc.toml");
+  const StudyDefinition small = parse_study_text(mc_study("monte_carlo", 37), "mc.toml");
+  const SamplePlan a = build_plan(big.sweep, 5);
+  const SamplePlan b = build_plan(small.sweep, 5);
+  const SamplePlan c = build_plan(big.sweep, 5, 37);  // --samples 37
+  ASSERT_EQ(b.samples, 37);
+  ASSERT_EQ(c.samples, 37);
+  EXPECT_TRUE(is_prefix(all_values(b), all_values(a)));
+  EXPECT_EQ(all_values(b), all_values(c));
+  EXPECT_TRUE(is_prefix(all_seeds(b), all_seeds(a)));
+  // --samples above the file's count extends the same sequence.
+  const SamplePlan d = build_plan(small.sweep, 5, 1000);
+  EXPECT_EQ(all_values(d), all_values(a));
+  // A different seed changes the values.
+  EXPECT_NE(all_values(build_plan(big.sweep, 6)), all_values(a));
+}
+
+// A Monte Carlo or grid plan computes a sample's values when asked (sampling.h, Memory): a
+// plan of the largest allowed sample count holds nothing per sample, value() and row() agree,
+// and an index outside the plan is refused rather than read out of bounds.
+TEST(MonteCarloPlan, StoresNothingPerSampleAndComputesValuesOnDemand) {
+  const StudyDefinition s = parse_study_text(mc_study("monte_carlo", 1000), "mc.toml");
+  const SamplePlan huge = build_plan(s.sweep, 5, SweepDefinition::kMaxSamples);
+  ASSERT_EQ(huge.samples, SweepDefinition::kMaxSamples);
+  EXPECT_EQ(huge.stored_values(), 0u);
+  const SamplePlan small = build_plan(s.sweep, 5);
+  for (long long i : {0LL, 1LL, 999LL, SweepDefinition::kMaxSamples - 1}) {
+    const std::vector<double> r = huge.row(i);
+    ASSERT_EQ(r.size(), huge.names.size());
+    for (size_t j = 0; j < r.size(); ++j) EXPECT_EQ(huge.value(i, j), r[j]) << i << " " << j;
+    if (i < small.samples) {
+      EXPECT_EQ(small.row(i), r) << i;
+    }
+  }
+  EXPECT_THROW(huge.value(SweepDefinition::kMaxSamples, 0), std::out_of_range);
+  EXPECT_THROW(huge.value(0, huge.names.size()), std::out_of_range);
+  EXPECT_THROW(small.value(-1, 0), std::out_of_range);
+  EXPECT_EQ(build_plan(three_parameter_grid(), 3).stored_values(), 0u);
+  // A Latin hypercube keeps its values: its permutations couple all samples.
+  const StudyDefinition l = parse_study_text(mc_study("latin_hypercube", 50), "lhs.toml");
+  EXPECT_EQ(build_plan(l.sweep, 5).stored_values(), 50 * l.sweep.parameters.size());
+}
+
+// ---- Latin hypercube -------------------------------------------------------------------------
+
+// For n samples, each parameter has exactly one value in each of the n equal-probability strata
+// [k/n, (k+1)/n) of its distribution: floor(n F(x)) is a permutation of 0 .. n-1. F(x) is the
+// closed-form CDF; it reproduces the stratified u to ~1e-15, so a value would be misfiled only if
+// it lay within ~1e-12 of a stratum boundary (probability ~1e-12 per value).
+void expect_stratified(const StudyDefinition& s, const SamplePlan& plan) {
+  const long long n = plan.samples;
+  for (size_t j = 0; j < plan.names.size(); ++j) {
+    std::vector<int> hits(static_cast<size_t>(n), 0);
+    for (long long i = 0; i < n; ++i) {
+      const double F = cdf(s.sweep.parameters[j].distribution, plan.value(i, j));
+      const long long k = static_cast<long long>(std::floor(F * static_cast<double>(n)));
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, n);
+      ++hits[static_cast<size_t>(k)];
+    }
+    EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), n) << plan.names[j] << ": not one value per stratum";
+  }
+}
+
+TEST(LatinHypercubePlan, EveryParameterHasOneValueInEveryStratum) {
+  for (long long n : {1LL, 2LL, 7LL, 97LL, 1000LL}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    const StudyDefinition s = parse_study_text(mc_study("latin_hypercube", n), "lhs.toml");
+    const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+    ASSERT_EQ(plan.samples, n);
+    expect_stratified(s, plan);
+  }
+}
+
+TEST(LatinHypercubePlan, SampleLimitIsAFreshHypercubeAndPlansAreReproducible) {
+  const StudyDefinition s = parse_study_text(mc_study("latin_hypercube", 200), "lhs.toml");
+  const SamplePlan limited = build_plan(s.sweep, 9, 13);  // --samples 13: stratified for 13
+  ASSERT_EQ(limited.samples, 13);
+  expect_stratified(s, limited);
+  EXPECT_EQ(all_values(build_plan(s.sweep, 9)), all_values(build_plan(s.sweep, 9)));
+  // The permutations differ between parameters (else the columns would be rank-correlated 1):
+  // for n = 200 two independent permutations coincide with probability 1/200!.
+  const SamplePlan plan = build_plan(s.sweep, 9);
+  std::vector<long long> r0, r1;
+  for (long long i = 0; i < plan.samples; ++i) {
+    r0.push_back(static_cast<long long>(cdf(s.sweep.parameters[0].distribution, plan.value(i, 0)) * 200));
+    r1.push_back(static_cast<long long>(cdf(s.sweep.parameters[1].distribution, plan.value(i, 1)) * 200));
+  }
+  EXPECT_NE(r0, r1);
+}
+
+}  // namespace
+}  // namespace buckle::study
