@@ -438,7 +438,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   // one crossing in the bracket, not necessarily the first when the loop is unstable in a window
   // inside it and stable again above (stability.h; README, f_c = 50 Hz).
   //
-  // Every trial is first tried by the shortcut (stability.h): the eigenvalue nearest to the
+  // Every trial is first tested by the shortcut (stability.h): the eigenvalue nearest to the
   // predicted crossing eigenvalue, by inverse iteration on the loop's Hessenberg form; if it
   // lies decisively outside, that proves the trial unstable and the QR algorithm is not needed.
   // Otherwise (a stable trial, which only the whole spectrum can prove) the whole spectrum of

@@ -25,7 +25,7 @@
 // in the same step: README, f_c = 50 Hz); the ramp simulation has no such blind spot.
 // Every loop of one search is balanced with the scaling of the loop at the start load
 // (numerics/dense_eigenvalues.h) and reduced to Hessenberg form (numerics/hessenberg.h), and every trial of the
-// narrowing is first tried by one eigenvalue on that form (unstable_eigenvalue_near: an
+// narrowing is first tested by one eigenvalue on that form (unstable_eigenvalue_near: an
 // eigenvalue outside proves the loop unstable, as the whole spectrum would, at the cost of a
 // few O(n^2) solves); trials it does not prove unstable are decided by the whole spectrum of
 // the same form. Same decisions and tolerance: two of the default design's three narrowing
@@ -135,7 +135,7 @@ struct BoundaryOptions {
   // first unstable one; up to threads - 1 spectra above it are computed in vain. 1 inside
   // sweeps, which are parallel over samples already.
   int threads = 1;
-  // Narrowing: every trial is first tried with unstable_eigenvalue_near (a few O(n^2) solves
+  // Narrowing: every trial is first tested with unstable_eigenvalue_near (a few O(n^2) solves
   // on the Hessenberg form instead of the QR algorithm); false: every trial is decided by the
   // whole spectrum.
   bool single_eigenvalue_shortcut = true;
