@@ -80,9 +80,21 @@ Eigen::Vector4d SampledController::step(const Eigen::Vector4d& y, double F) {
     double* slot = plane.slots.data();
     slot[plane.states] = y(p);
     slot[plane.states + 1] = y(p + 2);
+    const Term* terms = plane.terms.data();
     for (const Row& row : plane.rows) {
-      double acc = 0.0;
-      for (int t = row.begin; t < row.end; ++t) acc += plane.terms[t].coefficient * slot[plane.terms[t].source];
+      // The sum 0 + t_0 + t_1 + ... in index order; rows of one or two terms (the filter
+      // sections') written out, as the same value.
+      const Term* t = terms + row.begin;
+      const int count = row.end - row.begin;
+      double acc;
+      if (count == 1) {
+        acc = t[0].coefficient * slot[t[0].source];
+      } else if (count == 2) {
+        acc = t[0].coefficient * slot[t[0].source] + t[1].coefficient * slot[t[1].source];
+      } else {
+        acc = 0.0;
+        for (int k = 0; k < count; ++k) acc += t[k].coefficient * slot[t[k].source];
+      }
       slot[row.target] = acc;
     }
     std::copy(slot + plane.next, slot + plane.next + plane.states, slot);

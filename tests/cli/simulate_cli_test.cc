@@ -43,6 +43,9 @@ TEST(SimulateCli, PaperBaselineGivesTheReadmeNumbers) {
   EXPECT_NEAR(F_adm / F_cr, 0.892, 0.0005);
   EXPECT_NEAR(F_max, 4006.0, 0.5);
   EXPECT_NEAR(j["F_max_over_F_cr"].get<double>(), 1.249, 0.0005);
+  // And to 1e-9 relative of that run (the current code gives the same bits): the controller's
+  // law may not change its arithmetic unnoticed.
+  EXPECT_NEAR(F_max, 4006.145947352462, 1e-9 * 4006.15);
   // The comparison with the paper the README makes: F_cr (3206 N) and the passive load (2858 N)
   // reproduce to 0.1 %; the controlled F_max is above the paper's 3360 N = 1.05 F_cr.
   EXPECT_NEAR(F_cr, 3206.0, 0.001 * 3206.0);

@@ -37,6 +37,10 @@ TEST(StabilityCli, ThreadsChangeNoNumber) {
   EXPECT_NEAR(one.at("F_max_eigen_over_F_cr").get<double>(), 1.157, 0.0005);
   EXPECT_EQ(one.at("unstable_mode").at("kind"), "controlled mode 1");
   EXPECT_NEAR(one.at("unstable_mode").at("frequency_Hz").get<double>(), 19.0, 0.5);
+  // And to 1e-9 relative of that run: the controller's law and the loop matrix may reassociate
+  // their products (assembled from the composed law, the loop matrix gives
+  // 3709.8409970657767 N, 2e-14 relative), not change the analysis.
+  EXPECT_NEAR(one.at("F_max_eigen_N").get<double>(), 3709.8409970656976, 1e-9 * 3709.84);
 }
 
 TEST(StabilityCli, ZeroThreadsIsBadInput) {

@@ -49,6 +49,24 @@ TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
   }
 }
 
+// Regression pin of the controller's law in the ramp: the first three samples of
+// stiffness_tolerance_mc as `buckle run studies/stiffness_tolerance_mc.toml --samples 200`
+// wrote them at 7749719 (the filter chain stepped channel by channel, before the controller
+// became a value; the 200 rows of that run and of the current code are bit-identical). Stepping
+// the law differently rounds differently, and these ramps end in a divergence that amplifies
+// rounding (a dense state-space step moved them by up to 3e-6 relative): 1e-12 relative, so
+// that only a change of the arithmetic fails it.
+TEST(SampleEvaluation, MonteCarloRampsAsTheFilterChainGaveThem) {
+  const StudyDefinition s = parse_study_file(test::source_dir() + "/studies/stiffness_tolerance_mc.toml");
+  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed), 200);
+  const double pinned[3] = {4037.384419461204, 3886.581541482299, 4092.957258995205};
+  for (long long i = 0; i < 3; ++i) {
+    const SampleOutcome a = evaluate_sample(s, plan, i, false);
+    ASSERT_EQ(a.ramp_outcome, "failed_deflection") << a.message;
+    EXPECT_NEAR(a.F_max_N, pinned[i], 1e-12 * pinned[i]) << "sample " << i;
+  }
+}
+
 // ---- tie and applies_to: what a sample changes ------------------------------------------------
 
 StudyDefinition parse(const std::string& text) { return parse_study_text(text, "s.toml"); }
