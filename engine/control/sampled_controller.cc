@@ -44,9 +44,7 @@ void SampledController::compile(const LinearController& law) {
     plane.next = slot;
     for (Row& row : plane.rows)
       if (row.target < 0) row.target = plane.next + (-1 - row.target);
-    std::vector<double> slots(static_cast<std::size_t>(slot + n), 0.0);
-    std::copy(plane.slots.begin(), plane.slots.begin() + std::min<std::size_t>(n, plane.slots.size()), slots.begin());
-    plane.slots = std::move(slots);
+    plane.slots.resize(static_cast<std::size_t>(slot + n), 0.0);  // the states (first n) carry over
   }
 }
 
