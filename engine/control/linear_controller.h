@@ -19,9 +19,10 @@
 // saturation, output_stage.h) follows it in the time domain; the frozen-load analysis uses the
 // linear law alone and says so.
 //
-// Every law of one schedule has the same blocks and state sizes, so that the controller's state
-// carries over when the schedule switches, and interpolating two laws block by block is the law
-// of the interpolated design (gain_schedule.h).
+// Every law of one schedule has the same blocks and state sizes, and both planes' laws have the
+// same block sizes, so that the controller's state carries over when the schedule switches, the
+// planes are stepped side by side, and interpolating two laws block by block is the law of the
+// interpolated design (gain_schedule.h).
 //
 // Start state: for an input in0 constant for all time (the beam at rest before the controller
 // is switched on), block j starts at x0_j = (S_j in0_j) ./ s_j (elementwise), in0_j+1 the

@@ -6,7 +6,8 @@
 // then the output stage (output_stage.h: stack saturation, if configured) over both planes.
 // Every sum runs in index order (the state's terms, then the input's) over the non-zero
 // entries only, so a block with one non-zero per row costs and rounds like the scalar
-// recursion it stands for. Those terms are collected once per law (each switch step).
+// recursion it stands for; the two planes (laws of the same block sizes) are summed side by
+// side. The terms are collected once per law (each switch step).
 // The returned forces are held over the next sample interval (zero-order hold). Actuator
 // bandwidth is hardware and lives in the plant (simulate/), not here.
 //
@@ -37,33 +38,32 @@ class SampledController {
   Eigen::Vector4d step(const Eigen::Vector4d& strain, double measured_load_N);
 
   // Plane p's controller state (the composed law's state order) after the last step or reset.
-  Eigen::Map<const Eigen::VectorXd> state(int plane) const {
-    return {plane_[plane].slots.data(), plane_[plane].states};
+  Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<2>> state(int plane) const {
+    return {slots_.empty() ? nullptr : slots_.front().data() + plane, states_};
   }
 
  private:
-  // One plane's law as the list of its non-zero terms, row by row in block order, over one
-  // array of slots: [states | y | each block's output | the states' next values].
+  // The law of both planes as one list of terms, row by row in block order, over one array of
+  // slot pairs (y plane, z plane): [states | y | each block's output | the states' next values].
+  // A term is in the list where either plane's entry is non-zero (adding the other plane's
+  // exact 0 leaves its sum as it is), so both planes are summed at once, in index order.
   struct Term {
     int source;
-    double coefficient;
+    Eigen::Array2d coefficient;  // y plane, z plane
   };
   struct Row {
     int target, begin, end;  // slot written; its terms [begin, end)
-  };
-  struct Plane {
-    int states = 0, output = 0, next = 0;  // slots of u and of the next states
-    std::vector<double> slots;
-    std::vector<Row> rows;
-    std::vector<Term> terms;
   };
   void compile(const LinearController& law);
 
   std::shared_ptr<GainSchedule> schedule_;
   OutputStage output_;
-  const LinearController* compiled_ = nullptr;  // the law the planes' terms are of
+  const LinearController* compiled_ = nullptr;  // the law the terms are of
   double compiled_switch_load_ = NAN;           // and the switch load it is in force at
-  Plane plane_[2];
+  int states_ = 0, output_slot_ = 0, next_slot_ = 0;
+  std::vector<Eigen::Array2d> slots_;
+  std::vector<Row> rows_;
+  std::vector<Term> terms_;
 };
 
 }  // namespace buckle::control
