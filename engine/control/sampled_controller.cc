@@ -18,6 +18,7 @@ void SampledController::compile(const LinearController& law) {
   compiled_ = &law;
   const PlaneLaw &y = law.planes[0], &z = law.planes[1];
   const int n = y.states();
+  if (slots_.empty()) states_ = n;  // stepped without a reset: from the zero state
   if (n != states_ || z.states() != n || y.blocks.size() != z.blocks.size())
     throw std::logic_error("SampledController: the laws of one schedule and of both planes must have the same blocks");
   rows_.clear();

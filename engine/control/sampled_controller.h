@@ -34,7 +34,8 @@ class SampledController {
   void reset(const Eigen::Vector4d& initial_strain, double measured_load_N);
 
   // One sample: strains y = [eps_y1, eps_z1, eps_y2, eps_z2], measured axial load [N]. Returns
-  // u = [F_y,A, F_z,A, F_y,B, F_z,B] to hold until the next sample.
+  // u = [F_y,A, F_z,A, F_y,B, F_z,B] to hold until the next sample. Without a reset before, the
+  // controller starts from the zero state.
   Eigen::Vector4d step(const Eigen::Vector4d& strain, double measured_load_N);
 
   // Plane p's controller state (the composed law's state order) after the last step or reset.

@@ -199,6 +199,20 @@ TEST(SampledController, LowpassThenSaturationInThatOrder) {
   EXPECT_GT(reverse_difference, 1e-3 * limit);
 }
 
+// Without a reset the controller starts from the zero state: the chain from zero filter states.
+TEST(SampledController, WithoutAResetStartsFromTheZeroState) {
+  const ControllerParameters p;
+  const auto schedule = schedule_for(p);
+  SampledController c(p, schedule);
+  ReferenceChain ref(p);
+  const Gain G = gain_in_force(*schedule, 700.0);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector4d expected = ref.step(strain_at(k), G);
+    ASSERT_LE((c.step(strain_at(k), 700.0) - expected).cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff())
+        << k;
+  }
+}
+
 // reset() restarts the chain: the same inputs after a reset give the same commands.
 TEST(SampledController, ResetRestartsTheChain) {
   SampledController c(ControllerParameters{}, schedule_for(ControllerParameters{}));
