@@ -1,8 +1,8 @@
-# engine/parallel: everything MPI (the session, message encoding, the wire format of sample
+# engine/parallel: everything MPI (the MPI job, mpi_session; message encoding, the wire format of sample
 # outcomes, the sample pool of `buckle run` and the design group of `buckle optimize`) and the
 # heap policy. Between evaluation (whose outcomes it ships) and the runner and optimizer (which
-# drive it). Without -DBUCKLE_WITH_MPI=ON it builds the one-process stubs, so callers need no
-# #ifdef for the session functions.
+# drive it). Without -DBUCKLE_WITH_MPI=ON it builds one-process fallbacks, so callers need no
+# #ifdef for the mpi_session functions.
 buckle_library(NAME parallel DEPS buckle_evaluation OpenMP::OpenMP_CXX)
 if(BUCKLE_WITH_MPI)
   target_link_libraries(buckle_parallel PUBLIC MPI::MPI_CXX)
