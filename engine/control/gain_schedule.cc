@@ -32,54 +32,77 @@ std::vector<double> loads_before_gain_jumps(const ScheduleParameters& schedule) 
   return out;
 }
 
-const LinearController& GainSchedule::controller(double measured_load_N, TimeDomain domain) {
+namespace {
+
+long long switch_index(double measured_load_N, double step) {
+  return static_cast<long long>(std::floor(measured_load_N / step + 1e-9));
+}
+
+}  // namespace
+
+ScheduledLaw GainSchedule::scheduled_law(double measured_load_N, TimeDomain domain) {
   const double step = parameters_.schedule.switch_step_N;
-  const long long index = static_cast<long long>(std::floor(measured_load_N / step + 1e-9));
-  std::map<long long, LinearController>& cache = cache_[domain == TimeDomain::discrete ? 0 : 1];
-  if (auto it = cache.find(index); it != cache.end()) return it->second;
+  const long long index = switch_index(measured_load_N, step);
   const double F = static_cast<double>(index) * step;
-  LinearController law;
+  ScheduledLaw s;
+  s.load_N = F;
   const size_t n = points_.size();
   // Position of F among the design loads: hi = first point with load > F.
   size_t hi = 0;
   while (hi < n && points_[hi].load_N <= F) ++hi;
   switch (parameters_.schedule.rule) {
     case SwitchingRule::below:
-      law = points_[hi == 0 ? 0 : hi - 1].law(domain);
+      s.a = &points_[hi == 0 ? 0 : hi - 1].law(domain);
       break;
     case SwitchingRule::nearest: {
       size_t best = 0;
       for (size_t i = 1; i < n; ++i)
         if (std::abs(points_[i].load_N - F) < std::abs(points_[best].load_N - F)) best = i;
-      law = points_[best].law(domain);
+      s.a = &points_[best].law(domain);
       break;
     }
     case SwitchingRule::interpolate:
       if (hi == 0)
-        law = points_[0].law(domain);
+        s.a = &points_[0].law(domain);
       else if (hi == n)
-        law = points_[n - 1].law(domain);
+        s.a = &points_[n - 1].law(domain);
       else {
         const SchedulePoint& a = points_[hi - 1];
         const SchedulePoint& b = points_[hi];
-        law = interpolate(a.law(domain), b.law(domain), (F - a.load_N) / (b.load_N - a.load_N));
+        s.a = &a.law(domain);
+        s.b = &b.law(domain);
+        s.w = (F - a.load_N) / (b.load_N - a.load_N);
       }
       break;
     case SwitchingRule::recompute: {
-      // The reduced model depends on F only through the basis load: reuse a design point's
-      // when it has the same one (always for the unloaded and fixed bases), which gives the
-      // same bits as reducing afresh and saves the eigensolver.
-      const double F_b = basis_load_for(parameters_.modal_basis, F, plant_->F_cr_N);
-      const auto same_basis = std::find_if(points_.begin(), points_.end(), [&](const SchedulePoint& pt) {
-        return pt.reduced.basis_load_N == F_b;
-      });
-      law = (same_basis != points_.end() ? design_point_on(same_basis->reduced, parameters_, F)
-                                         : design_point(*plant_, parameters_, F))
-                .law(domain);
+      auto it = recomputed_.find(index);
+      if (it == recomputed_.end()) {
+        // The reduced model depends on F only through the basis load: reuse a design point's
+        // when it has the same one (always for the unloaded and fixed bases), which gives the
+        // same bits as reducing afresh and saves the eigensolver.
+        const double F_b = basis_load_for(parameters_.modal_basis, F, plant_->F_cr_N);
+        const auto same_basis = std::find_if(points_.begin(), points_.end(), [&](const SchedulePoint& pt) {
+          return pt.reduced.basis_load_N == F_b;
+        });
+        it = recomputed_
+                 .emplace(index, same_basis != points_.end() ? design_point_on(same_basis->reduced, parameters_, F)
+                                                              : design_point(*plant_, parameters_, F))
+                 .first;
+      }
+      s.a = &it->second.law(domain);
       break;
     }
   }
-  law.load_N = F;
+  return s;
+}
+
+const LinearController& GainSchedule::controller(double measured_load_N, TimeDomain domain) {
+  const long long index = switch_index(measured_load_N, parameters_.schedule.switch_step_N);
+  std::map<long long, LinearController>& cache = cache_[domain == TimeDomain::discrete ? 0 : 1];
+  if (auto it = cache.find(index); it != cache.end()) return it->second;
+  const ScheduledLaw s = scheduled_law(measured_load_N, domain);
+  LinearController law = s.b ? interpolate(*s.a, *s.b, s.w) : *s.a;
+  law.load_N = s.load_N;
   return cache.emplace(index, std::move(law)).first->second;
 }
 

@@ -14,7 +14,8 @@
 // law of the interpolated G.
 //
 // Both consumers take the laws from here: the ramp's sampled controller (sampled_controller.h,
-// discrete) and the frozen-load stability analysis (simulate/stability.h, either domain).
+// discrete, through `scheduled_law`) and the frozen-load stability analysis
+// (simulate/stability.h, either domain, through `controller`).
 
 #include <map>
 #include <memory>
@@ -36,6 +37,16 @@ namespace buckle::control {
 // constant-law interval is where it fails first.
 std::vector<double> loads_before_gain_jumps(const ScheduleParameters& schedule);
 
+// The law in force at a switch load as the schedule composes it: interpolate(*a, *b, w)
+// (linear_controller.h), or *a itself where b is null (the rules other than `interpolate`, and
+// `interpolate` clamped at the ends). The pointers stay valid for the schedule's lifetime.
+struct ScheduledLaw {
+  const LinearController* a = nullptr;
+  const LinearController* b = nullptr;
+  double w = 0;
+  double load_N = 0;  // the switch load F_s
+};
+
 class GainSchedule {
  public:
   // Designs every point of parameters.schedule.design_loads_N (throws DesignFailure).
@@ -50,10 +61,17 @@ class GainSchedule {
   // reader looks its loads up first.
   const LinearController& controller(double measured_load_N, TimeDomain domain = TimeDomain::discrete);
 
+  // The same law as its ingredients, without building it: a stepper that keeps the two laws
+  // it blends in a compiled form only re-weights them from one switch step to the next.
+  // controller(F, domain) is, for every F, the law this describes. Not thread-safe (the designs
+  // of `recompute` are cached).
+  ScheduledLaw scheduled_law(double measured_load_N, TimeDomain domain = TimeDomain::discrete);
+
  private:
   std::shared_ptr<const DesignPlant> plant_;
   ControllerParameters parameters_;
   std::vector<SchedulePoint> points_;
+  std::map<long long, SchedulePoint> recomputed_;   // `recompute`: the design at each switch step
   std::map<long long, LinearController> cache_[2];  // by domain, then switch-step index
 };
 

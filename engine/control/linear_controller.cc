@@ -5,19 +5,15 @@
 namespace buckle::control {
 namespace {
 
-bool same(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+template <class M>
+bool same(const M& a, const M& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() && a == b;
-}
-
-bool same(const LinearBlock& a, const LinearBlock& b) {
-  return same(a.A, b.A) && same(a.B, b.B) && same(a.C, b.C) && same(a.D, b.D) && same(a.S, b.S) &&
-         same(a.s, b.s);
 }
 
 bool same(const PlaneLaw& a, const PlaneLaw& b) {
   if (a.blocks.size() != b.blocks.size()) return false;
   for (size_t j = 0; j < a.blocks.size(); ++j)
-    if (!same(a.blocks[j], b.blocks[j])) return false;
+    if (!same_block(a.blocks[j], b.blocks[j])) return false;
   return true;
 }
 
@@ -29,7 +25,7 @@ M mix(const M& a, const M& b, double w) {
 }
 
 LinearBlock mix(const LinearBlock& a, const LinearBlock& b, double w) {
-  if (same(a, b)) return a;
+  if (same_block(a, b)) return a;
   LinearBlock m;
   m.A = mix(a.A, b.A, w);
   m.B = mix(a.B, b.B, w);
@@ -41,6 +37,11 @@ LinearBlock mix(const LinearBlock& a, const LinearBlock& b, double w) {
 }
 
 }  // namespace
+
+bool same_block(const LinearBlock& a, const LinearBlock& b) {
+  return same(a.A, b.A) && same(a.B, b.B) && same(a.C, b.C) && same(a.D, b.D) && same(a.S, b.S) &&
+         same(a.s, b.s);
+}
 
 int PlaneLaw::states() const {
   int n = 0;

@@ -78,4 +78,7 @@ LinearController interpolate(const LinearController& a, const LinearController& 
 // Bitwise equality of every matrix (and the domain); the load is not compared.
 bool same_law(const LinearController& a, const LinearController& b);
 
+// Bitwise equality of two blocks' matrices (the test `interpolate` uses to keep a block).
+bool same_block(const LinearBlock& a, const LinearBlock& b);
+
 }  // namespace buckle::control

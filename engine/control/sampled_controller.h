@@ -44,27 +44,43 @@ class SampledController {
   }
 
  private:
-  // The law of both planes as one list of terms, row by row in block order, over one array of
+  // The law of both planes as one list of terms, row by row in block order (within a block
+  // grouped by the rows' number of terms), over one array of
   // slot pairs (y plane, z plane): [states | y | each block's output | the states' next values].
-  // A term is in the list where either plane's entry is non-zero (adding the other plane's
-  // exact 0 leaves its sum as it is), so both planes are summed at once, in index order.
+  // A term is in the list where either plane's entry (of either law the schedule blends) is
+  // non-zero: adding an exact 0 leaves a sum as it is, so both planes are summed at once, in
+  // index order.
   struct Term {
     int source;
     Eigen::Array2d coefficient;  // y plane, z plane
   };
-  struct Row {
-    int target, begin, end;  // slot written; its terms [begin, end)
+  // Rows of one block with the same number of terms, consecutive: rows [begin, end) of
+  // targets_, their terms consecutive in terms_, `count` per row.
+  struct Group {
+    int count, begin, end;
   };
-  void compile(const LinearController& law);
+  // A term of a block that differs between the two blended laws: its coefficient is
+  // (1 - w) a + w b in the planes where the block differs, a in the others, entry by entry as
+  // `interpolate` (linear_controller.h) forms it.
+  struct Blend {
+    int term;
+    Eigen::Array2d a, b;
+    bool mix[2];
+  };
+  void compile(const ScheduledLaw& law);
+  void blend(double w);
+  void switch_to(double measured_load_N);
 
   std::shared_ptr<GainSchedule> schedule_;
   OutputStage output_;
-  const LinearController* compiled_ = nullptr;  // the law the terms are of
-  double compiled_switch_load_ = NAN;           // and the switch load it is in force at
+  ScheduledLaw compiled_;                 // the law the terms are of
+  double compiled_switch_load_ = NAN;     // and the switch load it is in force at
   int states_ = 0, output_slot_ = 0, next_slot_ = 0;
   std::vector<Eigen::Array2d> slots_;
-  std::vector<Row> rows_;
+  std::vector<Group> groups_;
+  std::vector<int> targets_;  // the slot each row writes
   std::vector<Term> terms_;
+  std::vector<Blend> blends_;
 };
 
 }  // namespace buckle::control

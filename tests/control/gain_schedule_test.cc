@@ -154,6 +154,28 @@ TEST(GainSchedule, InterpolateIsLinearAtTheSwitchLoadAndClampedAtTheEnds) {
   EXPECT_TRUE(laws_equal(late.controller(-3.0), late.points()[0].discrete));
 }
 
+// scheduled_law names the ingredients of the law in force (the pair of laws and the weight
+// interpolate takes, or one law) for every rule: built, they are controller(F) bit for bit, in
+// both domains, at loads between, on and beyond the design loads.
+TEST(GainSchedule, ScheduledLawIsTheLawInForce) {
+  for (const SwitchingRule rule :
+       {SwitchingRule::interpolate, SwitchingRule::nearest, SwitchingRule::below, SwitchingRule::recompute}) {
+    GainSchedule s(paper_plant(), with_rule(rule));
+    for (const TimeDomain domain : {TimeDomain::discrete, TimeDomain::continuous})
+      for (const double F : {-3.0, 0.0, 4.99, 1234.9, 1500.0, 2250.0, 3499.0, 3500.0, 5000.0}) {
+        SCOPED_TRACE("rule " + std::to_string(static_cast<int>(rule)) + ", F = " + std::to_string(F));
+        const ScheduledLaw law = s.scheduled_law(F, domain);
+        ASSERT_NE(law.a, nullptr);
+        EXPECT_EQ(law.load_N, s.switch_load(F));
+        // interpolate blends two laws from the first design load to below the last (on a
+        // design load with w = 0), and takes one beyond them (clamped).
+        EXPECT_EQ(law.b != nullptr, rule == SwitchingRule::interpolate && F >= 0 && F < 3500.0);
+        const LinearController built = law.b ? interpolate(*law.a, *law.b, law.w) : *law.a;
+        EXPECT_TRUE(laws_equal(built, s.controller(F, domain)));
+      }
+  }
+}
+
 // recompute: a fresh design at F_s, bit-identical to design_point(F_s) (deterministic solver),
 // cached per switch step, and different from the design at the unquantised load.
 TEST(GainSchedule, RecomputeIsAFreshDesignAtTheSwitchLoad) {
