@@ -6,6 +6,19 @@
 namespace buckle::control {
 namespace {
 
+// Rows [target, end) of N terms each (consecutive from t): slot[row target] = the row's sum,
+// 0 + t_0 + ... + t_N-1 in index order (for N <= 2 without the exact leading 0). Advances
+// target and t past them.
+template <int N, class Term>
+void sum_rows(Eigen::Array2d* slot, const int*& target, const int* end, const Term*& t) {
+  for (; target != end; ++target, t += N) {
+    Eigen::Array2d acc = t[0].coefficient * slot[t[0].source];
+    if constexpr (N > 2) acc = Eigen::Array2d::Zero() + acc;
+    for (int k = 1; k < N; ++k) acc += t[k].coefficient * slot[t[k].source];
+    slot[*target] = acc;
+  }
+}
+
 // Plane p's two channels of an interleaved [y, z, y, z] vector (eq. 4, 6).
 Eigen::Vector2d plane_part(const Eigen::Vector4d& v, int p) { return {v(p), v(p + 2)}; }
 
@@ -139,20 +152,18 @@ Eigen::Vector4d SampledController::step(const Eigen::Vector4d& y, double F) {
   Eigen::Array2d* slot = slots_.data();
   slot[states_] = Eigen::Array2d(y(0), y(1));       // gauge 1 of the y and z planes
   slot[states_ + 1] = Eigen::Array2d(y(2), y(3));   // gauge 2
-  // Each row's sum 0 + t_0 + t_1 + ... in index order, per plane; rows of one or two terms
-  // (the filter sections') written out, as the same value.
+  // Each row's sum 0 + t_0 + t_1 + ... in index order, per plane (rows of one or two terms,
+  // the filter sections', as t_0 and t_0 + t_1: the same value).
   const Term* t = terms_.data();
   const int* target = targets_.data();
   for (const Group& g : groups_) {
     const int* const end = targets_.data() + g.end;
     switch (g.count) {
-      case 1:
-        for (; target != end; ++target, t += 1) slot[*target] = t[0].coefficient * slot[t[0].source];
-        break;
-      case 2:
-        for (; target != end; ++target, t += 2)
-          slot[*target] = t[0].coefficient * slot[t[0].source] + t[1].coefficient * slot[t[1].source];
-        break;
+      case 1: sum_rows<1>(slot, target, end, t); break;
+      case 2: sum_rows<2>(slot, target, end, t); break;
+      case 3: sum_rows<3>(slot, target, end, t); break;
+      case 4: sum_rows<4>(slot, target, end, t); break;
+      case 6: sum_rows<6>(slot, target, end, t); break;
       default:
         for (; target != end; ++target, t += g.count) {
           Eigen::Array2d acc = Eigen::Array2d::Zero();
