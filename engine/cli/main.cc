@@ -1,12 +1,15 @@
 // buckle: one CLI for active buckling control studies (Schaeffner & Platz 2016).
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/io/hdf5_access.h"
 #include "engine/parallel/heap_policy.h"
 #include "engine/parallel/mpi_session.h"
 
@@ -74,5 +77,14 @@ int main(int argc, char** argv) {
     std::cerr << "buckle: error: " << problem << "\n";
     return buckle::parallel::finalize(buckle::cli::kBadInput);
   }
-  return buckle::parallel::finalize(run_main(argc, argv));
+  const int code = buckle::parallel::finalize(run_main(argc, argv));
+  if (buckle::io::h5::library_damaged()) {
+    // A results file failed to close (hdf5_access.h): HDF5's exit handler would crash on it.
+    // Everything buckle writes is flushed or reported by now.
+    std::cout.flush();
+    std::cerr.flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
 }

@@ -1,8 +1,10 @@
 #include "engine/io/hdf5_access.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <limits>
+#include <regex>
 #include <stdexcept>
 
 namespace buckle::io::h5 {
@@ -14,11 +16,22 @@ std::string& captured_error() {
   return text;
 }
 
+// The file drivers' messages ("file write failed: time = ..., filename = ..., errno = 28,
+// error message = 'No space left on device', buf = ..., ...") span lines and list buffers and
+// offsets; keep the operation and the system's error.
+std::string driver_message(const std::string& desc) {
+  static const std::regex system_error(R"(errno = (\d+), error message = '([^']*)')");
+  std::smatch m;
+  if (!std::regex_search(desc, m, system_error)) return desc;
+  const std::string operation = desc.substr(0, desc.find(':'));
+  return operation + ": " + m[2].str() + " (errno " + m[1].str() + ")";
+}
+
 herr_t collect_messages(unsigned n, const H5E_error2_t* e, void* data) {
   auto* text = static_cast<std::string*>(data);
   if (n >= 2 || !e->desc || !*e->desc) return 0;  // the two innermost messages say enough
   if (!text->empty()) *text += "; ";
-  *text += e->desc;
+  *text += driver_message(e->desc);
   return 0;
 }
 
@@ -40,6 +53,32 @@ void install_error_capture() {
 }
 
 std::string last_error_text() { return captured_error(); }
+
+namespace {
+std::atomic<bool> damaged{false};
+}  // namespace
+
+void note_failed_close() { damaged = true; }
+bool library_damaged() { return damaged; }
+
+namespace {
+struct NullBuffer : std::streambuf {
+  int overflow(int c) override { return c; }
+};
+}  // namespace
+
+QuietHdf5Destructors::QuietHdf5Destructors() {
+  static NullBuffer null;
+  saved_ = std::cerr.rdbuf(&null);
+}
+
+QuietHdf5Destructors::~QuietHdf5Destructors() { std::cerr.rdbuf(saved_); }
+
+bool close_file(hid_t id) {
+  if (H5Fclose(id) >= 0) return true;
+  note_failed_close();
+  return false;
+}
 
 static H5::StrType string_type(std::size_t length) {
   H5::StrType t(H5::PredType::C_S1, length);

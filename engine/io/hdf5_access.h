@@ -9,6 +9,7 @@
 #include <H5Cpp.h>
 
 #include <cstddef>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +24,30 @@ void install_error_capture();
 // The innermost messages of the latest HDF5 error stack, e.g. "unable to lock file, errno =
 // 11, error message = 'Resource temporarily unavailable'" ("" if none was captured).
 std::string last_error_text();
+
+// A file close that fails (a full disk while HDF5 flushes its metadata) leaves HDF5 1.10's
+// file table holding a half-destroyed file, and the library's exit handler (H5close, run by
+// the C++ API's static destructor) then crashes on it (fixed upstream in 1.14). Every failed
+// close is recorded here; the CLI then ends the process without running the library's exit
+// handlers (`library_damaged`), after its own message.
+void note_failed_close();
+bool library_damaged();
+// H5Fclose(id), recording a failure; true on success.
+bool close_file(hid_t id);
+
+// While alive, std::cerr drops what is written to it: the HDF5 C++ API's destructors print
+// "DataSet::~DataSet - H5Dclose failed" there when a close fails after a write error, and
+// buckle reports that failure itself, once. Only around HDF5 calls (one thread at a time).
+class QuietHdf5Destructors {
+ public:
+  QuietHdf5Destructors();
+  ~QuietHdf5Destructors();
+  QuietHdf5Destructors(const QuietHdf5Destructors&) = delete;
+  QuietHdf5Destructors& operator=(const QuietHdf5Destructors&) = delete;
+
+ private:
+  std::streambuf* saved_;
+};
 
 // File / memory type of a schema dtype; strings get `exact_length` bytes if dtype.length is 0.
 H5::DataType file_type(const Dtype& dtype, std::size_t exact_length = 1);

@@ -630,6 +630,7 @@ ResultsFile& ResultsFile::operator=(ResultsFile&& other) noexcept {
 
 ResultsFile::~ResultsFile() {
   if (!impl_ || !impl_->open) return;
+  const h5::QuietHdf5Destructors quiet;
   try {
     if (impl_->writable) flush();
   } catch (...) {
@@ -638,6 +639,7 @@ ResultsFile::~ResultsFile() {
     impl_->datasets.clear();
     impl_->file.close();
   } catch (...) {
+    h5::note_failed_close();
   }
 }
 
@@ -676,20 +678,23 @@ ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layou
     std::remove(temp.c_str());
     fail(Reason::cannot_create, path, "cannot create results file '" + path + "': " + detail);
   }
+  bool closing = false;  // H5Fclose is tried once: after a failure the id is not closable
   try {
     {
+      const h5::QuietHdf5Destructors quiet;
       H5::H5File file(fid);  // a second reference to fid
       build_layout(file, layout, root, nominal);
     }
-    if (H5Fclose(fid) < 0) throw H5::FileIException("H5Fclose", "closing the new file failed");
+    closing = true;
+    if (!h5::close_file(fid)) throw H5::FileIException("H5Fclose", "closing the new file failed: " + h5::last_error_text());
   } catch (const H5::Exception& e) {
     const std::string detail = hdf5_detail(e);
-    H5Fclose(fid);
+    if (!closing) h5::close_file(fid);
     std::remove(temp.c_str());
     fail(Reason::cannot_create, path,
          "cannot create results file '" + path + "': " + current_object() + ": " + detail);
   } catch (...) {
-    H5Fclose(fid);
+    if (!closing) h5::close_file(fid);
     std::remove(temp.c_str());
     throw;
   }
@@ -1095,10 +1100,13 @@ void ResultsFile::close() {
   Impl& m = *impl_;
   if (!m.open) return;
   if (m.writable) flush();
+  const h5::QuietHdf5Destructors quiet;
   try {
     m.datasets.clear();
     m.file.close();
   } catch (const H5::Exception& e) {
+    h5::note_failed_close();
+    m.open = false;
     m.io_error("close failed", e);
   }
   m.open = false;
