@@ -41,7 +41,7 @@ if [[ "$fuzz_seconds" != "0" ]]; then
   trap 'rm -rf "$scratch"' EXIT
   echo "fuzzing the study parser for ${fuzz_seconds} s"
   status=0
-  build-fuzz/bin/study_parser_fuzz -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
+  build-fuzz/bin/study_parser_fuzz -dict=tests/fuzz/study.dict -max_total_time="$fuzz_seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix=build-fuzz/ "$scratch" studies tests/fuzz/corpus 2>&1 | tail -n 12 ||
     status=$?
   if [[ $status -ne 0 ]]; then

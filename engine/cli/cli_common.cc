@@ -8,6 +8,7 @@
 #include "engine/io/results_file.h"
 #include "engine/runner/batch_runner.h"
 #include "engine/model/invalid_parameter.h"
+#include "engine/numerics/numerical_failure.h"
 #include "engine/study/study_file_error.h"
 
 namespace buckle::cli {
@@ -25,14 +26,18 @@ int run_guarded(const std::function<int()>& body) {
     std::cerr << "buckle: error: " << e.what() << "\n";
     return kBadInput;
   } catch (const io::ResultsFileError& e) {
-    // Existing output without --force, unwritable path, not a results file: the user's input.
-    const bool input = e.reason() != io::ResultsFileError::Reason::io;
-    std::cerr << "buckle: " << (input ? "error: " : "internal error: ") << e.what() << "\n";
-    return input ? kBadInput : kInternalError;
+    // Existing output without --force, unwritable path, not a results file, a damaged one, a
+    // disk that is full: the user's input or environment, which the message names.
+    std::cerr << "buckle: error: " << e.what() << "\n";
+    return kBadInput;
   } catch (const control::DesignFailure& e) {
     // The study's controller cannot be designed (CARE refuses the weights, singular modal
     // filter): a property of the input, reported as such.
     std::cerr << "buckle: error: controller design: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const numerics::NumericalFailure& e) {
+    // A solver that cannot do its work for these numbers (numerical_failure.h): the input's.
+    std::cerr << "buckle: error: the study's numbers cannot be computed: " << e.what() << "\n";
     return kBadInput;
   } catch (const CLI::Error& e) {
     // Arguments checked in a command body after parsing (e.g. --shard K/N): bad input too.

@@ -10,13 +10,16 @@ namespace buckle::cli {
 enum ExitCode : int {
   kSuccess = 0,
   kSomeSamplesFailed = 1,  // the run finished; the results file says which samples failed
-  kBadInput = 2,           // study file or arguments: the message names file, line:column, key
-  kInternalError = 3,      // a bug or an environment failure (message on stderr)
+  kBadInput = 2,           // study file or arguments (the message names file, line:column, key),
+                           // a results file that cannot be written or read (disk full, damaged),
+                           // numbers no solver can handle (numerics/numerical_failure.h)
+  kInternalError = 3,      // a bug (message on stderr); no input reaches it
   kInterrupted = 130,      // Ctrl-C: the results file is valid up to its last flush
 };
 
-// Runs a subcommand body; turns StudyFileError / InvalidParameter / CLI errors into a one-line
-// message on stderr and exit code 2, other exceptions into exit code 3.
+// Runs a subcommand body; turns StudyFileError / InvalidParameter / RunInputError /
+// ResultsFileError / DesignFailure / NumericalFailure / CLI errors into a one-line message on
+// stderr and exit code 2, other exceptions into exit code 3.
 int run_guarded(const std::function<int()>& body);
 
 // Prints JSON with 2-space indentation and a newline.

@@ -38,7 +38,10 @@ int run_simulate(const SimulateOptions& o) {
   return study::with_study_positions(s, [&] {
     const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
     const study::SampleOutcome r = study::evaluate_sample(s, plan, 0, !o.output.empty());
-    if (!r.ok) throw std::runtime_error(r.message);
+    if (!r.ok) {  // the sample's own error: bad input, a failed design or solver, or a defect
+      if (r.failure) std::rethrow_exception(r.failure);
+      throw std::runtime_error(r.message);
+    }
     if (!o.output.empty()) {
       study::RunOptions ro;
       ro.output = o.output;

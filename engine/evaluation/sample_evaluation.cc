@@ -225,9 +225,11 @@ SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& 
   } catch (const InvalidParameter& e) {
     out.ok = false;
     out.message = std::string("invalid parameters: ") + e.what();
+    out.failure = std::current_exception();
   } catch (const std::exception& e) {
     out.ok = false;
     out.message = e.what();
+    out.failure = std::current_exception();
   }
   out.F_max_over_F_cr = out.F_max_N / out.F_cr_N;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -4,6 +4,7 @@
 // the reason it failed. Never throws for a sample's own problems (invalid drawn values, CARE
 // failure, no static equilibrium at the start load): those become status "error" + message.
 
+#include <exception>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -37,6 +38,7 @@ struct SampleOutcome : io::SampleOutputs {
   std::vector<double> parameters;
   bool ok = true;
   std::string message;
+  std::exception_ptr failure;  // what made ok false (a one-sample command rethrows it); not stored
   long long ramp_steps = 0;      // samples of the main ramp (controlled, else passive)
   std::string passive_outcome;   // held | failed_deflection | failed_nonfinite | "" (not run)
   std::vector<Trace> traces;     // filled when asked for (passive first)

@@ -8,25 +8,45 @@
 namespace buckle::model {
 namespace {
 
-void require_positive(const std::string& field, double value) {
-  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite");
-  if (value <= 0.0) throw InvalidParameter(field, format_value(value), "must be > 0");
-}
+// The physical ranges below are wide (every beam-column this model describes lies well inside)
+// and keep the FE matrices' entries (E I / l^3, rho A l, the springs) far from overflow and
+// underflow, so that a value outside is refused when the study is read instead of failing in
+// a solver. lo = 0 allows 0 (a spring switched off), otherwise the range is lo <= value.
+struct Range {
+  double lo, hi;
+  const char* unit;
+  const char* what;
+};
 
-void require_non_negative(const std::string& field, double value) {
-  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite");
-  if (value < 0.0) throw InvalidParameter(field, format_value(value), "must be >= 0");
+constexpr Range kLength{1e-3, 1e2, "m", "a beam-column's length"};
+constexpr Range kExtensionLength{1e-4, 1e1, "m", "a support extension's length"};
+constexpr Range kRadius{1e-5, 1.0, "m", "a cross-section's radius"};
+constexpr Range kDensity{1e-6, 1e5, "kg/m3", "a density; down to 1e-6 for a part taken as massless"};
+constexpr Range kModulus{1e5, 1e13, "Pa", "a solid's Young's modulus"};
+constexpr Range kLateralSpring{0.0, 1e15, "N/m", "a lateral support stiffness"};
+constexpr Range kRotationalSpring{0.0, 1e12, "N m/rad", "a rotational support stiffness"};
+constexpr Range kDeflection{1e-9, 1.0, "m", "an admissible deflection"};
+constexpr Range kImperfectionForce{0.0, 1e7, "N", "a lateral imperfection force"};
+
+void require_in(const std::string& field, double value, const Range& r) {
+  std::string range = "[";
+  range.append(format_value(r.lo)).append(", ").append(format_value(r.hi)).append("] ");
+  range.append(r.unit).append(" (").append(r.what).append(")");
+  if (!std::isfinite(value)) throw InvalidParameter(field, format_value(value), "must be finite, in " + range);
+  if (r.lo > 0.0 && value <= 0.0) throw InvalidParameter(field, format_value(value), "must be > 0, in " + range);
+  if (value < 0.0) throw InvalidParameter(field, format_value(value), "must be >= 0, in " + range);
+  if (value < r.lo || value > r.hi) throw InvalidParameter(field, format_value(value), "must be in " + range);
 }
 
 void validate_support(const std::string& prefix, const SupportParameters& s) {
   // A spring may be switched off (0) but never negative; require_held() below refuses the
   // combinations that leave the structure free (K_e singular).
-  require_non_negative(prefix + ".k_l_y", s.k_l_y);
-  require_non_negative(prefix + ".k_l_z", s.k_l_z);
-  require_non_negative(prefix + ".k_r_y", s.k_r_y);
-  require_non_negative(prefix + ".k_r_z", s.k_r_z);
-  require_non_negative(prefix + ".k_p_y", s.k_p_y);
-  require_non_negative(prefix + ".k_p_z", s.k_p_z);
+  require_in(prefix + ".k_l_y", s.k_l_y, kLateralSpring);
+  require_in(prefix + ".k_l_z", s.k_l_z, kLateralSpring);
+  require_in(prefix + ".k_r_y", s.k_r_y, kRotationalSpring);
+  require_in(prefix + ".k_r_z", s.k_r_z, kRotationalSpring);
+  require_in(prefix + ".k_p_y", s.k_p_y, kLateralSpring);
+  require_in(prefix + ".k_p_z", s.k_p_z, kLateralSpring);
 }
 
 // The elements of one bending plane form a connected chain with E I > 0, so K_e of the plane is
@@ -68,14 +88,14 @@ void BeamColumnParameters::validate() const {
   if ((nodes - 3) % 2 != 0)
     throw InvalidParameter("model.nodes", std::to_string(nodes),
                            "must be odd so that a node sits at midspan (N - 3 even beam elements)");
-  require_positive("model.beam_length_m", beam_length_m);
-  require_positive("model.beam_radius_m", beam_radius_m);
-  require_positive("model.beam_density_kg_per_m3", beam_density_kg_per_m3);
-  require_positive("model.beam_youngs_modulus_Pa", beam_youngs_modulus_Pa);
-  require_positive("model.extension_length_m", extension_length_m);
-  require_positive("model.extension_radius_m", extension_radius_m);
-  require_positive("model.extension_density_kg_per_m3", extension_density_kg_per_m3);
-  require_positive("model.extension_youngs_modulus_Pa", extension_youngs_modulus_Pa);
+  require_in("model.beam_length_m", beam_length_m, kLength);
+  require_in("model.beam_radius_m", beam_radius_m, kRadius);
+  require_in("model.beam_density_kg_per_m3", beam_density_kg_per_m3, kDensity);
+  require_in("model.beam_youngs_modulus_Pa", beam_youngs_modulus_Pa, kModulus);
+  require_in("model.extension_length_m", extension_length_m, kExtensionLength);
+  require_in("model.extension_radius_m", extension_radius_m, kRadius);
+  require_in("model.extension_density_kg_per_m3", extension_density_kg_per_m3, kDensity);
+  require_in("model.extension_youngs_modulus_Pa", extension_youngs_modulus_Pa, kModulus);
   validate_support("model.support_A", support_A);
   validate_support("model.support_B", support_B);
   const SupportParameters& A = support_A;
@@ -96,11 +116,11 @@ void BeamColumnParameters::validate() const {
   require_ratio("model.damping.zeta_1", damping.zeta_1);
   require_ratio("model.damping.zeta_2", damping.zeta_2);
   require_ratio("model.damping.zeta_higher", damping.zeta_higher);
-  require_positive("model.admissible_deflection_m", admissible_deflection_m);
+  require_in("model.admissible_deflection_m", admissible_deflection_m, kDeflection);
 }
 
 void ImperfectionParameters::validate() const {
-  require_non_negative("imperfection.force_N", force_N);
+  require_in("imperfection.force_N", force_N, kImperfectionForce);
   if (!std::isfinite(angle_deg))
     throw InvalidParameter("imperfection.angle_deg", format_value(angle_deg), "must be finite");
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/numerics/sparse_eigen.h"
+#include "engine/numerics/numerical_failure.h"
 
 namespace buckle::model {
 
@@ -32,7 +33,7 @@ Eigen::VectorXd static_response(const FeModel& model, double F, const Eigen::Vec
   ldlt.cholmod().print = 0;
   ldlt.compute(K);
   if (ldlt.info() != Eigen::Success)
-    throw std::runtime_error("K_e - F K_g is singular at F = " + std::to_string(F) + " N");
+    throw numerics::NumericalFailure("K_e - F K_g is singular at F = " + std::to_string(F) + " N");
   return ldlt.solve(load);
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/numerics/sparse_eigen.h"
+#include "engine/numerics/numerical_failure.h"
 
 namespace buckle::model {
 
@@ -20,7 +21,7 @@ PlaneModes plane_modes_dense(const PlaneModel& plane, double F) {
   const Eigen::MatrixXd M(plane.M);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(K, M);
   if (es.info() != Eigen::Success || !(es.eigenvalues()(0) > 0.0))
-    throw std::runtime_error("K_e - F K_g is not positive definite at F = " + std::to_string(F) +
+    throw numerics::NumericalFailure("K_e - F K_g is not positive definite at F = " + std::to_string(F) +
                              " N");
   PlaneModes out{es.eigenvalues().cwiseSqrt(), es.eigenvectors()};
   for (int j = 0; j < out.shapes.cols(); ++j) apply_sign_convention(out.shapes.col(j));

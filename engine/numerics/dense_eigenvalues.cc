@@ -1,4 +1,5 @@
 #include "engine/numerics/dense_eigenvalues.h"
+#include "engine/numerics/numerical_failure.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -15,7 +16,7 @@ namespace buckle::simulate {
 namespace {
 
 void check(int info, const char* routine) {
-  if (info != 0) throw std::runtime_error(std::string(routine) + " failed (info " + std::to_string(info) + ")");
+  if (info != 0) throw numerics::NumericalFailure(std::string(routine) + " failed (info " + std::to_string(info) + ")");
 }
 
 int square_size(const Eigen::MatrixXd& A) {

@@ -1,4 +1,5 @@
 #include "engine/numerics/hessenberg.h"
+#include "engine/numerics/numerical_failure.h"
 
 #include <algorithm>
 #include <limits>
@@ -21,7 +22,7 @@ namespace buckle::simulate {
 namespace {
 
 void check(int info, const char* routine) {
-  if (info != 0) throw std::runtime_error(std::string(routine) + " failed (info " + std::to_string(info) + ")");
+  if (info != 0) throw numerics::NumericalFailure(std::string(routine) + " failed (info " + std::to_string(info) + ")");
 }
 
 // Workspace for dgehrd and dormhr: n x block size (64 covers LAPACK's default block size).

@@ -1,4 +1,5 @@
 #include "engine/numerics/sparse_eigen.h"
+#include "engine/numerics/numerical_failure.h"
 
 #include <Eigen/CholmodSupport>
 #include <Spectra/MatOp/SparseSymMatProd.h>
@@ -22,7 +23,7 @@ class CholmodInverse {
     llt_.cholmod().print = 0;  // failures are reported by the exception below, not on stderr
     llt_.compute(K);
     if (llt_.info() != Eigen::Success)
-      throw std::runtime_error(
+      throw numerics::NumericalFailure(
           "matrix is not positive definite (for K_e: the supports leave the structure free)");
   }
   Eigen::Index rows() const { return K_.rows(); }
@@ -54,7 +55,7 @@ GeneralizedEigenpairs normalise(Eigen::VectorXd mu, Eigen::MatrixXd x,
   out.vectors.resize(x.rows(), count);
   for (int j = 0; j < count; ++j) {
     const int i = order[j];
-    if (!(mu(i) > 0.0)) throw std::runtime_error("fewer finite eigenvalues than requested");
+    if (!(mu(i) > 0.0)) throw numerics::NumericalFailure("fewer finite eigenvalues than requested");
     out.values(j) = 1.0 / mu(i);
     Eigen::VectorXd v = x.col(i);
     const double norm2 = v.dot(B_times(v));
@@ -86,7 +87,7 @@ GeneralizedEigenpairs lowest_generalized_eigenpairs(const SparseMatrix& K, const
   solver.init();
   solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12);
   if (solver.info() != Spectra::CompInfo::Successful)
-    throw std::runtime_error("Lanczos iteration did not converge");
+    throw numerics::NumericalFailure("Lanczos iteration did not converge");
   return normalise(solver.eigenvalues(), solver.eigenvectors(),
                    [&](const Eigen::VectorXd& v) -> Eigen::VectorXd {
                      return B.selfadjointView<Eigen::Lower>() * v;
@@ -104,7 +105,7 @@ double largest_generalized_eigenvalue(const SparseMatrix& A, const SparseMatrix&
   solver.init();
   solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-10);
   if (solver.info() != Spectra::CompInfo::Successful)
-    throw std::runtime_error("Lanczos iteration for the largest eigenvalue did not converge");
+    throw numerics::NumericalFailure("Lanczos iteration for the largest eigenvalue did not converge");
   return solver.eigenvalues()(0);
 }
 
@@ -114,7 +115,7 @@ GeneralizedEigenpairs lowest_generalized_eigenpairs_dense(const Eigen::MatrixXd&
   if (count < 1 || count >= n) throw std::invalid_argument("eigenpair count out of range");
   Eigen::LLT<Eigen::MatrixXd> llt(K);
   if (llt.info() != Eigen::Success)
-    throw std::runtime_error("stiffness matrix is not positive definite");
+    throw numerics::NumericalFailure("stiffness matrix is not positive definite");
   // B x = mu K x  ->  (L^-1 B L^-T) y = mu y, x = L^-T y.
   const Eigen::MatrixXd L_inv_B = llt.matrixL().solve(B);
   const Eigen::MatrixXd S = llt.matrixL().solve(L_inv_B.transpose());

@@ -1,4 +1,5 @@
 #include "engine/numerics/zoh_exponential.h"
+#include "engine/numerics/numerical_failure.h"
 
 #include <cmath>
 #include <limits>
@@ -82,7 +83,7 @@ int squarings(const MatrixXd& Z1, Index n, double z2, double z4, double z6) {
   constexpr double kC27 = 1.0 / 113250775606021113483283660800000000.0;  // |c_27| of r13's error series
   const double d6 = std::pow(z6, 1.0 / 6), d8 = std::pow(z6 * z2, 1.0 / 8), d10 = std::pow(z6 * z4, 1.0 / 10);
   const double eta = std::min(std::max(d6, d8), std::max(d8, d10));
-  if (!std::isfinite(eta)) throw std::runtime_error("zero_order_hold: ||A T|| too large for scaling and squaring");
+  if (!std::isfinite(eta)) throw numerics::NumericalFailure("zero_order_hold: ||A T|| too large for scaling and squaring");
   if (eta == 0) return 0;  // Z^6 = 0: r13 is exact
   int s = std::max(0, static_cast<int>(std::ceil(std::log2(eta / kTheta13))));
   // ell: alpha = |c_27| || |2^-s Z|^27 ||_1 / ||2^-s Z||_1; s grows by ceil(log2(alpha / u) / 26).
@@ -146,7 +147,7 @@ ZeroOrderHold zero_order_hold(const MatrixXd& A, const MatrixXd& B, double T) {
   rhs.leftCols(n) = V + U.leftCols(n);
   rhs.rightCols(m) = 2.0 * U.rightCols(m);
   MatrixXd ER = (V - U.leftCols(n)).partialPivLu().solve(rhs);
-  if (!ER.allFinite()) throw std::runtime_error("zero_order_hold: singular Pade denominator");
+  if (!ER.allFinite()) throw numerics::NumericalFailure("zero_order_hold: singular Pade denominator");
 
   // Undo the scaling: [R r; 0 I]^2 = [R^2, R r + r; 0 I] = [R [R r] + [0 r]], s times.
   MatrixXd square(n, n + m);

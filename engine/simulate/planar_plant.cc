@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/numerics/sparse_eigen.h"
+#include "engine/numerics/numerical_failure.h"
 
 extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda, int* ilo, int* ihi,
                         double* scale, int* info);
@@ -29,7 +30,7 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
 
   const Eigen::MatrixXd M(plane.M);
   Eigen::LLT<Eigen::MatrixXd> llt(M);
-  if (llt.info() != Eigen::Success) throw std::runtime_error("mass matrix not positive definite");
+  if (llt.info() != Eigen::Success) throw numerics::NumericalFailure("mass matrix not positive definite");
   s.M_inv = llt.solve(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd MiK = s.M_inv * Eigen::MatrixXd(plane.K_e);
   const Eigen::MatrixXd MiG = s.M_inv * Eigen::MatrixXd(plane.K_g);
@@ -66,7 +67,7 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
   int ilo = 0, ihi = 0, info = 0;
   Eigen::VectorXd D(N);
   dgebal_("S", &N, work.data(), &N, &ilo, &ihi, D.data(), &info);
-  if (info != 0) throw std::runtime_error("dgebal failed");
+  if (info != 0) throw numerics::NumericalFailure("dgebal failed");
   const Eigen::VectorXd Dinv = D.cwiseInverse();
   s.A0 = Dinv.asDiagonal() * s.A0 * D.asDiagonal();
   s.A1 = Dinv.asDiagonal() * s.A1 * D.asDiagonal();
@@ -85,7 +86,7 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
   ldlt.cholmod().print = 0;
   ldlt.compute(K);
   if (ldlt.info() != Eigen::Success)
-    throw std::runtime_error("no static equilibrium at the start load");
+    throw numerics::NumericalFailure("no static equilibrium at the start load");
   x.head(dofs) = ldlt.solve(Eigen::VectorXd(b_imp * f_imp));
   return x.cwiseQuotient(scale);
 }

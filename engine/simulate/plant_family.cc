@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/numerics/weighted_sum.h"
+#include "engine/numerics/numerical_failure.h"
 
 namespace buckle::simulate {
 
@@ -77,7 +78,7 @@ DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int
     }
     if (error_estimate_ <= tolerance) return;
   }
-  throw std::runtime_error("the plant interpolation in F does not converge (last Chebyshev coefficient " +
+  throw numerics::NumericalFailure("the plant interpolation in F does not converge (last Chebyshev coefficient " +
                            std::to_string(error_estimate_) + " relative with 33 nodes)");
 }
 

@@ -1,6 +1,7 @@
 #include "engine/simulate/stability.h"
 
 #include <algorithm>
+#include <exception>
 #include <array>
 #include <stdexcept>
 #include <string>
@@ -382,7 +383,7 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
   for (size_t i = 0; i < scan.size() && std::isnan(hi); i += batch_size) {
     const size_t count = std::min(batch_size, scan.size() - i);
     std::vector<Spectrum> batch(count);
-    std::vector<std::string> errors(count);  // an error counts where the serial scan would meet it
+    std::vector<std::exception_ptr> errors(count);  // an error counts where the serial scan would meet it
     if (count == 1) {
       batch[0] = spectrum_at(truth, schedule, scan[i], o.domain, &balancing, std::nullopt, 0, /*decide=*/true);
     } else {
@@ -393,13 +394,13 @@ StabilityBoundary stability_boundary(const TruthPlant& truth, control::GainSched
         try {
           batch[k] = spectrum_at(truth, schedule, scan[i + k], o.domain, &balancing, std::nullopt, 0,
                                  /*decide=*/true);
-        } catch (const std::exception& e) {
-          errors[k] = e.what();
+        } catch (...) {
+          errors[k] = std::current_exception();
         }
       }
     }
     for (size_t k = 0; k < count; ++k) {
-      if (!errors[k].empty()) throw std::runtime_error(errors[k]);
+      if (errors[k]) std::rethrow_exception(errors[k]);
       ++b.evaluations;
       Spectrum& s = batch[k];
       if (g_of(s, o.domain) < 0) {

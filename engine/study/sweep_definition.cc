@@ -11,8 +11,13 @@ long long SweepDefinition::sample_count() const {
   switch (method) {
     case SweepMethod::single: return 1;
     case SweepMethod::grid: {
+      // Saturated one above the limit: four axes of 65536 values would overflow 64 bits.
       long long n = 1;
-      for (const auto& p : parameters) n *= static_cast<long long>(p.values.size());
+      for (const auto& p : parameters) {
+        const auto count = static_cast<long long>(p.values.size());
+        if (count != 0 && n > kMaxSamples / count) return kMaxSamples + 1;
+        n *= count;
+      }
       return n;
     }
     case SweepMethod::monte_carlo:

@@ -309,10 +309,14 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                              "is varied twice (directly or through tie)");
       else
         seen.push_back(path);
-  if (sweep.method == SweepMethod::grid && sweep.sample_count() > SweepDefinition::kMaxSamples)
+  if (sweep.method == SweepMethod::grid && sweep.sample_count() > SweepDefinition::kMaxSamples) {
+    std::string counts;
+    for (const auto& p : sweep.parameters)
+      counts += (counts.empty() ? "" : " x ") + std::to_string(p.values.size());
     throw StudyFileError(study.file, position_of(*t), "sweep", "",
-                         "the grid has " + std::to_string(sweep.sample_count()) + " points, above the limit of " +
-                             std::to_string(SweepDefinition::kMaxSamples));
+                         "the grid has " + counts + " points, above the limit of " +
+                             std::to_string(SweepDefinition::kMaxSamples) + " samples");
+  }
   reader.finish();
   return sweep;
 }

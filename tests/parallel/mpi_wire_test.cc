@@ -129,9 +129,10 @@ TEST(MpiWire, TruncatedOrLongerMessagesAreRefused) {
 // A tripwire: SampleOutcome beside its outputs (which travel by their list) changed size, so a
 // field was probably added or removed. Add it to encode_outcome / decode_outcome
 // (engine/parallel/mpi_wire.cc) and to the test above, then update the size here (GCC 12 /
-// libstdc++ on x86-64, the project's toolchain).
+// libstdc++ on x86-64, the project's toolchain). `failure` (an exception_ptr, 8 bytes) stays
+// in its process: a one-sample command rethrows it, a sweep stores the message.
 TEST(MpiWire, SampleOutcomeHasTheFieldsTheWireFormatKnows) {
-  EXPECT_EQ(sizeof(SampleOutcome) - sizeof(io::SampleOutputs), 144u)
+  EXPECT_EQ(sizeof(SampleOutcome) - sizeof(io::SampleOutputs), 152u)
       << "SampleOutcome changed: update engine/parallel/mpi_wire.cc";
   EXPECT_EQ(sizeof(Trace), 176u) << "Trace changed: update engine/parallel/mpi_wire.cc";
 }

@@ -72,6 +72,11 @@ TEST(SweepParser, GridValuesLinspaceAndLogspace) {
   // ~32: 1e-13 relative.
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(lg[i], std::pow(10.0, 10 + i), 1e-13 * std::pow(10.0, 10 + i)) << i;
   EXPECT_EQ(s.sweep.sample_count(), 3 * 8 * 5);
+  // Beyond the limit the count saturates one above it instead of overflowing.
+  SweepDefinition big = s.sweep;
+  for (auto& p : big.parameters) p.values.resize(65536);
+  big.parameters.push_back(big.parameters.front());
+  EXPECT_EQ(big.sample_count(), SweepDefinition::kMaxSamples + 1);
 }
 
 TEST(SweepParser, DistributionsAroundTheNominal) {
@@ -259,6 +264,19 @@ INSTANTIATE_TEST_SUITE_P(
                  kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 1000]\n[[sweep.parameter]]\n"
                          "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 1000]\n[[sweep.parameter]]\n"
                          "path = \"load.end_N\"\nlinspace = [4000, 5000, 11]\n",
+                 1, 1, "sweep", "", "above the limit of 10000000"},
+        // 65536^4 = 2^64 wraps to 0 in 64-bit arithmetic ("0 samples"), 2097152^3 = 2^63 to
+        // a negative count: the product is checked, not computed.
+        BadSweep{"grid_product_beyond_64_bits",
+                 kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 65536]\n[[sweep.parameter]]\n"
+                         "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 65536]\n[[sweep.parameter]]\n"
+                         "path = \"load.end_N\"\nlinspace = [4000, 5000, 65536]\n[[sweep.parameter]]\n"
+                         "path = \"load.start_N\"\nlinspace = [0, 10, 65536]\n",
+                 1, 1, "sweep", "", "the grid has 65536 x 65536 x 65536 x 65536 points, above the limit of 10000000"},
+        BadSweep{"grid_product_at_2_to_63",
+                 kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 2097152]\n[[sweep.parameter]]\n"
+                         "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 2097152]\n[[sweep.parameter]]\n"
+                         "path = \"load.end_N\"\nlinspace = [4000, 5000, 2097152]\n",
                  1, 1, "sweep", "", "above the limit of 10000000"}),
     [](const auto& info) { return std::string(info.param.name); });
 
