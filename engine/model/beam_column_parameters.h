@@ -11,6 +11,12 @@
 //   k_p_y, k_p_z  lateral stiffness of the piezo stack actuators [N/m] on v resp. w at the
 //                 extension end (node 1 for A, node N for B)
 // The paper uses one value each: k_r = 192.4 N m/rad, k_l = 30e6 N/m, k_p = 22e6 N/m.
+// Any spring may be 0 (switched off) as long as the structure stays held (validate()).
+// k_p = 0 is meaningful: the actuator force still acts at the extension end, as from an
+// actuator without stiffness of its own (a voice coil rather than a piezo stack); the support
+// is then held by k_l and k_r alone.
+// validate() also refuses values outside wide physical ranges (beam_column_parameters.cc),
+// which keep the FE matrices away from overflow and underflow.
 
 #include <string>
 
