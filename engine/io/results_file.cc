@@ -1,6 +1,8 @@
 #include "engine/io/results_file.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <H5Cpp.h>
@@ -377,6 +379,45 @@ std::string temporary_name(const fs::path& target) {
       .string();
 }
 
+// The lock that keeps --force off a file another process has open: HDF5 takes flock() on
+// every file it opens (exclusive for a writer, shared for a reader; unless the environment sets
+// HDF5_USE_FILE_LOCKING=FALSE). Holding an exclusive one on the old file while the new one is
+// moved into place means nobody had it open. -1 if there is no file at `path`.
+class ExclusiveLock {
+ public:
+  explicit ExclusiveLock(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+    if (fd_ >= 0 && flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      error_ = errno;
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~ExclusiveLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  ExclusiveLock(const ExclusiveLock&) = delete;
+  ExclusiveLock& operator=(const ExclusiveLock&) = delete;
+  bool held_by_another() const { return error_ == EWOULDBLOCK; }
+
+ private:
+  int fd_ = -1;
+  int error_ = 0;
+};
+
+// The file a path names now (device, inode), for noticing that it was replaced.
+struct FileIdentity {
+  dev_t device = 0;
+  ino_t inode = 0;
+  bool operator==(const FileIdentity& o) const { return device == o.device && inode == o.inode; }
+};
+
+bool identity_of(const std::string& path, FileIdentity* id) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  *id = {st.st_dev, st.st_ino};
+  return true;
+}
+
 // Moves `from` to `to`; without `replace` an existing `to` is never overwritten (atomically
 // where the file system supports RENAME_NOREPLACE). Returns errno (0 on success).
 int move_into_place(const std::string& from, const std::string& to, bool replace) {
@@ -465,6 +506,7 @@ struct ResultsFile::Impl {
     int64_t length = 0;
   };
   std::map<int, SlotHeader> pending_traces;
+  FileIdentity identity;  // of the file opened, to notice its replacement under `path`
   int64_t optimization_length = 0;
   int64_t pending_optimization_length = 0;
   bool directory_synced = false;
@@ -661,6 +703,12 @@ ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layou
     fail(Reason::cannot_create, path, "cannot create results file '" + path + "': it is a directory");
   if (fs::exists(fs::symlink_status(target, ec)) && !force)
     fail(Reason::exists, path, "results file '" + path + "' already exists; use --force to overwrite it");
+  const ExclusiveLock old_file(path);  // held until the new file is in place
+  if (old_file.held_by_another())
+    fail(Reason::in_use, path,
+         "results file '" + path +
+             "' is open in another process (a buckle run writing it, or a reader); --force does not replace a "
+             "file in use");
 
   const std::string temp = temporary_name(target);
   const int fd = ::open(temp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
@@ -729,6 +777,7 @@ ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
          "cannot open results file '" + path + "' for " + (writable ? "writing" : "reading") + ": " + detail);
   }
   impl->open = true;
+  identity_of(path, &impl->identity);
   try {
     impl->load();
   } catch (const H5::Exception& e) {
@@ -1069,6 +1118,11 @@ void ResultsFile::flush(Durability durability) {
   Impl& m = *impl_;
   m.require_open();
   if (!m.writable) return;
+  if (FileIdentity now; !identity_of(m.path, &now) || !(now == m.identity))
+    fail(Reason::io, m.path,
+         "results file '" + m.path +
+             "' was replaced or removed by another process while this one wrote it: the rows computed "
+             "since are in no file (rerun, or write to another file)");
   try {
     m.flush_file(durability);  // 1. the data
     std::sort(m.pending_rows.begin(), m.pending_rows.end());

@@ -55,6 +55,7 @@ class ResultsFileError : public std::runtime_error {
  public:
   enum class Reason {
     exists,               // create() without force on an existing path ("use --force")
+    in_use,               // create() with force on a file another process has open (its lock)
     cannot_create,        // directory missing / not writable, disk full during creation
     cannot_open,          // missing, not HDF5, locked by another writer, read-only
     not_results_file,     // an HDF5 file without schema_name = "buckle-results"
