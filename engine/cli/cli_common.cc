@@ -49,6 +49,16 @@ int run_guarded(const std::function<int()>& body) {
   }
 }
 
+const CLI::Validator& non_empty_path() {
+  static const CLI::Validator v(
+      [](const std::string& value) {
+        return value.empty() ? std::string("is empty: give a file name, or leave the option out for the default")
+                             : std::string();
+      },
+      "FILE");
+  return v;
+}
+
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }

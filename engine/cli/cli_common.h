@@ -1,6 +1,7 @@
 #pragma once
 // Shared pieces of the buckle subcommands: exit codes and the error boundary.
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,6 +22,9 @@ enum ExitCode : int {
 // ResultsFileError / DesignFailure / NumericalFailure / CLI errors into a one-line message on
 // stderr and exit code 2, other exceptions into exit code 3.
 int run_guarded(const std::function<int()>& body);
+
+// A file name option that may be left out but not given empty (-o '' is refused, exit 2).
+const CLI::Validator& non_empty_path();
 
 // Prints JSON with 2-space indentation and a newline.
 void print_json(const nlohmann::json& j);

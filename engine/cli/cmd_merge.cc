@@ -42,7 +42,7 @@ Handler add_merge_command(CLI::App& app) {
       "unfinished parts (naming the command that finishes them).\n"
       "Exit code 0: merged, all samples ok; 1: merged, some samples failed; 2: bad input.\n"
       "Example: buckle merge results/mc.h5 part-1.h5 part-2.h5 part-3.h5");
-  cmd->add_option("OUT", o->output, "merged results file")->required();
+  cmd->add_option("OUT", o->output, "merged results file")->required()->check(non_empty_path());
   cmd->add_option("IN", o->inputs, "the shards' results files (any order)")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--force", o->merge.force, "overwrite an existing OUT");
   cmd->add_flag("--quiet", o->quiet, "no summary line");

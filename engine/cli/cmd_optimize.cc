@@ -78,7 +78,7 @@ Handler add_optimize_command(CLI::App& app) {
       "the best design as <results stem>_best.toml. Ctrl-C keeps the history and the best so far.\n"
       "Example: buckle optimize studies/optimize_q.toml -o results/optimize_q.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML) with an [optimize] table")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->run.output, "results file (default results/<study name>_optimize.h5)");
+  cmd->add_option("-o,--output", o->run.output, "results file (default results/<study name>_optimize.h5)")->check(non_empty_path());
   cmd->add_option("--threads", o->run.threads,
                   "threads for the inner samples of a robust objective, or for the stability scan of a "
                   "nominal eigen objective (default: all cores)")

@@ -65,10 +65,10 @@ Handler add_run_command(CLI::App& app) {
       "2: bad input; 130: interrupted (the file is valid, continue with --resume).\n"
       "Example: buckle run studies/imperfection_grid.toml -o results/grid.h5 --threads 2");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", o->run.output, "results file (default: [study] output, else results/<study>.h5)");
+  cmd->add_option("-o,--output", o->run.output, "results file (default: [study] output, else results/<study>.h5)")->check(non_empty_path());
   cmd->add_option("--threads", o->run.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--resume", o->run.resume, "continue an interrupted run in the same file");
-  cmd->add_option("--shard", o->shard, "run only shard K of N (samples i with i mod N = K-1), e.g. 2/8");
+  cmd->add_option("--shard", o->shard, "run only shard K of N (samples i with i mod N = K-1), e.g. 2/8; a shard without samples (3/3 of 2) gives a valid file of 0 rows");
   cmd->add_flag("--dry-run", o->dry_run, "print the plan and a time estimate, compute nothing");
   cmd->add_option("--samples", o->run.samples, "override the sample count (grid: the first N points)")
       ->check(CLI::Range(1LL, 10'000'000LL));

@@ -87,7 +87,7 @@ Handler add_simulate_command(CLI::App& app) {
       "Example: buckle simulate studies/paper_baseline.toml --json -o results/baseline_traces.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
-  cmd->add_option("-o,--output", o->output, "write the row and both traces as a results file (HDF5)");
+  cmd->add_option("-o,--output", o->output, "write the row and both traces as a results file (HDF5)")->check(non_empty_path());
   cmd->add_flag("--force", o->force, "overwrite an existing results file");
   return [o] { return run_simulate(*o); };
 }

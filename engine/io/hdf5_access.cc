@@ -23,7 +23,7 @@ std::string driver_message(const std::string& desc) {
   static const std::regex system_error(R"(errno = (\d+), error message = '([^']*)')");
   std::smatch m;
   if (!std::regex_search(desc, m, system_error)) return desc;
-  const std::string operation = desc.substr(0, desc.find(':'));
+  const std::string operation = desc.substr(0, std::min(desc.find(':'), desc.find(", errno")));
   return operation + ": " + m[2].str() + " (errno " + m[1].str() + ")";
 }
 
@@ -73,6 +73,15 @@ QuietHdf5Destructors::QuietHdf5Destructors() {
 }
 
 QuietHdf5Destructors::~QuietHdf5Destructors() { std::cerr.rdbuf(saved_); }
+
+std::string open_failure_hint(const std::string& detail) {
+  if (detail.find("unable to lock file") != std::string::npos)
+    return " (another process has it open: is a buckle run writing it? a reader may set "
+           "HDF5_USE_FILE_LOCKING=FALSE)";
+  if (detail.find("truncated file") != std::string::npos)
+    return " (the file is shorter than its own header says: cut short by an unfinished copy or a full disk)";
+  return "";
+}
 
 bool close_file(hid_t id) {
   if (H5Fclose(id) >= 0) return true;

@@ -32,6 +32,9 @@ std::string last_error_text();
 // handlers (`library_damaged`), after its own message.
 void note_failed_close();
 bool library_damaged();
+// What a failed H5Fopen's error text (last_error_text) suggests to the user: another process's
+// lock, a truncated file; "" otherwise. Starts with a space.
+std::string open_failure_hint(const std::string& detail);
 // H5Fclose(id), recording a failure; true on success.
 bool close_file(hid_t id);
 

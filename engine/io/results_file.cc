@@ -1,6 +1,7 @@
 #include "engine/io/results_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -404,6 +406,29 @@ class ExclusiveLock {
   int error_ = 0;
 };
 
+// A process killed while it created `target` (before its partial file was moved into place)
+// leaves ".NAME.partial-PID-N" beside it. Removed here when PID is no process on this machine
+// and nobody holds the file's lock (a process on another host that shares the directory holds
+// HDF5's lock on its partial while it writes it).
+void remove_stale_partials(const fs::path& target) {
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = "." + target.filename().string() + ".partial-";
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // "PID-N"
+    const std::size_t dash = rest.find('-');
+    if (dash == 0 || dash == std::string::npos ||
+        rest.find_first_not_of("0123456789-") != std::string::npos)
+      continue;
+    const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+    if (pid <= 0 || pid == getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    const ExclusiveLock lock(it->path().string());
+    if (!lock.held_by_another()) fs::remove(it->path(), ec);
+  }
+}
+
 // The file a path names now (device, inode), for noticing that it was replaced.
 struct FileIdentity {
   dev_t device = 0;
@@ -710,6 +735,7 @@ ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layou
              "' is open in another process (a buckle run writing it, or a reader); --force does not replace a "
              "file in use");
 
+  remove_stale_partials(target);
   const std::string temp = temporary_name(target);
   const int fd = ::open(temp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
   if (fd < 0)
@@ -771,8 +797,7 @@ ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
     impl->file.openFile(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, access);
   } catch (const H5::Exception& e) {
     std::string detail = hdf5_detail(e);
-    if (detail.find("lock") != std::string::npos)
-      detail += " (is another buckle process writing it? readers may set HDF5_USE_FILE_LOCKING=FALSE)";
+    detail += h5::open_failure_hint(detail);
     fail(Reason::cannot_open, path,
          "cannot open results file '" + path + "' for " + (writable ? "writing" : "reading") + ": " + detail);
   }
