@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <deque>
 #include <exception>
@@ -168,6 +170,15 @@ std::string default_output_path(const StudyDefinition& s) {
   return "results/" + base + ".h5";
 }
 
+// A test hook: with BUCKLE_TEST_STOP_AFTER_ROWS=N in the environment the writer stops its own
+// process (SIGSTOP) once, after the first flush that has committed at least N rows, so that a
+// fault test (tests/faults, tests/parallel/mpi_run_test.cc) kills it at a row count it chose
+// instead of racing the clock. 0: not set.
+long long stop_after_rows_hook() {
+  const char* v = std::getenv("BUCKLE_TEST_STOP_AFTER_ROWS");
+  return v ? std::max(0LL, std::atoll(v)) : 0;
+}
+
 bool summary_due(double since_last, double last_cost) {
   return last_cost < 0 || since_last * kSummaryShare >= last_cost;
 }
@@ -239,8 +250,10 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   std::exception_ptr writer_error;
   long long written = report.already_done;
 
+  const long long stop_hook = stop_after_rows_hook();
   std::thread writer([&] {
     try {
+      bool hook_fired = false;
       auto last_flush = std::chrono::steady_clock::now();
       auto last_summary = last_flush;
       double summary_seconds = -1;  // none written yet
@@ -277,6 +290,10 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
           }
           since_flush = 0;
           last_flush = std::chrono::steady_clock::now();
+          if (stop_hook > 0 && !hook_fired && written >= stop_hook) {
+            hook_fired = true;
+            std::raise(SIGSTOP);
+          }
         }
         progress.update(written);
       }

@@ -84,23 +84,33 @@ pid_t spawn_shell(const std::string& command) {
   return pid;
 }
 
+// The state letter of /proc/PID/stat ('R', 'S', 'T' stopped, ...) and the parent's pid.
+bool proc_state(const std::filesystem::path& proc, char* state, long* ppid) {
+  std::ifstream stat(proc / "stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const size_t close = text.rfind(')');
+  return close != std::string::npos && std::sscanf(text.c_str() + close + 1, " %c %ld", state, ppid) == 2;
+}
+
 // The pid of the child of `parent` whose environment says OMPI_COMM_WORLD_RANK=rank, or -1.
 pid_t rank_pid(pid_t parent, int rank) {
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const size_t close = text.rfind(')');
-    if (close == std::string::npos) continue;
     char state = 0;
     long ppid = 0;
-    if (std::sscanf(text.c_str() + close + 1, " %c %ld", &state, &ppid) != 2 || ppid != parent) continue;
+    if (!proc_state(e.path(), &state, &ppid) || ppid != parent) continue;
     const std::string env = read_text((e.path() / "environ").string());
     if (env.find(std::string("OMPI_COMM_WORLD_RANK=") + std::to_string(rank) + '\0') != std::string::npos)
       return static_cast<pid_t>(std::stol(name));
   }
   return -1;
+}
+
+bool stopped(pid_t pid) {
+  char state = 0;
+  long ppid = 0;
+  return proc_state("/proc/" + std::to_string(pid), &state, &ppid) && state == 'T';
 }
 
 // Committed rows of a file another process is writing (0 while it cannot be read).
@@ -115,30 +125,38 @@ long long committed_rows(const std::string& path) {
   }
 }
 
-// Starts `mpirun -n 2 buckle run ...`, waits until at least `rows` rows are committed, kills
-// rank `victim` with SIGKILL and waits for mpirun to end. Returns the committed rows.
+// Starts `mpirun -n 2 buckle run ...` with the writer's stop hook at `rows` committed rows
+// (batch_runner.cc, BUCKLE_TEST_STOP_AFTER_ROWS): rank 0 stops itself there, so the kill falls
+// at a row count the test chose, not at a moment of the clock. Then kills rank `victim` with
+// SIGKILL (a stopped writer dies as it is; a killed worker takes the job down through mpirun)
+// and waits for mpirun to end. Returns the committed rows.
 long long run_and_kill(const std::string& args, const std::string& file, long long rows, int victim,
                        const std::string& log) {
+  setenv("BUCKLE_TEST_STOP_AFTER_ROWS", std::to_string(rows).c_str(), 1);
   const pid_t mpirun_pid = spawn_shell(mpirun(2) + " " + shell_quoted(buckle_binary()) + " " + args + " > " + shell_quoted(log) + " 2>&1");
+  unsetenv("BUCKLE_TEST_STOP_AFTER_ROWS");
   EXPECT_GT(mpirun_pid, 0);
-  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);  // to read the file the job is writing
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  pid_t victim_pid = -1;
+  // The wait is for a state (the writer stopped), with a generous bound against a hang.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  pid_t writer_pid = -1, victim_pid = -1;
   while (std::chrono::steady_clock::now() < deadline) {
+    if (writer_pid < 0) writer_pid = rank_pid(mpirun_pid, 0);
     if (victim_pid < 0) victim_pid = rank_pid(mpirun_pid, victim);
-    if (victim_pid > 0 && committed_rows(file) >= rows) break;
+    if (writer_pid > 0 && victim_pid > 0 && stopped(writer_pid)) break;
     int status = 0;
     if (waitpid(mpirun_pid, &status, WNOHANG) == mpirun_pid) {
-      ADD_FAILURE() << "mpirun ended before the kill:\n" << read_text(log);
-      unsetenv("HDF5_USE_FILE_LOCKING");
+      ADD_FAILURE() << "mpirun ended before the writer reached " << rows << " rows:\n" << read_text(log);
       return -1;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  EXPECT_TRUE(writer_pid > 0 && stopped(writer_pid)) << "the writer of mpirun " << mpirun_pid << " did not stop";
   EXPECT_GT(victim_pid, 0) << "no rank " << victim << " under mpirun " << mpirun_pid;
   if (victim_pid > 0) kill(victim_pid, SIGKILL);
+  if (victim != 0 && writer_pid > 0) kill(writer_pid, SIGKILL);  // mpirun would end it too, later
   int status = 0;
   waitpid(mpirun_pid, &status, 0);
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   const long long left = committed_rows(file);
   unsetenv("HDF5_USE_FILE_LOCKING");
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "mpirun succeeded although a rank was killed";
