@@ -68,6 +68,19 @@ GeneralizedEigenpairs normalise(Eigen::VectorXd mu, Eigen::MatrixXd x,
 
 }  // namespace
 
+// Spectra reports a failed inner decomposition (e.g. "TridiagEigen: eigen decomposition
+// failed" on non-finite entries) as std::runtime_error: a NumericalFailure of these numbers.
+template <class Solver>
+void spectra_compute(Solver& solver, double tolerance) {
+  try {
+    solver.compute(Spectra::SortRule::LargestAlge, 1000, tolerance);
+  } catch (const numerics::NumericalFailure&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw numerics::NumericalFailure(std::string("Lanczos eigensolver: ") + e.what());
+  }
+}
+
 void apply_sign_convention(Eigen::Ref<Eigen::VectorXd> x) {
   double s = 0;
   for (Eigen::Index i = 0; i < x.size(); ++i) s += static_cast<double>(i + 1) * x(i);
@@ -85,7 +98,7 @@ GeneralizedEigenpairs lowest_generalized_eigenpairs(const SparseMatrix& K, const
                           Spectra::GEigsMode::RegularInverse>
       solver(B_op, K_inverse, count, ncv);
   solver.init();
-  solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12);
+  spectra_compute(solver, 1e-12);
   if (solver.info() != Spectra::CompInfo::Successful)
     throw numerics::NumericalFailure("Lanczos iteration did not converge");
   return normalise(solver.eigenvalues(), solver.eigenvectors(),
@@ -103,7 +116,7 @@ double largest_generalized_eigenvalue(const SparseMatrix& A, const SparseMatrix&
                           Spectra::GEigsMode::RegularInverse>
       solver(A_op, B_inverse, 1, std::min(n, 20));
   solver.init();
-  solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-10);
+  spectra_compute(solver, 1e-10);
   if (solver.info() != Spectra::CompInfo::Successful)
     throw numerics::NumericalFailure("Lanczos iteration for the largest eigenvalue did not converge");
   return solver.eigenvalues()(0);
