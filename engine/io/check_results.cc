@@ -52,8 +52,7 @@ class Checker {
       file_.openFile(report_.path, H5F_ACC_RDONLY);
     } catch (const H5::Exception& e) {
       std::string detail = h5::last_error_text();
-      if (detail.find("lock") != std::string::npos)
-        detail += " (is a buckle process writing it? set HDF5_USE_FILE_LOCKING=FALSE to check it anyway)";
+      detail += h5::open_failure_hint(detail);
       return fatal("/", "cannot open: " + (detail.empty() ? e.getDetailMsg() : detail));
     }
     if (!check_identity()) return report_;
