@@ -384,7 +384,7 @@ std::string temporary_name(const fs::path& target) {
 // The lock that keeps --force off a file another process has open: HDF5 takes flock() on
 // every file it opens (exclusive for a writer, shared for a reader; unless the environment sets
 // HDF5_USE_FILE_LOCKING=FALSE). Holding an exclusive one on the old file while the new one is
-// moved into place means nobody had it open. -1 if there is no file at `path`.
+// moved into place means nobody had it open. Without a file at `path` nothing is locked.
 class ExclusiveLock {
  public:
   explicit ExclusiveLock(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
@@ -1146,8 +1146,8 @@ void ResultsFile::flush(Durability durability) {
   if (FileIdentity now; !identity_of(m.path, &now) || !(now == m.identity))
     fail(Reason::io, m.path,
          "results file '" + m.path +
-             "' was replaced or removed by another process while this one wrote it: the rows computed "
-             "since are in no file (rerun, or write to another file)");
+             "' was replaced, moved or removed by another process while this run wrote it; the run stops "
+             "(its rows so far are in the file it opened, which is no longer at this path)");
   try {
     m.flush_file(durability);  // 1. the data
     std::sort(m.pending_rows.begin(), m.pending_rows.end());

@@ -120,7 +120,7 @@ def test_a_writer_whose_file_is_replaced_fails_loudly(tmp_path, study):
     writer.send_signal(signal.SIGCONT)
     _, err = writer.communicate(timeout=300)
     assert writer.returncode == 2, f"exit {writer.returncode}: reported success into a replaced file\n{err}"
-    assert "was replaced or removed by another process" in err, err
+    assert "was replaced, moved or removed by another process" in err, err
 
 
 # ---- bad input never reaches exit 3 ------------------------------------------------------------
