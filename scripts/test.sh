@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The test command of the README: installs what is missing, configures, builds (warnings are
-# errors), and runs every test: the C++ tests with CTest, then the plot script's with pytest,
-# then the study-file parser under libFuzzer with ASan + UBSan (tests/fuzz, a clang build in
-# build-fuzz/) for BUCKLE_FUZZ_SECONDS (default 30; 0 skips) on the example studies and
-# tests/fuzz/corpus.
+# errors), and runs every test: the C++ tests with CTest, then the plot script's and the
+# damaged results files' (tests/faults) with pytest, then the study-file parser under libFuzzer
+# with ASan + UBSan (tests/fuzz, a clang build in build-fuzz/) for BUCKLE_FUZZ_SECONDS (default
+# 30; 0 skips) on the example studies and tests/fuzz/corpus.
 #
 # MPI: the CI build (build-ci/) has -DBUCKLE_WITH_MPI=ON, so CTest also runs the mpirun tests
 # of tests/parallel (2 ranks equal the single-process file, a killed rank resumes, robust
@@ -19,8 +19,8 @@ if [[ "$test_mpi" == "1" ]]; then mpi=ON; else mpi=OFF; fi
 cmake --preset ci -DBUCKLE_WITH_MPI=$mpi >/dev/null
 cmake --build --preset ci
 ctest --preset ci "$@"
-# plot script tests (Debian's python3 with h5py/matplotlib/pytest; the binary just built)
-BUCKLE_BIN="$PWD/build-ci/bin/buckle" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/scripts
+# plot script and damaged-file tests (Debian's python3 with h5py/matplotlib/pytest; the binary just built)
+BUCKLE_BIN="$PWD/build-ci/bin/buckle" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/scripts tests/faults
 if [[ "$mpi" == "ON" ]]; then
   cmake -S . -B build-nompi -DCMAKE_BUILD_TYPE=Release -DBUCKLE_WARNINGS_AS_ERRORS=ON -DBUCKLE_WITH_MPI=OFF \
     -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF >/dev/null

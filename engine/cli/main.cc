@@ -79,8 +79,9 @@ int main(int argc, char** argv) {
   }
   const int code = buckle::parallel::finalize(run_main(argc, argv));
   if (buckle::io::h5::library_damaged()) {
-    // A results file failed to close (hdf5_access.h): HDF5's exit handler would crash on it.
-    // Everything buckle writes is flushed or reported by now.
+    // A results file failed to close, or HDF5 reported an error, e.g. on a damaged file
+    // (hdf5_access.h): HDF5's exit handler could crash, or loop and complain, on what that left
+    // in the library. Everything buckle writes is flushed or reported by now.
     std::cout.flush();
     std::cerr.flush();
     std::fflush(nullptr);

@@ -3,13 +3,16 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
 
+#include "engine/io/chunked_storage.h"
 #include "engine/io/hdf5_access.h"
 #include "engine/io/results_file.h"
+#include "engine/io/results_records.h"
 #include "engine/io/results_schema.h"
 #include "engine/io/study_hash.h"
 
@@ -44,7 +47,6 @@ class Checker {
   explicit Checker(const std::string& path) { report_.path = path; }
 
   CheckReport run() {
-    h5::install_error_capture();
     std::error_code ec;
     if (!std::filesystem::exists(report_.path, ec)) return fatal("/", "file does not exist");
     if (H5Fis_hdf5(report_.path.c_str()) <= 0) return fatal("/", "not an HDF5 file");
@@ -56,6 +58,7 @@ class Checker {
         detail += " (is a buckle process writing it? set HDF5_USE_FILE_LOCKING=FALSE to check it anyway)";
       return fatal("/", "cannot open: " + (detail.empty() ? e.getDetailMsg() : detail));
     }
+    report_.opened = true;
     if (!check_identity()) return report_;
     for (const SchemaObject& o : schema_.objects) check_object(o);
     check_semantics();
@@ -152,7 +155,7 @@ class Checker {
       return;
     }
     try {
-      const H5O_type_t type = path == "/" ? H5O_TYPE_GROUP : file_.childObjType(path);
+      const H5O_type_t type = path == "/" ? H5O_TYPE_GROUP : h5::object_type(file_, path);
       if (o.is_group) {
         if (type != H5O_TYPE_GROUP) {
           problem(path, "is not a group");
@@ -263,6 +266,7 @@ class Checker {
         shape_ok = shape_ok && report_.problems.size() == before;
       }
     }
+    if (!stored_data_readable(d, path)) return;
     if (!dtype_ok || !shape_ok) return;
     if (path == "/samples/completed") {
       completed_.assign(extent.empty() ? 0 : extent[0], 0);
@@ -270,6 +274,23 @@ class Checker {
       have_completed_ = true;
     }
     if (!o.enum_values.empty()) check_enum(o, d, path, extent);
+  }
+
+  // Checks the chunk index and reads every element (so every chunk passes its checksum); false,
+  // with the problem, if either fails.
+  bool stored_data_readable(const H5::DataSet& d, const std::string& path) {
+    if (const std::string index = h5::chunk_index_problem(d); !index.empty()) {
+      problem(path, index);
+      return false;
+    }
+    const h5::StoredDataRead r = h5::read_every_element(d);
+    if (r.ok) return true;
+    const std::string rows = "rows " + std::to_string(r.first_row) + " .. " + std::to_string(r.last_row);
+    if (r.checksum_mismatch)
+      problem(path, "checksum mismatch (the file is corrupt) in " + rows);
+    else
+      problem(path, "cannot be read (" + rows + "): " + r.detail);
+    return false;
   }
 
   void check_enum(const SchemaObject& o, const H5::DataSet& d, const std::string& path,
@@ -349,9 +370,13 @@ class Checker {
     const int64_t K = root_int("shard_index", 1), N = root_int("shard_count", 1);
     if (K < 1 || N < 1 || K > N) problem("/", "shard_index/shard_count = " + std::to_string(K) + "/" +
                                                   std::to_string(N) + " is not K/N with 1 <= K <= N");
-    if (n_samples >= 0 && dims_.count("n_rows") && dims_["n_rows"] > n_samples)
-      problem("/samples", "holds " + std::to_string(dims_["n_rows"]) + " rows, more than n_samples = " +
-                              std::to_string(n_samples));
+    if (n_samples >= 0 && K >= 1 && K <= N && dims_.count("n_rows")) {
+      const int64_t expected = shard_index_rule(K, N).rows_below(n_samples);
+      if (dims_["n_rows"] != expected)
+        problem("/", "n_samples = " + std::to_string(n_samples) + " with shard " + std::to_string(K) + "/" +
+                         std::to_string(N) + " means " + std::to_string(expected) + " rows, /samples holds " +
+                         std::to_string(dims_["n_rows"]));
+    }
 
     if (have_completed_) {
       int bad = 0;
@@ -375,6 +400,7 @@ class Checker {
       for (std::size_t i = 0; i < status.size(); ++i)
         if (completed_[i] == 1 && status[i] == "pending")
           problem("/samples/status[" + std::to_string(i) + "]", "completed row has status 'pending'");
+      check_finite_if_ok(status);
     }
 
     // study_hash
@@ -419,6 +445,26 @@ class Checker {
 
   int64_t traces_used_ = 0;
 
+  // The schema's finite_if_ok: completed rows with status ok hold finite values of these
+  // datasets under the root's evaluate.
+  void check_finite_if_ok(const std::vector<std::string>& status) {
+    if (status.empty()) return;
+    const std::string evaluate = root_string("evaluate");
+    for (const SchemaObject& o : schema_.objects) {
+      const auto& modes = o.finite_if_ok;
+      if (std::find(modes.begin(), modes.end(), evaluate) == modes.end()) continue;
+      std::vector<double> values;
+      if (!read_all(o.path, H5::PredType::NATIVE_DOUBLE, values) || values.size() != status.size()) continue;
+      int bad = 0;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (completed_[i] == 1 && status[i] == "ok" && !std::isfinite(values[i]) && ++bad <= 5)
+          problem(o.path + "[" + std::to_string(i) + "]", "is " + std::to_string(values[i]) +
+                                                              " in a completed row with status 'ok' (evaluate = " +
+                                                              in_quotes(evaluate) + " gives a finite value)");
+      if (bad > 5) problem(o.path, std::to_string(bad - 5) + " more non-finite values in completed rows with status 'ok'");
+    }
+  }
+
   void describe() {
     int64_t n_completed = 0, n_ok = 0, n_error = 0;
     for (uint8_t c : completed_) n_completed += c == 1;
@@ -461,6 +507,7 @@ class Checker {
 }  // namespace
 
 CheckReport check_results_file(const std::string& path) {
+  h5::install_error_capture();  // before the Checker's first HDF5 object
   try {
     return Checker(path).run();
   } catch (const H5::Exception& e) {
@@ -475,6 +522,14 @@ CheckReport check_results_file(const std::string& path) {
     r.problems.push_back(std::string("/: cannot be read: ") + e.what());
     return r;
   }
+}
+
+std::string first_problem_line(const CheckReport& report) {
+  if (report.problems.empty()) return "";
+  const std::size_t more = report.problems.size() - 1;
+  if (more == 0) return report.problems.front();
+  return report.problems.front() + " (and " + std::to_string(more) + " more problem" + (more == 1 ? "" : "s") +
+         ": buckle check-results " + report.path + ")";
 }
 
 }  // namespace buckle::io

@@ -2,7 +2,8 @@
 // Validation of a results file against the compiled-in schema (results_schema/results.v1.json),
 // behind `buckle check-results FILE.h5`.
 //
-// Checks: the file opens as HDF5; root schema_name = "buckle-results" and a supported
+// Checks: the file opens as HDF5; every element of every dataset can be read (so every chunk
+// passes its Fletcher32 checksum, chunked_storage.h); root schema_name = "buckle-results" and a supported
 // schema_version (1; otherwise only that is reported); every required group, dataset and
 // attribute exists (an absent optional group skips its subtree; an absent group's children are
 // not reported again); dtypes (fixed-length strings of the stated length, no variable-length
@@ -12,9 +13,12 @@
 // attribute values; enum strings (per-sample datasets: completed rows only; optimization history:
 // the first `length` rows; attributes: always). Plus the semantics the schema cannot say:
 // completed is 0/1, a completed row is not "pending" and has a unique index in 0 .. n_samples-1,
-// n_rows <= n_samples, 1 <= shard_index <= shard_count, study_hash = SHA-256 of /study_text,
-// trace and history lengths within capacity, used trace slots have a sample index and a kind.
-// Objects the schema does not list are ignored.
+// a completed row with status "ok" holds finite values where the schema's finite_if_ok says so
+// (F_max_N when the ramp was evaluated, ...), n_rows = the rows of shard K/N of n_samples
+// (shard_index_rule(K, N).rows_below(n_samples); n_samples for a whole study), 1 <= shard_index
+// <= shard_count, study_hash = SHA-256 of /study_text, trace and history lengths within
+// capacity, used trace slots have a sample index and a kind. Objects the schema does not list
+// are ignored.
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -28,6 +32,9 @@ struct CheckReport {
   // schema says 'N'". Empty if the file is valid.
   std::vector<std::string> problems;
   bool ok() const { return problems.empty(); }
+  // False if the file could not be opened as HDF5 at all (missing, not HDF5, locked by a
+  // writer); the one problem then says why.
+  bool opened = false;
   // One line describing the file (empty if it could not be read at all), e.g.
   // "buckle-results v1, study 'grid_demo' (grid, evaluate=ramp), shard 1/1, 10 of 10 rows
   // completed (9 ok, 1 error), 3 parameters, 2 of 4 trace slots used"
@@ -37,5 +44,9 @@ struct CheckReport {
 
 // Never throws for a bad file: every failure is a problem in the report.
 CheckReport check_results_file(const std::string& path);
+
+// The problems of a report in one line, for a refusal: the first, and how to see the rest, e.g.
+// "/samples/completed[3]: is 7, not 0 or 1 (and 2 more problems: buckle check-results r.h5)".
+std::string first_problem_line(const CheckReport& report);
 
 }  // namespace buckle::io

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstring>
 #include <limits>
 #include <regex>
@@ -11,9 +12,15 @@ namespace buckle::io::h5 {
 
 namespace {
 
-std::string& captured_error() {
-  static std::string text;
-  return text;
+// The calling thread's latest error stack, as captured (HDF5 keeps error stacks per thread).
+struct CapturedError {
+  std::string text;
+  bool checksum = false;
+};
+
+CapturedError& captured_error() {
+  thread_local CapturedError captured;
+  return captured;
 }
 
 // The file drivers' messages ("file write failed: time = ..., filename = ..., errno = 28,
@@ -27,38 +34,51 @@ std::string driver_message(const std::string& desc) {
   return operation + ": " + m[2].str() + " (errno " + m[1].str() + ")";
 }
 
+bool mentions_fletcher32(const char* text) {
+  if (!text) return false;
+  std::string lower(text);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower.find("fletcher32") != std::string::npos;
+}
+
 herr_t collect_messages(unsigned n, const H5E_error2_t* e, void* data) {
-  auto* text = static_cast<std::string*>(data);
+  auto* captured = static_cast<CapturedError*>(data);
+  if (mentions_fletcher32(e->func_name) || mentions_fletcher32(e->desc)) captured->checksum = true;
   if (n >= 2 || !e->desc || !*e->desc) return 0;  // the two innermost messages say enough
-  if (!text->empty()) *text += "; ";
-  *text += driver_message(e->desc);
+  if (!captured->text.empty()) captured->text += "; ";
+  captured->text += driver_message(e->desc);
   return 0;
 }
 
 herr_t capture_error_stack(hid_t stack, void*) {
-  std::string text;
-  H5Ewalk2(stack, H5E_WALK_UPWARD, collect_messages, &text);
-  captured_error() = text;
+  CapturedError captured;
+  H5Ewalk2(stack, H5E_WALK_UPWARD, collect_messages, &captured);
+  captured_error() = captured;
+  note_hdf5_error();
+  H5Eclear2(stack);  // release the entries' references to HDF5's error messages now
   return 0;
 }
 
 }  // namespace
 
 void install_error_capture() {
-  static const bool installed = [] {
+  thread_local const bool installed = [] {
     H5Eset_auto2(H5E_DEFAULT, capture_error_stack, nullptr);
     return true;
   }();
   (void)installed;
 }
 
-std::string last_error_text() { return captured_error(); }
+std::string last_error_text() { return captured_error().text; }
+
+bool last_error_was_checksum() { return captured_error().checksum; }
 
 namespace {
 std::atomic<bool> damaged{false};
 }  // namespace
 
 void note_failed_close() { damaged = true; }
+void note_hdf5_error() { damaged = true; }
 bool library_damaged() { return damaged; }
 
 namespace {
@@ -159,6 +179,13 @@ bool exists(const H5::H5File& file, const std::string& path) {
     if (H5Oexists_by_name(id, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
   }
   return true;
+}
+
+H5O_type_t object_type(const H5::H5File& file, const std::string& path) {
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(file.getId(), path.c_str(), &info, H5O_INFO_ALL, H5P_DEFAULT) < 0)
+    throw H5::FileIException("H5Oget_info_by_name2", "cannot read the object header of " + path);
+  return info.type;
 }
 
 bool attribute_exists(const H5::H5Object& object, const std::string& name) {

@@ -3,8 +3,10 @@
 // the HDF5 types of the schema's dtypes, fixed-length NUL-padded strings, row-wise hyperslab
 // I/O, existence tests that never throw, and readable HDF5 error text.
 //
-// Not thread-safe, and neither is the HDF5 library as Debian builds it (no --enable-threadsafe):
-// all HDF5 calls of a process must come from one thread at a time.
+// Threads: Debian builds HDF5 with --enable-threadsafe (libhdf5.settings: "Threadsafety: yes"),
+// which serialises the library's calls but keeps an error stack, and its handler, per thread.
+// buckle still makes the HDF5 calls on one results file from one thread at a time
+// (results_file.h); the error capture below is installed per thread.
 
 #include <H5Cpp.h>
 
@@ -18,19 +20,33 @@
 
 namespace buckle::io::h5 {
 
-// Installs (once per process) an HDF5 error handler that prints nothing and keeps the text of
-// the latest error stack for last_error_text(). Call before any other HDF5 call of this file.
+// Installs (once per thread) an HDF5 error handler that prints nothing, keeps the text of the
+// latest error stack for last_error_text() and then clears the stack. Call in every thread
+// before its first HDF5 call: HDF5's default handler prints the whole stack ("HDF5-DIAG: Error
+// detected in HDF5 ...", ~20 lines) to stderr, and a stack left holding entries when its
+// thread ends keeps error messages referenced, so that the library's exit handler cannot close
+// them ("HDF5: infinite loop closing library").
 void install_error_capture();
-// The innermost messages of the latest HDF5 error stack, e.g. "unable to lock file, errno =
-// 11, error message = 'Resource temporarily unavailable'" ("" if none was captured).
+// The innermost messages of the calling thread's latest HDF5 error stack, e.g. "unable to lock
+// file, errno = 11, error message = 'Resource temporarily unavailable'" ("" if none was
+// captured).
 std::string last_error_text();
+// Whether that stack came from the Fletcher32 filter refusing a chunk whose stored checksum
+// does not match its data (chunked_storage.h).
+bool last_error_was_checksum();
 
 // A file close that fails (a full disk while HDF5 flushes its metadata) leaves HDF5 1.10's
 // file table holding a half-destroyed file, and the library's exit handler (H5close, run by
 // the C++ API's static destructor) then crashes on it (fixed upstream in 1.14). Every failed
 // close is recorded here; the CLI then ends the process without running the library's exit
 // handlers (`library_damaged`), after its own message.
+// The same after any HDF5 error (the error capture records each; a valid file causes none):
+// reading a damaged file, HDF5 1.10.8 can leak memory inside the library on its error paths
+// (seen for a flipped byte in an object header's size and in a chunked layout's chunk extent),
+// and its exit handler then loops over the leftovers and prints "HDF5: infinite loop closing
+// library". Every file buckle opened is closed by then.
 void note_failed_close();
+void note_hdf5_error();
 bool library_damaged();
 // H5Fclose(id), recording a failure; true on success.
 bool close_file(hid_t id);
@@ -60,6 +76,11 @@ bool matches(const H5::DataType& type, const Dtype& dtype);
 
 // Whether the object at an absolute path exists (checks every component; never throws).
 bool exists(const H5::H5File& file, const std::string& path);
+// The type of the object at an absolute path (group, dataset, ...); throws H5::Exception if its
+// header cannot be read whole. Reads all of the object info, as a reader walking the file does
+// (h5py's visititems): a damaged header message that opening the object does not need (its
+// attribute or header bookkeeping) still fails here.
+H5O_type_t object_type(const H5::H5File& file, const std::string& path);
 bool attribute_exists(const H5::H5Object& object, const std::string& name);
 
 // Fixed-length strings: `count` NUL-padded fields of `length` bytes (strings longer than

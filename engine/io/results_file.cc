@@ -18,6 +18,7 @@
 #include <set>
 #include <string_view>
 
+#include "engine/io/chunked_storage.h"
 #include "engine/io/hdf5_access.h"
 #include "engine/io/results_schema.h"
 #include "engine/io/study_hash.h"
@@ -213,7 +214,8 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
 
 // ---- creation ----
 
-// Creates one dataset of the schema: contiguous, allocated early, filled.
+// Creates one dataset of the schema: chunked with checksums where it can be (chunked_storage.h),
+// allocated early, filled.
 H5::DataSet create_dataset(H5::H5File& file, const SchemaObject& o, const std::string& path, const Dims& dims,
                            std::size_t exact_string_length) {
   const Dtype d = parse_dtype(o.dtype);
@@ -224,7 +226,7 @@ H5::DataSet create_dataset(H5::H5File& file, const SchemaObject& o, const std::s
   const H5::DataType type = h5::file_type(d, exact_string_length);
 
   H5::DSetCreatPropList plist;
-  plist.setLayout(H5D_CONTIGUOUS);
+  h5::set_checksummed_layout(plist, extent, type.getSize());
   plist.setAllocTime(H5D_ALLOC_TIME_EARLY);
   plist.setFillTime(H5D_FILL_TIME_ALLOC);
   switch (d.kind) {
@@ -477,6 +479,7 @@ struct ResultsFile::Impl {
   }
   void require_open() const {
     if (!open) fail(Reason::io, path, "results file '" + path + "' is closed");
+    h5::install_error_capture();  // in the calling thread (the batch runner's writer thread)
   }
   void require_writable() const {
     require_open();
@@ -630,6 +633,7 @@ ResultsFile& ResultsFile::operator=(ResultsFile&& other) noexcept {
 
 ResultsFile::~ResultsFile() {
   if (!impl_ || !impl_->open) return;
+  h5::install_error_capture();
   const h5::QuietHdf5Destructors quiet;
   try {
     if (impl_->writable) flush();
@@ -672,7 +676,11 @@ ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layou
 
   // The C handle holds the last reference, so that a close that fails (disk full) fails in
   // H5Fclose below, quietly, and not in ~H5File, which would print to stderr.
-  const hid_t fid = H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  H5::FileCreatPropList creation;
+  h5::set_chunk_index(creation);
+  H5::FileAccPropList placement;
+  h5::set_chunk_placement(placement);
+  const hid_t fid = H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, creation.getId(), placement.getId());
   if (fid < 0) {
     const std::string detail = h5::last_error_text();
     std::remove(temp.c_str());
@@ -720,6 +728,7 @@ ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
   try {
     H5::FileAccPropList access;
     access.setSieveBufSize(kSieveBufferBytes);
+    h5::set_chunk_cache(access);
     impl->file.openFile(path, writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, access);
   } catch (const H5::Exception& e) {
     std::string detail = hdf5_detail(e);
@@ -732,11 +741,12 @@ ResultsFile ResultsFile::open_existing(const std::string& path, bool writable) {
   try {
     impl->load();
   } catch (const H5::Exception& e) {
-    impl->io_error("cannot read the layout (run buckle check-results)", e);
+    fail(Reason::damaged, path,
+         "results file '" + path + "': cannot read the layout (run buckle check-results): " + hdf5_detail(e));
   } catch (const ResultsFileError&) {
     throw;
   } catch (const std::exception& e) {
-    fail(Reason::not_results_file, path,
+    fail(Reason::damaged, path,
          "results file '" + path + "': cannot read the layout (run buckle check-results): " + e.what());
   }
   return ResultsFile(std::move(impl));
@@ -1099,6 +1109,7 @@ void ResultsFile::flush(Durability durability) {
 void ResultsFile::close() {
   Impl& m = *impl_;
   if (!m.open) return;
+  h5::install_error_capture();
   if (m.writable) flush();
   const h5::QuietHdf5Destructors quiet;
   try {

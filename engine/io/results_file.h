@@ -3,13 +3,17 @@
 // results_schema/README.md). The records it reads and writes are in results_records.h.
 //
 // Crash safety without SWMR. create() builds the WHOLE layout under a temporary name in the
-// target's directory (every group, dataset and attribute; datasets contiguous, allocated early
-// and filled with their fill value; fixed-length strings only), closes it and renames it to
+// target's directory (every group, dataset and attribute; datasets allocated early and filled
+// with their fill value, chunked with Fletcher32 checksums where HDF5 can chunk them
+// (chunked_storage.h); fixed-length strings only), closes it and renames it to
 // `path`, so a half-created file never sits at `path`. After that the writer only overwrites
 // data in place: raw data of the pre-allocated datasets, plus same-size rewrites of three
 // fixed-size attributes (trace slot sample_index/kind/length, /optimization/history length).
 // No object is created, extended or deleted after create(), so the file's structure never
-// changes and a kill -9 at any moment leaves a readable file.
+// changes and a kill -9 at any moment leaves a readable file. (One exception: a kill in the
+// middle of writing a chunk, inside the one write() call of its bytes, can leave that chunk
+// half new and failing its checksum, which check_results() then reports; its committed rows
+// are lost. A contiguous dataset, rewritten with the same bytes there, would keep them.)
 //
 // Commit protocol. write_row / write_trace / write_optimization_entry write data only. flush()
 //   1. H5Fflush (all data written so far reaches the file),
@@ -59,6 +63,8 @@ class ResultsFileError : public std::runtime_error {
     cannot_open,          // missing, not HDF5, locked by another writer, read-only
     not_results_file,     // an HDF5 file without schema_name = "buckle-results"
     unsupported_version,  // schema_version this buckle does not read
+    damaged,              // a results file whose layout cannot be read (an object missing,
+                          // mistyped or unreadable: check_results() says which)
     invalid_record,       // a record that does not fit the layout (sizes, enums, positions)
     io,                   // an HDF5 failure while reading or writing an open file
   };
@@ -82,8 +88,11 @@ class ResultsFile {
   // Validates the inputs first (sizes, enums, string lengths, shard K/N). Returns the file
   // open for writing. Everything is allocated and filled now, so the file has its final size
   // at once: about (461 + 8 n_parameters) bytes per sample row (352 of them the fixed strings,
-  // 256 the message) + 112 bytes per trace row and slot; e.g. 1e5 samples, 4 parameters, 4
-  // slots of 1e4 rows: about 54 MB.
+  // 256 the message) + 112 bytes per trace row and slot, plus per chunk (chunked_storage.h) its
+  // checksum, its share of the chunk index and the rest of its 4 KiB page (the message's
+  // 15-row chunks leave 252 bytes); e.g. 1e5 samples, 4 parameters, 4 slots of 1e4 rows: about
+  // 54 MB before the chunks. Measured: 1e5 rows of 14 parameters without traces (bench/
+  // summary_memory create), 55,734,400 bytes contiguous, 59,314,720 chunked (+6.4 %).
   static ResultsFile create(const std::string& path, const FileLayout& layout, const RootInfo& root,
                             const NominalInfo& nominal, bool force);
   // Opens a results file for resume / merge (writable) or reading. Checks schema_name and

@@ -141,7 +141,18 @@ struct SampleIndexRule {
   int64_t step = 1;
   bool given() const { return first >= 0; }
   int64_t at(int64_t row) const { return first + row * step; }
+  // Rows whose sample is below n_samples, i.e. the rows a file of a plan of n_samples holds:
+  // ceil((n_samples - first) / step), 0 if n_samples <= first.
+  int64_t rows_below(int64_t n_samples) const {
+    return n_samples > first ? (n_samples - first + step - 1) / step : 0;
+  }
 };
+
+// The rule of shard K of N (shard_index K, shard_count N; 1/1 for a whole study): samples
+// K - 1, K - 1 + N, K - 1 + 2 N, ... (i mod N = K - 1).
+inline SampleIndexRule shard_index_rule(int64_t shard_index, int64_t shard_count) {
+  return {shard_index - 1, shard_count};
+}
 
 // Sizes of everything pre-allocated at creation.
 struct FileLayout {

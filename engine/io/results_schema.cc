@@ -70,6 +70,9 @@ SchemaObject parse_object(const nlohmann::json& j) {
     if (j.contains("fill")) o.fill = j.at("fill");
     o.enum_values = string_list(j, "enum");
     o.written = j.at("written").get<std::string>();
+    o.finite_if_ok = string_list(j, "finite_if_ok");
+    if (!o.finite_if_ok.empty() && (o.dtype != "float64" || o.written != "row"))
+      throw std::invalid_argument(o.path + ": finite_if_ok needs a float64 dataset written per row");
   }
   return o;
 }

@@ -54,6 +54,9 @@ struct SchemaObject {
   std::vector<std::string> enum_values;
   std::string written;                   // create | create_or_row | row | flush | trace |
                                          // summary | evaluation | best
+  // Per-row float64 datasets: the root's evaluate values under which a completed row with
+  // status "ok" holds a finite value ("finite_if_ok"; empty: NaN allowed).
+  std::vector<std::string> finite_if_ok;
 };
 
 struct ResultsSchema {

@@ -38,12 +38,19 @@ inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN()
 // correlation of each parameter with it in /summary/<spearman>.
 enum class Summary { none, statistics };
 
+// Whether a completed row with status "ok" must hold a finite value of a number output (the
+// schema's "finite_if_ok": the root's evaluate values under which it must; check-results
+// reports a NaN or infinity there): no (NaN allowed), ramp (whenever the load ramp was
+// evaluated: evaluate = ramp | both), always (ramp | eigen | both).
+enum class FiniteIfOk { no, ramp, always };
+
 struct OutputInfo {
   std::string_view name;         // the dataset /samples/<name>
   std::string_view unit;         // number: its units attribute (CF style, "1" dimensionless); else ""
   std::string_view description;  // its description attribute
   Summary summary = Summary::none;
   std::string_view spearman = {};  // Summary::statistics: the dataset /summary/<spearman>
+  FiniteIfOk finite_if_ok = FiniteIfOk::no;
 };
 
 using ChoiceValues = std::initializer_list<std::string_view>;
@@ -70,16 +77,18 @@ template <class Outputs, class V>
 void visit_sample_outputs(Outputs& o, V&& v) {
   v.number({"F_max_N", "N",
             "largest axial load of the ramp at which the controlled beam still held (ramp evaluation)",
-            Summary::statistics, "spearman_F_max"},
+            Summary::statistics, "spearman_F_max", FiniteIfOk::ramp},
            o.F_max_N);
-  v.number({"F_max_over_F_cr", "1", "F_max_N divided by the sample's F_cr_N"}, o.F_max_over_F_cr);
+  v.number({"F_max_over_F_cr", "1", "F_max_N divided by the sample's F_cr_N", Summary::none, {}, FiniteIfOk::ramp},
+           o.F_max_over_F_cr);
   v.number({"F_max_eigen_N", "N", "closed-loop stability boundary from eigenvalues (eigen evaluation)",
             Summary::statistics, "spearman_F_max_eigen"},
            o.F_max_eigen_N);
   v.number({"F_adm_passive_N", "N",
             "load at which the passive (uncontrolled) beam reached the admissible deflection on the same ramp"},
            o.F_adm_passive_N);
-  v.number({"F_cr_N", "N", "ideal buckling load of the sample's truth model"}, o.F_cr_N);
+  v.number({"F_cr_N", "N", "ideal buckling load of the sample's truth model", Summary::none, {}, FiniteIfOk::always},
+           o.F_cr_N);
   v.number({"F_cr_reduced_N", "N", "critical load of the sample's reduced design model"}, o.F_cr_reduced_N);
   v.choice({"ramp_outcome", "",
             "how the controlled ramp ended: held to the end, deflection exceeded the admissible one, "

@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/io/study_hash.h"
 #include "engine/io/summary.h"
@@ -92,6 +93,14 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
                                 const RunOptions& o, int64_t samples_in_file) {
   if (!std::filesystem::exists(path))
     throw RunInputError(path + ": --resume needs an existing results file (none there)");
+  // Nothing of the file is trusted before it passes check-results' checks. A file that cannot
+  // be opened at all (not HDF5, locked by another writer) is refused by open_existing, in its
+  // words.
+  const io::CheckReport check = io::check_results_file(path);
+  if (!check.ok()) {
+    if (!check.opened) (void)io::ResultsFile::open_existing(path, true);
+    throw RunInputError(path + ": cannot resume, not a valid results file: " + io::first_problem_line(check));
+  }
   io::ResultsFile f = io::ResultsFile::open_existing(path, true);
   const io::RootInfo& root = f.root();
   if (root.study_hash != io::sha256_hex(study.text))
@@ -174,8 +183,8 @@ bool summary_due(double since_last, double last_cost) {
 
 ShardRows shard_rows(long long samples, int K, int N) {
   ShardRows s;
-  s.rows = samples > K - 1 ? (samples - K + N) / N : 0;  // plan indices K-1, K-1+N, ... below samples
-  s.index = {K - 1, N};
+  s.index = io::shard_index_rule(K, N);
+  s.rows = s.index.rows_below(samples);  // plan indices K-1, K-1+N, ... below samples
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/io/summary.h"
 #include "engine/sampling/sampling.h"
@@ -58,6 +59,16 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   if (fs::exists(fs::symlink_status(output, ec)) && !o.force)
     throw MergeInputError(output + ": already exists; use --force to overwrite it");
 
+  // Nothing of a part is trusted before it passes check-results' checks; a file that cannot be
+  // opened at all (missing, not HDF5) is refused by open_existing, in its words.
+  std::vector<std::string> invalid;
+  for (const std::string& in : inputs) {
+    const io::CheckReport check = io::check_results_file(in);
+    if (check.ok()) continue;
+    if (!check.opened) (void)io::ResultsFile::open_existing(in, false);
+    invalid.push_back(in + ": not a valid results file: " + io::first_problem_line(check));
+  }
+  if (!invalid.empty()) throw MergeInputError(joined(invalid, "; "));
   std::vector<Part> parts;
   for (const std::string& in : inputs) parts.push_back(Part{in, io::ResultsFile::open_existing(in, false)});
   report.parts = static_cast<int>(parts.size());

@@ -2,7 +2,8 @@
 // `buckle merge OUT.h5 IN.h5...`: the shards of one study (buckle run --shard K/N) joined into
 // one results file that equals the file of a single run of the whole study.
 //
-// Checks, each a MergeInputError (exit 2) naming the files: every part is a results file of
+// Checks, each a MergeInputError (exit 2) naming the files: every part passes check-results
+// (io/check_results.h; its first problem is reported), every part is a results file of
 // the same study (root study_hash, n_samples, shard_count, evaluate, parameter names and
 // units, trace capacity); every shard 1..N is given exactly once ("shard 2/3 missing",
 // "shard 1/3 given twice (a.h5, b.h5)"); each part holds exactly its shard's samples

@@ -23,7 +23,7 @@ namespace {
 // 4 rows, rows 0 and 1 completed, one trace.
 std::string good_file(const TempDir& dir, const std::string& name = "good.h5") {
   const std::string path = dir.file(name);
-  ResultsFile f = ResultsFile::create(path, test_layout(4), test_root(), test_nominal(), false);
+  ResultsFile f = ResultsFile::create(path, test_layout(4), shard_root(4), test_nominal(), false);
   f.write_row(0, row_from(0, 0));
   f.write_row(1, row_from(1, 4));  // an error row
   f.write_trace(1, trace_from(1, 4, 5));

@@ -57,7 +57,7 @@ struct TrialResult {
 
 TrialResult kill_and_check(const std::string& path, int delay_us) {
   TrialResult result;
-  ResultsFile::create(path, test_layout(kRows), test_root(kRows), test_nominal(), true).close();
+  ResultsFile::create(path, test_layout(kRows), shard_root(kRows), test_nominal(), true).close();
   int ready[2];
   if (pipe(ready) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();

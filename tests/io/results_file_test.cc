@@ -83,8 +83,9 @@ TEST(ResultsFile, RoundTripsEveryField) {
   TempDir dir;
   const std::string path = dir.file("r.h5");
   FileLayout layout = test_layout(6);
-  layout.sample_index = {1, 2};  // samples 1 3 5 7 9 11
-  const RootInfo root = test_root(12);
+  layout.sample_index = {1, 2};  // samples 1 3 5 7 9 11: shard 2/2 of 12
+  RootInfo root = test_root(12);
+  root.shard_count = 2;
   const NominalInfo nominal = test_nominal();
 
   std::vector<SampleRow> rows;
@@ -130,7 +131,7 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(r.seed, root.seed);
   EXPECT_EQ(r.evaluate, root.evaluate);
   EXPECT_EQ(r.shard_index, 2);
-  EXPECT_EQ(r.shard_count, 3);
+  EXPECT_EQ(r.shard_count, 2);
   EXPECT_EQ(r.n_samples, 12);
   // layout
   EXPECT_EQ(f.layout().n_samples_in_file, 6);
@@ -217,7 +218,7 @@ TEST(ResultsFile, RoundTripsEveryField) {
 TEST(ResultsFile, FreshFileHoldsFillValues) {
   TempDir dir;
   const std::string path = dir.file("fresh.h5");
-  ResultsFile::create(path, test_layout(4), test_root(), test_nominal(), false).close();
+  ResultsFile::create(path, test_layout(4), shard_root(4), test_nominal(), false).close();
   const ResultsFile f = ResultsFile::open_existing(path, false);
   EXPECT_EQ(f.completed(), std::vector<uint8_t>(4, 0));
   EXPECT_EQ(f.sample_indices(), std::vector<int64_t>(4, -1));
@@ -254,6 +255,8 @@ TEST(ResultsFile, ZeroSizedLayout) {
     row.index = 0;
     row.status = "ok";
     row.F_max_N = 2858;
+    row.F_cr_N = 3206.25;
+    row.F_max_over_F_cr = 2858 / 3206.25;
     row.ramp_outcome = "failed_deflection";
     f.write_row(0, row);
     SummaryData s;
@@ -381,7 +384,7 @@ TEST(ResultsFile, CreationFailingHalfWayLeavesNoFile) {
 TEST(ResultsFile, RowsCountOnlyOnceFlushed) {
   TempDir dir;
   const std::string path = dir.file("r.h5");
-  ResultsFile::create(path, test_layout(6), test_root(), test_nominal(), false).close();
+  ResultsFile::create(path, test_layout(6), shard_root(6), test_nominal(), false).close();
   const int code = in_child([&] {
     ResultsFile f = ResultsFile::open_existing(path, true);
     f.write_row(0, row_from(0, 0));

@@ -82,6 +82,10 @@ inline RootInfo test_root(int64_t n_samples = 10) {
   return r;
 }
 
+// test_root() for a file of `rows` rows that check-results accepts (n_rows = the shard's rows
+// of n_samples): shard 2/3 of a study of 3 * rows samples holds exactly `rows` rows.
+inline RootInfo shard_root(int64_t rows) { return test_root(3 * rows); }
+
 inline NominalInfo test_nominal() {
   NominalInfo n;
   n.F_cr_N = 3206.25;

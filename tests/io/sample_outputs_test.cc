@@ -44,6 +44,8 @@ ordered sample_object(const OutputDeclaration& d) {
   switch (d.kind) {
     case OutputKind::number:
       o.update({{"dtype", "float64"}, {"shape", {"n_rows"}}, {"fill", "NaN"}, {"units", d.info.unit}});
+      if (d.info.finite_if_ok == FiniteIfOk::ramp) o["finite_if_ok"] = {"ramp", "both"};
+      if (d.info.finite_if_ok == FiniteIfOk::always) o["finite_if_ok"] = {"ramp", "eigen", "both"};
       break;
     case OutputKind::integer:
       o.update({{"dtype", "int32"}, {"shape", {"n_rows"}}, {"fill", 0}});
@@ -175,7 +177,7 @@ std::vector<SampleRow> distinct_rows() {
 
 std::string written_file(const TempDir& dir, const std::vector<SampleRow>& rows) {
   const std::string path = dir.file("outputs.h5");
-  ResultsFile f = ResultsFile::create(path, test_layout(kRows), test_root(), test_nominal(), false);
+  ResultsFile f = ResultsFile::create(path, test_layout(kRows), shard_root(kRows), test_nominal(), false);
   for (int64_t p = 0; p < kRows; ++p) f.write_row(p, rows[static_cast<std::size_t>(p)]);
   f.close();
   return path;
