@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The test command of the README: installs what is missing, configures, builds (warnings are
-# errors), and runs every test: the C++ tests with CTest, then the plot script's and the fault-injection tests (tests/faults) with pytest,
-# then the study-file parser under libFuzzer with ASan + UBSan (tests/fuzz, a clang build in
-# build-fuzz/) for BUCKLE_FUZZ_SECONDS (default 30; 0 skips) on the example studies and
-# tests/fuzz/corpus.
+# errors), and runs every test: the C++ tests with CTest, then the plot script's and the
+# fault-injection tests (tests/faults) with pytest, then the study-file parser under libFuzzer
+# with ASan + UBSan (tests/fuzz, a clang build in build-fuzz/) for BUCKLE_FUZZ_SECONDS (default
+# 30; 0 skips) on the example studies and tests/fuzz/corpus.
 #
 # MPI: the CI build (build-ci/) has -DBUCKLE_WITH_MPI=ON, so CTest also runs the mpirun tests
 # of tests/parallel (2 ranks equal the single-process file, a killed rank resumes, robust
