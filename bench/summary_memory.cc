@@ -51,6 +51,7 @@ int create(const std::string& path, int64_t rows, bool both) {
     r.F_max_N = error || !both ? kNotEvaluated : std::round(2 * (F + 300 * tolerance(rng))) / 2;
     r.ramp_outcome = error || !both ? "" : "failed_deflection";
     r.F_cr_N = 3206.2;
+    r.F_max_over_F_cr = r.F_max_N / r.F_cr_N;  // finite where F_max is (check-results requires it)
     r.wall_time_s = 0.04;
     f.write_row(i, r);
     if (i % 4096 == 4095) f.flush();
