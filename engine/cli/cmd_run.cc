@@ -46,9 +46,14 @@ int run(RunCommandOptions& o) {
     }
     const study::RunReport r = study::run_study(s, o.run);
     if (parallel::rank() != 0) return int{kSuccess};  // MPI: rank 0 reports (main agrees the code)
-    if (!o.run.quiet)
-      std::fprintf(stderr, "results: %s (%lld samples, %lld failed)%s\n", r.output.c_str(), r.samples_in_file,
-                   r.failed, r.interrupted ? "; interrupted: continue with --resume" : "");
+    if (!o.run.quiet) {
+      if (r.interrupted)  // the rows the file holds now, of its plan
+        std::fprintf(stderr, "results: %s (%lld of %lld rows done, %lld failed); interrupted: continue with --resume\n",
+                     r.output.c_str(), r.already_done + r.computed, r.samples_in_file, r.failed);
+      else
+        std::fprintf(stderr, "results: %s (%lld samples, %lld failed)\n", r.output.c_str(), r.samples_in_file,
+                     r.failed);
+    }
     if (r.interrupted) return int{kInterrupted};
     return r.failed > 0 ? int{kSomeSamplesFailed} : int{kSuccess};
   });

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
@@ -41,6 +42,22 @@ int run_main(int argc, char** argv) {
   add(&buckle::cli::add_optimize_command);
   add(&buckle::cli::add_check_results_command);
   add(&buckle::cli::add_merge_command);
+  // A first argument that is neither an option nor a command: name it (CLI11 would only say
+  // "A subcommand is required").
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      if (!names.empty()) names += ", ";
+      names += sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "buckle: error: unknown command '" << argv[1] << "' (commands: " << names
+                << "; buckle --help)\n";
+      return buckle::cli::kBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

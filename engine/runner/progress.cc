@@ -25,6 +25,11 @@ std::string Progress::line(long long done, const std::string& tail) const {
   const double rate = elapsed > 0 ? new_done / elapsed : 0;
   const double eta = rate > 0 ? (total_ - done) / rate : -1;
   char b[256];
+  if (new_done == 0 && done >= total_) {  // a resume of finished work: no rate to speak of
+    std::snprintf(b, sizeof b, "%s %lld/%lld (100 %%), complete: nothing left to compute", label_.c_str(), done,
+                  total_);
+    return std::string(b) + (tail.empty() ? "" : ", " + tail);
+  }
   std::snprintf(b, sizeof b, "%s %lld/%lld (%.0f %%), %.2f/s, ETA %s", label_.c_str(), done, total_,
                 total_ > 0 ? 100.0 * done / total_ : 100.0, rate, eta >= 0 ? format_duration(eta).c_str() : "?");
   return std::string(b) + (tail.empty() ? "" : ", " + tail);

@@ -195,5 +195,17 @@ TEST(ModelCli, NonExistentFileAndBadArgumentsExitTwo) {
   EXPECT_NE(option.output.find("--jsn"), std::string::npos) << option.output;
 }
 
+// A misspelt command is named, with the commands there are (CLI11 alone says "A subcommand
+// is required").
+TEST(Cli, UnknownCommandIsNamed) {
+  const test::CommandResult r = test::run_command(test::shell_quoted(test::buckle_binary()) + " modle --json");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'modle'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("model, simulate, design, stability, run, optimize, check-results, merge"), std::string::npos)
+      << r.output;
+  const test::CommandResult none = test::run_command(test::shell_quoted(test::buckle_binary()));
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+}
+
 }  // namespace
 }  // namespace buckle

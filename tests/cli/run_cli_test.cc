@@ -86,6 +86,7 @@ std::string small_study(int samples, int seed = 11) {
 struct Interrupted {
   int status = 0;
   long long seen = -1;
+  std::string err;  // all of stderr
 };
 
 Interrupted run_and_signal(const std::vector<std::string>& args, long long threshold, int sig) {
@@ -115,6 +116,7 @@ Interrupted run_and_signal(const std::vector<std::string>& args, long long thres
   size_t capacity = 0;
   bool sent = false;
   while (getline(&line, &capacity, in) > 0) {
+    r.err += line;
     std::cmatch m;
     if (!sent && std::regex_search(line, m, progress)) {
       r.seen = std::stoll(m[1]);
@@ -171,6 +173,11 @@ TEST(RunCli, KilledOrInterruptedRunsResumeToTheSameBytes) {
                 committed);
     EXPECT_GE(committed, t.min_committed);
     EXPECT_LT(committed, kSamples);
+    if (t.signal == SIGINT) {  // the last line counts the rows the file holds, of its plan
+      std::string expected = std::to_string(committed);
+      expected.append(" of ").append(std::to_string(kSamples)).append(" rows done, ");
+      EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+    }
     // Resume serially (the reference ran on two threads).
     const RunResult resumed = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(path) + " --resume --threads 1 --quiet", dir);
     EXPECT_EQ(resumed.exit_code, 1) << resumed.err;
@@ -406,6 +413,11 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
   EXPECT_NE(r.err.find("samples 40/40 (100 %)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("results: " + dir.file("p.h5") + " (40 samples, "), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
+  // Resuming the complete file says so (no rate of 0/s, no ETA "?").
+  const RunResult again = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("p.h5")) + " --resume", dir);
+  EXPECT_EQ(again.exit_code, 1) << again.err;
+  EXPECT_NE(again.err.find("samples 40/40 (100 %), complete: nothing left to compute"), std::string::npos) << again.err;
+  EXPECT_EQ(again.err.find("ETA ?"), std::string::npos) << again.err;
   // --quiet: nothing at all on stderr (the failed samples are in the file, exit code 1) ...
   const RunResult q = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("q.h5")) + " --threads 2 --quiet", dir);
   EXPECT_EQ(q.exit_code, 1);
