@@ -74,7 +74,7 @@ Handler add_run_command(CLI::App& app) {
   cmd->add_option("--threads", o->run.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--resume", o->run.resume, "continue an interrupted run in the same file");
   cmd->add_option("--shard", o->shard, "run only shard K of N (samples i with i mod N = K-1), e.g. 2/8; a shard without samples (3/3 of 2) gives a valid file of 0 rows");
-  cmd->add_flag("--dry-run", o->dry_run, "print the plan and a time estimate, compute nothing");
+  cmd->add_flag("--dry-run", o->dry_run, "print the plan and a time estimate (timed on one sample, which is computed once), write no file");
   cmd->add_option("--samples", o->run.samples, "override the sample count (grid: the first N points)")
       ->check(CLI::Range(1LL, 10'000'000LL));
   cmd->add_flag("--force", o->run.force, "overwrite an existing results file");

@@ -387,6 +387,10 @@ TEST(RunCli, DryRunPrintsThePlanAndCreatesNoFile) {
     EXPECT_NE(r.out.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.out;
   EXPECT_NE(r.out.find("output     " + out), std::string::npos) << r.out;
   EXPECT_EQ(dir.entries(), std::set<std::string>{"dry.toml"});
+  // The estimate computes one sample: the plan line and --help say so.
+  EXPECT_NE(r.out.find("(sample 0 took "), std::string::npos) << r.out;
+  const RunResult help = buckle_run("--help", dir);
+  EXPECT_NE(help.out.find("timed on one sample, which is computed once"), std::string::npos) << help.out;
   // --samples and --shard change the plan it prints.
   const RunResult s = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --dry-run --samples 5 --shard 2/3", dir);
   ASSERT_EQ(s.exit_code, 0) << s.err;
