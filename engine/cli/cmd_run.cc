@@ -1,5 +1,6 @@
 // buckle run STUDY [-o FILE.h5] [--threads N] [--resume] [--shard K/N] [--dry-run] [--samples N]
-//            [--force] [--quiet]: every sample of the study into one results file.
+//            [--force] [--quiet] [--json]: every sample of the study into one results file, then
+//            its headline statistics (count, mean, quantiles of F_max and F_max_eigen).
 
 #include <cstdio>
 #include <regex>
@@ -19,8 +20,51 @@ struct RunCommandOptions {
   std::string study_path;
   std::string shard = "1/1";
   bool dry_run = false;
+  bool json = false;
   study::RunOptions run;
 };
+
+// The headline of a finished run on stderr: per evaluated output of the two F_max, the count
+// of ok rows with a value, the mean and the file's quantiles.
+void print_headline(const io::SummaryData& s) {
+  for (const char* name : {"F_max_N", "F_max_eigen_N"}) {
+    const io::QuantityStats& q = s.at(name).stats;
+    if (q.count == 0) continue;
+    std::string line = std::string(name) + ": " + std::to_string(q.count) + " values";
+    char b[64];
+    std::snprintf(b, sizeof b, ", mean %.1f N", q.mean);
+    line += b;
+    for (size_t k = 0; k < q.quantiles.size(); ++k) {
+      std::snprintf(b, sizeof b, ", %g %% %.1f N", 100 * q.quantile_levels[k], q.quantiles[k]);
+      line += b;
+    }
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+}
+
+// The run as one JSON object (--json): the file, its row counts and the statistics of every
+// summarised output (null where there is no value).
+nlohmann::json run_json(const study::RunReport& r) {
+  nlohmann::json stats = nlohmann::json::object();
+  for (const io::SummarisedQuantity& q : r.summary.quantities) {
+    nlohmann::json quantiles = nlohmann::json::array();
+    for (size_t k = 0; k < q.stats.quantiles.size(); ++k)
+      quantiles.push_back({{"level", q.stats.quantile_levels[k]}, {"value", number_or_null(q.stats.quantiles[k])}});
+    stats[q.name] = {{"count", q.stats.count},        {"mean", number_or_null(q.stats.mean)},
+                     {"std", number_or_null(q.stats.std)}, {"min", number_or_null(q.stats.min)},
+                     {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles}};
+  }
+  return {{"output", r.output},
+          {"rows", r.samples_in_file},
+          {"completed", r.summary.n_completed},
+          {"ok", r.summary.n_ok},
+          {"failed", r.summary.n_error},
+          {"computed", r.computed},
+          {"from_file", r.already_done},
+          {"interrupted", r.interrupted},
+          {"wall_time_s", r.wall_time_s},
+          {"statistics", stats}};
+}
 
 void parse_shard(const std::string& text, study::RunOptions& o) {
   std::smatch m;
@@ -53,7 +97,9 @@ int run(RunCommandOptions& o) {
       else
         std::fprintf(stderr, "results: %s (%lld samples, %lld failed)\n", r.output.c_str(), r.samples_in_file,
                      r.failed);
+      print_headline(r.summary);
     }
+    if (o.json) print_json(run_json(r));
     if (r.interrupted) return int{kInterrupted};
     return r.failed > 0 ? int{kSomeSamplesFailed} : int{kSuccess};
   });
@@ -79,6 +125,7 @@ Handler add_run_command(CLI::App& app) {
       ->check(CLI::Range(1LL, 10'000'000LL));
   cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
   cmd->add_flag("--quiet", o->run.quiet, "no progress line");
+  cmd->add_flag("--json", o->json, "print the run's counts and statistics as one JSON object on stdout");
   return [o] { return run(*o); };
 }
 

@@ -83,6 +83,7 @@ struct RunReport {
   long long failed = 0;         // rows with status "error" in the file
   bool interrupted = false;
   double wall_time_s = 0;
+  io::SummaryData summary;      // of the file's committed rows at the end (its /summary)
 };
 
 RunReport run_study(const StudyDefinition& study, const RunOptions& options);

@@ -11,6 +11,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -413,10 +414,37 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
   }
   EXPECT_GE(progress, 2) << r.err;  // at least the start and 100 %
   EXPECT_LE(progress, 11) << r.err;
-  EXPECT_EQ(lines, progress + 2) << r.err;  // + "samples done in ..." and "results: ..."
+  // + "samples done in ...", "results: ..." and the headline of F_max_N and F_max_eigen_N
+  EXPECT_EQ(lines, progress + 4) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(\nF_max_N: \d+ values, mean [0-9.]+ N, 5 % [0-9.]+ N, )")))
+      << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(\nF_max_eigen_N: \d+ values, mean [0-9.]+ N, )"))) << r.err;
   EXPECT_NE(r.err.find("samples 40/40 (100 %)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("results: " + dir.file("p.h5") + " (40 samples, "), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
+  // --json: one object on stdout whose counts and statistics are the file's /summary.
+  const RunResult j = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("j.h5")) + " --threads 2 --quiet --json", dir);
+  EXPECT_EQ(j.exit_code, 1) << j.err;
+  const nlohmann::json run = nlohmann::json::parse(j.out);
+  const io::SummaryData summary = io::ResultsFile::open_existing(dir.file("j.h5"), false).read_summary();
+  EXPECT_EQ(run.at("rows"), 40);
+  EXPECT_EQ(run.at("completed"), summary.n_completed);
+  EXPECT_EQ(run.at("ok"), summary.n_ok);
+  EXPECT_EQ(run.at("failed"), summary.n_error);
+  EXPECT_GT(summary.n_error, 0);  // the study has error rows by design
+  EXPECT_EQ(run.at("interrupted"), false);
+  for (const char* name : {"F_max_N", "F_max_eigen_N"}) {
+    const io::QuantityStats& q = summary.at(name).stats;
+    const nlohmann::json& got = run.at("statistics").at(name);
+    ASSERT_GT(q.count, 0) << name;
+    EXPECT_EQ(got.at("count"), q.count) << name;
+    EXPECT_EQ(got.at("mean").get<double>(), q.mean) << name;
+    ASSERT_EQ(got.at("quantiles").size(), q.quantiles.size()) << name;
+    for (size_t k = 0; k < q.quantiles.size(); ++k) {
+      EXPECT_EQ(got.at("quantiles")[k].at("level").get<double>(), q.quantile_levels[k]) << name;
+      EXPECT_EQ(got.at("quantiles")[k].at("value").get<double>(), q.quantiles[k]) << name;
+    }
+  }
   // Resuming the complete file says so (no rate of 0/s, no ETA "?").
   const RunResult again = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("p.h5")) + " --resume", dir);
   EXPECT_EQ(again.exit_code, 1) << again.err;
