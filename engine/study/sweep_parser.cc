@@ -135,8 +135,47 @@ class ParameterReader {
     }
     for (double v : p.values)
       if (!std::isfinite(v)) fail_table("grid values must be finite");
+    refuse_invalid_values(p, given_key(values, lin));
     p.description = std::to_string(p.values.size()) + " values " + fmt(p.values.front()) + " .. " +
                     fmt(p.values.back());
+  }
+
+  static const char* given_key(const std::vector<double>& values, const std::vector<double>& lin) {
+    return !values.empty() ? "values" : !lin.empty() ? "linspace" : "logspace";
+  }
+
+  // Each grid value alone (set at the path and its ties of the nominal study) must give a valid
+  // study: a value outside a key's range (a negative stiffness, a radius of 1e300) is refused
+  // here, at the grid entry, instead of failing sample by sample at run time. Combinations of
+  // axes (a gauge beyond a swept length) are still checked per sample. The checks on one value
+  // are intervals (ranges, signs, a gauge on the beam) except integrality: up to kEveryValue
+  // values each is checked; beyond, the smallest and the largest, and integrality of each.
+  static constexpr std::size_t kEveryValue = 1000;
+  void refuse_invalid_values(const SweepParameter& p, const char* key) {
+    StudyDefinition trial = study_;
+    const auto fields = numeric_fields(trial);
+    const toml::node& where = *table_.get(key);
+    std::vector<double> checked = p.values;
+    if (checked.size() > kEveryValue) {
+      if (fields.at(p.path).is_integer)
+        for (double v : p.values)
+          if (v != std::round(v)) reader_.fail(where, key, "holds " + fmt(v) + ", not an integer (" + p.path + ")");
+      const auto [lo, hi] = std::minmax_element(p.values.begin(), p.values.end());
+      checked = {*lo, *hi};
+    }
+    for (double v : checked) {
+      try {
+        fields.at(p.path).set(v);
+        for (const std::string& t : p.tied) fields.at(t).set(v);
+        trial.model.validate();
+        trial.imperfection.validate();
+        trial.load.validate();
+        trial.controller.validate();
+        trial.simulation.validate();
+      } catch (const InvalidParameter& e) {
+        reader_.fail(where, key, "holds " + fmt(v) + ", which the study refuses: " + e.what());
+      }
+    }
   }
 
   void read_distribution(SweepParameter& p) {

@@ -189,24 +189,37 @@ TEST(RunCli, KilledOrInterruptedRunsResumeToTheSameBytes) {
 
 // ---- exit codes of failed samples ------------------------------------------------------------
 
+// Drawn values can be invalid (a normal stiffness with a relative std of 0.8 draws negatives):
+// such samples are error rows naming key and value, the rest are computed (a grid value that is
+// invalid alone is refused when the study is read: tests/study/sweep_parser_test.cc).
 TEST(RunCli, InvalidSamplesAreErrorRowsAndExitCodeOne) {
   const TempDir dir;
   const std::string study = dir.write(
-      "grid.toml",
-      "[model]\nnodes = 7\n[load]\nstart_N = 2000.0\nend_N = 2500.0\n[controller]\nkind = \"none\"\n"
-      "[evaluate]\nmode = \"eigen\"\n[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\n"
-      "path = \"model.support_A.k_l_y\"\nvalues = [30e6, -2e6, 25e6]\n");
-  const std::string out = dir.file("grid.h5");
+      "mc.toml",
+      "[study]\nseed = 5\n[model]\nnodes = 7\n[load]\nstart_N = 2000.0\nend_N = 2500.0\n[controller]\nkind = \"none\"\n"
+      "[evaluate]\nmode = \"eigen\"\n[sweep]\nmethod = \"monte_carlo\"\nsamples = 20\n[[sweep.parameter]]\n"
+      "path = \"model.support_A.k_l_y\"\ndistribution = \"normal\"\nrelative_std = 0.8\n");
+  const std::string out = dir.file("mc.h5");
   const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out), dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("1 failed"), std::string::npos) << r.err;
   EXPECT_EQ(check_results(out), 0);
   const io::ResultsFile f = io::ResultsFile::open_existing(out, false);
-  EXPECT_EQ(f.read_row(0).status, "ok");
-  EXPECT_EQ(f.read_row(2).status, "ok");
-  const io::SampleRow bad = f.read_row(1);
-  EXPECT_EQ(bad.status, "error");
-  EXPECT_NE(bad.message.find("model.support_A.k_l_y = -2e+06"), std::string::npos) << bad.message;
+  int ok = 0, bad = 0;
+  for (int64_t i = 0; i < 20; ++i) {
+    const io::SampleRow row = f.read_row(i);
+    if (row.status == "ok") {
+      ++ok;
+      EXPECT_GE(row.parameters[0], 0.0);
+    } else {
+      ++bad;
+      EXPECT_EQ(row.status, "error");
+      EXPECT_LT(row.parameters[0], 0.0);
+      EXPECT_NE(row.message.find("model.support_A.k_l_y = -"), std::string::npos) << row.message;
+    }
+  }
+  EXPECT_GT(ok, 0);
+  EXPECT_GT(bad, 0);
+  EXPECT_NE(r.err.find(std::to_string(bad) + " failed"), std::string::npos) << r.err;
 }
 
 // ---- bad input -------------------------------------------------------------------------------

@@ -147,10 +147,17 @@ TEST(TruthDesignSplit, KeysOutsideTheModelApplyToTheirEvaluation) {
 }
 
 TEST(TruthDesignSplit, InvalidSampleValuesThrowInvalidParameterNamingTheKey) {
-  // A grid value the model refuses (negative stiffness) and a non-integral value of an integer
-  // key: sample_input throws (evaluate_sample turns it into an error row).
+  // A sample value the model refuses (negative stiffness) and a non-integral value of an integer
+  // key: sample_input throws (evaluate_sample turns it into an error row). The parser refuses
+  // such grid values; they are set after parsing here, as a Monte Carlo draw or a combination of
+  // axes reaches the same check.
+  auto with_value = [](const std::string& path, double valid, double value) {
+    StudyDefinition s = parse(one_value_grid(path, valid));
+    s.sweep.parameters.at(0).values = {value};
+    return s;
+  };
   {
-    const StudyDefinition s = parse(one_value_grid("model.support_A.k_r_y", -5.0));
+    const StudyDefinition s = with_value("model.support_A.k_r_y", 100.0, -5.0);
     try {
       first_sample(s);
       FAIL() << "no InvalidParameter";
@@ -160,7 +167,7 @@ TEST(TruthDesignSplit, InvalidSampleValuesThrowInvalidParameterNamingTheKey) {
     }
   }
   {
-    const StudyDefinition s = parse(one_value_grid("model.nodes", 36.5));
+    const StudyDefinition s = with_value("model.nodes", 35.0, 36.5);
     try {
       first_sample(s);
       FAIL() << "no InvalidParameter";

@@ -292,14 +292,17 @@ TEST(SummaryRewrite, TakesAtMostAShareOfTheWritersTime) {
   EXPECT_TRUE(summary_due(0.0, 0.0));    // a free summary: at every flush
 }
 
-// A grid with an invalid value: the bad sample is an error row naming the key, the others run.
+// A sample with an invalid value: the bad sample is an error row naming the key, the others run.
+// (The parser refuses a grid value that is invalid alone; it is set after parsing here, as a
+// Monte Carlo draw or a combination of axes reaches the same check.)
 TEST(BatchRunnerFailures, InvalidGridValueIsAnErrorRowAndTheSweepGoesOn) {
-  const StudyDefinition s = parse_study_text(
+  StudyDefinition s = parse_study_text(
       "[model]\nnodes = 7\n[load]\nstart_N = 2000.0\nend_N = 2500.0\nramp_rate_N_per_s = 5000.0\n"
       "[controller]\nkind = \"none\"\n[evaluate]\nmode = \"eigen\"\n"
       "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"model.support_B.k_l_z\"\n"
-      "values = [30e6, -1e6, 20e6]\n",
+      "values = [30e6, 25e6, 20e6]\n",
       "grid_fail.toml");
+  s.sweep.parameters.at(0).values[1] = -1e6;
   TempDir dir;
   const RunReport r = run_study(s, options(dir.file("g.h5"), 2));
   EXPECT_EQ(r.failed, 1);

@@ -267,6 +267,23 @@ INSTANTIATE_TEST_SUITE_P(
                  1, 1, "sweep", "", "above the limit of 10000000"},
         // 65536^4 = 2^64 wraps to 0 in 64-bit arithmetic ("0 samples"), 2097152^3 = 2^63 to
         // a negative count: the product is checked, not computed.
+        // A value outside its key's range is refused at the grid entry, not per sample.
+        BadSweep{"grid_value_out_of_range",
+                 kGrid + "path = \"model.support_A.k_l_y\"\nvalues = [-10, 0, 100]\n", 5, 10,
+                 "sweep.parameter[0].values", "[-10, 0, 100]",
+                 "holds -10, which the study refuses: model.support_A.k_l_y = -10: must be >= 0"},
+        BadSweep{"grid_tied_value_out_of_range",
+                 kGrid + "path = \"model.support_A.k_r_y\"\nlinspace = [-100, 100, 3]\n"
+                         "tie = [\"model.support_B.k_r_y\"]\n", 5, 12,
+                 "sweep.parameter[0].linspace", "[-100, 100, 3]", "holds -100"},
+        // Beyond 1000 values the extremes are checked (the checks on one value are intervals),
+        // and integrality of each value of an integer key.
+        BadSweep{"long_grid_extreme_out_of_range",
+                 kGrid + "path = \"model.support_A.k_l_y\"\nlinspace = [1e6, -10, 2001]\n", 5, 12,
+                 "sweep.parameter[0].linspace", "[1e+06, -10, 2001]", "holds -10, which the study refuses"},
+        BadSweep{"long_grid_of_an_integer_key",
+                 kGrid + "path = \"model.nodes\"\nlinspace = [7, 1007, 2001]\n", 5, 12,
+                 "sweep.parameter[0].linspace", "[7, 1007, 2001]", "holds 7.5, not an integer (model.nodes)"},
         BadSweep{"grid_product_beyond_64_bits",
                  kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 65536]\n[[sweep.parameter]]\n"
                          "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 65536]\n[[sweep.parameter]]\n"
