@@ -50,7 +50,7 @@ class ParameterReader {
       for (const toml::node& e : *a) {
         const auto s = e.value<std::string>();
         if (!s) reader_.fail(e, "tie", "must contain study keys (strings)");
-        const std::string tied = resolve(*s, e, fields);
+        const std::string tied = resolve(*s, e, fields, "tie");
         if (fields.at(tied).unit != p.unit)
           reader_.fail(e, "tie", "has unit " + fields.at(tied).unit + ", but " + p.path + " has " + p.unit);
         p.tied.push_back(tied);
@@ -83,21 +83,22 @@ class ParameterReader {
     throw StudyFileError(file_, position_of(table_), prefix_.substr(0, prefix_.size() - 1), "", reason);
   }
 
+  // The numeric field `path` names; an error names `key` (path or tie) at `where`.
   std::string resolve(const std::string& path, const toml::node& where,
-                      const std::map<std::string, NumericField>& fields) {
+                      const std::map<std::string, NumericField>& fields, const std::string& key = "path") {
     if (fields.count(path)) {
       if (path.rfind("study.", 0) == 0)
-        throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+        throw StudyFileError(file_, position_of(where), prefix_ + key, "\"" + path + "\"",
                              "[study] keys cannot be swept");
       return path;
     }
     const std::vector<std::string> all = all_paths();
     if (std::find(all.begin(), all.end(), path) != all.end())
-      throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+      throw StudyFileError(file_, position_of(where), prefix_ + key, "\"" + path + "\"",
                            "is not a numeric key (a sweep varies numbers only)");
     std::vector<std::string> numeric;
     for (const auto& [k, f] : fields) numeric.push_back(k);
-    throw StudyFileError(file_, position_of(where), prefix_ + "path", "\"" + path + "\"",
+    throw StudyFileError(file_, position_of(where), prefix_ + key, "\"" + path + "\"",
                          "unknown study key" + did_you_mean(path, numeric));
   }
 

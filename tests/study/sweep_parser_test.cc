@@ -252,7 +252,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "sweep.parameter[0].tie", "\"model.support_A.k_l_y\"", "has unit N/m"},
         BadSweep{"tie_unknown",
                  kGrid + "path = \"model.support_A.k_r_y\"\nvalues = [1.0]\ntie = [\"model.support_A.k_r_q\"]\n", 6,
-                 8, "sweep.parameter[0].path", "\"model.support_A.k_r_q\"", "unknown study key"},
+                 8, "sweep.parameter[0].tie", "\"model.support_A.k_r_q\"", "unknown study key"},
         BadSweep{"applies_to_outside_model",
                  kGrid + "path = \"imperfection.force_N\"\nvalues = [1.0]\napplies_to = \"both\"\n", 6, 14,
                  "sweep.parameter[0].applies_to", "\"both\"", "only model.* keys"},
