@@ -59,7 +59,28 @@ const CLI::Validator& non_empty_path() {
   return v;
 }
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << "\n"; }
+namespace {
+
+void erase_timing(nlohmann::json& j) {
+  if (j.is_object()) {
+    j.erase("wall_time_s");
+    for (auto& [key, value] : j.items()) erase_timing(value);
+  } else if (j.is_array()) {
+    for (nlohmann::json& e : j) erase_timing(e);
+  }
+}
+
+}  // namespace
+
+void print_json(const nlohmann::json& j, bool timing) {
+  if (timing) {
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  nlohmann::json copy = j;
+  erase_timing(copy);
+  std::cout << copy.dump(2) << "\n";
+}
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 

@@ -26,8 +26,13 @@ int run_guarded(const std::function<int()>& body);
 // A file name option that may be left out but not given empty (-o '' is refused, exit 2).
 const CLI::Validator& non_empty_path();
 
-// Prints JSON with 2-space indentation and a newline.
-void print_json(const nlohmann::json& j);
+// Prints JSON with 2-space indentation and a newline; with timing = false without any
+// "wall_time_s" member (at any depth), so that two outputs can be compared with diff
+// (--no-timing).
+void print_json(const nlohmann::json& j, bool timing = true);
+
+// The help line of --no-timing (commands whose JSON holds a wall time).
+inline constexpr const char* kNoTimingHelp = "leave wall_time_s out of the JSON (two outputs then diff cleanly)";
 
 // JSON number or null for non-finite values.
 nlohmann::json number_or_null(double x);

@@ -17,6 +17,7 @@ namespace {
 struct OptimizeCommandOptions {
   std::string study_path;
   bool json = false;
+  bool no_timing = false;
   study::OptimizeOptions run;
 };
 
@@ -48,7 +49,7 @@ int run(OptimizeCommandOptions& o) {
     j["interrupted"] = r.interrupted;
     j["wall_time_s"] = r.wall_time_s;
     if (o.json) {
-      print_json(j);
+      print_json(j, !o.no_timing);
     } else {
       std::printf("buckle optimize: %s (%s, %zu evaluations, %s)\n", s.study.name.c_str(), s.optimize.algorithm.c_str(),
                   r.history.size(), r.nlopt_result.c_str());
@@ -86,6 +87,7 @@ Handler add_optimize_command(CLI::App& app) {
   cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
   cmd->add_flag("--quiet", o->run.quiet, "no progress line");
   cmd->add_flag("--json", o->json, "print the outcome as JSON");
+  cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   return [o] { return run(*o); };
 }
 

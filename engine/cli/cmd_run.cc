@@ -21,6 +21,7 @@ struct RunCommandOptions {
   std::string shard = "1/1";
   bool dry_run = false;
   bool json = false;
+  bool no_timing = false;
   study::RunOptions run;
 };
 
@@ -99,7 +100,7 @@ int run(RunCommandOptions& o) {
                      r.failed);
       print_headline(r.summary);
     }
-    if (o.json) print_json(run_json(r));
+    if (o.json) print_json(run_json(r), !o.no_timing);
     if (r.interrupted) return int{kInterrupted};
     return r.failed > 0 ? int{kSomeSamplesFailed} : int{kSuccess};
   });
@@ -126,6 +127,7 @@ Handler add_run_command(CLI::App& app) {
   cmd->add_flag("--force", o->run.force, "overwrite an existing results file");
   cmd->add_flag("--quiet", o->run.quiet, "no progress line");
   cmd->add_flag("--json", o->json, "print the run's counts and statistics as one JSON object on stdout");
+  cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   return [o] { return run(*o); };
 }
 

@@ -22,6 +22,7 @@ namespace {
 struct SimulateOptions {
   std::string study_path;
   bool json = false;
+  bool no_timing = false;
   bool force = false;
   std::string output;
 };
@@ -57,7 +58,7 @@ int run_simulate(const SimulateOptions& o) {
     j["status"] = r.ramp_outcome;
     j["steps"] = r.ramp_steps;
     if (o.json) {
-      print_json(j);
+      print_json(j, !o.no_timing);
       return int{kSuccess};
     }
     std::printf("buckle simulate: %s\n", s.study.name.c_str());
@@ -87,6 +88,7 @@ Handler add_simulate_command(CLI::App& app) {
       "Example: buckle simulate studies/paper_baseline.toml --json -o results/baseline_traces.h5");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
+  cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   cmd->add_option("-o,--output", o->output, "write the row and both traces as a results file (HDF5)")->check(non_empty_path());
   cmd->add_flag("--force", o->force, "overwrite an existing results file");
   return [o] { return run_simulate(*o); };

@@ -18,6 +18,7 @@ namespace {
 struct StabilityOptions {
   std::string study_path;
   bool json = false;
+  bool no_timing = false;
   bool continuous = false;
   double scan_step_N = 500.0;
   double tolerance_N = 0.5;
@@ -60,7 +61,7 @@ int run_stability(const StabilityOptions& o) {
     j["evaluations"] = b.evaluations;
     j["wall_time_s"] = b.wall_time_s;
     if (o.json) {
-      print_json(j);
+      print_json(j, !o.no_timing);
       return int{kSuccess};
     }
     std::printf("buckle stability: %s (%s time)\n", s.study.name.c_str(), o.continuous ? "continuous" : "discrete");
@@ -87,6 +88,7 @@ Handler add_stability_command(CLI::App& app) {
       "Example: buckle stability studies/paper_baseline.toml --json");
   cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
+  cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   cmd->add_flag("--continuous", o->continuous, "analyse the continuous-time loop instead of the sampled one");
   cmd->add_option("--scan-step", o->scan_step_N, "load step of the bracketing scan [N]")->check(CLI::PositiveNumber);
   cmd->add_option("--tolerance", o->tolerance_N, "width of the final bracket of the boundary [N]")->check(CLI::PositiveNumber);

@@ -43,6 +43,26 @@ TEST(StabilityCli, ThreadsChangeNoNumber) {
   EXPECT_NEAR(one.at("F_max_eigen_N").get<double>(), 3709.8409970656976, 1e-9 * 3709.84);
 }
 
+// --no-timing drops wall_time_s, so that two runs' JSON is the same text (stability and
+// simulate here; run and optimize share the flag and print_json).
+TEST(StabilityCli, NoTimingGivesOutputsThatDiff) {
+  const auto text = [](const std::string& command) {
+    const test::CommandResult r = test::run_command(
+        test::shell_quoted(test::buckle_binary()) + " " + command + " " +
+            test::shell_quoted(test::source_dir() + "/studies/paper_baseline.toml") + " --json --no-timing",
+        false);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.output;
+  };
+  for (const char* command : {"stability", "simulate"}) {
+    const std::string a = text(command), b = text(command);
+    EXPECT_EQ(a, b) << command;
+    EXPECT_EQ(a.find("wall_time_s"), std::string::npos) << command << ":\n" << a;
+    EXPECT_FALSE(nlohmann::json::parse(a).empty()) << command;
+  }
+  EXPECT_TRUE(stability_json("").contains("wall_time_s"));  // without the flag: timed
+}
+
 TEST(StabilityCli, ZeroThreadsIsBadInput) {
   const test::CommandResult r = test::run_command(
       test::shell_quoted(test::buckle_binary()) + " stability --threads 0");
