@@ -1,5 +1,7 @@
 #include "engine/cli/cli_common.h"
 
+#include "buckle_version.h"
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <iostream>
@@ -12,40 +14,63 @@
 #include "engine/study/study_file_error.h"
 
 namespace buckle::cli {
+namespace {
+
+struct OutputContext {
+  std::string command;
+  bool json = false;
+};
+
+OutputContext& output_context() {
+  static OutputContext c;
+  return c;
+}
+
+// The identity members every JSON object starts with.
+nlohmann::json identified(const nlohmann::json& j, const std::string& schema) {
+  nlohmann::json out = {{"buckle_version", BUCKLE_VERSION}, {"schema", schema}};
+  for (auto& [key, value] : j.items()) out[key] = value;
+  return out;
+}
+
+}  // namespace
+
+int report_error(const std::string& line, int code, bool to_stderr) {
+  if (to_stderr) std::cerr << line << "\n";
+  if (output_context().json) {
+    const nlohmann::json j = identified({{"error", {{"message", line}, {"exit_code", code}}}}, "buckle-error/1");
+    std::cout << j.dump(2) << "\n";
+  }
+  return code;
+}
+
+void set_output_context(const std::string& command, bool json) { output_context() = {command, json}; }
 
 int run_guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const study::StudyFileError& e) {
-    std::cerr << "buckle: error: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const InvalidParameter& e) {
-    std::cerr << "buckle: error: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const study::RunInputError& e) {
-    std::cerr << "buckle: error: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const io::ResultsFileError& e) {
     // Existing output without --force, unwritable path, not a results file, a damaged one, a
     // disk that is full: the user's input or environment, which the message names.
-    std::cerr << "buckle: error: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const control::DesignFailure& e) {
     // The study's controller cannot be designed (CARE refuses the weights, singular modal
     // filter): a property of the input, reported as such.
-    std::cerr << "buckle: error: controller design: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: controller design: ") + e.what(), kBadInput);
   } catch (const numerics::NumericalFailure& e) {
     // A solver that cannot do its work for these numbers (numerical_failure.h): the input's.
-    std::cerr << "buckle: error: the study's numbers cannot be computed: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: the study's numbers cannot be computed: ") + e.what(), kBadInput);
   } catch (const CLI::Error& e) {
     // Arguments checked in a command body after parsing (e.g. --shard K/N): bad input too.
-    std::cerr << "buckle: error: " << e.what() << "\n";
-    return kBadInput;
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const std::exception& e) {
-    std::cerr << "buckle: internal error: " << e.what() << "\n";
-    return kInternalError;
+    return report_error(std::string("buckle: internal error: ") + e.what(), kInternalError);
   }
 }
 
@@ -73,13 +98,9 @@ void erase_timing(nlohmann::json& j) {
 }  // namespace
 
 void print_json(const nlohmann::json& j, bool timing) {
-  if (timing) {
-    std::cout << j.dump(2) << "\n";
-    return;
-  }
-  nlohmann::json copy = j;
-  erase_timing(copy);
-  std::cout << copy.dump(2) << "\n";
+  nlohmann::json out = j.is_object() ? identified(j, "buckle-" + output_context().command + "/1") : j;
+  if (!timing) erase_timing(out);
+  std::cout << out.dump(2) << "\n";
 }
 
 nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }

@@ -18,6 +18,16 @@ enum ExitCode : int {
   kInterrupted = 130,      // Ctrl-C: the results file is valid up to its last flush
 };
 
+// The command being run and whether it prints JSON (--json), set once by main before the
+// command's body: every JSON object printed carries "buckle_version" and "schema"
+// ("buckle-<command>/1"), and under --json an error is also a JSON object on stdout
+// ({"error": {"message", "exit_code"}}, schema "buckle-error/1"), with the same exit code.
+void set_output_context(const std::string& command, bool json);
+
+// One error: `line` on stderr (unless already printed there), and under --json its object on
+// stdout. Returns `code`.
+int report_error(const std::string& line, int code, bool to_stderr = true);
+
 // Runs a subcommand body; turns StudyFileError / InvalidParameter / RunInputError /
 // ResultsFileError / DesignFailure / NumericalFailure / CLI errors into a one-line message on
 // stderr and exit code 2, other exceptions into exit code 3.

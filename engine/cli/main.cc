@@ -42,6 +42,9 @@ int run_main(int argc, char** argv) {
   add(&buckle::cli::add_optimize_command);
   add(&buckle::cli::add_check_results_command);
   add(&buckle::cli::add_merge_command);
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
+  buckle::cli::set_output_context(argc > 1 ? argv[1] : "", json);
   // A first argument that is neither an option nor a command: name it (CLI11 would only say
   // "A subcommand is required").
   if (argc > 1 && argv[1][0] != '-') {
@@ -52,11 +55,10 @@ int run_main(int argc, char** argv) {
       if (!names.empty()) names += ", ";
       names += sub->get_name();
     }
-    if (!known) {
-      std::cerr << "buckle: error: unknown command '" << argv[1] << "' (commands: " << names
-                << "; buckle --help)\n";
-      return buckle::cli::kBadInput;
-    }
+    if (!known)
+      return buckle::cli::report_error(std::string("buckle: error: unknown command '") + argv[1] +
+                                           "' (commands: " + names + "; buckle --help)",
+                                       buckle::cli::kBadInput);
   }
   try {
     app.parse(argc, argv);
@@ -65,8 +67,8 @@ int run_main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return buckle::cli::kBadInput;
+    app.exit(e);  // CLI11's message on stderr
+    return buckle::cli::report_error(std::string("buckle: error: ") + e.what(), buckle::cli::kBadInput, false);
   }
   for (const CLI::App* sub : app.get_subcommands()) {
     const buckle::cli::Handler& handler = handlers.at(sub);

@@ -68,7 +68,9 @@ const control::DesignPlant& paper_plant() {
 TEST(DesignCli, JsonHasTheDocumentedKeysAndValues) {
   const nlohmann::json j = design_json("");
   EXPECT_EQ(keys_of(j), (std::set<std::string>{"kind", "F_cr_N", "F_cr_reduced_N", "modal_filter_condition",
-                                               "state_order", "input_order", "schedule"}));
+                                               "state_order", "input_order", "schedule", "buckle_version",
+                                               "schema"}));
+  EXPECT_EQ(j["schema"], "buckle-design/1");
   EXPECT_EQ(j["kind"], "integral_lqr");
   EXPECT_NEAR(j["F_cr_N"].get<double>(), paper_plant().F_cr_N, 1e-14 * paper_plant().F_cr_N);
   // Regression pins (as in modal_model_test.cc and gain_schedule_test.cc): `buckle design --json`

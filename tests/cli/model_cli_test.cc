@@ -40,8 +40,10 @@ TEST(ModelCli, JsonHasExactlyTheDocumentedKeys) {
   for (const auto& [k, v] : j.items()) keys.insert(k);
   const std::set<std::string> expected = {"nodes",          "dofs",           "F_cr_N",
                                           "buckling_loads_N", "natural_frequencies_Hz", "F_cr_reduced_N",
-                                          "damping",        "F_adm_static_N", "admissible_deflection_m"};
+                                          "damping",        "F_adm_static_N", "admissible_deflection_m",
+                                          "buckle_version", "schema"};
   EXPECT_EQ(keys, expected);
+  EXPECT_EQ(j["schema"], "buckle-model/1");  // every JSON object names the program and its layout
   EXPECT_EQ(j["nodes"], 35);
   EXPECT_EQ(j["dofs"], 140);
   ASSERT_TRUE(j["buckling_loads_N"].is_array());
@@ -205,6 +207,24 @@ TEST(Cli, UnknownCommandIsNamed) {
       << r.output;
   const test::CommandResult none = test::run_command(test::shell_quoted(test::buckle_binary()));
   EXPECT_EQ(none.exit_code, 2) << none.output;
+}
+
+// Under --json an error is also one JSON object on stdout, with the exit code it has: an
+// unknown command, an argument CLI11 refuses, a missing study file, a bad key in a study file.
+TEST(Cli, ErrorsUnderJsonAreJsonOnStdout) {
+  const test::TempDir dir;
+  const std::string bad = dir.write("bad.toml", "[model]\nnodes = 8\n");
+  for (const std::string& args : {std::string("modle --json"), std::string("model --jsn --json"),
+                                  std::string("model /nonexistent/study.toml --json"),
+                                  "stability " + test::shell_quoted(bad) + " --json"}) {
+    const test::CommandResult r = test::run_command(test::shell_quoted(test::buckle_binary()) + " " + args + " 2>/dev/null", false);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    const nlohmann::json j = nlohmann::json::parse(r.output);
+    EXPECT_EQ(j.at("schema"), "buckle-error/1") << args;
+    EXPECT_TRUE(j.contains("buckle_version")) << args;
+    EXPECT_EQ(j.at("error").at("exit_code"), 2) << args;
+    EXPECT_EQ(j.at("error").at("message").get<std::string>().rfind("buckle: error: ", 0), 0u) << args;
+  }
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ TEST(SimulateCli, PaperBaselineGivesTheReadmeNumbers) {
   // The keys the CLI documents (docs/ARCHITECTURE.md), then every per-sample output of the
   // results file under its dataset name (io/sample_outputs.h), and nothing else.
   std::set<std::string> expected{"F_cr_N", "F_adm_passive_N", "passive_status", "F_max_N", "F_max_over_F_cr",
-                                 "status", "steps", "wall_time_s"};
+                                 "status", "steps", "wall_time_s", "buckle_version", "schema"};
   for (const io::OutputDeclaration& d : io::sample_output_list()) expected.insert(std::string(d.info.name));
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["passive_status"], "failed_deflection");
