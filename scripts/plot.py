@@ -780,6 +780,26 @@ def plot_sensitivity(res, quantity="auto"):
     return fig
 
 
+def _objective_label(res):
+    """The optimisation objective in words and units, from the study text the file stores
+    ([optimize] objective, robust, quantile, inner_samples; defaults as
+    engine/study/optimize_definition.h): every objective is an F_max in N."""
+    import tomllib
+    try:
+        opt = tomllib.loads(_text(res.read("/study_text"))).get("optimize", {})
+    except (PlotError, KeyError, tomllib.TOMLDecodeError):
+        return "objective [N]"
+    quantity = {"eigen": r"$F_\mathrm{max,eigen}$", "ramp": r"ramp $F_\mathrm{max}$"}.get(
+        opt.get("objective", "eigen"), "objective")
+    robust = opt.get("robust", "none")
+    inner = opt.get("inner_samples", 32)
+    if robust == "quantile":
+        quantity = f"{100 * opt.get('quantile', 0.05):g} % quantile of {quantity} ({inner} samples)"
+    elif robust in ("mean", "min"):
+        quantity = f"{robust} of {quantity} ({inner} samples)"
+    return f"objective: {quantity} [N]"
+
+
 def plot_history(res, direction="auto"):
     """Optimisation objective and best-so-far versus evaluation (/optimization/history)."""
     if not res.has("/optimization"):
@@ -828,7 +848,7 @@ def plot_history(res, direction="auto"):
             _bottom_markers(ax, evals[err], f"failed (status error): {int(err.sum())}",
                             COLORS["failed"], "x", "failed")
         ax.margins(y=0.12)
-        ax.set_ylabel("objective [units: the study's optimization section]")
+        ax.set_ylabel(_objective_label(res))
         ax.legend(loc="best")
         fok = (status == b"ok") & np.isfinite(fmax)
         fx.plot(evals[fok], fmax[fok], linestyle="none", marker="o", markersize=3.5, color="#1f77b4",

@@ -586,6 +586,8 @@ def test_history_of_buckle_optimize(files, tmp_path, cli):
     assert line.get_ydata()[-1] == pytest.approx(best)
     if best == np.nanmax(objective) != np.nanmin(objective):
         assert "maximum" in line.get_label()
+    # The y axis names the objective and its unit, from the study text in the file.
+    assert fig.axes[0].get_ylabel() == r"objective: $F_\mathrm{max,eigen}$ [N]"
     r = cli("all", tmp_path / "real_opt.h5", "--out", tmp_path / "figs")
     assert r.returncode == 0, r.stderr
     assert "real_opt_history.png" in [Path(p).name for p in r.stdout.split()]
@@ -705,3 +707,20 @@ def test_no_interpreter_with_h5py_is_one_line(files):
                        env={**os.environ, "BUCKLE_PLOT_REEXEC": "1"})
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "scripts/setup.sh" in r.stderr
+
+
+def test_objective_label_names_the_robust_statistic():
+    class Stored:
+        def __init__(self, text):
+            self.text = text
+
+        def read(self, path):
+            assert path == "/study_text"
+            return self.text.encode()
+
+    label = plot._objective_label
+    assert label(Stored('[optimize]\nobjective = "ramp"\n')) == r"objective: ramp $F_\mathrm{max}$ [N]"
+    assert label(Stored('[optimize]\nrobust = "quantile"\nquantile = 0.25\ninner_samples = 5\n')) == \
+        r"objective: 25 % quantile of $F_\mathrm{max,eigen}$ (5 samples) [N]"
+    assert label(Stored('[optimize]\nrobust = "mean"\n')) == r"objective: mean of $F_\mathrm{max,eigen}$ (32 samples) [N]"
+    assert label(Stored("not toml [")) == "objective [N]"
