@@ -7,7 +7,8 @@
 // Every sum runs in index order (the state's terms, then the input's) over the non-zero
 // entries only, so a block with one non-zero per row costs and rounds like the scalar
 // recursion it stands for; the two planes (laws of the same block sizes) are summed side by
-// side. The terms are collected once per law (each switch step).
+// side. The terms are collected once per pair of laws the schedule blends (gain_schedule.h,
+// scheduled_law: once per interval between design loads) and re-weighted at each switch step.
 // The returned forces are held over the next sample interval (zero-order hold). Actuator
 // bandwidth is hardware and lives in the plant (simulate/), not here.
 //
