@@ -1,0 +1,135 @@
+#include "engine/study/study_show.h"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+#include <vector>
+
+namespace buckle::study {
+namespace {
+
+// A TOML float that reads back as the same double (shortest round trip; "1.0", not "1").
+std::string toml_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char b[64];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  std::string s(b, r.ptr);
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string toml_string(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+// One table: its own keys first, then its sub-tables (TOML puts a table's keys before the
+// headers of its sub-tables).
+struct Section {
+  std::string name;  // full dotted path, "" for the root
+  std::vector<std::string> lines;
+  std::vector<Section> subs;
+};
+
+class ShowVisitor {
+ public:
+  ShowVisitor(Section& section, const PositionMap& positions) : section_(section), positions_(positions) {}
+
+  void number(std::string_view key, double& v, std::string_view unit, std::string_view doc) {
+    add(key, toml_number(v), unit, doc);
+  }
+  void integer(std::string_view key, int& v, std::string_view unit, std::string_view doc) {
+    add(key, std::to_string(v), unit, doc);
+  }
+  void flag(std::string_view key, bool& v, std::string_view doc) { add(key, v ? "true" : "false", "", doc); }
+  void text(std::string_view key, std::string& v, std::string_view doc) { add(key, toml_string(v), "", doc); }
+  void number_list(std::string_view key, std::vector<double>& v, std::string_view unit, std::string_view doc) {
+    std::string list = "[";
+    for (size_t i = 0; i < v.size(); ++i) list += (i ? ", " : "") + toml_number(v[i]);
+    add(key, list + "]", unit, doc);
+  }
+  template <class Enum>
+  void choice(std::string_view key, Enum& v, ChoiceList<Enum> choices, std::string_view doc) {
+    std::string names;
+    for (const auto& [name, value] : choices) names += (names.empty() ? "" : " | ") + std::string(name);
+    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + names + ")");
+  }
+  template <class Fn>
+  void table(std::string_view key, Fn&& visit_sub) {
+    section_.subs.push_back({path(key), {}, {}});
+    ShowVisitor sub(section_.subs.back(), positions_);
+    visit_sub(sub);
+  }
+
+ private:
+  std::string path(std::string_view key) const {
+    return section_.name.empty() ? std::string(key) : section_.name + "." + std::string(key);
+  }
+  void add(std::string_view key, const std::string& value, std::string_view unit, std::string_view doc) {
+    std::string comment = "# ";
+    if (!unit.empty() && unit != "1") comment.append("[").append(unit).append("] ");
+    comment.append(doc);
+    if (!positions_.count(path(key))) comment += " (default)";
+    section_.lines.push_back(std::string(key) + " = " + value + "  " + comment);
+  }
+
+  Section& section_;
+  const PositionMap& positions_;
+};
+
+void emit(const Section& s, std::string& out) {
+  if (!s.name.empty()) out += "\n[" + s.name + "]\n";
+  for (const std::string& line : s.lines) out += line + "\n";
+  for (const Section& sub : s.subs) emit(sub, out);
+}
+
+const char* applies_to_words(AppliesTo a) {
+  switch (a) {
+    case AppliesTo::truth: return "truth: the simulated structure; the controller stays designed on the nominal model";
+    case AppliesTo::design: return "design: the model the controller is designed on; the simulated structure stays nominal";
+    case AppliesTo::both: return "both: the simulated structure and the design model";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string show_study(const StudyDefinition& study) {
+  StudyDefinition copy = study;  // visit() takes the fields by reference
+  Section root;
+  ShowVisitor v(root, study.positions);
+  copy.visit(v);
+  std::string out = "# " + study.file + " as buckle resolves it: every key, its value, [unit], what it is;\n"
+                    "# (default) where the file does not set it.\n";
+  emit(root, out);
+  const SweepDefinition& sw = study.sweep;
+  out += "\n[sweep]\nmethod = " + toml_string(to_string(sw.method)) + "\n";
+  out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
+  for (const SweepParameter& p : sw.parameters) {
+    out += "\n[[sweep.parameter]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";
+    if (!p.tied.empty()) {
+      std::string list;
+      for (const std::string& t : p.tied) list += (list.empty() ? "" : ", ") + toml_string(t);
+      out += "tie = [" + list + "]\n";
+    }
+    if (p.path.rfind("model.", 0) == 0) {
+      const char* name = p.applies_to == AppliesTo::truth ? "truth" : p.applies_to == AppliesTo::design ? "design" : "both";
+      out += std::string("applies_to = ") + toml_string(name) + "  # " + applies_to_words(p.applies_to) + "\n";
+    }
+  }
+  if (!study.optimize.variables.empty())
+    out += "\n# [optimize]: " + std::to_string(study.optimize.variables.size()) +
+           " variable(s), as the study file states them\n";
+  return out;
+}
+
+}  // namespace buckle::study

@@ -1,0 +1,53 @@
+"""`buckle show STUDY` (engine/study/study_show.h): TOML that parses, with every key's value as
+the reader resolved it, its unit, and "(default)" exactly where the file does not set the key;
+the sweep with what each parameter applies to."""
+
+import os
+import subprocess
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _buckle():
+    for candidate in (os.environ.get("BUCKLE_BIN"), ROOT / "build-ci" / "bin" / "buckle",
+                      ROOT / "build" / "bin" / "buckle"):
+        if candidate and Path(candidate).is_file():
+            return str(candidate)
+    pytest.fail("no buckle binary: set BUCKLE_BIN or build (scripts/test.sh builds build-ci)")
+
+
+def show(path):
+    r = subprocess.run([_buckle(), "show", str(path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+def test_show_resolves_every_key_and_marks_defaults(tmp_path):
+    study = tmp_path / "s.toml"
+    study.write_text('[study]\nname = "s"\n[model]\nnodes = 15\n[model.support_A]\nk_r_y = 150.0\n'
+                     '[sweep]\nmethod = "grid"\n[[sweep.parameter]]\npath = "model.support_B.k_r_z"\n'
+                     'linspace = [100, 300, 5]\napplies_to = "both"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["model"]["nodes"] == 15
+    assert t["model"]["support_A"]["k_r_y"] == 150.0
+    assert t["model"]["support_B"]["k_r_y"] == 192.4            # the paper's value
+    assert t["model"]["beam_youngs_modulus_Pa"] == 75.8e9
+    assert t["controller"]["kind"] == "integral_lqr"
+    lines = {line.split(" = ")[0]: line for line in text.splitlines() if " = " in line}
+    assert "(default)" not in lines["nodes"] and "(default)" in lines["beam_length_m"]
+    assert "[N m/rad]" in lines["k_r_y"]
+    assert t["sweep"]["method"] == "grid"
+    assert t["sweep"]["parameter"][0]["path"] == "model.support_B.k_r_z"
+    assert t["sweep"]["parameter"][0]["applies_to"] == "both"
+    assert "5 samples in the plan" in text
+    assert "the simulated structure and the design model" in text
+
+
+def test_show_every_example_study():
+    for path in sorted((ROOT / "studies").glob("*.toml")):
+        tomllib.loads(show(path))  # parses
