@@ -19,14 +19,18 @@ StudyFileError StudyDefinition::located(const InvalidParameter& e) const {
   return StudyFileError(file, position_of_path(e.field()), e.field(), e.value(), e.reason());
 }
 
+void StudyDefinition::validate_fields() const {
+  model.validate();
+  imperfection.validate();
+  load.validate();
+  controller.validate();
+  simulation.validate();
+  evaluate.validate();
+}
+
 void StudyDefinition::validate() const {
   try {
-    model.validate();
-    imperfection.validate();
-    load.validate();
-    controller.validate();
-    simulation.validate();
-    evaluate.validate();
+    validate_fields();
   } catch (const InvalidParameter& e) {
     throw located(e);
   }

@@ -70,6 +70,9 @@ struct StudyDefinition {
   // Runs every validate(); an InvalidParameter becomes a StudyFileError at the position where
   // the file sets that key (or the enclosing table).
   void validate() const;
+  // The same checks, throwing the InvalidParameter itself (for a caller that locates it
+  // elsewhere, e.g. at a sweep entry).
+  void validate_fields() const;
 
   // Position of a key path in the file (the key, else its nearest enclosing table, else 0:0).
   SourcePosition position_of_path(const std::string& path) const;

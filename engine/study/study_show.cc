@@ -121,10 +121,8 @@ std::string show_study(const StudyDefinition& study) {
       for (const std::string& t : p.tied) list += (list.empty() ? "" : ", ") + toml_string(t);
       out += "tie = [" + list + "]\n";
     }
-    if (p.path.rfind("model.", 0) == 0) {
-      const char* name = p.applies_to == AppliesTo::truth ? "truth" : p.applies_to == AppliesTo::design ? "design" : "both";
-      out += std::string("applies_to = ") + toml_string(name) + "  # " + applies_to_words(p.applies_to) + "\n";
-    }
+    if (p.path.rfind("model.", 0) == 0)
+      out += "applies_to = " + toml_string(to_string(p.applies_to)) + "  # " + applies_to_words(p.applies_to) + "\n";
   }
   if (!study.optimize.variables.empty())
     out += "\n# [optimize]: " + std::to_string(study.optimize.variables.size()) +

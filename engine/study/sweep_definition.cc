@@ -36,6 +36,15 @@ const char* to_string(SweepMethod m) {
   return "?";
 }
 
+const char* to_string(AppliesTo a) {
+  switch (a) {
+    case AppliesTo::truth: return "truth";
+    case AppliesTo::design: return "design";
+    case AppliesTo::both: return "both";
+  }
+  return "?";
+}
+
 void EvaluateParameters::validate() const {
   if (traces < 0 || traces > 1000)
     throw InvalidParameter("evaluate.traces", std::to_string(traces), "must be in 0..1000");

@@ -69,6 +69,7 @@ struct SweepDefinition {
 };
 
 const char* to_string(SweepMethod m);
+const char* to_string(AppliesTo a);  // "truth" | "design" | "both", as in the study file
 
 enum class EvaluateMode { ramp, eigen, both };
 enum class TraceSelection { first, worst };

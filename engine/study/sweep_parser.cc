@@ -168,11 +168,7 @@ class ParameterReader {
       try {
         fields.at(p.path).set(v);
         for (const std::string& t : p.tied) fields.at(t).set(v);
-        trial.model.validate();
-        trial.imperfection.validate();
-        trial.load.validate();
-        trial.controller.validate();
-        trial.simulation.validate();
+        trial.validate_fields();
       } catch (const InvalidParameter& e) {
         reader_.fail(where, key, "holds " + fmt(v) + ", which the study refuses: " + e.what());
       }

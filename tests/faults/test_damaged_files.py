@@ -19,16 +19,18 @@ Run with Debian's interpreter: /usr/bin/python3 -m pytest tests/faults (scripts/
 The buckle binary is $BUCKLE_BIN, else build-ci/bin/buckle, else build/bin/buckle.
 """
 
-import os
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import fault_campaign  # noqa: E402  (the binary lookup shared with the campaign)
+
 
 STUDY = """\
 [study]
@@ -55,16 +57,8 @@ traces = 4
 CHECKSUMMED_GROUPS = ("samples", "summary", "traces", "nominal", "optimization")
 
 
-def _buckle():
-    for candidate in (os.environ.get("BUCKLE_BIN"), ROOT / "build-ci" / "bin" / "buckle",
-                      ROOT / "build" / "bin" / "buckle"):
-        if candidate and Path(candidate).is_file():
-            return str(candidate)
-    pytest.fail("no buckle binary: set BUCKLE_BIN or build (scripts/test.sh builds build-ci)")
-
-
 def _run(*args):
-    return subprocess.run([_buckle(), *map(str, args)], capture_output=True, text=True, timeout=120)
+    return subprocess.run([fault_campaign.buckle_binary(), *map(str, args)], capture_output=True, text=True, timeout=120)
 
 
 @pytest.fixture(scope="module")
