@@ -49,7 +49,7 @@ int create(const std::string& path, int64_t rows, bool both) {
     r.eigen_outcome = error ? "" : "found";
     r.F_max_eigen_N = error ? kNotEvaluated : std::round(100 * F) / 100;
     r.F_max_N = error || !both ? kNotEvaluated : std::round(2 * (F + 300 * tolerance(rng))) / 2;
-    r.ramp_outcome = error || !both ? "" : "failed_deflection";
+    r.ramp_outcome = error || !both ? "" : "deflection_limit_reached";
     r.F_cr_N = 3206.2;
     r.F_max_over_F_cr = r.F_max_N / r.F_cr_N;  // finite where F_max is (check-results requires it)
     r.wall_time_s = 0.04;

@@ -45,7 +45,7 @@ SampleRow row(int64_t i) {
   r.F_max_over_F_cr = r.F_max_N / 3206.2;
   r.F_cr_N = 3206.2;
   r.F_cr_reduced_N = 3291.5;
-  r.ramp_outcome = "failed_deflection";
+  r.ramp_outcome = "deflection_limit_reached";
   r.wall_time_s = 0.1;
   return r;
 }

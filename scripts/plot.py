@@ -75,7 +75,7 @@ from matplotlib.patches import Circle  # noqa: E402
 from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
 
 SCHEMA_NAME = "buckle-results"
-SCHEMA_VERSION = 1
+SCHEMA_VERSIONS = (1, 2)  # layout versions read (results_schema/results.v<N>.json)
 DPI = 150
 # figure sizes in inches (at DPI): fixed per plot kind
 SIZE_WIDE = (11.0, 4.6)     # trajectory, fmax-hist: two panels side by side
@@ -156,6 +156,7 @@ class Results:
 
     def __init__(self, path):
         self.path = str(path)
+        self.version = SCHEMA_VERSIONS[-1]  # until the file's own is read
         try:
             self.f = h5py.File(self.path, "r")
         except FileNotFoundError:
@@ -174,9 +175,10 @@ class Results:
             version = int(version)
         except (TypeError, ValueError):
             version = _text(version)
-        if version != SCHEMA_VERSION:
+        if version not in SCHEMA_VERSIONS:
             raise PlotError(f"{self.path}: schema_version {version} is not supported "
-                            f"(this script reads {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(this script reads {SCHEMA_NAME} v{SCHEMA_VERSIONS[0]} to v{SCHEMA_VERSIONS[-1]})")
+        self.version = version
         self.study_name = self.root_attr("study_name")
         self.study_kind = self.root_attr("study_kind")
         self.evaluate = self.root_attr("evaluate")
@@ -195,7 +197,7 @@ class Results:
     def root_attr(self, name):
         if name not in self.f.attrs:
             raise PlotError(f"{self.path}: missing root attribute {name} "
-                            f"(not a {SCHEMA_NAME} v{SCHEMA_VERSION} file?)")
+                            f"(not a {SCHEMA_NAME} v{self.version} file?)")
         return _text(self.f.attrs[name])
 
     def has(self, path):
@@ -206,7 +208,7 @@ class Results:
         if not isinstance(obj, h5py.Dataset):
             what = "a group, expected a dataset" if obj is not None else "missing"
             raise PlotError(f"{self.path}: dataset {path} is {what} "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         return obj
 
     def read(self, path):
@@ -220,10 +222,10 @@ class Results:
     def attr(self, path, name):
         obj = self.f.get(path)
         if obj is None:
-            raise PlotError(f"{self.path}: {path} is missing (required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+            raise PlotError(f"{self.path}: {path} is missing (required by {SCHEMA_NAME} v{self.version})")
         if name not in obj.attrs:
             raise PlotError(f"{self.path}: attribute {name} of {path} is missing "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         return obj.attrs[name]
 
     # --- /nominal
@@ -281,7 +283,7 @@ class Results:
         group = self.f.get("/traces")
         if not isinstance(group, h5py.Group):
             raise PlotError(f"{self.path}: group /traces is missing "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         n_slots = int(self.attr("/traces", "n_slots"))
         out = []
         for k in range(n_slots):

@@ -97,8 +97,14 @@ void erase_timing(nlohmann::json& j) {
 
 }  // namespace
 
+int json_schema_version(const std::string& command) {
+  return command == "simulate" ? 2 : 1;  // simulate/2: the ramp's normal end is "deflection_limit_reached"
+}
+
 void print_json(const nlohmann::json& j, bool timing) {
-  nlohmann::json out = j.is_object() ? identified(j, "buckle-" + output_context().command + "/1") : j;
+  const std::string& command = output_context().command;
+  nlohmann::json out =
+      j.is_object() ? identified(j, "buckle-" + command + "/" + std::to_string(json_schema_version(command))) : j;
   if (!timing) erase_timing(out);
   std::cout << out.dump(2) << "\n";
 }

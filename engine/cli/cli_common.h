@@ -20,9 +20,13 @@ enum ExitCode : int {
 
 // The command being run and whether it prints JSON (--json), set once by main before the
 // command's body: every JSON object printed carries "buckle_version" and "schema"
-// ("buckle-<command>/1"), and under --json an error is also a JSON object on stdout
+// ("buckle-<command>/<json_schema_version>"), and under --json an error is also a JSON object on stdout
 // ({"error": {"message", "exit_code"}}, schema "buckle-error/1"), with the same exit code.
 void set_output_context(const std::string& command, bool json);
+
+// The version of a command's JSON: 1, but 2 for simulate (its status names the normal end of
+// the ramp "deflection_limit_reached", version 1 "failed_deflection").
+int json_schema_version(const std::string& command);
 
 // One error: `line` on stderr (unless already printed there), and under --json its object on
 // stdout. Returns `code`.

@@ -1,5 +1,5 @@
 // buckle check-results FILE.h5 [--json]: validates a results file against the results schema
-// compiled into this binary (results_schema/results.v1.json).
+// compiled into this binary (results_schema/results.v<N>.json of the file's version).
 
 #include <cstdio>
 #include <memory>
@@ -43,8 +43,8 @@ Handler add_check_results_command(CLI::App& app) {
   auto o = std::make_shared<CheckResultsOptions>();
   CLI::App* cmd = app.add_subcommand(
       "check-results",
-      "Validate a results file against the results schema (results_schema/results.v1.json, built\n"
-      "in): groups, datasets, attributes, dtypes, shapes, units, enums of completed rows.\n"
+      "Validate a results file against the results schema of its version (results_schema/\n"
+      "results.v<N>.json, built in): groups, datasets, attributes, dtypes, shapes, units, enums of completed rows.\n"
       "Exit 0 and 'ok: ...' if valid; exit 2 and one line per problem otherwise.\n"
       "Example: buckle check-results results.h5");
   cmd->add_option("FILE", o->path, "results file (HDF5)")->required();

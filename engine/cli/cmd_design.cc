@@ -29,6 +29,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/control/integral_lqr.h"
 #include "engine/model/invalid_parameter.h"
@@ -40,7 +41,7 @@ namespace buckle::cli {
 namespace {
 
 struct DesignOptions {
-  std::string study_path;
+  StudyArguments study;
   bool json = false;
   bool matrices = false;
 };
@@ -93,7 +94,7 @@ std::shared_ptr<control::GainSchedule> design_schedule(const study::StudyDefinit
 
 int run_design(const DesignOptions& o) {
   const study::StudyDefinition s =
-      o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
+      load_study(o.study);
   return study::with_study_positions(s, [&] {
     const study::EvaluationInput in = study::evaluation_input(s);
     const auto schedule = design_schedule(s, in);
@@ -156,7 +157,7 @@ Handler add_design_command(CLI::App& app) {
       "Controller design on the study's design model: gains at every design load, CARE\n"
       "residuals, closed-loop poles of the reduced model, F_cr_reduced, cond(C_0 Phi).\n"
       "Example: buckle design studies/paper_baseline.toml --json");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, false, "study file (TOML)");
   CLI::Option* json = cmd->add_flag("--json", o->json, "print JSON instead of a table");
   cmd->add_flag("--matrices", o->matrices,
                 "with --json: add the CARE data A, B, Q, R of every design point")

@@ -7,6 +7,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/control/gain_schedule.h"
@@ -20,7 +21,7 @@ namespace buckle::cli {
 namespace {
 
 struct ModelOptions {
-  std::string study_path;
+  StudyArguments study;
   bool json = false;
 };
 
@@ -86,7 +87,7 @@ void print_table(const study::StudyDefinition& study, const model::ModelSummary&
 
 int run_model(const ModelOptions& o) {
   const study::StudyDefinition study =
-      o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
+      load_study(o.study);
   // A refusal found only while analysing the model (e.g. a Rayleigh fit with negative modal
   // damping, model.damping.model) is still bad input: reported where the file sets the key.
   return study::with_study_positions(study, [&] {
@@ -109,7 +110,7 @@ Handler add_model_command(CLI::App& app) {
       "Model summary of the study's nominal truth model: F_cr, buckling loads, natural\n"
       "frequencies, damping check, F_adm,static (paper defaults without a study file).\n"
       "Example: buckle model studies/paper_baseline.toml --json");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, false, "study file (TOML)");
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
   return [o] { return run_model(*o); };
 }

@@ -7,6 +7,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/parallel/mpi_session.h"
 #include "engine/optimize/optimizer.h"
 #include "engine/study/study_parser.h"
@@ -15,7 +16,7 @@ namespace buckle::cli {
 namespace {
 
 struct OptimizeCommandOptions {
-  std::string study_path;
+  StudyArguments study;
   bool json = false;
   bool no_timing = false;
   study::OptimizeOptions run;
@@ -24,7 +25,7 @@ struct OptimizeCommandOptions {
 int run(OptimizeCommandOptions& o) {
   o.run.buckle_version = BUCKLE_VERSION;
   o.run.git_commit = BUCKLE_GIT_COMMIT;
-  const study::StudyDefinition s = study::parse_study_file(o.study_path);
+  const study::StudyDefinition s = load_study(o.study);
   return study::with_study_positions(s, [&] {
     const study::OptimizeReport r = study::run_optimization(s, o.run);
     if (parallel::rank() != 0) return int{kSuccess};  // MPI: rank 0 reports (main agrees the code)
@@ -78,7 +79,7 @@ Handler add_optimize_command(CLI::App& app) {
       "robust objective) for the largest F_max. Writes /optimization to the results file and\n"
       "the best design as <results stem>_best.toml. Ctrl-C keeps the history and the best so far.\n"
       "Example: buckle optimize studies/optimize_q.toml -o results/optimize_q.h5");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML) with an [optimize] table")->required()->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, true, "study file (TOML) with an [optimize] table");
   cmd->add_option("-o,--output", o->run.output, "results file (default results/<study name>_optimize.h5)")->check(non_empty_path());
   cmd->add_option("--threads", o->run.threads,
                   "threads for the inner samples of a robust objective, or for the stability scan of a "

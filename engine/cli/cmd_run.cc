@@ -9,6 +9,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/parallel/mpi_session.h"
 #include "engine/runner/batch_runner.h"
 #include "engine/study/study_parser.h"
@@ -17,7 +18,7 @@ namespace buckle::cli {
 namespace {
 
 struct RunCommandOptions {
-  std::string study_path;
+  StudyArguments study;
   std::string shard = "1/1";
   bool dry_run = false;
   bool json = false;
@@ -82,7 +83,7 @@ int run(RunCommandOptions& o) {
   parse_shard(o.shard, o.run);
   o.run.buckle_version = BUCKLE_VERSION;
   o.run.git_commit = BUCKLE_GIT_COMMIT;
-  const study::StudyDefinition s = study::parse_study_file(o.study_path);
+  const study::StudyDefinition s = load_study(o.study);
   return study::with_study_positions(s, [&] {
     if (o.dry_run) {
       if (parallel::rank() != 0) return int{kSuccess};  // under mpirun: rank 0 prints the plan
@@ -116,7 +117,7 @@ Handler add_run_command(CLI::App& app) {
       "Exit code 0: all samples ok; 1: some samples failed (the file says which and why);\n"
       "2: bad input; 130: interrupted (the file is valid, continue with --resume).\n"
       "Example: buckle run studies/imperfection_grid.toml -o results/grid.h5 --threads 2");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->required()->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, true, "study file (TOML)");
   cmd->add_option("-o,--output", o->run.output, "results file (default: [study] output, else results/<study>.h5)")->check(non_empty_path());
   cmd->add_option("--threads", o->run.threads, "worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_flag("--resume", o->run.resume, "continue an interrupted run in the same file");

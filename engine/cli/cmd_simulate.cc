@@ -9,6 +9,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/io/sample_outputs.h"
 #include "engine/runner/batch_runner.h"
@@ -20,7 +21,7 @@ namespace buckle::cli {
 namespace {
 
 struct SimulateOptions {
-  std::string study_path;
+  StudyArguments study;
   bool json = false;
   bool no_timing = false;
   bool force = false;
@@ -30,7 +31,7 @@ struct SimulateOptions {
 int run_simulate(const SimulateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   study::StudyDefinition s =
-      o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
+      load_study(o.study);
   // One nominal sample, ramps only (the stability boundary is `buckle stability`).
   s.sweep = study::SweepDefinition{};
   s.evaluate.mode = study::EvaluateMode::ramp;
@@ -86,7 +87,7 @@ Handler add_simulate_command(CLI::App& app) {
       "/samples (F_cr_N, F_adm_passive_N, F_max_N, F_max_over_F_cr, ramp_outcome, wall_time_s,\n"
       "...; null: not evaluated), passive_status, status (= ramp_outcome) and steps.\n"
       "Example: buckle simulate studies/paper_baseline.toml --json -o results/baseline_traces.h5");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, false, "study file (TOML)");
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
   cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   cmd->add_option("-o,--output", o->output, "write the row and both traces as a results file (HDF5)")->check(non_empty_path());

@@ -7,6 +7,7 @@
 
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/study_arguments.h"
 #include "engine/control/controller_kinds.h"
 #include "engine/simulate/stability.h"
 #include "engine/evaluation/evaluate.h"
@@ -16,7 +17,7 @@ namespace buckle::cli {
 namespace {
 
 struct StabilityOptions {
-  std::string study_path;
+  StudyArguments study;
   bool json = false;
   bool no_timing = false;
   bool continuous = false;
@@ -27,7 +28,7 @@ struct StabilityOptions {
 
 int run_stability(const StabilityOptions& o) {
   const study::StudyDefinition s =
-      o.study_path.empty() ? study::default_study() : study::parse_study_file(o.study_path);
+      load_study(o.study);
   return study::with_study_positions(s, [&] {
     const study::EvaluationInput in = study::evaluation_input(s);
     const simulate::TruthPlant truth = study::build_truth(in, study::TruthUse::frozen_load);
@@ -86,7 +87,7 @@ Handler add_stability_command(CLI::App& app) {
       "Closed-loop stability boundary: the lowest frozen load at which the sampled closed loop\n"
       "(truth plant + controller) is unstable, and the mode that goes unstable.\n"
       "Example: buckle stability studies/paper_baseline.toml --json");
-  cmd->add_option("STUDY", o->study_path, "study file (TOML)")->check(CLI::ExistingFile);
+  add_study_arguments(cmd, o->study, false, "study file (TOML)");
   cmd->add_flag("--json", o->json, "print JSON instead of a table");
   cmd->add_flag("--no-timing", o->no_timing, kNoTimingHelp);
   cmd->add_flag("--continuous", o->continuous, "analyse the continuous-time loop instead of the sampled one");

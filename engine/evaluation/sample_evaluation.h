@@ -40,7 +40,7 @@ struct SampleOutcome : io::SampleOutputs {
   std::string message;
   std::exception_ptr failure;  // what made ok false (a one-sample command rethrows it); not stored
   long long ramp_steps = 0;      // samples of the main ramp (controlled, else passive)
-  std::string passive_outcome;   // held | failed_deflection | failed_nonfinite | "" (not run)
+  std::string passive_outcome;   // held | deflection_limit_reached | failed_nonfinite | "" (not run)
   std::vector<Trace> traces;     // filled when asked for (passive first)
 };
 

@@ -59,14 +59,14 @@ class Checker {
     }
     report_.opened = true;
     if (!check_identity()) return report_;
-    for (const SchemaObject& o : schema_.objects) check_object(o);
+    for (const SchemaObject& o : schema_->objects) check_object(o);
     check_semantics();
     describe();
     return report_;
   }
 
  private:
-  const ResultsSchema& schema_ = results_schema_v1();
+  const ResultsSchema* schema_ = &current_results_schema();  // the file's version once known
   CheckReport report_;
   H5::H5File file_;
   std::map<std::string, int64_t> dims_;
@@ -96,8 +96,8 @@ class Checker {
       problem("/", std::string("attribute 'schema_name': ") + e.what());
       return false;
     }
-    if (name != schema_.name) {
-      problem("/", "schema_name is " + in_quotes(name) + ", not " + in_quotes(schema_.name) + " (not a buckle results file)");
+    if (name != schema_->name) {
+      problem("/", "schema_name is " + in_quotes(name) + ", not " + in_quotes(schema_->name) + " (not a buckle results file)");
       return false;
     }
     if (!h5::attribute_exists(root, "schema_version")) {
@@ -110,11 +110,12 @@ class Checker {
       return false;
     }
     const int64_t version = h5::read_int64_attribute(root, "schema_version");
-    if (version != schema_.version) {
+    if (!readable_results_version(version)) {
       problem("/", "schema_version is " + std::to_string(version) + "; this buckle supports schema_version " +
-                       std::to_string(schema_.version));
+                       std::to_string(kOldestResultsVersion) + " to " + std::to_string(kCurrentResultsVersion));
       return false;
     }
+    schema_ = &results_schema(version);
     return true;
   }
 
@@ -364,6 +365,21 @@ class Checker {
     }
   }
 
+  // A scalar fixed-length string dataset's value ("" if absent or not one: check_object reports that).
+  std::string scalar_string(const char* path) {
+    try {
+      if (!h5::exists(file_, path)) return "";
+      const H5::DataSet d = file_.openDataSet(path);
+      const H5::DataType type = d.getDataType();
+      if (!h5::matches(type, Dtype{DtypeKind::string, 0}) || d.getSpace().getSimpleExtentType() != H5S_SCALAR) return "";
+      std::vector<char> buffer(type.getSize());
+      d.read(buffer.data(), type);
+      return h5::unpack(buffer, type.getSize()).at(0);
+    } catch (const H5::Exception&) {
+      return "";
+    }
+  }
+
   void check_semantics() {
     const int64_t n_samples = root_int("n_samples", -1);
     const int64_t K = root_int("shard_index", 1), N = root_int("shard_count", 1);
@@ -411,8 +427,11 @@ class Checker {
           std::vector<char> buffer(type.getSize());
           d.read(buffer.data(), type);
           const std::string hash = root_string("study_hash");
-          if (hash != sha256_hex(h5::unpack(buffer, type.getSize()).at(0)))
-            problem("/", "study_hash " + in_quotes(hash) + " is not the SHA-256 of /study_text");
+          const std::vector<std::string> overrides =
+              schema_->version >= 2 ? overrides_from_line_text(scalar_string("/study_overrides")) : std::vector<std::string>{};
+          if (hash != study_hash(h5::unpack(buffer, type.getSize()).at(0), overrides))
+            problem("/", "study_hash " + in_quotes(hash) + " is not the hash of /study_text" +
+                             (overrides.empty() ? "" : " and /study_overrides"));
         }
       }
     } catch (const H5::Exception&) {
@@ -449,7 +468,7 @@ class Checker {
   void check_finite_if_ok(const std::vector<std::string>& status) {
     if (status.empty()) return;
     const std::string evaluate = root_string("evaluate");
-    for (const SchemaObject& o : schema_.objects) {
+    for (const SchemaObject& o : schema_->objects) {
       const auto& modes = o.finite_if_ok;
       if (std::find(modes.begin(), modes.end(), evaluate) == modes.end()) continue;
       std::vector<double> values;
@@ -475,8 +494,8 @@ class Checker {
     }
     auto dim = [&](const char* d) { return dims_.count(d) ? dims_[d] : int64_t{0}; };
     json& f = report_.facts;
-    f["schema_name"] = schema_.name;
-    f["schema_version"] = schema_.version;
+    f["schema_name"] = schema_->name;
+    f["schema_version"] = schema_->version;
     f["study_name"] = root_string("study_name");
     f["study_kind"] = root_string("study_kind");
     f["evaluate"] = root_string("evaluate");
@@ -491,7 +510,7 @@ class Checker {
     f["n_trace_slots"] = dim("n_trace_slots");
     f["trace_slots_used"] = traces_used_;
     f["dimensions"] = dims_;
-    report_.summary = schema_.name + " v" + std::to_string(schema_.version) + ", study " +
+    report_.summary = schema_->name + " v" + std::to_string(schema_->version) + ", study " +
                       in_quotes(f["study_name"].get<std::string>()) + " (" + f["study_kind"].get<std::string>() +
                       ", evaluate=" + f["evaluate"].get<std::string>() + "), shard " +
                       std::to_string(f["shard_index"].get<int64_t>()) + "/" +

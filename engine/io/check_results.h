@@ -1,10 +1,10 @@
 #pragma once
-// Validation of a results file against the compiled-in schema (results_schema/results.v1.json),
-// behind `buckle check-results FILE.h5`.
+// Validation of a results file against the compiled-in schema of its version
+// (results_schema/results.v<N>.json), behind `buckle check-results FILE.h5`.
 //
 // Checks: the file opens as HDF5; every element of every dataset can be read (so every chunk
 // passes its Fletcher32 checksum, chunked_storage.h); root schema_name = "buckle-results" and a supported
-// schema_version (1; otherwise only that is reported); every required group, dataset and
+// schema_version (1 or 2, results_schema.h; otherwise only that is reported); every required group, dataset and
 // attribute exists (an absent optional group skips its subtree; an absent group's children are
 // not reported again); dtypes (fixed-length strings of the stated length, no variable-length
 // types); shapes against the symbolic dimensions, consistently across the whole file (the first
@@ -16,7 +16,7 @@
 // a completed row with status "ok" holds finite values where the schema's finite_if_ok says so
 // (F_max_N when the ramp was evaluated, ...), n_rows = the rows of shard K/N of n_samples
 // (shard_index_rule(K, N).rows_below(n_samples); n_samples for a whole study), 1 <= shard_index
-// <= shard_count, study_hash = SHA-256 of /study_text, trace and history lengths within
+// <= shard_count, study_hash = io::study_hash of /study_text and /study_overrides, trace and history lengths within
 // capacity, used trace slots have a sample index and a kind. Objects the schema does not list
 // are ignored.
 

@@ -24,6 +24,7 @@
 
 #include "engine/io/chunked_storage.h"
 #include "engine/io/hdf5_access.h"
+#include "engine/io/layout_versions.h"
 #include "engine/io/results_schema.h"
 #include "engine/io/study_hash.h"
 
@@ -78,11 +79,11 @@ Dims dims_of(const FileLayout& layout, const NominalInfo& nominal) {
 }
 
 const std::vector<std::string>& dataset_enum(const std::string& path) {
-  return results_schema_v1().find(path).enum_values;
+  return current_results_schema().find(path).enum_values;
 }
 
 const std::vector<std::string>& attribute_enum(const std::string& object, const std::string& name) {
-  for (const auto& a : results_schema_v1().find(object).attributes)
+  for (const auto& a : current_results_schema().find(object).attributes)
     if (a.name == name) return a.enum_values;
   throw std::logic_error("results schema: no attribute " + name + " on " + object);
 }
@@ -169,8 +170,10 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
     if (!in_enum(attribute_enum("/", name), v))
       refuse(std::string(name) + " = '" + v + "' is not one of " + enum_list(attribute_enum("/", name)));
   }
-  if (!root.study_hash.empty() && root.study_hash != sha256_hex(root.study_text))
-    refuse("root.study_hash is not the SHA-256 of root.study_text (leave it empty: create() computes it)");
+  if (!root.study_hash.empty() && root.study_hash != study_hash(root.study_text, root.study_overrides))
+    refuse("root.study_hash is not the hash of root.study_text and its overrides (leave it empty: create() computes it)");
+  for (const std::string& o : root.study_overrides)
+    if (o.find_first_of("\n\r") != std::string::npos) refuse("study override '" + o + "' holds a line break");
 
   const std::size_t p = layout.parameter_names.size();
   if (layout.parameter_units.size() != p)
@@ -186,6 +189,12 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
       refuse("units '" + layout.parameter_units[j] + "' of " + name + " are longer than " +
              std::to_string(kUnitLength) + " bytes");
   }
+  if (!layout.parameter_applies_to.empty() && layout.parameter_applies_to.size() != p)
+    refuse("layout.parameter_applies_to has " + std::to_string(layout.parameter_applies_to.size()) +
+           " entries for " + std::to_string(p) + " parameter_names");
+  for (const std::string& a : layout.parameter_applies_to)
+    if (!in_enum(dataset_enum("/samples/parameter_applies_to"), a))
+      refuse("parameter_applies_to '" + a + "' is not one of " + enum_list(dataset_enum("/samples/parameter_applies_to")));
   if (layout.n_trace_slots < 0 || layout.trace_capacity < 0)
     refuse("layout.n_trace_slots and trace_capacity must be >= 0");
   for (double q : layout.quantile_levels)
@@ -263,9 +272,11 @@ H5::DataSet create_dataset(H5::H5File& file, const SchemaObject& o, const std::s
   return ds;
 }
 
+std::string overrides_text(const RootInfo& r) { return overrides_line_text(r.study_overrides); }
+
 json root_attribute_values(const RootInfo& r) {
   return {
-      {"schema_name", kSchemaName},   {"schema_version", kSchemaVersion}, {"buckle_version", r.buckle_version},
+      {"schema_name", kSchemaName},   {"schema_version", kCurrentResultsVersion}, {"buckle_version", r.buckle_version},
       {"git_commit", r.git_commit},   {"created_utc", r.created_utc},     {"study_name", r.study_name},
       {"study_kind", r.study_kind},   {"study_file", r.study_file},       {"study_hash", r.study_hash},
       {"seed", r.seed},               {"evaluate", r.evaluate},           {"shard_index", r.shard_index},
@@ -296,7 +307,7 @@ std::string& current_object() {
 
 // Builds the complete layout in `file` and writes everything known at creation.
 void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& root, const NominalInfo& nominal) {
-  const ResultsSchema& schema = results_schema_v1();
+  const ResultsSchema& schema = current_results_schema();
   const Dims dims = dims_of(layout, nominal);
   const json root_values = root_attribute_values(root);
   std::vector<std::string> skipped_groups;  // optional groups left out
@@ -320,7 +331,9 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
         if (path != "/") h5::create_attribute(group, "description", Dtype{DtypeKind::string, 0}, o.description);
         object = &group;
       } else {
-        const std::size_t exact = path == "/study_text" ? root.study_text.size() : 1;
+        const std::size_t exact = path == "/study_text"        ? root.study_text.size()
+                                  : path == "/study_overrides" ? overrides_text(root).size()
+                                                               : 1;
         dataset = create_dataset(file, o, path, dims, exact);
         object = &dataset;
       }
@@ -344,6 +357,12 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
     const std::vector<char> buffer = h5::pack({root.study_text}, type.getSize());
     ds.write(buffer.data(), type);
   }
+  {
+    const H5::DataSet ds = file.openDataSet("/study_overrides");
+    const H5::DataType type = ds.getDataType();
+    const std::vector<char> buffer = h5::pack({overrides_text(root)}, type.getSize());
+    ds.write(buffer.data(), type);
+  }
   auto scalar = [&](const char* path, double v) { file.openDataSet(path).write(&v, H5::PredType::NATIVE_DOUBLE); };
   scalar("/nominal/F_cr_N", nominal.F_cr_N);
   scalar("/nominal/F_cr_reduced_N", nominal.F_cr_reduced_N);
@@ -361,6 +380,9 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
   write_doubles(file.openDataSet("/nominal/gain_schedule/care_relative_residual"), g.care_relative_residual);
   write_strings(file.openDataSet("/samples/parameter_names"), layout.parameter_names);
   write_strings(file.openDataSet("/samples/parameter_units"), layout.parameter_units);
+  write_strings(file.openDataSet("/samples/parameter_applies_to"),
+                layout.parameter_applies_to.empty() ? std::vector<std::string>(layout.parameter_names.size())
+                                                    : layout.parameter_applies_to);
   for (const std::string& name : summarised_outputs())
     write_doubles(file.openDataSet("/summary/" + name + "/quantile_levels"), layout.quantile_levels);
   if (layout.optimization_capacity > 0)
@@ -633,10 +655,11 @@ void ResultsFile::Impl::load() {
   const int64_t version = h5::attribute_exists(rootgroup, "schema_version")
                               ? h5::read_int64_attribute(rootgroup, "schema_version")
                               : -1;
-  if (version != kSchemaVersion)
+  if (!readable_results_version(version))
     fail(Reason::unsupported_version, path,
-         "'" + path + "' has results schema_version " + std::to_string(version) + "; this buckle reads version " +
-             std::to_string(kSchemaVersion));
+         "'" + path + "' has results schema_version " + std::to_string(version) + "; this buckle reads versions " +
+             std::to_string(kOldestResultsVersion) + " to " + std::to_string(kCurrentResultsVersion));
+  root.schema_version = version;
 
   auto s = [&](const char* a) { return h5::read_string_attribute(rootgroup, a); };
   auto i = [&](const char* a) { return h5::read_int64_attribute(rootgroup, a); };
@@ -653,6 +676,7 @@ void ResultsFile::Impl::load() {
   root.shard_count = i("shard_count");
   root.n_samples = i("n_samples");
   root.study_text = read_strings(dataset("/study_text")).at(0);
+  if (version >= 2) root.study_overrides = overrides_from_line_text(read_strings(dataset("/study_overrides")).at(0));
 
   nominal.F_cr_N = read_scalar(dataset("/nominal/F_cr_N"));
   nominal.F_cr_reduced_N = read_scalar(dataset("/nominal/F_cr_reduced_N"));
@@ -673,6 +697,8 @@ void ResultsFile::Impl::load() {
   layout.n_samples_in_file = static_cast<int64_t>(h5::extents(index).at(0));
   layout.parameter_names = read_strings(dataset("/samples/parameter_names"));
   layout.parameter_units = read_strings(dataset("/samples/parameter_units"));
+  layout.parameter_applies_to = version >= 2 ? read_strings(dataset("/samples/parameter_applies_to"))
+                                             : std::vector<std::string>(layout.parameter_names.size());
   const H5::Group traces = file.openGroup("/traces");
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
@@ -719,7 +745,8 @@ ResultsFile ResultsFile::create(const std::string& path, const FileLayout& layou
   h5::install_error_capture();
   validate_create_inputs(path, layout, root_in, nominal);
   RootInfo root = root_in;
-  root.study_hash = sha256_hex(root.study_text);
+  root.study_hash = study_hash(root.study_text, root.study_overrides);
+  root.schema_version = kCurrentResultsVersion;
   if (root.created_utc.empty()) root.created_utc = utc_now_iso8601();
 
   std::error_code ec;
@@ -922,7 +949,13 @@ void ResultsFile::write_row(int64_t position, const SampleRow& row) {
     h5::write_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, row.parameters.data());
     m.write_string_row("/samples/status", position, row.status);
     m.write_string_row("/samples/message", position, truncate_message(row.message));
-    visit_sample_outputs(row, OutputWriter<Impl>{m, position});
+    if (m.root.schema_version == kCurrentResultsVersion) {
+      visit_sample_outputs(row, OutputWriter<Impl>{m, position});
+    } else {  // an older layout: its own names (layout_versions.h)
+      SampleOutputs stored = row;
+      stored.ramp_outcome = ramp_outcome_for_file(m.root.schema_version, row.ramp_outcome);
+      visit_sample_outputs(stored, OutputWriter<Impl>{m, position});
+    }
   } catch (const H5::Exception& e) {
     m.io_error("cannot write row " + std::to_string(position), e);
   }
@@ -943,6 +976,7 @@ SampleRow ResultsFile::read_row(int64_t position) const {
     r.status = m.read_string_row("/samples/status", position);
     r.message = m.read_string_row("/samples/message", position);
     visit_sample_outputs(r, OutputReader<Impl>{m, position});
+    r.ramp_outcome = ramp_outcome_from_file(m.root.schema_version, r.ramp_outcome);
   } catch (const H5::Exception& e) {
     m.io_error("cannot read row " + std::to_string(position), e);
   }

@@ -1,6 +1,8 @@
 #pragma once
-// The HDF5 results file, layout v1 (results_schema/results.v1.json; readers' guide:
-// results_schema/README.md). The records it reads and writes are in results_records.h.
+// The HDF5 results file: creates layout version kCurrentResultsVersion (results_schema/
+// results.v2.json; readers' guide: results_schema/README.md), reads and resumes every readable
+// version in its own version (layout_versions.h translates the values that differ). The
+// records it reads and writes are in results_records.h.
 //
 // Crash safety without SWMR. create() builds the WHOLE layout under a temporary name in the
 // target's directory (every group, dataset and attribute; datasets allocated early and filled
@@ -52,7 +54,6 @@
 
 namespace buckle::io {
 
-inline constexpr int64_t kSchemaVersion = 1;
 inline constexpr const char* kSchemaName = "buckle-results";
 
 class ResultsFileError : public std::runtime_error {

@@ -1,5 +1,5 @@
 #pragma once
-// The plain records of the results file (layout v1: results_schema/results.v1.json and its
+// The plain records of the results file (layout v2: results_schema/results.v2.json and its
 // README). The study layer converts its results into these; io knows nothing of control,
 // simulate or study. SI units, unit in the name; NaN (kNotEvaluated) = "not evaluated". The
 // per-sample outputs are declared once, in sample_outputs.h.
@@ -32,8 +32,12 @@ struct RootInfo {
   std::string study_kind = "single";   // single | grid | monte_carlo | latin_hypercube | optimization
   std::string study_file;              // as given on the command line ("" for built-in defaults)
   std::string study_text;              // the whole study file; stored as the dataset /study_text
-  std::string study_hash;              // SHA-256 hex of study_text: create() computes it (a
-                                       // non-empty value that differs is refused)
+  std::vector<std::string> study_overrides;  // --set key=value, in order (/study_overrides;
+                                       // none in a version 1 file); no line breaks
+  std::string study_hash;              // study_hash(study_text, study_overrides) (study_hash.h):
+                                       // create() computes it (a non-empty value that differs
+                                       // is refused)
+  int64_t schema_version = 0;          // of a file read; create() writes kCurrentResultsVersion
   int64_t seed = 0;
   std::string evaluate = "ramp";       // ramp | eigen | both
   int64_t shard_index = 1;             // 1-based K of N (1/1 for a full run)
@@ -159,6 +163,9 @@ struct FileLayout {
   int64_t n_samples_in_file = 0;                 // rows of /samples
   std::vector<std::string> parameter_names;      // [p] study paths, <= kNameLength bytes
   std::vector<std::string> parameter_units;      // [p] <= kUnitLength bytes
+  // [p] truth | design | both | "" (not a model.* key), /samples/parameter_applies_to; empty:
+  // "" for every column (and so read from a version 1 file).
+  std::vector<std::string> parameter_applies_to;
   int n_trace_slots = 0;
   int64_t trace_capacity = 0;                    // rows per slot
   std::vector<double> quantile_levels = {0.05, 0.25, 0.5, 0.75, 0.95};

@@ -114,17 +114,34 @@ const SchemaObject& ResultsSchema::find(const std::string& path) const {
   throw std::out_of_range("results schema has no object " + path);
 }
 
-std::string_view results_schema_v1_text() { return generated::kResultsSchemaV1; }
+bool readable_results_version(int64_t version) {
+  return version >= kOldestResultsVersion && version <= kCurrentResultsVersion;
+}
 
-const ResultsSchema& results_schema_v1() {
-  static const ResultsSchema schema = [] {
+std::string_view results_schema_text(int64_t version) {
+  switch (version) {
+    case 1: return generated::kResultsSchemaV1;
+    case 2: return generated::kResultsSchemaV2;
+    default: throw std::out_of_range("no results schema version " + std::to_string(version));
+  }
+}
+
+const ResultsSchema& results_schema(int64_t version) {
+  auto parsed = [](int64_t v) {
     try {
-      return parse_schema(results_schema_v1_text());
+      ResultsSchema s = parse_schema(results_schema_text(v));
+      if (s.version != v) throw std::invalid_argument("schema_version is " + std::to_string(s.version));
+      return s;
     } catch (const std::exception& e) {
-      throw std::logic_error(std::string("embedded results schema v1 is malformed: ") + e.what());
+      throw std::logic_error("embedded results schema v" + std::to_string(v) + " is malformed: " + e.what());
     }
-  }();
-  return schema;
+  };
+  static const ResultsSchema v1 = parsed(1), v2 = parsed(2);
+  switch (version) {
+    case 1: return v1;
+    case 2: return v2;
+    default: throw std::out_of_range("no results schema version " + std::to_string(version));
+  }
 }
 
 std::string slot_name(int64_t slot, int64_t n_slots) {

@@ -1,11 +1,11 @@
 #pragma once
-// The results layout as data: results_schema/results.v1.json, compiled into the library
+// The results layout as data: results_schema/results.v<N>.json, compiled into the library
 // (engine/io/CMakeLists.txt). The writer (results_file.cc) creates every object from it and
 // the checker (check_results.cc) validates files against it, so the file, the checker and the
 // JSON that Python/MATLAB readers see cannot drift apart.
 //
 // Object paths may contain "{slot}": the object repeats for slot = 0 .. dim(repeat)-1, named
-// by slot_name(). Shapes are lists of dimension names (results.v1.json "dimensions") or
+// by slot_name(). Shapes are lists of dimension names (the JSON's "dimensions") or
 // decimal literals; an empty shape is a scalar.
 
 #include <cstddef>
@@ -68,10 +68,18 @@ struct ResultsSchema {
   const SchemaObject& find(const std::string& path) const;
 };
 
-// The embedded JSON text and its parsed form (parsed once; a malformed embedded schema is a
-// build defect and throws std::logic_error).
-std::string_view results_schema_v1_text();
-const ResultsSchema& results_schema_v1();
+// The layout version the writer creates, and the oldest one buckle reads (and resumes in its
+// own version). What changed between them: the "versions" convention of the current JSON.
+inline constexpr int64_t kCurrentResultsVersion = 2;
+inline constexpr int64_t kOldestResultsVersion = 1;
+bool readable_results_version(int64_t version);
+
+// The embedded JSON text and its parsed form of a readable version (parsed once; a malformed
+// embedded schema is a build defect and throws std::logic_error; another version
+// std::out_of_range).
+std::string_view results_schema_text(int64_t version);
+const ResultsSchema& results_schema(int64_t version);
+inline const ResultsSchema& current_results_schema() { return results_schema(kCurrentResultsVersion); }
 
 // Name of trace slot `slot` of n_slots: zero-padded to max(3, digits of n_slots - 1).
 std::string slot_name(int64_t slot, int64_t n_slots);

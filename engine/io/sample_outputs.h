@@ -4,14 +4,14 @@
 // description and whether /summary describes it. The results file (write_row, read_row,
 // read_block; merge goes through them), check-results (through the schema), /summary, the MPI
 // wire format (parallel/mpi_wire.cc), the row conversion (evaluation/sample_row.cc) and `buckle simulate
-// --json` all walk this list. The schema results_schema/results.v1.json stays hand-written for
+// --json` all walk this list. The schema results_schema/results.v2.json stays hand-written for
 // its readers; tests/io/sample_outputs_test.cc requires it to hold exactly these outputs.
 //
 // How to add a per-sample output:
 //  1. a field in SampleOutputs (default = the dataset's fill: kNotEvaluated, 0 or "") and its
 //     line in visit_sample_outputs (Summary::statistics and a Spearman dataset name if /summary
 //     describes it; numbers only);
-//  2. its objects in results_schema/results.v1.json (the test SampleOutputs.ListAndSchemaAgree
+//  2. its objects in results_schema/results.v2.json (the test SampleOutputs.ListAndSchemaAgree
 //     prints the missing ones as JSON lines to paste);
 //  3. its value in study::evaluate_sample (engine/evaluation/sample_evaluation.cc).
 //
@@ -64,7 +64,7 @@ struct SampleOutputs {
   double F_adm_passive_N = kNotEvaluated;
   double F_cr_N = kNotEvaluated;
   double F_cr_reduced_N = kNotEvaluated;
-  std::string ramp_outcome;     // held | failed_deflection | failed_nonfinite | ""
+  std::string ramp_outcome;     // held | deflection_limit_reached | failed_nonfinite | ""
   std::string eigen_outcome;    // found | stable_to_end | unstable_at_start | ""
   double unstable_frequency_Hz = kNotEvaluated;
   double unstable_growth_rate_per_s = kNotEvaluated;
@@ -91,9 +91,10 @@ void visit_sample_outputs(Outputs& o, V&& v) {
            o.F_cr_N);
   v.number({"F_cr_reduced_N", "N", "critical load of the sample's reduced design model"}, o.F_cr_reduced_N);
   v.choice({"ramp_outcome", "",
-            "how the controlled ramp ended: held to the end, deflection exceeded the admissible one, "
-            "non-finite state; '' if not simulated"},
-           o.ramp_outcome, {"held", "failed_deflection", "failed_nonfinite", ""});
+            "how the controlled ramp ended: held to the end of the load range, reached the admissible "
+            "deflection (the normal end: F_max_N is the load at that moment), non-finite state; '' if not "
+            "simulated"},
+           o.ramp_outcome, {"held", "deflection_limit_reached", "failed_nonfinite", ""});
   v.choice({"eigen_outcome", "",
             "stability boundary search: boundary found, stable over the whole load range, unstable already "
             "at the start; '' if not evaluated"},

@@ -342,6 +342,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   root.study_kind = "optimization";
   root.study_file = study.file;
   root.study_text = study.text;
+  root.study_overrides = study.overrides;
   root.seed = opt.seed;
   root.evaluate = opt.objective == OptimizeObjective::eigen ? "eigen" : "ramp";
   root.n_samples = layout.n_samples_in_file;

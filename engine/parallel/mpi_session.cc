@@ -106,21 +106,22 @@ int finalize(int exit_code) {
   return agreed;
 }
 
-void announce_setup(bool ok) {
+void announce_setup(bool ok, int64_t value) {
   if (!active() || rank() != 0) return;
-  int flag = ok ? 1 : 0;
+  int64_t message[2] = {ok ? 1 : 0, value};
   MPI_Request r;
-  MPI_Ibcast(&flag, 1, MPI_INT, 0, communicator(), &r);
+  MPI_Ibcast(message, 2, MPI_INT64_T, 0, communicator(), &r);
   wait_politely(&r);
 }
 
-void wait_for_setup() {
-  if (!active() || rank() == 0) return;
-  int flag = 0;
+int64_t wait_for_setup() {
+  if (!active() || rank() == 0) return 0;
+  int64_t message[2] = {0, 0};
   MPI_Request r;
-  MPI_Ibcast(&flag, 1, MPI_INT, 0, communicator(), &r);
+  MPI_Ibcast(message, 2, MPI_INT64_T, 0, communicator(), &r);
   wait_politely(&r);
-  if (!flag) throw PeerFailed();
+  if (!message[0]) throw PeerFailed();
+  return message[1];
 }
 
 // ---- mpi_messages.h ----------------------------------------------------------------------
@@ -194,8 +195,8 @@ bool active() { return false; }
 int rank() { return 0; }
 int size() { return 1; }
 int finalize(int exit_code) { return exit_code; }
-void announce_setup(bool) {}
-void wait_for_setup() {}
+void announce_setup(bool, int64_t) {}
+int64_t wait_for_setup() { return 0; }
 
 #endif
 

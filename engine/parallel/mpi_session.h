@@ -19,6 +19,7 @@
 // sleep instead (Backoff, mpi_messages.h), so a rank that waits leaves its core to the ranks and
 // threads that compute (rank 0 computes too; on a 2-core machine 2 ranks x 1 thread use both).
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -55,9 +56,11 @@ int finalize(int exit_code);
 // Setup agreement. Rank 0 prepares the run (opens / creates the results file) while the other
 // ranks wait in wait_for_setup(); rank 0 then calls announce_setup(true), or
 // announce_setup(false) if it failed (SetupGate does that on destruction during an exception).
-// wait_for_setup() throws PeerFailed when rank 0 failed. No-ops without active().
-void announce_setup(bool ok);
-void wait_for_setup();
+// wait_for_setup() throws PeerFailed when rank 0 failed, else returns the `value` rank 0
+// announced with it (the batch runner's plan size, which rank 0 may read from the file it
+// resumes). No-ops without active() (wait_for_setup returns 0).
+void announce_setup(bool ok, int64_t value = 0);
+int64_t wait_for_setup();
 
 class SetupGate {
  public:
@@ -67,9 +70,9 @@ class SetupGate {
   ~SetupGate() {
     if (!done_) announce_setup(false);
   }
-  void open() {
+  void open(int64_t value = 0) {
     done_ = true;
-    announce_setup(true);
+    announce_setup(true, value);
   }
 
  private:

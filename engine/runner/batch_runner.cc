@@ -91,8 +91,10 @@ TracePlan trace_plan(const StudyDefinition& s, const ShardRows& shard) {
 // The slot of trace `k` (0-based among a sample's traces, passive first) of traced sample j.
 int slot_of(const TracePlan& t, int j, int k) { return j * t.per_sample + k; }
 
-io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string& path, long long plan_samples,
-                                const RunOptions& o, int64_t samples_in_file) {
+// Opens the file to resume and checks that it belongs to this study and shard: the same study
+// text and --set overrides, the same shard and, where --samples is given, the same plan size
+// (without --samples the file's own plan size is used, root().n_samples).
+io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string& path, const RunOptions& o) {
   if (!std::filesystem::exists(path))
     throw RunInputError(path + ": --resume needs an existing results file (none there)");
   // Nothing of the file is trusted before it passes check-results' checks. A file that cannot
@@ -105,21 +107,25 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
   }
   io::ResultsFile f = io::ResultsFile::open_existing(path, true);
   const io::RootInfo& root = f.root();
-  if (root.study_hash != io::sha256_hex(study.text))
-    throw RunInputError(path + ": was written by a different study (SHA-256 " + root.study_hash.substr(0, 12) +
-                        "..., this study " + io::sha256_hex(study.text).substr(0, 12) +
-                        "...); resume needs the same study text. Run without --resume (with --force to "
-                        "overwrite) or use the original study file");
-  if (root.n_samples != plan_samples)
+  const std::string hash = io::study_hash(study.text, study.overrides);
+  if (root.study_hash != hash) {
+    const bool same_text = io::sha256_hex(study.text) == io::sha256_hex(root.study_text);
+    throw RunInputError(
+        path + ": was written by a different study (" +
+        (same_text ? "the same study text with other --set overrides: the file has " +
+                         std::to_string(root.study_overrides.size()) + ", this run " +
+                         std::to_string(study.overrides.size())
+                   : "SHA-256 " + root.study_hash.substr(0, 12) + "..., this study " + hash.substr(0, 12) + "...") +
+        "); resume needs the same study text and --set overrides. Run without --resume (with --force to "
+        "overwrite) or use the original study file");
+  }
+  if (o.samples > 0 && root.n_samples != o.samples)
     throw RunInputError(path + ": holds a plan of " + std::to_string(root.n_samples) + " samples, this run asks for " +
-                        std::to_string(plan_samples) + " (--samples must match the original run)");
+                        std::to_string(o.samples) + " (leave --samples out to resume the file's plan)");
   if (root.shard_index != o.shard_index || root.shard_count != o.shard_count)
     throw RunInputError(path + ": is shard " + std::to_string(root.shard_index) + "/" +
                         std::to_string(root.shard_count) + ", this run asks for shard " +
                         std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count));
-  if (f.layout().n_samples_in_file != samples_in_file)
-    throw RunInputError(path + ": has " + std::to_string(f.layout().n_samples_in_file) + " rows, expected " +
-                        std::to_string(samples_in_file));
   return f;
 }
 
@@ -128,8 +134,10 @@ std::string stem(const std::string& path) { return std::filesystem::path(path).s
 #ifdef BUCKLE_WITH_MPI
 // Ranks > 0 of an MPI run (parallel/mpi_sample_pool.h): wait until rank 0 has the file ready, then
 // evaluate the samples it hands out. They touch no file.
-RunReport serve_run(const StudyDefinition& study, const SamplePlan& plan, const RunOptions& o, RunReport report) {
-  parallel::wait_for_setup();
+// The plan size comes with the setup announcement: on resume rank 0 reads it from the file.
+RunReport serve_run(const StudyDefinition& study, const RunOptions& o, RunReport report) {
+  const long long samples = parallel::wait_for_setup();
+  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), samples);
   install_interrupt_handler();
   const int threads = o.threads > 0 ? o.threads : omp_get_num_procs();
   PlantCache cache;
@@ -147,6 +155,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   layout.n_samples_in_file = shard.rows;
   layout.parameter_names = plan.names;
   layout.parameter_units = plan.units;
+  for (const SweepParameter& p : study.sweep.parameters) layout.parameter_applies_to.push_back(applies_to_column(p));
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
   layout.sample_index = shard.index;
@@ -157,6 +166,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   root.study_kind = to_string(study.sweep.method);
   root.study_file = study.file == "(defaults)" ? "" : study.file;
   root.study_text = study.text;
+  root.study_overrides = study.overrides;
   root.seed = study.study.seed;
   root.evaluate = evaluate_name(study.evaluate.mode);
   root.shard_index = o.shard_index;
@@ -203,26 +213,30 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   RunReport report;
   report.output = o.output.empty() ? default_output_path(study) : o.output;
-  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), o.samples);
+#ifdef BUCKLE_WITH_MPI
+  // MPI (parallel/mpi_sample_pool.h): rank 0 runs this function with the file, the writer and its own
+  // threads, and hands samples to the other ranks; they only evaluate (serve_run).
+  const bool distributed = parallel::active();
+  if (distributed && parallel::rank() != 0) return serve_run(study, o, report);
+  std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
+  if (distributed) gate.emplace();
+#endif
+
+  // Resume: the file's plan (its sample count), else the study's (--samples: its first N).
+  std::optional<io::ResultsFile> file;
+  if (o.resume) file.emplace(open_for_resume(study, report.output, o));
+  const long long plan_samples = file ? file->root().n_samples : o.samples;
+  const SamplePlan plan = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), plan_samples);
   const ShardRows shard = shard_rows(plan.samples, o.shard_index, o.shard_count);
   const int64_t rows = shard.rows;
   report.samples_in_file = static_cast<long long>(rows);
   const TracePlan traces = trace_plan(study, shard);
   const bool worst = study.evaluate.trace_selection == TraceSelection::worst;
-#ifdef BUCKLE_WITH_MPI
-  // MPI (parallel/mpi_sample_pool.h): rank 0 runs this function with the file, the writer and its own
-  // threads, and hands samples to the other ranks; they only evaluate (serve_run).
-  const bool distributed = parallel::active();
-  if (distributed && parallel::rank() != 0) return serve_run(study, plan, o, report);
-  std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
-  if (distributed) gate.emplace();
-#endif
-
-  std::optional<io::ResultsFile> file;
-  if (o.resume)
-    file.emplace(open_for_resume(study, report.output, plan.samples, o, rows));
-  else
-    file.emplace(create_results_file(study, plan, shard, traces, o, report.output));
+  if (file && file->layout().n_samples_in_file != rows)
+    throw RunInputError(report.output + ": has " + std::to_string(file->layout().n_samples_in_file) +
+                        " rows, its plan of " + std::to_string(plan.samples) + " samples gives " +
+                        std::to_string(rows));
+  if (!file) file.emplace(create_results_file(study, plan, shard, traces, o, report.output));
 
   // Rows already committed (resume) are not recomputed; the rest, as ranges, read in blocks.
   RowRanges pending;
@@ -246,7 +260,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
 #ifdef BUCKLE_WITH_MPI
   std::optional<mpi::SampleCoordinator> coordinator;  // its destructor releases the other ranks
   if (distributed) {
-    gate->open();
+    gate->open(plan.samples);
     coordinator.emplace(threads, [&](int64_t i, bool keep) { return evaluate_sample(study, plan, i, keep, &cache); });
   }
 #endif

@@ -121,8 +121,9 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   // The study as run (for the trace rule and the resume hint).
   std::optional<StudyDefinition> study_opt;
   try {
-    study_opt.emplace(parse_study_text(ref.study_text, ref.study_file.empty() ? "(study text of " + ref_path + ")"
-                                                                              : ref.study_file));
+    study_opt.emplace(parse_study_text(ref.study_text,
+                                       ref.study_file.empty() ? "(study text of " + ref_path + ")" : ref.study_file,
+                                       ref.study_overrides));
   } catch (const std::exception& e) {
     throw MergeInputError(ref_path + ": cannot read the study text it holds: " + e.what());
   }
@@ -238,6 +239,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.n_samples_in_file = n;
   layout.parameter_names = ref_layout.parameter_names;
   layout.parameter_units = ref_layout.parameter_units;
+  for (const SweepParameter& p : study.sweep.parameters) layout.parameter_applies_to.push_back(applies_to_column(p));
   layout.n_trace_slots = traced_samples * per_sample;
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;

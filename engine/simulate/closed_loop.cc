@@ -10,7 +10,7 @@ namespace buckle::simulate {
 const char* to_string(RampStatus s) {
   switch (s) {
     case RampStatus::held: return "held";
-    case RampStatus::failed_deflection: return "failed_deflection";
+    case RampStatus::deflection_limit_reached: return "deflection_limit_reached";
     case RampStatus::failed_nonfinite: return "failed_nonfinite";
   }
   return "?";
@@ -171,7 +171,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
         emit();
         s.done = true;
       } else if (d > limit) {
-        r.status = RampStatus::failed_deflection;
+        r.status = RampStatus::deflection_limit_reached;
         r.F_max_N = k == 0 ? F : s.previous_F + (limit - s.previous_d) / (d - s.previous_d) * (F - s.previous_F);
         emit();
         s.done = true;

@@ -34,7 +34,7 @@
 
 namespace buckle::simulate {
 
-enum class RampStatus { held, failed_deflection, failed_nonfinite };
+enum class RampStatus { held, deflection_limit_reached, failed_nonfinite };
 const char* to_string(RampStatus s);
 
 struct TraceSample {

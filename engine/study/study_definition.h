@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/control/controller_parameters.h"
 #include "engine/model/beam_column_parameters.h"
@@ -44,6 +45,8 @@ struct StudyInfo {
 struct StudyDefinition {
   std::string file = "(defaults)";  // where it came from, for messages
   std::string text;                 // the study text as read (stored in results files)
+  std::vector<std::string> overrides;  // --set key=value arguments applied to it, in order
+                                       // (study_overrides.h; stored next to the text)
   PositionMap positions;            // key path -> where the file sets it
 
   StudyInfo study;

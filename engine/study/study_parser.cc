@@ -1,17 +1,21 @@
 #include "engine/study/study_parser.h"
 
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "engine/study/optimize_parser.h"
+#include "engine/study/study_overrides.h"
 #include "engine/study/sweep_parser.h"
 
 namespace buckle::study {
 
-StudyDefinition parse_study_text(const std::string& text, const std::string& file_name) {
+StudyDefinition parse_study_text(const std::string& text, const std::string& file_name,
+                                 const std::vector<std::string>& overrides) {
   StudyDefinition s;
   s.file = file_name;
   s.text = text;
+  s.overrides = overrides;
   toml::table root;
   try {
     root = toml::parse(text, file_name);
@@ -20,6 +24,7 @@ StudyDefinition parse_study_text(const std::string& text, const std::string& fil
     throw StudyFileError(file_name, {static_cast<int>(b.line), static_cast<int>(b.column)}, "", "",
                          "TOML syntax error: " + std::string(e.description()));
   }
+  apply_overrides(root, overrides, s.positions);
   TomlReader reader(&root, "", file_name, s.positions);
   s.visit(reader);
   const toml::node* sweep = reader.take("sweep");
@@ -31,12 +36,16 @@ StudyDefinition parse_study_text(const std::string& text, const std::string& fil
   return s;
 }
 
-StudyDefinition parse_study_file(const std::string& path) {
+StudyDefinition parse_study_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ostringstream buffer;
+  if (path == "-") {
+    buffer << std::cin.rdbuf();
+    return parse_study_text(buffer.str(), kStandardInput, overrides);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw StudyFileError(path, {}, "", "", "cannot open the study file");
-  std::ostringstream buffer;
   buffer << in.rdbuf();
-  return parse_study_text(buffer.str(), path);
+  return parse_study_text(buffer.str(), path, overrides);
 }
 
 }  // namespace buckle::study

@@ -78,7 +78,11 @@ class ShowVisitor {
     std::string comment = "# ";
     if (!unit.empty() && unit != "1") comment.append("[").append(unit).append("] ");
     comment.append(doc);
-    if (!positions_.count(path(key))) comment += " (default)";
+    const auto at = positions_.find(path(key));
+    if (at == positions_.end())
+      comment += " (default)";
+    else if (!at->second.source.empty())
+      comment += " (" + at->second.source + ")";
     section_.lines.push_back(std::string(key) + " = " + value + "  " + comment);
   }
 
@@ -109,10 +113,12 @@ std::string show_study(const StudyDefinition& study) {
   ShowVisitor v(root, study.positions);
   copy.visit(v);
   std::string out = "# " + study.file + " as buckle resolves it: every key, its value, [unit], what it is;\n"
-                    "# (default) where the file does not set it.\n";
+                    "# (default) where the file does not set it, (--set ...) where the command line does.\n";
   emit(root, out);
   const SweepDefinition& sw = study.sweep;
   out += "\n[sweep]\nmethod = " + toml_string(to_string(sw.method)) + "\n";
+  if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube)
+    out += "samples = " + std::to_string(sw.samples) + "\n";
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
   for (const SweepParameter& p : sw.parameters) {
     out += "\n[[sweep.parameter]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";
@@ -121,12 +127,22 @@ std::string show_study(const StudyDefinition& study) {
       for (const std::string& t : p.tied) list += (list.empty() ? "" : ", ") + toml_string(t);
       out += "tie = [" + list + "]\n";
     }
+    if (sw.method == SweepMethod::grid) {
+      std::string list;
+      for (double v : p.values) list += (list.empty() ? "" : ", ") + toml_number(v);
+      out += "values = [" + list + "]  # as resolved (" + std::to_string(p.values.size()) + " values)\n";
+    }
     if (p.path.rfind("model.", 0) == 0)
       out += "applies_to = " + toml_string(to_string(p.applies_to)) + "  # " + applies_to_words(p.applies_to) + "\n";
   }
-  if (!study.optimize.variables.empty())
-    out += "\n# [optimize]: " + std::to_string(study.optimize.variables.size()) +
-           " variable(s), as the study file states them\n";
+  if (!study.optimize.variables.empty()) {
+    const OptimizeDefinition& o = study.optimize;
+    out += "\n# [optimize], as resolved: " + o.algorithm + ", at most " + std::to_string(o.max_evaluations) +
+           " evaluations\n";
+    for (const OptimizeVariable& v : o.variables)
+      out += "#   " + v.path + " in [" + toml_number(v.low) + ", " + toml_number(v.high) + "] " + v.unit +
+             (v.log_scale ? " (log scale)" : "") + ", start " + toml_number(v.start) + "\n";
+  }
   return out;
 }
 

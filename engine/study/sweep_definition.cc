@@ -36,6 +36,10 @@ const char* to_string(SweepMethod m) {
   return "?";
 }
 
+std::string applies_to_column(const SweepParameter& p) {
+  return p.path.rfind("model.", 0) == 0 ? to_string(p.applies_to) : "";
+}
+
 const char* to_string(AppliesTo a) {
   switch (a) {
     case AppliesTo::truth: return "truth";

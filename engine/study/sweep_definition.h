@@ -70,6 +70,9 @@ struct SweepDefinition {
 
 const char* to_string(SweepMethod m);
 const char* to_string(AppliesTo a);  // "truth" | "design" | "both", as in the study file
+// What a results file stores for the parameter (/samples/parameter_applies_to): to_string of
+// its applies_to for a model.* key, "" for other keys (they have one value for both models).
+std::string applies_to_column(const SweepParameter& p);
 
 enum class EvaluateMode { ramp, eigen, both };
 enum class TraceSelection { first, worst };

@@ -42,12 +42,21 @@ const toml::node* TomlReader::take(std::string_view key) {
   known_.emplace_back(key);
   if (!table_) return nullptr;
   const toml::node* node = table_->get(key);
-  if (node) positions_[path(key)] = position_of(*node);
+  if (node && !from_override(path(key))) positions_[path(key)] = position_of(*node);
   return node;
 }
 
+bool TomlReader::from_override(const std::string& full_path) const {
+  const auto it = positions_.find(full_path);
+  return it != positions_.end() && !it->second.source.empty();
+}
+
+SourcePosition TomlReader::where(const toml::node& node, const std::string& full_path) const {
+  return from_override(full_path) ? positions_.at(full_path) : position_of(node);
+}
+
 void TomlReader::fail(const toml::node& node, std::string_view key, const std::string& reason) const {
-  throw StudyFileError(file_, position_of(node), path(key), node_text(node), reason);
+  throw StudyFileError(file_, where(node, path(key)), path(key), node_text(node), reason);
 }
 
 std::string TomlReader::did_you_mean_text(const std::string& word, const std::vector<std::string>& c) {
@@ -115,8 +124,10 @@ void TomlReader::finish() const {
     const std::string name(k.str());
     if (std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
     const auto& b = k.source().begin;
-    throw StudyFileError(file_, {static_cast<int>(b.line), static_cast<int>(b.column)},
-                         path(name), node_text(node),
+    const SourcePosition at = from_override(path(name))
+                                  ? positions_.at(path(name))
+                                  : SourcePosition{static_cast<int>(b.line), static_cast<int>(b.column)};
+    throw StudyFileError(file_, at, path(name), node_text(node),
                          "unknown key" + did_you_mean(name, known_));
   }
 }

@@ -5,7 +5,8 @@
 // - a key present with the wrong type, an unknown key (with a "did you mean" suggestion) or a
 //   choice outside its list throws StudyFileError naming file, line:column, key and value;
 // - every key read is recorded with its source position (positions()), so that a later
-//   validate() failure on a field path can be reported at the line where the user wrote it.
+//   validate() failure on a field path can be reported at the line where the user wrote it
+//   (or at the `--set` override that gave it: study_overrides.h).
 
 #include <map>
 #include <memory>
@@ -76,9 +77,13 @@ class TomlReader {
                          const std::string& reason) const;
 
   std::string path(std::string_view key) const { return prefix_ + std::string(key); }
+  // Where an error on `node` (at key path `full_path`) points: the file position, or the
+  // command-line override that set the key (study_overrides.h).
+  SourcePosition where(const toml::node& node, const std::string& full_path) const;
   const std::string& file() const { return file_; }
 
  private:
+  bool from_override(const std::string& full_path) const;
   static std::string did_you_mean_text(const std::string& word, const std::vector<std::string>& c);
 
   const toml::table* table_;

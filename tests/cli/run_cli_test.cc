@@ -9,6 +9,7 @@
 // created_utc (wall-clock measurements). Study files are written into a fresh temporary
 // directory; the small studies use 7 nodes and short ramps so that a sample takes ~20-40 ms.
 
+#include <H5Cpp.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -30,6 +32,7 @@
 
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
+#include "engine/io/results_schema.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/paths.h"
 #include "tests/support/temp_dir.h"
@@ -320,8 +323,10 @@ TEST(RunCli, BadRunsAgainstAnExistingFileLeaveItUntouched) {
   } cases[] = {
       {test::shell_quoted(study) + " -o " + test::shell_quoted(out), "already exists; use --force"},
       {test::shell_quoted(other) + " -o " + test::shell_quoted(out) + " --resume", "was written by a different study"},
-      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --samples 3", "--samples must match"},
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --samples 3", "holds a plan of 4 samples, this run asks for 3"},
       {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --shard 1/2", "is shard 1/1"},
+      {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --resume --set model.nodes=9",
+       "the same study text with other --set overrides: the file has 0, this run 1"},
       {test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --force --shard 1/x", "--shard"},
   };
   for (const auto& c : cases) {
@@ -334,6 +339,192 @@ TEST(RunCli, BadRunsAgainstAnExistingFileLeaveItUntouched) {
   // --force replaces it (the file changes: a different study; 0 or 1 failed samples).
   EXPECT_LE(buckle_run(test::shell_quoted(other) + " -o " + test::shell_quoted(out) + " --force --quiet", dir).exit_code, 1);
   EXPECT_NE(read_bytes(out), before);
+}
+
+// Clears /samples/completed of rows [first, end): those rows count as not yet computed.
+void uncommit_rows(const std::string& path, long long first) {
+  H5::H5File h(path, H5F_ACC_RDWR);
+  H5::DataSet d = h.openDataSet("/samples/completed");
+  hsize_t n = 0;
+  d.getSpace().getSimpleExtentDims(&n);
+  std::vector<uint8_t> flags(n, 1);
+  for (hsize_t k = static_cast<hsize_t>(first); k < n; ++k) flags[k] = 0;
+  d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+}
+
+// --resume continues the file's own plan: a run of --samples 12 out of 40 resumes without
+// repeating --samples (the file stores the plan size), to the bytes of the uninterrupted run.
+TEST(RunCli, ResumeTakesThePlanSizeFromTheFile) {
+  const TempDir dir;
+  const std::string study = dir.write("plan.toml", small_study(40));
+  const std::string reference = dir.file("reference.h5"), cut = dir.file("cut.h5");
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(reference) + " --samples 12 --quiet", dir).exit_code, 1);
+  fs::copy_file(reference, cut);
+  uncommit_rows(cut, 5);
+  ASSERT_EQ(committed_rows(cut), 5);
+  const RunResult resumed = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(cut) + " --resume --json", dir);
+  ASSERT_LE(resumed.exit_code, 1) << resumed.err;
+  const nlohmann::json j = nlohmann::json::parse(resumed.out);
+  EXPECT_EQ(j.at("rows"), 12);
+  EXPECT_EQ(j.at("computed"), 7);
+  EXPECT_EQ(j.at("from_file"), 5);
+  EXPECT_EQ(committed_rows(cut), 12);
+  EXPECT_EQ(test::differences_text(reference, cut), "");
+  // An explicit --samples that differs names both counts.
+  const RunResult other = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(cut) + " --resume --samples 13 --quiet", dir);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("holds a plan of 12 samples, this run asks for 13"), std::string::npos) << other.err;
+}
+
+// --set overrides are validated like the file, change the computation, are stored next to
+// the study text (the study hash covers them) and must be repeated to resume.
+TEST(RunCli, OverridesAreStoredAndResumeNeedsThem) {
+  const TempDir dir;
+  const std::string study = dir.write("set.toml", small_study(6));
+  const std::string plain = dir.file("plain.h5"), set = dir.file("set.h5"), edited_out = dir.file("edited.h5");
+  const std::string override_arg = "model.nodes=9";
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(plain) + " --quiet", dir).exit_code, 1);
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(set) + " --set " + override_arg + " --quiet", dir)
+                .exit_code,
+            1);
+  EXPECT_EQ(check_results(set), 0);
+  // The same as editing the file: every row but the wall time equal.
+  std::string text = small_study(6);
+  text.replace(text.find("nodes = 7"), 9, "nodes = 9");
+  const std::string edited = dir.write("edited.toml", text);
+  ASSERT_LE(buckle_run(test::shell_quoted(edited) + " -o " + test::shell_quoted(edited_out) + " --quiet", dir).exit_code, 1);
+  {
+    const io::ResultsFile a = io::ResultsFile::open_existing(set, false),
+                          b = io::ResultsFile::open_existing(edited_out, false),
+                          p = io::ResultsFile::open_existing(plain, false);
+    EXPECT_EQ(a.root().study_overrides, std::vector<std::string>{override_arg});
+    EXPECT_TRUE(b.root().study_overrides.empty());
+    EXPECT_EQ(a.root().study_text, small_study(6));
+    EXPECT_NE(a.root().study_hash, p.root().study_hash);
+    int ok_rows = 0;
+    for (int64_t k = 0; k < 6; ++k) {
+      const io::SampleRow ra = a.read_row(k), rb = b.read_row(k), rp = p.read_row(k);
+      EXPECT_EQ(ra.status, rb.status) << k;
+      EXPECT_EQ(ra.message, rb.message) << k;
+      if (ra.status != "ok") continue;
+      ++ok_rows;
+      EXPECT_EQ(ra.F_max_N, rb.F_max_N) << k;
+      EXPECT_EQ(ra.F_max_eigen_N, rb.F_max_eigen_N) << k;
+      EXPECT_NE(ra.F_max_eigen_N, rp.F_max_eigen_N) << k;  // a finer mesh: another F_cr, another boundary
+    }
+    EXPECT_GE(ok_rows, 3);
+  }
+  // Resume: with the same override it continues, without it the file is refused.
+  uncommit_rows(set, 3);
+  const RunResult without = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(set) + " --resume --quiet", dir);
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_NE(without.err.find("other --set overrides: the file has 1, this run 0"), std::string::npos) << without.err;
+  const RunResult with =
+      buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(set) + " --resume --set " + override_arg + " --quiet", dir);
+  EXPECT_LE(with.exit_code, 1) << with.err;
+  EXPECT_EQ(committed_rows(set), 6);
+}
+
+// Each column says which model its parameter changes (/samples/parameter_applies_to).
+TEST(RunCli, TheFileSaysWhatEachParameterAppliesTo) {
+  const TempDir dir;
+  std::string text = small_study(2);
+  text.replace(text.find("relative_std = 0.8\n"), 19, "relative_std = 0.8\napplies_to = \"both\"\n");
+  const std::string study = dir.write("applies.toml", text);
+  const std::string out = dir.file("applies.h5");
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --quiet", dir).exit_code, 1);
+  const io::ResultsFile f = io::ResultsFile::open_existing(out, false);
+  EXPECT_EQ(f.layout().parameter_names, (std::vector<std::string>{"model.support_A.k_r_y", "imperfection.force_N"}));
+  EXPECT_EQ(f.layout().parameter_applies_to, (std::vector<std::string>{"both", ""}));
+}
+
+// A study from standard input ("-") is the same study as the file.
+TEST(RunCli, StudyFromStandardInput) {
+  const TempDir dir;
+  const std::string study = dir.write("stdin.toml", small_study(3));
+  const std::string from_file = dir.file("file.h5"), from_stdin = dir.file("stdin.h5");
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(from_file) + " --quiet", dir).exit_code, 1);
+  ASSERT_LE(buckle_run("- -o " + test::shell_quoted(from_stdin) + " --quiet < " + test::shell_quoted(study), dir).exit_code, 1);
+  const io::ResultsFile a = io::ResultsFile::open_existing(from_file, false), b = io::ResultsFile::open_existing(from_stdin, false);
+  EXPECT_EQ(b.root().study_file, "<stdin>");
+  EXPECT_EQ(a.root().study_hash, b.root().study_hash);
+  for (int64_t k = 0; k < 3; ++k) EXPECT_EQ(a.read_row(k).F_max_N, b.read_row(k).F_max_N) << k;
+}
+
+// ---- files of layout version 1 ----------------------------------------------------------------
+//
+// tests/data/results_v1/: a 4-point k_r grid (grid.toml) written by buckle 7749719, layout
+// version 1, whole and as two shards.
+
+std::string v1_data(const std::string& name) { return test::source_dir() + "/tests/data/results_v1/" + name; }
+
+std::vector<std::string> stored_ramp_outcomes(const std::string& path) {
+  H5::H5File h(path, H5F_ACC_RDONLY);
+  H5::DataSet d = h.openDataSet("/samples/ramp_outcome");
+  const H5::StrType type = d.getStrType();
+  hsize_t n = 0;
+  d.getSpace().getSimpleExtentDims(&n);
+  std::vector<char> buffer(n * type.getSize());
+  d.read(buffer.data(), type);
+  std::vector<std::string> out;
+  for (hsize_t k = 0; k < n; ++k) out.emplace_back(buffer.data() + k * type.getSize(), strnlen(buffer.data() + k * type.getSize(), type.getSize()));
+  return out;
+}
+
+// A version 1 file is valid, reads in the current names, and resumes in its own version.
+TEST(RunCli, AVersion1FileResumesInVersion1) {
+  const TempDir dir;
+  const std::string original = v1_data("grid.h5");
+  ASSERT_EQ(check_results(original), 0);
+  const std::vector<std::string> v1_names(4, "failed_deflection");
+  ASSERT_EQ(stored_ramp_outcomes(original), v1_names);
+  {
+    const io::ResultsFile f = io::ResultsFile::open_existing(original, false);
+    EXPECT_EQ(f.root().schema_version, 1);
+    EXPECT_EQ(f.read_row(0).ramp_outcome, "deflection_limit_reached");
+    EXPECT_EQ(f.layout().parameter_applies_to, std::vector<std::string>{""});
+  }
+  const std::string copy = dir.file("v1.h5");
+  fs::copy_file(original, copy);
+  uncommit_rows(copy, 2);
+  const RunResult resumed =
+      buckle_run(test::shell_quoted(v1_data("grid.toml")) + " -o " + test::shell_quoted(copy) + " --resume --quiet", dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(check_results(copy), 0);
+  EXPECT_EQ(stored_ramp_outcomes(copy), v1_names);
+  // The same numbers as buckle 7749719 computed; the frozen-load boundary search rounds
+  // differently since (a few 1e-13 relative), so its outputs are compared to 1e-11 relative.
+  const io::ResultsFile a = io::ResultsFile::open_existing(original, false), b = io::ResultsFile::open_existing(copy, false);
+  for (int64_t k = 0; k < 4; ++k) {
+    const io::SampleRow ra = a.read_row(k), rb = b.read_row(k);
+    EXPECT_EQ(ra.status, "ok");
+    EXPECT_EQ(rb.status, "ok");
+    EXPECT_EQ(ra.F_max_N, rb.F_max_N) << k;
+    EXPECT_EQ(ra.ramp_outcome, rb.ramp_outcome) << k;
+    EXPECT_EQ(ra.eigen_outcome, rb.eigen_outcome) << k;
+    EXPECT_NEAR(ra.F_max_eigen_N, rb.F_max_eigen_N, 1e-11 * ra.F_max_eigen_N) << k;
+    EXPECT_EQ(ra.unstable_mode, rb.unstable_mode) << k;
+  }
+}
+
+// Merging version 1 shards gives a current file: the current names and the applies_to column
+// from the study the shards hold.
+TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
+  const TempDir dir;
+  const std::string out = dir.file("merged.h5");
+  const test::CommandResult r = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " merge " + test::shell_quoted(out) + " " +
+      test::shell_quoted(v1_data("grid_shard_1_of_2.h5")) + " " + test::shell_quoted(v1_data("grid_shard_2_of_2.h5")));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(check_results(out), 0);
+  EXPECT_EQ(stored_ramp_outcomes(out), std::vector<std::string>(4, "deflection_limit_reached"));
+  const io::ResultsFile merged = io::ResultsFile::open_existing(out, false), whole = io::ResultsFile::open_existing(v1_data("grid.h5"), false);
+  EXPECT_EQ(merged.root().schema_version, io::kCurrentResultsVersion);
+  EXPECT_EQ(merged.layout().parameter_applies_to, std::vector<std::string>{"both"});
+  for (int64_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(merged.read_row(k).F_max_N, whole.read_row(k).F_max_N) << k;
+    EXPECT_EQ(merged.read_row(k).F_max_eigen_N, whole.read_row(k).F_max_eigen_N) << k;
+  }
 }
 
 // ---- the example studies ----------------------------------------------------------------------

@@ -30,8 +30,9 @@ TEST(SimulateCli, PaperBaselineGivesTheReadmeNumbers) {
                                  "status", "steps", "wall_time_s", "buckle_version", "schema"};
   for (const io::OutputDeclaration& d : io::sample_output_list()) expected.insert(std::string(d.info.name));
   EXPECT_EQ(keys, expected);
-  EXPECT_EQ(j["passive_status"], "failed_deflection");
-  EXPECT_EQ(j["status"], "failed_deflection");
+  EXPECT_EQ(j["passive_status"], "deflection_limit_reached");
+  EXPECT_EQ(j["status"], "deflection_limit_reached");
+  EXPECT_EQ(j["schema"], "buckle-simulate/2");  // version 2: the normal end is no longer "failed_deflection"
   const double F_cr = j["F_cr_N"].get<double>(), F_adm = j["F_adm_passive_N"].get<double>();
   const double F_max = j["F_max_N"].get<double>();
   // Regression pins of the README's table, to the digits it states: F_cr 3206.2 N, passive load

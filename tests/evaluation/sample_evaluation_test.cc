@@ -39,8 +39,8 @@ TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
   for (long long i : {286, 288, 42, 72}) {
     const SampleOutcome a = evaluate_sample(s, plan, i, false);
     const SampleOutcome b = evaluate_sample(tight, plan, i, false);
-    ASSERT_EQ(a.ramp_outcome, "failed_deflection") << a.message;
-    ASSERT_EQ(b.ramp_outcome, "failed_deflection") << b.message;
+    ASSERT_EQ(a.ramp_outcome, "deflection_limit_reached") << a.message;
+    ASSERT_EQ(b.ramp_outcome, "deflection_limit_reached") << b.message;
     const double F_default = a.F_max_N, F_tight = b.F_max_N;
     std::printf("sample %lld: F_max %.4f N (tolerance 1e-7), %.4f N (1e-10)\n", i, F_default, F_tight);
     EXPECT_NEAR(F_default, F_tight, 0.5) << "sample " << i;
@@ -62,7 +62,7 @@ TEST(SampleEvaluation, MonteCarloRampsAsTheFilterChainGaveThem) {
   const double pinned[3] = {4037.384419461204, 3886.581541482299, 4092.957258995205};
   for (long long i = 0; i < 3; ++i) {
     const SampleOutcome a = evaluate_sample(s, plan, i, false);
-    ASSERT_EQ(a.ramp_outcome, "failed_deflection") << a.message;
+    ASSERT_EQ(a.ramp_outcome, "deflection_limit_reached") << a.message;
     EXPECT_NEAR(a.F_max_N, pinned[i], 1e-12 * pinned[i]) << "sample " << i;
   }
 }

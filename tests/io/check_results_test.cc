@@ -14,6 +14,7 @@
 
 #include "engine/io/hdf5_access.h"
 #include "engine/io/results_schema.h"
+#include "engine/io/study_hash.h"
 #include "tests/io/results_fixtures.h"
 #include "tests/support/paths.h"
 
@@ -64,7 +65,7 @@ TEST(CheckResults, AcceptsAGoodFile) {
   const CheckReport r = check_results_file(path);
   EXPECT_TRUE(r.ok()) << problems_text(r);
   EXPECT_EQ(r.summary,
-            "buckle-results v1, study 'io_test' (monte_carlo, evaluate=both), shard 2/3, 2 of 4 rows completed "
+            "buckle-results v2, study 'io_test' (monte_carlo, evaluate=both), shard 2/3, 2 of 4 rows completed "
             "(1 ok, 1 error), 3 parameters, 1 of 3 trace slots used");
   EXPECT_EQ(r.facts["n_completed"], 2);
   EXPECT_EQ(r.facts["dimensions"]["trace_capacity"], 8);
@@ -116,14 +117,14 @@ TEST(CheckResults, RejectsAnotherSchemaVersion) {
   const std::string path = good_file(dir);
   {
     H5::H5File h(path, H5F_ACC_RDWR);
-    const int64_t version = 2;
+    const int64_t version = 3;
     h.openGroup("/").openAttribute("schema_version").write(H5::PredType::NATIVE_INT64, &version);
   }
   const CheckReport r = check_results_file(path);
-  EXPECT_EQ(r.problems, std::vector<std::string>{"/: schema_version is 2; this buckle supports schema_version 1"});
+  EXPECT_EQ(r.problems, std::vector<std::string>{"/: schema_version is 3; this buckle supports schema_version 1 to 2"});
   const auto cli = check_cli(path);
   EXPECT_EQ(cli.exit_code, 2);
-  EXPECT_NE(cli.output.find("schema_version is 2"), std::string::npos) << cli.output;
+  EXPECT_NE(cli.output.find("schema_version is 3"), std::string::npos) << cli.output;
 }
 
 TEST(CheckResults, ReportsWrongDtypes) {
@@ -166,8 +167,36 @@ TEST(CheckResults, ChecksEnumsOfCompletedRowsOnly) {
   }
   const CheckReport r = check_results_file(path);
   EXPECT_EQ(r.problems, std::vector<std::string>{
-                            "/samples/ramp_outcome[0]: 'okay' is not one of 'held' | 'failed_deflection' | "
+                            "/samples/ramp_outcome[0]: 'okay' is not one of 'held' | 'deflection_limit_reached' | "
                             "'failed_nonfinite' | ''"});
+}
+
+// The study hash covers the overrides: another /study_overrides is reported.
+TEST(CheckResults, TheStudyHashCoversTheOverrides) {
+  TempDir dir;
+  const std::string path = dir.file("set.h5");
+  RootInfo root = shard_root(4);
+  root.study_overrides = {"model.nodes=9"};
+  ResultsFile::create(path, test_layout(4), root, test_nominal(), false).close();
+  EXPECT_TRUE(check_results_file(path).ok()) << problems_text(check_results_file(path));
+  {
+    H5::H5File h(path, H5F_ACC_RDWR);
+    const H5::DataSet d = h.openDataSet("/study_overrides");
+    const std::vector<char> other = h5::pack({"model.nodes=8"}, d.getDataType().getSize());
+    d.write(other.data(), d.getDataType());
+  }
+  const CheckReport r = check_results_file(path);
+  EXPECT_EQ(r.problems.size(), 1u) << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/: study_hash '" + study_hash(root.study_text, root.study_overrides) +
+                                 "' is not the hash of /study_text and /study_overrides"))
+      << problems_text(r);
+}
+
+// A file of layout version 1 (tests/data/results_v1, written by buckle 7749719) is valid.
+TEST(CheckResults, AcceptsAVersion1File) {
+  const CheckReport r = check_results_file(buckle::test::source_dir() + "/tests/data/results_v1/grid.h5");
+  EXPECT_TRUE(r.ok()) << problems_text(r);
+  EXPECT_EQ(r.facts.at("schema_version"), 1);
 }
 
 TEST(CheckResults, ReportsSemanticProblems) {
@@ -185,7 +214,7 @@ TEST(CheckResults, ReportsSemanticProblems) {
     h5::write_int64_attribute(h.openGroup("/traces/000"), "length", 9);
   }
   const CheckReport r = check_results_file(path);
-  EXPECT_TRUE(has_problem(r, "/: study_hash '" + std::string(64, '0') + "' is not the SHA-256 of /study_text"))
+  EXPECT_TRUE(has_problem(r, "/: study_hash '" + std::string(64, '0') + "' is not the hash of /study_text"))
       << problems_text(r);
   EXPECT_TRUE(has_problem(r, "/samples/index[1]: sample index 0 appears in more than one completed row"))
       << problems_text(r);
@@ -221,13 +250,16 @@ TEST(CheckResults, JsonOutput) {
   EXPECT_EQ(j["facts"]["n_rows"], 4);
 }
 
-// The schema compiled in is the one in the source tree, and it keeps its own rules.
-TEST(CheckResults, EmbeddedSchemaIsTheSourceTreeSchema) {
-  const std::string source = read_bytes(buckle::test::source_dir() + "/results_schema/results.v1.json");
-  EXPECT_EQ(std::string(results_schema_v1_text()), source) << "re-run cmake: the embedded schema is stale";
-  const ResultsSchema& s = results_schema_v1();
+// The schemas compiled in are the ones in the source tree, and they keep their own rules.
+TEST(CheckResults, EmbeddedSchemasAreTheSourceTreeSchemas) {
+  for (int64_t version = kOldestResultsVersion; version <= kCurrentResultsVersion; ++version) {
+  SCOPED_TRACE("version " + std::to_string(version));
+  const std::string source =
+      read_bytes(buckle::test::source_dir() + "/results_schema/results.v" + std::to_string(version) + ".json");
+  EXPECT_EQ(std::string(results_schema_text(version)), source) << "re-run cmake: the embedded schema is stale";
+  const ResultsSchema& s = results_schema(version);
   EXPECT_EQ(s.name, "buckle-results");
-  EXPECT_EQ(s.version, 1);
+  EXPECT_EQ(s.version, version);
   for (const SchemaObject& o : s.objects) {
     EXPECT_FALSE(o.description.empty()) << o.path;
     if (!o.is_group && o.dtype == "float64") {
@@ -236,6 +268,7 @@ TEST(CheckResults, EmbeddedSchemaIsTheSourceTreeSchema) {
     if (!o.is_group && o.dtype.rfind("string", 0) == 0) {
       EXPECT_FALSE(o.has_units) << o.path;
     }
+  }
   }
 }
 

@@ -19,6 +19,7 @@
 #include <regex>
 
 #include "engine/io/check_results.h"
+#include "engine/io/results_schema.h"
 #include "engine/io/study_hash.h"
 #include "tests/io/results_fixtures.h"
 
@@ -257,7 +258,7 @@ TEST(ResultsFile, ZeroSizedLayout) {
     row.F_max_N = 2858;
     row.F_cr_N = 3206.25;
     row.F_max_over_F_cr = 2858 / 3206.25;
-    row.ramp_outcome = "failed_deflection";
+    row.ramp_outcome = "deflection_limit_reached";
     f.write_row(0, row);
     SummaryData s;
     s.n_completed = s.n_ok = 1;
@@ -355,7 +356,43 @@ TEST(ResultsFile, ABadLayoutCreatesNothing) {
   layout.sample_index = {1, 0};
   expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
                {"layout.sample_index.step = 0 must be >= 1"});
+  layout = test_layout();
+  layout.parameter_applies_to = {"truth", "both"};
+  expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
+               {"parameter_applies_to has 2 entries for 3 parameter_names"});
+  layout.parameter_applies_to = {"truth", "both", "model"};
+  expect_error([&] { ResultsFile::create(path, layout, test_root(), test_nominal(), false); }, Reason::invalid_record,
+               {"parameter_applies_to 'model' is not one of 'truth' | 'design' | 'both' | ''"});
+  root = test_root();
+  root.study_overrides = {"model.nodes=9\nmodel.nodes=11"};
+  expect_error([&] { ResultsFile::create(path, test_layout(), root, test_nominal(), false); }, Reason::invalid_record,
+               {"holds a line break"});
   EXPECT_TRUE(dir.entries().empty());
+}
+
+// Layout version 2's additions: the overrides next to the study text (the hash covers them),
+// what each parameter applies to; the file says its version.
+TEST(ResultsFile, StoresOverridesAndAppliesTo) {
+  TempDir dir;
+  const std::string path = dir.file("r.h5");
+  FileLayout layout = test_layout();
+  layout.parameter_applies_to = {"truth", "", "both"};
+  RootInfo root = test_root();
+  root.study_overrides = {"model.nodes=9", "controller.kind=lqr"};
+  ResultsFile::create(path, layout, root, test_nominal(), false).close();
+  const ResultsFile f = ResultsFile::open_existing(path, false);
+  EXPECT_EQ(f.root().schema_version, kCurrentResultsVersion);
+  EXPECT_EQ(f.root().study_overrides, root.study_overrides);
+  EXPECT_EQ(f.root().study_hash, study_hash(root.study_text, root.study_overrides));
+  EXPECT_NE(f.root().study_hash, sha256_hex(root.study_text));
+  EXPECT_EQ(f.layout().parameter_applies_to, layout.parameter_applies_to);
+  // Not given: "" for every column.
+  const std::string plain = dir.file("plain.h5");
+  ResultsFile::create(plain, test_layout(), test_root(), test_nominal(), false).close();
+  const ResultsFile g = ResultsFile::open_existing(plain, false);
+  EXPECT_EQ(g.layout().parameter_applies_to, std::vector<std::string>(3, ""));
+  EXPECT_TRUE(g.root().study_overrides.empty());
+  EXPECT_EQ(g.root().study_hash, sha256_hex(test_root().study_text));
 }
 
 // Creation that fails half-way (here: the file size limit is hit while the pre-allocated
@@ -505,15 +542,15 @@ TEST(ResultsFile, OpenExistingRefusesWhatIsNotAResultsFile) {
   H5::H5File(other, H5F_ACC_TRUNC).close();
   expect_error([&] { ResultsFile::open_existing(other, true); }, Reason::not_results_file,
                {"not a buckle results file"});
-  const std::string v2 = dir.file("v2.h5");
-  ResultsFile::create(v2, test_layout(), test_root(), test_nominal(), false).close();
+  const std::string v3 = dir.file("v3.h5");
+  ResultsFile::create(v3, test_layout(), test_root(), test_nominal(), false).close();
   {
-    H5::H5File h(v2, H5F_ACC_RDWR);
-    const int64_t version = 2;
+    H5::H5File h(v3, H5F_ACC_RDWR);
+    const int64_t version = 3;
     h.openGroup("/").openAttribute("schema_version").write(H5::PredType::NATIVE_INT64, &version);
   }
-  expect_error([&] { ResultsFile::open_existing(v2, false); }, Reason::unsupported_version,
-               {"schema_version 2", "reads version 1"});
+  expect_error([&] { ResultsFile::open_existing(v3, false); }, Reason::unsupported_version,
+               {"schema_version 3", "reads versions 1 to 2"});
 }
 
 // HDF5's file lock keeps a second process from writing a file that is being written.

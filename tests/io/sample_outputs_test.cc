@@ -91,10 +91,10 @@ std::vector<ordered> summary_objects(const OutputDeclaration& d) {
   };
 }
 
-// The schema's objects by path, as written in results.v1.json.
+// The schema's objects by path, as written in the current results.v<N>.json.
 std::map<std::string, nlohmann::json> schema_objects() {
   std::map<std::string, nlohmann::json> by_path;
-  const nlohmann::json schema = nlohmann::json::parse(results_schema_v1_text());
+  const nlohmann::json schema = nlohmann::json::parse(results_schema_text(kCurrentResultsVersion));
   for (const nlohmann::json& o : schema.at("objects"))
     by_path[o.at("path").get<std::string>()] = o;
   return by_path;
@@ -151,7 +151,7 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
 TEST(SampleOutputs, DefaultsAreTheFillValues) {
   const SampleOutputs defaults;
   for (const auto& [name, value] : output_values(defaults)) {
-    const SchemaObject& o = results_schema_v1().find("/samples/" + name);
+    const SchemaObject& o = current_results_schema().find("/samples/" + name);
     if (o.fill.is_string() && o.fill.get<std::string>() == "NaN")
       EXPECT_EQ(value, bits_text(kNotEvaluated)) << name;  // the writer's fill NaN
     else if (o.fill.is_string())

@@ -5,6 +5,7 @@
 // optimisation gives the same history. The MPI jobs are started as parallel_test_support.h
 // says (the one place for the launcher's flags).
 
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -161,6 +162,33 @@ long long run_and_kill(const std::string& args, const std::string& file, long lo
   unsetenv("HDF5_USE_FILE_LOCKING");
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "mpirun succeeded although a rank was killed";
   return left;
+}
+
+// Resume under mpirun takes the plan size from the file on rank 0 and announces it to the other
+// ranks with the setup: a Latin hypercube (whose values depend on the sample count) of
+// --samples 10 out of 16 resumes without repeating --samples to the single-process file.
+TEST(MpiRun, ResumeTakesThePlanSizeFromTheFileOnEveryRank) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  std::string text = cheap_study(16, kEvaluateFirst);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"latin_hypercube\"");
+  const std::string study = dir.write("lhs.toml", text);
+  const std::string single = dir.file("single.h5"), mpi = dir.file("mpi.h5");
+  const CommandResult s = buckle("run " + shell_quoted(study) + " -o " + shell_quoted(single) + " --samples 10 --quiet");
+  ASSERT_LE(s.exit_code, 1) << s.output;
+  const CommandResult m = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --samples 10 --quiet");
+  ASSERT_EQ(m.exit_code, s.exit_code) << m.output;
+  {  // rows 2.. count as not computed
+    H5::H5File h(mpi, H5F_ACC_RDWR);
+    H5::DataSet d = h.openDataSet("/samples/completed");
+    std::vector<uint8_t> flags(10, 0);
+    flags[0] = flags[1] = 1;
+    d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+  }
+  const CommandResult r = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --resume --threads 1");
+  EXPECT_EQ(r.exit_code, s.exit_code) << r.output;
+  EXPECT_NE(r.output.find("2 from the file"), std::string::npos) << r.output;
+  EXPECT_SAME_RESULTS(single, mpi);
 }
 
 TEST(MpiRun, KilledRankLeavesAFileThatResumeCompletes) {

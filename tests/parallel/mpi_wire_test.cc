@@ -29,7 +29,7 @@ SampleOutcome example() {
   o.F_max_N = 4006.125;
   o.F_max_eigen_N = -NAN;
   o.F_adm_passive_N = 2860.3;
-  o.ramp_outcome = "failed_deflection";
+  o.ramp_outcome = "deflection_limit_reached";
   o.eigen_outcome = "found";
   o.unstable_frequency_Hz = 19.25;
   o.unstable_growth_rate_per_s = 1e-300;

@@ -237,7 +237,7 @@ def files(tmp_path_factory):
     out["bad_version"] = d / "bad_version.h5"
     shutil.copy(out["sim"], out["bad_version"])
     with h5py.File(out["bad_version"], "r+") as f:
-        f.attrs["schema_version"] = np.int64(2)
+        f.attrs["schema_version"] = np.int64(3)
     out["missing"] = d / "missing.h5"
     shutil.copy(out["grid"], out["missing"])
     with h5py.File(out["missing"], "r+") as f:
@@ -667,7 +667,7 @@ def test_wrong_schema_version(files):
     r = run_cli("trajectory", files["bad_version"])
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
-    assert "schema_version 2 is not supported" in r.stderr
+    assert "schema_version 3 is not supported" in r.stderr
 
 
 def test_missing_dataset(files, cli):

@@ -51,3 +51,35 @@ def test_show_resolves_every_key_and_marks_defaults(tmp_path):
 def test_show_every_example_study():
     for path in sorted((ROOT / "studies").glob("*.toml")):
         tomllib.loads(show(path))  # parses
+
+
+def test_show_marks_overrides_reads_stdin_and_resolves_the_sweep(tmp_path):
+    text = ('[study]\nname = "s"\n[model]\nnodes = 15\n'
+            '[sweep]\nmethod = "grid"\n[[sweep.parameter]]\npath = "model.support_B.k_r_z"\n'
+            'linspace = [100, 300, 5]\n')
+    r = subprocess.run([_buckle(), "show", "-", "--set", "model.nodes=17", "--set", "controller.kind=lqr"],
+                       input=text, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    t = tomllib.loads(r.stdout)
+    assert t["model"]["nodes"] == 17
+    assert t["controller"]["kind"] == "lqr"
+    assert t["sweep"]["parameter"][0]["values"] == [100.0, 150.0, 200.0, 250.0, 300.0]
+    lines = {line.split(" = ")[0]: line for line in r.stdout.splitlines() if " = " in line}
+    assert lines["nodes"].endswith("(--set model.nodes=17)")
+    assert lines["kind"].endswith("(--set controller.kind=lqr)")
+    assert r.stdout.startswith("# <stdin> as buckle resolves it")
+    # A bad override: exit 2, the override named.
+    bad = subprocess.run([_buckle(), "show", "-", "--set", "model.nodes=-3"], input=text,
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2
+    assert bad.stderr.startswith("buckle: error: --set model.nodes=-3: model.nodes = -3: ")
+
+
+def test_show_states_the_monte_carlo_draws(tmp_path):
+    study = tmp_path / "mc.toml"
+    study.write_text('[sweep]\nmethod = "monte_carlo"\nsamples = 40\n[[sweep.parameter]]\n'
+                     'path = "model.support_A.k_r_y"\ndistribution = "uniform"\ntolerance = "± 5 %"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["sweep"]["samples"] == 40
+    assert "uniform 182.78 .. 202.02 (192.4 ± 5 %)" in text

@@ -93,7 +93,7 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
       run.status = RampStatus::failed_nonfinite;
       run.F_max_N = F;
     } else if (d > limit) {
-      run.status = RampStatus::failed_deflection;
+      run.status = RampStatus::deflection_limit_reached;
       run.F_max_N = k == 0 ? F : previous_F + (limit - previous_d) / (d - previous_d) * (F - previous_F);
     } else if (k >= samples) {
       run.status = RampStatus::held;
@@ -224,8 +224,8 @@ TEST(ClosedLoop, InterpolatedFamilyAgreesWithDirectExpm) {
     const RampRun direct = run_ramp(c);
     std::printf("%s: F_max exact %.4f N, exact_direct %.4f N (%s)\n", controlled ? "controlled" : "passive",
                 exact.result.F_max_N, direct.result.F_max_N, to_string(direct.result.status));
-    EXPECT_EQ(exact.result.status, RampStatus::failed_deflection);
-    EXPECT_EQ(direct.result.status, RampStatus::failed_deflection);
+    EXPECT_EQ(exact.result.status, RampStatus::deflection_limit_reached);
+    EXPECT_EQ(direct.result.status, RampStatus::deflection_limit_reached);
     EXPECT_NEAR(exact.result.F_max_N, direct.result.F_max_N, 5e-4 * direct.result.F_max_N);
   }
 }
@@ -308,7 +308,7 @@ TEST(ClosedLoop, ControlledDefaultHoldsTheBeamAboveTheCriticalLoad) {
     if (s.t_s >= 0.5 && s.F_N <= 0.98 * F_max && midspan(s) > worst) worst = midspan(s), worst_F = s.F_N;
   std::printf("F_max = %.3f N = %.4f F_cr (%s); max |r_c| from 0.5 s to 0.98 F_max: %.2f um at %.0f N\n", F_max,
               F_max / F_cr(), to_string(run.result.status), 1e6 * worst, worst_F);
-  EXPECT_EQ(run.result.status, RampStatus::failed_deflection);
+  EXPECT_EQ(run.result.status, RampStatus::deflection_limit_reached);
   EXPECT_GE(F_max, 1.05 * F_cr());
   EXPECT_LT(worst, 0.1 * 0.5e-3);
   // Regression pin of the README's headline, F_max = 4006 N = 1.249 F_cr, to the digits stated
@@ -402,7 +402,7 @@ TEST(ClosedLoop, WithoutIntegralActionTheBeamStaysBent) {
   std::printf("lqr: F_max %.2f N = %.3f F_cr; min |r_c| / initial = %.3f; at 1 s |r_c| %.2f vs %.2f um, strain %.2e vs %.2e\n",
               lqr.result.F_max_N, lqr.result.F_max_N / F_cr(), lowest / r0, 1e6 * midspan(a), 1e6 * midspan(b),
               std::abs(a.strain(0)), std::abs(b.strain(0)));
-  EXPECT_EQ(lqr.result.status, RampStatus::failed_deflection);
+  EXPECT_EQ(lqr.result.status, RampStatus::deflection_limit_reached);
   EXPECT_LT(lqr.result.F_max_N, F_cr());
   EXPECT_GT(lowest, 0.95 * r0);
   EXPECT_GT(midspan(a), 4 * midspan(b));
@@ -558,7 +558,7 @@ TEST(ClosedLoop, VariantsInOnePassEqualSeparateRuns) {
       alone.push_back(simulate_ramp(truth, ctl.get(), setup,
                                     [&, v](const TraceSample& s) { alone_traces[v].push_back(s); }));
     }
-    EXPECT_EQ(alone[0].status, RampStatus::failed_deflection);
+    EXPECT_EQ(alone[0].status, RampStatus::deflection_limit_reached);
     EXPECT_LT(alone[2].F_max_N, 0.5 * alone[0].F_max_N) << "the over-weighted design must stop first";
     EXPECT_GT(alone[1].F_max_N, alone[0].F_max_N);
     for (const std::vector<int>& order : {std::vector<int>{0, 1, 2}, std::vector<int>{2, 1, 0}}) {

@@ -39,7 +39,7 @@ double passive_F(double start, double rate, double segment) {
   c.load = {start, 2950, rate};
   c.simulation.load_segment_N = segment;
   const RampResult r = run_ramp(c).result;
-  EXPECT_EQ(r.status, RampStatus::failed_deflection);
+  EXPECT_EQ(r.status, RampStatus::deflection_limit_reached);
   return r.F_max_N;
 }
 
@@ -193,7 +193,7 @@ TEST(Convergence, DefaultDesignRampOvershootsItsWeakBoundary) {
     const RampResult ramp = run_ramp(r).result;
     std::printf("%5.0f N/s: ramp F_max %.2f N, F_max_eigen %.2f N: overshoot %+.1f N (%+.2f %%)\n", rate, ramp.F_max_N,
                 F_e, ramp.F_max_N - F_e, 100 * (ramp.F_max_N - F_e) / F_e);
-    EXPECT_EQ(ramp.status, RampStatus::failed_deflection);
+    EXPECT_EQ(ramp.status, RampStatus::deflection_limit_reached);
     EXPECT_GT(ramp.F_max_N, F_e + 0.01 * F_e);
     EXPECT_LT(ramp.F_max_N - F_e, previous);
     previous = ramp.F_max_N - F_e;
