@@ -138,17 +138,39 @@ struct OutputWriter {
   void choice(const OutputInfo& o, const std::string& v, ChoiceValues) { m.write_string_row(sample_path(o), row, v); }
 };
 
+// The per-sample outputs of a block of rows, read one dataset at a time (ColumnsReader, in
+// list order) and handed to the rows (ColumnsScatter, the same order).
+struct OutputColumns {
+  std::vector<std::vector<double>> numbers;
+  std::vector<std::vector<int32_t>> integers;
+  std::vector<std::vector<std::string>> choices;
+};
+
 template <class M>
-struct OutputReader {
+struct ColumnsReader {
   M& m;
-  int64_t row;
-  void number(const OutputInfo& o, double& v) { v = m.read_double_row(sample_path(o), row); }
-  void integer(const OutputInfo& o, int& v) {
-    int32_t x = 0;
-    h5::read_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
-    v = x;
+  int64_t first, count;
+  OutputColumns& c;
+  void number(const OutputInfo& o, const double&) {
+    c.numbers.emplace_back(static_cast<std::size_t>(count), std::nan(""));
+    h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_DOUBLE, c.numbers.back().data());
   }
-  void choice(const OutputInfo& o, std::string& v, ChoiceValues) { v = m.read_string_row(sample_path(o), row); }
+  void integer(const OutputInfo& o, const int&) {
+    c.integers.emplace_back(static_cast<std::size_t>(count), 0);
+    h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_INT32, c.integers.back().data());
+  }
+  void choice(const OutputInfo& o, const std::string&, ChoiceValues) {
+    c.choices.push_back(m.read_string_rows(sample_path(o), first, count));
+  }
+};
+
+struct ColumnsScatter {
+  const OutputColumns& c;
+  std::size_t row;
+  std::size_t n = 0, i = 0, s = 0;
+  void number(const OutputInfo&, double& v) { v = c.numbers[n++][row]; }
+  void integer(const OutputInfo&, int& v) { v = c.integers[i++][row]; }
+  void choice(const OutputInfo&, std::string& v, ChoiceValues) { v = c.choices[s++][row]; }
 };
 
 // ---- validation of create() inputs (before anything touches the disk) ----
@@ -600,12 +622,13 @@ struct ResultsFile::Impl {
     h5::read_rows(dataset(p), row, 1, H5::PredType::NATIVE_DOUBLE, &v);
     return v;
   }
-  std::string read_string_row(const std::string& p, int64_t row) {
+  std::string read_string_row(const std::string& p, int64_t row) { return read_string_rows(p, row, 1).at(0); }
+  std::vector<std::string> read_string_rows(const std::string& p, int64_t first, int64_t count) {
     const H5::DataSet& ds = dataset(p);
     const H5::DataType type = ds.getDataType();
-    std::vector<char> buffer(type.getSize());
-    h5::read_rows(ds, row, 1, type, buffer.data());
-    return h5::unpack(buffer, type.getSize()).at(0);
+    std::vector<char> buffer(static_cast<std::size_t>(count) * type.getSize());
+    h5::read_rows(ds, first, count, type, buffer.data());
+    return h5::unpack(buffer, type.getSize());
   }
 
   std::vector<uint8_t> read_completed(int64_t first, int64_t count) {
@@ -934,19 +957,47 @@ SampleRow ResultsFile::read_row(int64_t position) const {
   m.require_open();
   if (position < 0 || position >= m.layout.n_samples_in_file)
     m.refuse("row " + std::to_string(position) + " is outside 0 .. " + std::to_string(m.layout.n_samples_in_file - 1));
-  SampleRow r;
+  return read_rows(position, 1).at(0);
+}
+
+std::vector<SampleRow> ResultsFile::read_rows(int64_t first, int64_t count) const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (first < 0 || count < 0 || first + count > m.layout.n_samples_in_file)
+    m.refuse("rows " + std::to_string(first) + " + " + std::to_string(count) + " are outside 0 .. " +
+             std::to_string(m.layout.n_samples_in_file));
+  const auto n = static_cast<std::size_t>(count);
+  const std::size_t p = m.layout.parameter_names.size();
+  std::vector<SampleRow> rows(n);
+  if (n == 0) return rows;
+  const std::string what = count == 1 ? "cannot read row " + std::to_string(first)
+                                      : "cannot read rows " + std::to_string(first) + " + " + std::to_string(count);
   try {
-    h5::read_rows(m.dataset("/samples/index"), position, 1, H5::PredType::NATIVE_INT64, &r.index);
-    h5::read_rows(m.dataset("/samples/seed"), position, 1, H5::PredType::NATIVE_UINT64, &r.seed);
-    r.parameters.assign(m.layout.parameter_names.size(), 0.0);
-    h5::read_rows(m.dataset("/samples/parameters"), position, 1, H5::PredType::NATIVE_DOUBLE, r.parameters.data());
-    r.status = m.read_string_row("/samples/status", position);
-    r.message = m.read_string_row("/samples/message", position);
-    visit_sample_outputs(r, OutputReader<Impl>{m, position});
+    std::vector<int64_t> index(n, -1);
+    std::vector<uint64_t> seed(n, 0);
+    std::vector<double> parameters(n * p, 0.0);
+    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, index.data());
+    h5::read_rows(m.dataset("/samples/seed"), first, count, H5::PredType::NATIVE_UINT64, seed.data());
+    h5::read_rows(m.dataset("/samples/parameters"), first, count, H5::PredType::NATIVE_DOUBLE, parameters.data());
+    const std::vector<std::string> status = m.read_string_rows("/samples/status", first, count);
+    const std::vector<std::string> message = m.read_string_rows("/samples/message", first, count);
+    OutputColumns columns;
+    const SampleOutputs list;
+    visit_sample_outputs(list, ColumnsReader<Impl>{m, first, count, columns});
+    for (std::size_t k = 0; k < n; ++k) {
+      SampleRow& r = rows[k];
+      r.index = index[k];
+      r.seed = seed[k];
+      r.parameters.assign(parameters.begin() + static_cast<std::ptrdiff_t>(k * p),
+                          parameters.begin() + static_cast<std::ptrdiff_t>((k + 1) * p));
+      r.status = status[k];
+      r.message = message[k];
+      visit_sample_outputs(r, ColumnsScatter{columns, k});
+    }
   } catch (const H5::Exception& e) {
-    m.io_error("cannot read row " + std::to_string(position), e);
+    m.io_error(what, e);
   }
-  return r;
+  return rows;
 }
 
 void ResultsFile::write_trace(int slot, const TraceData& t) {

@@ -128,6 +128,9 @@ class ResultsFile {
   // Committed by the next flush().
   void write_row(int64_t position, const SampleRow& row);
   SampleRow read_row(int64_t position) const;
+  // Rows [first, first + count) as stored, committed or not (completed() says which), one
+  // read per dataset for the whole block; read_row(p) is read_rows(p, 1)[0].
+  std::vector<SampleRow> read_rows(int64_t first, int64_t count) const;
 
   // Writes trace slot `slot`, keeping the first layout().trace_capacity rows. The slot's
   // sample_index, kind and length are set by the next flush().

@@ -277,6 +277,43 @@ TEST(ResultsFile, ZeroSizedLayout) {
   EXPECT_TRUE(report.ok()) << ::testing::PrintToString(report.problems);
 }
 
+// read_rows reads a block one dataset at a time: each row of it equals the row written there
+// (committed or not), at any offset and for an empty block.
+TEST(ResultsFile, ReadsBlocksOfRows) {
+  TempDir dir;
+  const std::string path = dir.file("block.h5");
+  std::vector<SampleRow> written;
+  {
+    ResultsFile f = ResultsFile::create(path, test_layout(7), shard_root(7), test_nominal(), false);
+    for (int64_t k = 0; k < 7; ++k) {
+      if (k == 5) continue;  // row 5 is never written: fill values
+      written.push_back(row_from(3 * k + 1, 10 + k));
+      written.back().message = "row " + std::to_string(k) + ", with \"quotes\"";
+      f.write_row(k, written.back());
+    }
+    f.close();
+  }
+  const ResultsFile f = ResultsFile::open_existing(path, false);
+  const std::vector<SampleRow> all = f.read_rows(0, 7);
+  ASSERT_EQ(all.size(), 7u);
+  for (int64_t k = 0, w = 0; k < 7; ++k) {
+    const SampleRow& got = all[static_cast<std::size_t>(k)];
+    if (k == 5) {
+      EXPECT_EQ(got.status, "pending");
+      EXPECT_EQ(got.index, -1);
+      EXPECT_TRUE(std::isnan(got.F_max_N));
+      continue;
+    }
+    expect_same_row(got, written[static_cast<std::size_t>(w++)]);
+  }
+  const std::vector<SampleRow> middle = f.read_rows(2, 3);
+  ASSERT_EQ(middle.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) expect_same_row(middle[k], f.read_row(2 + static_cast<int64_t>(k)));
+  EXPECT_TRUE(f.read_rows(7, 0).empty());
+  expect_error([&] { (void)f.read_rows(5, 3); }, Reason::invalid_record, {"rows 5 + 3", "outside 0 .. 7"});
+  expect_error([&] { (void)f.read_rows(-1, 1); }, Reason::invalid_record, {"outside"});
+}
+
 TEST(ResultsFile, RefusesToOverwriteWithoutForceAndLeavesTheFileUntouched) {
   TempDir dir;
   const std::string path = dir.file("r.h5");
