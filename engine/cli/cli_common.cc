@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "engine/control/gain_schedule.h"
+#include "engine/io/csv_export.h"
 #include "engine/io/results_file.h"
 #include "engine/runner/batch_runner.h"
 #include "engine/model/invalid_parameter.h"
@@ -58,6 +59,9 @@ int run_guarded(const std::function<int()>& body) {
   } catch (const io::ResultsFileError& e) {
     // Existing output without --force, unwritable path, not a results file, a damaged one, a
     // disk that is full: the user's input or environment, which the message names.
+    return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
+  } catch (const io::ExportInputError& e) {
+    // buckle export: a column the file does not have, an output that exists or cannot be written.
     return report_error(std::string("buckle: error: ") + e.what(), kBadInput);
   } catch (const control::DesignFailure& e) {
     // The study's controller cannot be designed (CARE refuses the weights, singular modal

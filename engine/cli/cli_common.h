@@ -29,8 +29,8 @@ void set_output_context(const std::string& command, bool json);
 int report_error(const std::string& line, int code, bool to_stderr = true);
 
 // Runs a subcommand body; turns StudyFileError / InvalidParameter / RunInputError /
-// ResultsFileError / DesignFailure / NumericalFailure / CLI errors into a one-line message on
-// stderr and exit code 2, other exceptions into exit code 3.
+// ResultsFileError / ExportInputError / DesignFailure / NumericalFailure / CLI errors into a
+// one-line message on stderr and exit code 2, other exceptions into exit code 3.
 int run_guarded(const std::function<int()>& body);
 
 // A file name option that may be left out but not given empty (-o '' is refused, exit 2).

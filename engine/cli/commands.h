@@ -17,5 +17,6 @@ Handler add_optimize_command(CLI::App& app);
 Handler add_check_results_command(CLI::App& app);
 Handler add_merge_command(CLI::App& app);
 Handler add_show_command(CLI::App& app);
+Handler add_export_command(CLI::App& app);
 
 }  // namespace buckle::cli

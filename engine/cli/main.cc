@@ -43,6 +43,7 @@ int run_main(int argc, char** argv) {
   add(&buckle::cli::add_check_results_command);
   add(&buckle::cli::add_merge_command);
   add(&buckle::cli::add_show_command);
+  add(&buckle::cli::add_export_command);
   bool json = false;
   for (int i = 1; i < argc; ++i) json = json || std::string(argv[i]) == "--json";
   buckle::cli::set_output_context(argc > 1 ? argv[1] : "", json);

@@ -3,8 +3,8 @@
 // with its /samples dataset name (SI unit in the name), units, kind (number | integer | choice),
 // description and whether /summary describes it. The results file (write_row, read_row,
 // read_block; merge goes through them), check-results (through the schema), /summary, the MPI
-// wire format (parallel/mpi_wire.cc), the row conversion (evaluation/sample_row.cc) and `buckle simulate
-// --json` all walk this list. The schema results_schema/results.v1.json stays hand-written for
+// wire format (parallel/mpi_wire.cc), the row conversion (evaluation/sample_row.cc), `buckle simulate
+// --json` and the CSV export (csv_export.h) all walk this list. The schema results_schema/results.v1.json stays hand-written for
 // its readers; tests/io/sample_outputs_test.cc requires it to hold exactly these outputs.
 //
 // How to add a per-sample output:
