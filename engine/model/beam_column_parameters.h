@@ -36,8 +36,8 @@ struct SupportParameters {
   void visit(Visitor& v) {
     v.number("k_l_y", k_l_y, "N/m", "lateral spring stiffness, y direction (v)");
     v.number("k_l_z", k_l_z, "N/m", "lateral spring stiffness, z direction (w)");
-    v.number("k_r_y", k_r_y, "N m/rad", "rotational spring stiffness on phi_y (x-z bending)");
-    v.number("k_r_z", k_r_z, "N m/rad", "rotational spring stiffness on phi_z (x-y bending)");
+    v.number("k_r_y", k_r_y, "N m/rad", "rotational spring stiffness on phi_y (x-z bending), the paper's k_phi_y");
+    v.number("k_r_z", k_r_z, "N m/rad", "rotational spring stiffness on phi_z (x-y bending), the paper's k_phi_z");
     v.number("k_p_y", k_p_y, "N/m", "piezo stack lateral stiffness, y direction");
     v.number("k_p_z", k_p_z, "N/m", "piezo stack lateral stiffness, z direction");
   }
@@ -135,7 +135,7 @@ struct ImperfectionParameters {
   template <class Visitor>
   void visit(Visitor& v) {
     v.number("force_N", force_N, "N", "imperfection force magnitude F_imp");
-    v.number("angle_deg", angle_deg, "degree", "imperfection force angle from y towards z");
+    v.number("angle_deg", angle_deg, "degree", "imperfection force angle from +y towards +z");
   }
 };
 

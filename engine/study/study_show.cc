@@ -2,7 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace buckle::study {
@@ -17,6 +19,19 @@ std::string toml_number(double x) {
   std::string s(b, r.ptr);
   if (s.find_first_of(".eE") == std::string::npos) s += ".0";
   return s;
+}
+
+std::string toml_list(const std::vector<double>& v) {
+  std::string list = "[";
+  for (size_t i = 0; i < v.size(); ++i) list += (i ? ", " : "") + toml_number(v[i]);
+  return list + "]";
+}
+
+template <class Enum>
+std::string choice_names(ChoiceList<Enum> choices) {
+  std::string names;
+  for (const auto& [name, value] : choices) names += (names.empty() ? "" : " | ") + std::string(name);
+  return names;
 }
 
 std::string toml_string(std::string_view s) {
@@ -53,15 +68,11 @@ class ShowVisitor {
   void flag(std::string_view key, bool& v, std::string_view doc) { add(key, v ? "true" : "false", "", doc); }
   void text(std::string_view key, std::string& v, std::string_view doc) { add(key, toml_string(v), "", doc); }
   void number_list(std::string_view key, std::vector<double>& v, std::string_view unit, std::string_view doc) {
-    std::string list = "[";
-    for (size_t i = 0; i < v.size(); ++i) list += (i ? ", " : "") + toml_number(v[i]);
-    add(key, list + "]", unit, doc);
+    add(key, toml_list(v), unit, doc);
   }
   template <class Enum>
   void choice(std::string_view key, Enum& v, ChoiceList<Enum> choices, std::string_view doc) {
-    std::string names;
-    for (const auto& [name, value] : choices) names += (names.empty() ? "" : " | ") + std::string(name);
-    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + names + ")");
+    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + choice_names(choices) + ")");
   }
   template <class Fn>
   void table(std::string_view key, Fn&& visit_sub) {
@@ -101,7 +112,61 @@ const char* applies_to_words(AppliesTo a) {
   return "?";
 }
 
+// The rows of study_keys_markdown: one per key, with its full path.
+class KeysVisitor {
+ public:
+  KeysVisitor(std::string prefix, std::vector<std::string>& rows) : prefix_(std::move(prefix)), rows_(rows) {}
+
+  void number(std::string_view key, double& v, std::string_view unit, std::string_view doc) {
+    add(key, toml_number(v), unit, doc);
+  }
+  void integer(std::string_view key, int& v, std::string_view unit, std::string_view doc) {
+    add(key, std::to_string(v), unit, doc);
+  }
+  void flag(std::string_view key, bool& v, std::string_view doc) { add(key, v ? "true" : "false", "", doc); }
+  void text(std::string_view key, std::string& v, std::string_view doc) { add(key, toml_string(v), "", doc); }
+  void number_list(std::string_view key, std::vector<double>& v, std::string_view unit, std::string_view doc) {
+    add(key, toml_list(v), unit, doc);
+  }
+  template <class Enum>
+  void choice(std::string_view key, Enum& v, ChoiceList<Enum> choices, std::string_view doc) {
+    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + choice_names(choices) + ")");
+  }
+  template <class Fn>
+  void table(std::string_view key, Fn&& visit_sub) {
+    KeysVisitor sub(path(key), rows_);
+    visit_sub(sub);
+  }
+
+ private:
+  std::string path(std::string_view key) const { return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key); }
+  static std::string cell(std::string_view text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  }
+  void add(std::string_view key, const std::string& value, std::string_view unit, std::string_view doc) {
+    rows_.push_back("| `" + cell(path(key)) + "` | `" + cell(value) + "` | " + cell(unit) + " | " + cell(doc) + " |");
+  }
+
+  std::string prefix_;
+  std::vector<std::string>& rows_;
+};
+
 }  // namespace
+
+std::string study_keys_markdown() {
+  StudyDefinition defaults;  // what the reader starts from: every key at its default
+  std::vector<std::string> rows;
+  KeysVisitor v("", rows);
+  defaults.visit(v);
+  std::string out = "| key | default | unit | description |\n|---|---|---|---|\n";
+  for (const std::string& row : rows) out += row + "\n";
+  return out;
+}
 
 std::string show_study(const StudyDefinition& study) {
   StudyDefinition copy = study;  // visit() takes the fields by reference

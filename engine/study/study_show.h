@@ -15,4 +15,15 @@ namespace buckle::study {
 
 std::string show_study(const StudyDefinition& study);
 
+// Every key of those tables as a Markdown table (`buckle show --keys-markdown`; the README's
+// study-key table, which tests/scripts/test_readme_keys.py keeps equal to it): a header row,
+// then one row per key in the order `buckle show` prints them,
+//   | `model.support_A.k_r_y` | `192.4` | N m/rad | rotational spring stiffness on phi_y ... |
+// key = the full dotted path (also the path a sweep varies), default = the value the reader
+// gives when the file does not set the key (as TOML), unit as the field list states it ("1"
+// dimensionless, empty for flags, text and choices), the one-line description (choices:
+// followed by their names). A "|" inside a cell is escaped as "\|". [sweep] and [optimize] are
+// not field lists and not in the table.
+std::string study_keys_markdown();
+
 }  // namespace buckle::study
