@@ -5,7 +5,7 @@
 
 namespace buckle::cli {
 
-void add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const std::string& study_help) {
+CLI::Option* add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const std::string& study_help) {
   const CLI::Validator file_or_stdin(
       [](std::string& path) { return path == "-" ? std::string() : CLI::ExistingFile(path); }, "FILE|-");
   CLI::Option* study = cmd->add_option("STUDY", a.path, study_help + " ('-' reads it from standard input)")
@@ -16,6 +16,7 @@ void add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const 
                   "string, e.g. --set model.support_A.k_r_y=200 --set controller.kind=lqr")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
+  return study;
 }
 
 study::StudyDefinition load_study(const StudyArguments& a) {

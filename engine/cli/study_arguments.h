@@ -16,8 +16,8 @@ struct StudyArguments {
   std::vector<std::string> sets;  // --set key=value, in order
 };
 
-// Adds STUDY (required or optional) and --set to `cmd`.
-void add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const std::string& study_help);
+// Adds STUDY (required or optional) and --set to `cmd`; returns the STUDY option.
+CLI::Option* add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const std::string& study_help);
 
 // The study the arguments name, overrides applied and validated. Without a file: the paper's
 // defaults (with the overrides). Standard input is refused under mpirun (only rank 0 has it).
