@@ -9,13 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "engine/io/results_file.h"
 #include "engine/io/summary.h"
 #include "engine/simulate/stability.h"
 #include "engine/runner/batch_runner.h"
 #include "engine/runner/interrupt.h"
+#include "engine/optimize/best_study_text.h"
 #include "engine/optimize/nlopt_driver.h"
 #include "engine/evaluation/nominal.h"
 #include "engine/study/parameter_paths.h"
@@ -246,26 +246,6 @@ std::vector<std::string> variable_names(const OptimizeDefinition& o) {
   return v;
 }
 
-void set_path(toml::table& root, const std::string& path, double value, bool integer) {
-  toml::table* t = &root;
-  size_t start = 0;
-  for (;;) {
-    const size_t dot = path.find('.', start);
-    if (dot == std::string::npos) break;
-    const std::string key = path.substr(start, dot - start);
-    toml::node* next = t->get(key);
-    if (!next || !next->is_table()) {
-      t->insert_or_assign(key, toml::table{});
-      next = t->get(key);
-    }
-    t = next->as_table();
-    start = dot + 1;
-  }
-  const std::string leaf = path.substr(start);
-  if (integer) t->insert_or_assign(leaf, static_cast<int64_t>(std::llround(value)));
-  else t->insert_or_assign(leaf, value);
-}
-
 }  // namespace
 
 StudyDefinition with_design(const StudyDefinition& study, const std::vector<double>& values) {
@@ -282,24 +262,6 @@ StudyDefinition with_design(const StudyDefinition& study, const std::vector<doub
 EvaluationRecord evaluate_design(const StudyDefinition& study, const std::vector<double>& values, int threads) {
   DesignObjective objective(study, threads > 0 ? threads : omp_get_num_procs());
   return objective(values);
-}
-
-std::string study_text_with(const StudyDefinition& study, const std::vector<double>& values,
-                            const std::string& comment) {
-  toml::table root = toml::parse(study.text, study.file);
-  StudyDefinition probe = study;
-  const auto fields = numeric_fields(probe);
-  for (size_t j = 0; j < study.optimize.variables.size(); ++j) {
-    const OptimizeVariable& v = study.optimize.variables[j];
-    std::vector<std::string> paths = v.tied;
-    paths.insert(paths.begin(), v.path);
-    for (const auto& p : paths) set_path(root, p, values[j], fields.at(p).is_integer);
-  }
-  std::ostringstream out;
-  std::istringstream lines(comment);
-  for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
-  out << "\n" << root << "\n";  // toml++ prints doubles so that they round-trip
-  return out.str();
 }
 
 OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOptions& o) {

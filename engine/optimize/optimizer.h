@@ -77,9 +77,4 @@ StudyDefinition with_design(const StudyDefinition& study, const std::vector<doub
 // The objective of one design (the function NLopt sees, without the bookkeeping).
 EvaluationRecord evaluate_design(const StudyDefinition& study, const std::vector<double>& values, int threads);
 
-// TOML text of `study` with the design variables set to `values` (full precision), headed by
-// `comment` lines.
-std::string study_text_with(const StudyDefinition& study, const std::vector<double>& values,
-                            const std::string& comment);
-
 }  // namespace buckle::study
