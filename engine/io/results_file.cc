@@ -1116,6 +1116,38 @@ OptimizationEntry ResultsFile::read_optimization_entry(int64_t k) const {
 
 int64_t ResultsFile::optimization_length() const { return impl_->optimization_length; }
 
+void ResultsFile::write_optimization_result(const std::string& result) {
+  Impl& m = *impl_;
+  m.require_writable();
+  if (m.layout.optimization_capacity == 0) m.refuse("the file has no /optimization group (optimization_capacity 0)");
+  if (!in_enum(dataset_enum("/optimization/result"), result))
+    m.refuse("optimization result '" + result + "' is not one of " + enum_list(dataset_enum("/optimization/result")));
+  try {
+    const H5::DataSet& ds = m.dataset("/optimization/result");
+    const H5::DataType type = ds.getDataType();
+    const std::vector<char> buffer = h5::pack({result}, type.getSize());
+    ds.write(buffer.data(), type);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot write /optimization/result", e);
+  }
+}
+
+std::string ResultsFile::read_optimization_result() const {
+  Impl& m = *impl_;
+  m.require_open();
+  if (m.layout.optimization_capacity == 0) m.refuse("the file has no /optimization group");
+  try {
+    const H5::DataSet& ds = m.dataset("/optimization/result");
+    const H5::DataType type = ds.getDataType();
+    std::vector<char> buffer(type.getSize());
+    ds.read(buffer.data(), type);
+    return h5::unpack(buffer, type.getSize()).at(0);
+  } catch (const H5::Exception& e) {
+    m.io_error("cannot read /optimization/result", e);
+  }
+  return "";
+}
+
 void ResultsFile::write_optimization_best(const OptimizationBest& b) {
   Impl& m = *impl_;
   m.require_writable();

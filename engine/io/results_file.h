@@ -30,7 +30,7 @@
 // after each H5Fflush, so the order "data before flag" holds on disk too (slower: two fsyncs
 // per flush).
 //
-// Not crash-safe: /summary and /optimization/best are rewritten in place without a commit flag
+// Not crash-safe: /summary, /optimization/best and /optimization/result are rewritten in place without a commit flag
 // (after an unclean stop they may lag /samples; recompute from the completed rows).
 //
 // Threads: the HDF5 library as Debian builds it is not thread-safe. Exactly one thread owns a
@@ -145,6 +145,11 @@ class ResultsFile {
   int64_t optimization_length() const;
   void write_optimization_best(const OptimizationBest& best);
   OptimizationBest read_optimization_best() const;
+  // /optimization/result: why the search ended (an entry of the schema's enum: NLopt's result
+  // name, "interrupted"; "not_ended" until written). Written in place; the next flush makes it
+  // durable.
+  void write_optimization_result(const std::string& result);
+  std::string read_optimization_result() const;
 
   // The commit protocol above. No-op on a read-only file.
   void flush(Durability durability = Durability::process_crash);

@@ -1,11 +1,16 @@
 #include "engine/optimize/optimizer.h"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,6 +21,8 @@
 #include "engine/runner/batch_runner.h"
 #include "engine/runner/interrupt.h"
 #include "engine/optimize/best_study_text.h"
+#include "engine/optimize/optimization_resume.h"
+#include "engine/optimize/stop_reason.h"
 #include "engine/optimize/nlopt_driver.h"
 #include "engine/evaluation/nominal.h"
 #include "engine/study/parameter_paths.h"
@@ -264,6 +271,70 @@ EvaluationRecord evaluate_design(const StudyDefinition& study, const std::vector
   return objective(values);
 }
 
+namespace {
+
+// A test hook: with BUCKLE_TEST_STOP_BEFORE_EVALUATION=K in the environment the process stops
+// itself (SIGSTOP) once, when the history holds at least K - 1 evaluations (all flushed) and
+// the next evaluation or the confirmation is about to begin, so that a test sends its signals
+// at a point it chose instead of racing the clock (tests/faults/test_optimize_interrupt.py).
+class StopHook {
+ public:
+  StopHook() {
+    const char* v = std::getenv("BUCKLE_TEST_STOP_BEFORE_EVALUATION");
+    if (v && *v) at_ = std::atoll(v);
+  }
+  void before(long long next_evaluation) {
+    if (at_ <= 0 || fired_ || next_evaluation < at_) return;
+    fired_ = true;
+    std::raise(SIGSTOP);
+  }
+
+ private:
+  long long at_ = 0;
+  bool fired_ = false;
+};
+
+// `text` to `path` by a temporary file beside it and a rename, so that the path never holds a
+// partly written file (a kill during the write leaves the previous one).
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path partial =
+      target.parent_path() / ("." + target.filename().string() + ".partial-" + std::to_string(getpid()));
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw RunInputError(path + ": cannot write the best study file");
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, target, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    throw RunInputError(path + ": cannot write the best study file (" + ec.message() + ")");
+  }
+}
+
+// NLopt results after which the search is over (a resume only confirms): all but an interrupt.
+bool search_ended(const std::string& result) { return result != "not_ended" && result != "interrupted"; }
+
+EvaluationRecord record_of(const io::OptimizationEntry& e) {
+  EvaluationRecord r;
+  r.variables = e.variables;
+  r.objective = e.objective;
+  r.F_max_N = e.F_max_N;
+  r.ok = e.status == "ok";
+  r.time_s = e.time_s;
+  return r;
+}
+
+// Whether `r` replaces the best so far (ok beats error, then the larger objective; the first of
+// equal ones stays).
+bool better(const EvaluationRecord& r, const EvaluationRecord& best) {
+  return r.ok && (!best.ok || r.objective > best.objective);
+}
+
+}  // namespace
+
 OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOptions& o) {
   const auto t0 = Clock::now();
   const OptimizeDefinition& opt = study.optimize;
@@ -274,7 +345,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   const bool robust = opt.robust != RobustMeasure::none;
   const size_t nv = opt.variables.size();
 
-  // The results file: /optimization (history, best) and /samples = confirmation rows.
+  // The results file: /optimization (history, best, result) and /samples = confirmation rows.
   SamplePlan fresh;
   if (robust) fresh = build_plan(study.sweep, static_cast<uint64_t>(opt.seed) + 1000003, opt.fresh_samples);
 #ifdef BUCKLE_WITH_MPI
@@ -283,6 +354,8 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   if (distributed && parallel::rank() != 0) return serve_design(study, fresh, threads);
   std::optional<parallel::SetupGate> gate;  // tells the other ranks whether the file is ready
   if (distributed) gate.emplace();
+#else
+  const bool distributed = false;
 #endif
   const long long rows_per_design = robust ? fresh.samples : 1;
   io::FileLayout layout;
@@ -312,7 +385,19 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     std::error_code ec;
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   }
-  io::ResultsFile file = io::ResultsFile::create(report.output, layout, root, nominal_info(study), o.force);
+  io::ResultsFile file = o.resume ? open_optimization_for_resume(study, report.output, layout)
+                                  : io::ResultsFile::create(report.output, layout, root, nominal_info(study), o.force);
+  std::string stored_result = "not_ended";
+  if (o.resume) {
+    for (const io::OptimizationEntry& e : read_history(file)) {
+      report.history.push_back(record_of(e));
+      const EvaluationRecord& r = report.history.back();
+      if (report.best < 0 || better(r, report.history[static_cast<size_t>(report.best)]))
+        report.best = static_cast<int>(report.history.size() - 1);
+    }
+    stored_result = file.read_optimization_result();
+    report.evaluations_from_file = static_cast<long long>(report.history.size());
+  }
 
   DesignObjective objective(study, threads);
 #ifdef BUCKLE_WITH_MPI
@@ -324,25 +409,38 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   }
 #endif
   std::vector<double> start(nv);
-  NloptProblem problem;
-  problem.algorithm = opt.algorithm;
-  problem.local_algorithm = opt.local_algorithm;
-  problem.max_evaluations = opt.max_evaluations;
-  problem.max_time_s = opt.max_time_s;
-  problem.x_tolerance = opt.x_tolerance;
-  problem.seed = static_cast<unsigned long>(opt.seed);
-  for (size_t j = 0; j < nv; ++j) {
-    const OptimizeVariable& v = opt.variables[j];
-    start[j] = v.start;
-    problem.variables.push_back(NloptVariable{v.low, v.high, v.start, v.log_scale});
-  }
+  for (size_t j = 0; j < nv; ++j) start[j] = opt.variables[j].start;
+
+  // The best design as a study file, rewritten whenever the best changes (so that a kill
+  // leaves it) and at the end with the confirmation.
+  std::filesystem::path best_path(report.output);
+  best_path.replace_filename(best_path.stem().string() + "_best.toml");
+  report.best_study = best_path.string();
+  const std::string command = "buckle optimize " + study.file + " -o " + report.output;
+  auto write_best_study = [&](const std::string& state) {
+    const EvaluationRecord& b = report.history[static_cast<size_t>(report.best)];
+    std::ostringstream comment;
+    char numbers[160];
+    std::snprintf(numbers, sizeof numbers, "Objective %.1f N (start %.1f N)", b.objective,
+                  report.history.front().objective);
+    comment << "Best design of `" << command << "` (" << opt.algorithm << "): " << state << ".\n" << numbers;
+    if (std::isfinite(report.F_max_confirmed_N)) {
+      std::snprintf(numbers, sizeof numbers, "; confirming ramp F_max %.1f N", report.F_max_confirmed_N);
+      comment << numbers;
+    }
+    comment << ".\nRe-run: buckle stability " << report.best_study << "   or   buckle simulate " << report.best_study;
+    write_atomically(report.best_study, study_text_with(study, b.variables, comment.str()));
+  };
+
   install_interrupt_handler();
+  StopHook hook;
   Progress progress("evaluations", opt.max_evaluations, o.quiet);
+  // Every evaluation is committed to the file (history row, best) as soon as it is made.
   auto record = [&](const EvaluationRecord& r) {
     const int64_t k = static_cast<int64_t>(report.history.size());
     report.history.push_back(r);
-    if (report.best < 0 || (r.ok && (!report.history[report.best].ok || r.objective > report.history[report.best].objective)))
-      report.best = static_cast<int>(k);
+    const bool new_best = report.best < 0 || better(r, report.history[static_cast<size_t>(report.best)]);
+    if (new_best) report.best = static_cast<int>(k);
     io::OptimizationEntry e;
     e.variables = r.variables;
     e.objective = r.objective;
@@ -350,83 +448,172 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     e.status = r.ok ? "ok" : "error";
     e.time_s = r.time_s;
     file.write_optimization_entry(k, e);
-    const EvaluationRecord& b = report.history[report.best];
+    const EvaluationRecord& b = report.history[static_cast<size_t>(report.best)];
     io::OptimizationBest best;
     best.variables = b.variables;
     best.F_max_N = b.F_max_N;
     best.objective = b.objective;
     file.write_optimization_best(best);
-    if ((k + 1) % o.flush_every == 0) file.flush();
+    file.flush();
+    if (new_best) write_best_study("the best of " + std::to_string(k + 1) + " evaluations so far, not confirmed");
     char tail[96];
     std::snprintf(tail, sizeof tail, "best %.1f N = %.3f F_cr", b.objective, b.objective / file.nominal().F_cr_N);
     progress.update(k + 1, tail);
   };
 
-  try {
-    report.nlopt_result =
-        maximize(problem, [&](const std::vector<double>& values) {
-          const EvaluationRecord r = objective(values);
-          record(r);
-          return r.objective;
-        }, interrupt_requested).result;
-  } catch (const std::invalid_argument& e) {
-    std::string m = study.file;
-    m += ": optimize.algorithm = \"";
-    m += opt.algorithm;
-    m += "\" cannot run this problem: ";
-    m += e.what();
-    throw RunInputError(m);
+  // The search: NLopt from the study's design, or on --resume from the best design so far.
+  const long long done = static_cast<long long>(report.history.size());
+  double time_used_s = 0;
+  for (const EvaluationRecord& r : report.history) time_used_s += std::isfinite(r.time_s) ? r.time_s : 0;
+  std::string result = stored_result;
+  if (!search_ended(stored_result)) {
+    if (done >= opt.max_evaluations) result = "MAXEVAL_REACHED";
+    else if (opt.max_time_s > 0 && time_used_s >= opt.max_time_s) result = "MAXTIME_REACHED";
   }
-  report.interrupted = interrupt_requested();
+  if (!search_ended(result)) {
+    NloptProblem problem;
+    const bool restart = done > 0;
+    const bool global = opt.algorithm.rfind("GN_", 0) == 0;
+    problem.algorithm = restart && global ? opt.local_algorithm : opt.algorithm;
+    problem.local_algorithm = opt.local_algorithm;
+    problem.max_evaluations = static_cast<int>(opt.max_evaluations - done);
+    problem.max_time_s = opt.max_time_s > 0 ? opt.max_time_s - time_used_s : 0;
+    problem.x_tolerance = opt.x_tolerance;
+    problem.seed = static_cast<unsigned long>(opt.seed);
+    const std::vector<double>& from = restart ? report.history[static_cast<size_t>(report.best)].variables : start;
+    for (size_t j = 0; j < nv; ++j) {
+      const OptimizeVariable& v = opt.variables[j];
+      problem.variables.push_back(NloptVariable{v.low, v.high, from[j], v.log_scale});
+    }
+    if (restart) report.restarted_with = problem.algorithm;
+    try {
+      result = maximize(problem, [&](const std::vector<double>& values) {
+                 hook.before(static_cast<long long>(report.history.size()) + 1);
+                 const EvaluationRecord r = objective(values);
+                 record(r);
+                 return r.objective;
+               }, interrupt_requested).result;
+    } catch (const std::invalid_argument& e) {
+      std::string m = study.file;
+      m += restart && global ? ": optimize.local_algorithm = \"" : ": optimize.algorithm = \"";
+      m += problem.algorithm;
+      m += "\" cannot run this problem: ";
+      m += e.what();
+      throw RunInputError(m);
+    }
+  }
   if (report.history.empty()) throw RunInputError("the optimizer made no evaluation");
+  if (result != stored_result) {
+    file.write_optimization_result(result);
+    file.flush();
+  }
+  report.nlopt_result = result;
+  report.interrupted = result == "interrupted";
   report.start_objective = report.history.front().objective;
-  const EvaluationRecord& best = report.history[report.best];
+  const EvaluationRecord best = report.history[static_cast<size_t>(report.best)];
 
-  // Confirmation: ramp simulation of the best (and the start) design on the nominal truth
-  // model; robust runs add a fresh Monte Carlo (new seed) for both designs.
-  auto confirm = [&](const std::vector<double>& values, long long first_row) {
-    StudyDefinition s = confirmation_study(study, values);
-    // The ramp on the nominal truth model (robust runs too: F_max_confirmed_N is nominal).
-    StudyDefinition single = s;
-    single.sweep = SweepDefinition{};
-    const SampleOutcome nominal = evaluate_sample(single, build_plan(single.sweep, 0), 0, false);
-    std::vector<SampleOutcome> outcomes;
-    if (!robust) {
-      outcomes.push_back(nominal);
-    } else {
-      outcomes.resize(static_cast<size_t>(fresh.samples));
-#ifdef BUCKLE_WITH_MPI
-      if (distributed) {
-        mpi::send_design_command(mpi::DesignCommand::confirm, values);
-        fresh_on_ranks(s, fresh, threads, outcomes);
-      } else
-#endif
-      {
-      PlantCache cache(8);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-      for (long long i = 0; i < fresh.samples; ++i) outcomes[i] = evaluate_sample(s, fresh, i, false, &cache);
-      }
-    }
-    std::vector<double> quantity;
-    for (size_t i = 0; i < outcomes.size(); ++i) {
-      SampleOutcome& so = outcomes[i];
-      std::vector<double> params = values;
-      params.insert(params.end(), so.parameters.begin(), so.parameters.end());
-      so.parameters = params;
-      so.index = first_row + static_cast<long long>(i);
-      const io::SampleRow row = to_sample_row(so);
-      file.write_row(so.index, row);
-      const double v = opt.objective == OptimizeObjective::eigen ? so.F_max_eigen_N : so.F_max_N;
-      quantity.push_back(so.ok && std::isfinite(v) ? v : study.load.start_N);
-    }
-    return std::make_pair(nominal.F_max_N, aggregate(quantity, robust ? opt.robust : RobustMeasure::mean, opt.quantile));
+  // Confirmation (not after an interrupt: --resume does it): ramp simulation of the best (and
+  // the start) design on the nominal truth model; robust runs add a fresh Monte Carlo (new
+  // seed) for both designs. Rows go to the file as they are computed; on --resume the
+  // completed rows of the same design are read back instead of computed again.
+  const int64_t quantity_rows = 4 * threads;  // rows computed between two flushes
+  auto quantity_of = [&](const io::SampleRow& row) {
+    const double v = opt.objective == OptimizeObjective::eigen ? row.F_max_eigen_N : row.F_max_N;
+    return row.status == "ok" && std::isfinite(v) ? v : study.load.start_N;
   };
-  const auto start_confirmation = confirm(start, 0);
-  const auto best_confirmation = confirm(best.variables, rows_per_design);
-  report.start_F_max_ramp_N = start_confirmation.first;
-  report.F_max_confirmed_N = best_confirmation.first;
-  report.fresh_start = start_confirmation.second;
-  report.fresh_best = best_confirmation.second;
+  auto kept_row = [&](const std::vector<double>& values, long long position, io::SampleRow& row) {
+    if (distributed || file.completed(position, 1).at(0) != 1) return false;
+    row = file.read_row(position);
+    for (size_t j = 0; j < nv; ++j)
+      if (std::bit_cast<uint64_t>(row.parameters.at(j)) != std::bit_cast<uint64_t>(values[j])) return false;
+    return true;
+  };
+  auto write_outcome = [&](SampleOutcome so, const std::vector<double>& values, long long position) {
+    std::vector<double> params = values;
+    params.insert(params.end(), so.parameters.begin(), so.parameters.end());
+    so.parameters = params;
+    so.index = position;
+    const io::SampleRow row = to_sample_row(so);
+    file.write_row(position, row);
+    return row;
+  };
+  struct Confirmation {
+    double ramp_F_max_N = NAN;
+    double statistic = NAN;
+    bool complete = false;
+  };
+  auto confirm = [&](const std::vector<double>& values, long long first_row) {
+    Confirmation c;
+    if (interrupt_requested()) return c;
+    const StudyDefinition s = confirmation_study(study, values);
+    StudyDefinition single = s;  // the ramp on the nominal truth model (robust runs too)
+    single.sweep = SweepDefinition{};
+    io::SampleRow row;
+    if (!robust) {
+      if (!kept_row(values, first_row, row)) {
+        row = write_outcome(evaluate_sample(single, build_plan(single.sweep, 0), 0, false), values, first_row);
+        file.flush();
+      }
+      c.ramp_F_max_N = row.F_max_N;
+      c.statistic = quantity_of(row);
+      c.complete = true;
+      return c;
+    }
+    c.ramp_F_max_N = evaluate_sample(single, build_plan(single.sweep, 0), 0, false).F_max_N;
+    const long long n = fresh.samples;
+    std::vector<double> quantity(static_cast<size_t>(n), NAN);
+    std::vector<long long> todo;
+    for (long long i = 0; i < n; ++i) {
+      if (kept_row(values, first_row + i, row)) quantity[static_cast<size_t>(i)] = quantity_of(row);
+      else todo.push_back(i);
+    }
+#ifdef BUCKLE_WITH_MPI
+    if (distributed) {
+      std::vector<SampleOutcome> outcomes(static_cast<size_t>(n));
+      mpi::send_design_command(mpi::DesignCommand::confirm, values);
+      fresh_on_ranks(s, fresh, threads, outcomes);
+      for (long long i = 0; i < n; ++i)
+        quantity[static_cast<size_t>(i)] = quantity_of(write_outcome(outcomes[static_cast<size_t>(i)], values, first_row + i));
+      file.flush();
+      todo.clear();
+    }
+#endif
+    PlantCache cache(8);
+    for (size_t first = 0; first < todo.size() && !interrupt_requested(); first += static_cast<size_t>(quantity_rows)) {
+      const long long m = static_cast<long long>(std::min(todo.size() - first, static_cast<size_t>(quantity_rows)));
+      std::vector<SampleOutcome> outcomes(static_cast<size_t>(m));
+      std::vector<char> computed(static_cast<size_t>(m), 0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+      for (long long k = 0; k < m; ++k) {
+        if (interrupt_requested()) continue;
+        outcomes[k] = evaluate_sample(s, fresh, todo[first + k], false, &cache);
+        computed[k] = 1;
+      }
+      for (long long k = 0; k < m; ++k)
+        if (computed[k]) {
+          const long long i = todo[first + k];
+          quantity[static_cast<size_t>(i)] = quantity_of(write_outcome(outcomes[k], values, first_row + i));
+        }
+      file.flush();
+    }
+    c.complete = std::none_of(quantity.begin(), quantity.end(), [](double v) { return std::isnan(v); });
+    if (c.complete) c.statistic = aggregate(quantity, opt.robust, opt.quantile);
+    return c;
+  };
+  Confirmation start_confirmation, best_confirmation;
+  if (!report.interrupted) {
+    hook.before(static_cast<long long>(report.history.size()) + 1);
+    start_confirmation = confirm(start, 0);
+    best_confirmation = confirm(best.variables, rows_per_design);
+    report.confirmed = start_confirmation.complete && best_confirmation.complete;
+    report.interrupted = !report.confirmed;
+  }
+  if (report.confirmed) {
+    report.start_F_max_ramp_N = start_confirmation.ramp_F_max_N;
+    report.F_max_confirmed_N = best_confirmation.ramp_F_max_N;
+    report.fresh_start = start_confirmation.statistic;
+    report.fresh_best = best_confirmation.statistic;
+  }
 
   io::OptimizationBest b;
   b.variables = best.variables;
@@ -435,24 +622,18 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   b.F_max_confirmed_N = report.F_max_confirmed_N;
   file.write_optimization_best(b);
   file.flush();
-  std::vector<io::SampleRow> committed;
-  for (long long i = 0; i < layout.n_samples_in_file; ++i) committed.push_back(file.read_row(i));
-  file.write_summary(io::summarize(committed, layout.parameter_names.size(), layout.quantile_levels));
+  file.write_summary(io::summarize(io::CommittedRows(file), layout.quantile_levels));
   file.close();
 
-  // The best design as a study file next to the results.
-  std::filesystem::path best_path(report.output);
-  best_path.replace_filename(best_path.stem().string() + "_best.toml");
-  report.best_study = best_path.string();
-  std::ostringstream comment;
-  comment << "Best design found by `buckle optimize " << study.file << "` (" << opt.algorithm << ", "
-          << report.history.size() << " evaluations, " << report.nlopt_result << ").\n"
-          << "Objective " << best.objective << " N (start " << report.start_objective << " N); "
-          << "confirming ramp F_max " << report.F_max_confirmed_N << " N.\n"
-          << "Re-run: buckle stability " << report.best_study << "   or   buckle simulate " << report.best_study;
-  std::ofstream(report.best_study) << study_text_with(study, best.variables, comment.str());
+  report.stop_reason = stop_reason_text(result, static_cast<long long>(report.history.size()), opt);
+  const std::string evaluations = std::to_string(report.history.size()) + " evaluations, " + report.stop_reason;
+  if (report.confirmed)
+    write_best_study(evaluations);
+  else
+    write_best_study(evaluations + "; not confirmed: `" + command + " --resume` continues");
   report.wall_time_s = elapsed(t0);
-  progress.finish(report.nlopt_result);
+  progress.finish(report.interrupted && result != "interrupted" ? report.stop_reason + "; confirmation interrupted"
+                                                                : report.stop_reason);
   return report;
 }
 

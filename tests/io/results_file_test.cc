@@ -115,6 +115,7 @@ TEST(ResultsFile, RoundTripsEveryField) {
     f.write_optimization_entry(0, e0);
     f.write_optimization_entry(1, e1);
     f.write_optimization_best(best);
+    f.write_optimization_result("XTOL_REACHED");
     f.close();
   }
   const ResultsFile f = ResultsFile::open_existing(path, false);
@@ -210,6 +211,7 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(b.F_max_N, best.F_max_N);
   EXPECT_EQ(b.F_max_confirmed_N, best.F_max_confirmed_N);
   EXPECT_EQ(b.objective, best.objective);
+  EXPECT_EQ(f.read_optimization_result(), "XTOL_REACHED");
 
   const CheckReport report = check_results_file(path);
   EXPECT_TRUE(report.ok()) << ::testing::PrintToString(report.problems);
@@ -231,6 +233,7 @@ TEST(ResultsFile, FreshFileHoldsFillValues) {
   EXPECT_EQ(r.unstable_mode, 0);
   EXPECT_EQ(f.read_summary().n_completed, 0);
   EXPECT_EQ(f.optimization_length(), 0);
+  EXPECT_EQ(f.read_optimization_result(), "not_ended");  // fill value
   EXPECT_TRUE(check_results_file(path).ok());
 }
 
@@ -492,6 +495,8 @@ TEST(ResultsFile, RefusesRecordsThatDoNotFit) {
   expect_error([&] { f.write_optimization_entry(0, {{1, 2}, 1, 2, "ok", 3}); }, Reason::invalid_record,
                {"already committed"});
   expect_error([&] { f.write_optimization_entry(1, {{1}, 1, 2, "ok", 3}); }, Reason::invalid_record, {"1 variables"});
+  expect_error([&] { f.write_optimization_result("FORCED_STOP"); }, Reason::invalid_record,
+               {"optimization result 'FORCED_STOP' is not one of", "interrupted"});
 }
 
 TEST(ResultsFile, OpenExistingRefusesWhatIsNotAResultsFile) {

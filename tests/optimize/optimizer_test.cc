@@ -18,6 +18,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -120,7 +121,6 @@ OptimizeOptions options(const std::string& output) {
   o.output = output;
   o.quiet = true;
   o.threads = 2;
-  o.flush_every = 2;
   return o;
 }
 
@@ -338,6 +338,102 @@ TEST_F(Optimizer, RobustRunConfirmsOnFreshSamples) {
     const io::SampleRow twin = f.read_row(i < 3 ? i + 3 : i - 3);
     for (size_t j = 2; j < 4; ++j) EXPECT_EQ(bits(row.parameters[j]), bits(twin.parameters[j])) << i;
   }
+}
+
+TEST_F(Optimizer, StopReasonInWordsInTheReportAndTheFile) {
+  EXPECT_EQ(first_.nlopt_result, "MAXEVAL_REACHED");
+  EXPECT_EQ(first_.stop_reason, "stopped after max_evaluations = 9");
+  EXPECT_EQ(robust_.stop_reason, "stopped after max_evaluations = 4");
+  EXPECT_TRUE(first_.confirmed);
+  EXPECT_EQ(io::ResultsFile::open_existing(first_.output, false).read_optimization_result(), "MAXEVAL_REACHED");
+}
+
+// A search that converges: a loose x_tolerance ends BOBYQA before its budget.
+TEST(OptimizerStop, ConvergedRunSaysSoAndItsResumeOnlyConfirms) {
+  TempDir dir;
+  std::string text = kNominal;
+  text.replace(text.find("max_evaluations = 9"), 19, "max_evaluations = 60");
+  text.replace(text.find("x_tolerance = 1e-4"), 18, "x_tolerance = 0.05");
+  const StudyDefinition s = parse_study_text(text, dir.write("converging.toml", text));
+  const OptimizeReport r = run_optimization(s, options(dir.file("converging.h5")));
+  EXPECT_EQ(r.nlopt_result, "SUCCESS");  // BOBYQA's trust region shrank to x_tolerance's radius
+  EXPECT_EQ(r.stop_reason, "converged: x_tolerance = 0.05 reached (NLopt SUCCESS)");
+  EXPECT_LT(r.history.size(), 60u);
+  EXPECT_EQ(io::ResultsFile::open_existing(r.output, false).read_optimization_result(), "SUCCESS");
+  // --resume of an ended search evaluates nothing more: the same history, the same file.
+  std::filesystem::copy_file(r.output, dir.file("before.h5"));
+  OptimizeOptions o = options(r.output);
+  o.resume = true;
+  const OptimizeReport again = run_optimization(s, o);
+  EXPECT_EQ(again.evaluations_from_file, static_cast<long long>(r.history.size()));
+  EXPECT_EQ(again.history.size(), r.history.size());
+  EXPECT_EQ(again.restarted_with, "");
+  EXPECT_EQ(again.stop_reason, r.stop_reason);
+  EXPECT_EQ(again.best, r.best);
+  EXPECT_EQ(bits(again.F_max_confirmed_N), bits(r.F_max_confirmed_N));
+  EXPECT_EQ(test::differences_text(dir.file("before.h5"), r.output), "");
+}
+
+TEST_F(Optimizer, ResumeOfAFinishedRunReadsEverythingBack) {
+  TempDir dir;
+  for (const OptimizeReport* r : {&first_, &robust_}) {
+    const StudyDefinition& s = r == &first_ ? *study_ : *robust_study_;
+    const std::string copy = dir.file(r == &first_ ? "first.h5" : "robust.h5");
+    std::filesystem::copy_file(r->output, copy);
+    OptimizeOptions o = options(copy);
+    o.resume = true;
+    const OptimizeReport again = run_optimization(s, o);
+    ASSERT_EQ(again.history.size(), r->history.size());
+    EXPECT_EQ(again.evaluations_from_file, static_cast<long long>(r->history.size()));
+    for (size_t k = 0; k < r->history.size(); ++k) {
+      EXPECT_EQ(bits(again.history[k].objective), bits(r->history[k].objective)) << k;
+      EXPECT_EQ(bits(again.history[k].time_s), bits(r->history[k].time_s)) << k;
+    }
+    EXPECT_EQ(again.best, r->best);
+    EXPECT_EQ(bits(again.F_max_confirmed_N), bits(r->F_max_confirmed_N));
+    EXPECT_EQ(bits(again.start_F_max_ramp_N), bits(r->start_F_max_ramp_N));
+    EXPECT_EQ(bits(again.fresh_best), bits(r->fresh_best));
+    // The confirmation rows were read back, not computed again: even their wall times agree.
+    EXPECT_EQ(test::stored_differences(r->output, copy, {"/@created_utc"}).size(), 0u) << copy;
+  }
+}
+
+TEST_F(Optimizer, ResumeRefusesAnotherStudyARunFileAndNoFile) {
+  TempDir dir;
+  auto refused = [&](const StudyDefinition& s, const std::string& path) -> std::string {
+    OptimizeOptions o = options(path);
+    o.resume = true;
+    try {
+      run_optimization(s, o);
+    } catch (const RunInputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  // Another study (a different value) in the file of this one.
+  const std::string copy = dir.file("first.h5");
+  std::filesystem::copy_file(first_.output, copy);
+  std::string text = kNominal;
+  text.replace(text.find("end_N = 6000.0"), 14, "end_N = 5000.0");
+  const StudyDefinition other = parse_study_text(text, "other.toml");
+  std::string m = refused(other, copy);
+  EXPECT_NE(m.find(copy + ": was written by a different study (SHA-256 "), std::string::npos) << m;
+  EXPECT_NE(m.find("other.toml "), std::string::npos) << m;
+  EXPECT_NE(m.find("--resume needs the same study text"), std::string::npos) << m;
+  EXPECT_EQ(test::stored_differences(first_.output, copy, {}).size(), 0u);  // untouched
+  // The same study text run by `buckle run`: not an optimization's file.
+  RunOptions ro;
+  ro.output = dir.file("run.h5");
+  ro.quiet = true;
+  ro.threads = 2;
+  run_study(*robust_study_, ro);
+  m = refused(*robust_study_, ro.output);
+  EXPECT_NE(m.find("run.h5: is not the results file of `buckle optimize` (study_kind monte_carlo)"), std::string::npos)
+      << m;
+  // No file.
+  m = refused(*study_, dir.file("none.h5"));
+  EXPECT_NE(m.find("none.h5: --resume needs the results file of an earlier `buckle optimize`"), std::string::npos) << m;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("none.h5")));
 }
 
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
