@@ -46,9 +46,11 @@ using Clock = std::chrono::steady_clock;
 
 double elapsed(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// F_max of one evaluation input by the objective's quantity; `threads` for the stability scan
-// (the nominal objective: one design at a time; inner samples are parallel already and use 1).
-double design_quantity(const EvaluationInput& in, OptimizeObjective objective, PlantCache& cache, int threads = 1) {
+// F_max of one evaluation input by the objective's quantity; the stability search with the
+// study's [evaluate] scan step and tolerance (as `buckle run` does); `threads` for its scan (the
+// nominal objective: one design at a time; inner samples are parallel already and use 1).
+double design_quantity(const EvaluationInput& in, OptimizeObjective objective, const EvaluateParameters& ev,
+                       PlantCache& cache, int threads = 1) {
   const auto truth =
       cache.truth(in, objective == OptimizeObjective::ramp ? TruthUse::ramp : TruthUse::frozen_load);
   const auto schedule = cache.schedule(in);  // throws control::DesignFailure
@@ -60,6 +62,8 @@ double design_quantity(const EvaluationInput& in, OptimizeObjective objective, P
   simulate::BoundaryOptions bo;
   bo.F_start_N = in.load.start_N;
   bo.F_end_N = in.load.end_N;
+  bo.scan_step_N = ev.eigen_scan_step_N;
+  bo.tolerance_N = ev.eigen_tolerance_N;
   bo.threads = threads;
   return simulate::stability_boundary(*truth, &own, in.controller, bo).F_crossing_N;
 }
@@ -103,7 +107,7 @@ class DesignObjective {
         StudyDefinition single = s;
         single.sweep = SweepDefinition{};
         const SamplePlan plan = build_plan(single.sweep, 0);
-        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, cache_, threads_);
+        r.objective = design_quantity(sample_input(single, plan, 0), o.objective, study_.evaluate, cache_, threads_);
       } else {
         const long long n = inner_.samples;
         std::vector<double> values_i(static_cast<size_t>(n), NAN);
@@ -117,7 +121,7 @@ class DesignObjective {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
         for (long long i = 0; i < n; ++i) {
           try {
-            values_i[i] = design_quantity(sample_input(s, inner_, i), o.objective, cache_);
+            values_i[i] = design_quantity(sample_input(s, inner_, i), o.objective, study_.evaluate, cache_);
           } catch (const std::exception& e) {
             errors[i] = e.what();
           }
@@ -158,7 +162,7 @@ class DesignObjective {
     for (long long k = 0; k < m; ++k) {
       const long long i = mine[k];
       try {
-        values_i[i] = design_quantity(sample_input(s, inner_, i), study_.optimize.objective, cache_);
+        values_i[i] = design_quantity(sample_input(s, inner_, i), study_.optimize.objective, study_.evaluate, cache_);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }

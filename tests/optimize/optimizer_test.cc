@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
+#include <numeric>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -22,7 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/evaluation/evaluate.h"
 #include "engine/io/results_file.h"
+#include "engine/simulate/stability.h"
 #include "engine/runner/batch_runner.h"
 #include "engine/study/parameter_paths.h"
 #include "engine/evaluation/sample_evaluation.h"
@@ -507,6 +511,192 @@ TEST(OptimizerInput, AStudyWithoutOptimizeTableIsRefusedByTheRun) {
   }
   EXPECT_TRUE(dir.entries().empty());
 }
+
+// ---- the objectives against an independent computation ----------------------------------------
+//
+// Each documented objective (robust = "mean", "min", "quantile"; objective = "ramp", nominal and
+// robust) is run by run_optimization for two evaluations, and the objective of each evaluation
+// is compared with the statistic computed here, another way, from the same inner samples:
+//  - the samples: `buckle run` (run_study) of the evaluated design as a Monte Carlo of the
+//    study's [sweep] with seed = optimize.seed and inner_samples samples (the inner plan's
+//    definition), mode ramp or eigen, no passive ramp;
+//  - objective = "ramp": each sample's value is that run's F_max_N;
+//  - objective = "eigen": the objective sees the interpolated crossing F_crossing_N, which the
+//    results file does not store; it is computed here per sample from the evaluation functions
+//    (sample_input, build_truth, build_schedule, stability_boundary with the study's [evaluate]
+//    scan step and tolerance, no plant cache) and must lie in the run's final bracket
+//    [F_max_eigen_N, F_max_eigen_N + eigen_tolerance_N];
+//  - the statistic: the mean as a long double sum in sample order (the objective sums doubles in
+//    sorted order: equal to 1e-12 relative, far above their rounding of ~n 1e-16); the minimum by
+//    std::min_element (exact); the quantile by its definition, Hyndman & Fan type 7 (numpy's
+//    default 'linear'): the order statistics x_(0) <= ... <= x_(n-1) found by std::nth_element,
+//    h = (n - 1) q, Q = (1 - (h - floor h)) x_(floor h) + (h - floor h) x_(floor h + 1) (the
+//    objective rounds x_lo + w (x_hi - x_lo): equal to 1e-12 relative).
+// The study sets eigen_scan_step_N = 250 and eigen_tolerance_N = 0.05, not the defaults, so
+// that an objective that does not follow the study's [evaluate] settings is found out.
+
+struct ObjectiveCase {
+  const char* name;
+  const char* objective;  // eigen | ramp
+  const char* robust;     // none | mean | min | quantile
+};
+
+std::string objective_case_text(const ObjectiveCase& c) {
+  std::string s = R"(
+[study]
+name = "objective_test"
+seed = 3
+[model]
+nodes = 7
+[load]
+start_N = 2000.0
+end_N = 6000.0
+ramp_rate_N_per_s = 4000.0
+[evaluate]
+eigen_scan_step_N = 250.0
+eigen_tolerance_N = 0.05
+[optimize]
+algorithm = "LN_COBYLA"
+objective = ")";
+  s += c.objective;
+  s += "\"\nrobust = \"";
+  s += c.robust;
+  s += R"("
+quantile = 0.3
+inner_samples = 5
+fresh_samples = 2
+max_evaluations = 2
+seed = 9
+[[optimize.variable]]
+path = "controller.q.q1_y"
+tie = ["controller.q.q1_z"]
+low = 1e10
+high = 1e14
+[[optimize.variable]]
+path = "controller.highpass_cutoff_Hz"
+low = 50.0
+high = 500.0
+[sweep]
+method = "monte_carlo"
+samples = 5
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+distribution = "uniform"
+tolerance = "± 20 %"
+[[sweep.parameter]]
+path = "model.support_B.k_l_z"
+distribution = "uniform"
+tolerance = "± 20 %"
+)";
+  return s;
+}
+
+// `buckle run` of `design` over the inner samples (or the nominal study for robust = "none").
+std::vector<io::SampleRow> run_inner_samples(const StudyDefinition& s, const std::vector<double>& design,
+                                             const std::string& output) {
+  StudyDefinition r = with_design(s, design);
+  const bool robust = s.optimize.robust != RobustMeasure::none;
+  if (!robust) r.sweep = SweepDefinition{};
+  r.study.seed = s.optimize.seed;
+  r.evaluate.mode = s.optimize.objective == OptimizeObjective::eigen ? EvaluateMode::eigen : EvaluateMode::ramp;
+  r.evaluate.passive = false;
+  r.evaluate.traces = 0;
+  RunOptions o;
+  o.output = output;
+  o.threads = 2;
+  o.quiet = true;
+  if (robust) o.samples = s.optimize.inner_samples;
+  run_study(r, o);
+  const io::ResultsFile f = io::ResultsFile::open_existing(output, false);
+  std::vector<io::SampleRow> rows;
+  for (int64_t i = 0; i < f.layout().n_samples_in_file; ++i) rows.push_back(f.read_row(i));
+  return rows;
+}
+
+// F_crossing_N of inner sample i of `design`, from the evaluation functions.
+double crossing_of(const StudyDefinition& s, const std::vector<double>& design, const SamplePlan& plan, long long i) {
+  const EvaluationInput in = sample_input(with_design(s, design), plan, i);
+  const simulate::TruthPlant truth = build_truth(in, TruthUse::frozen_load);
+  const std::shared_ptr<control::GainSchedule> schedule = build_schedule(in);
+  simulate::BoundaryOptions bo;
+  bo.F_start_N = in.load.start_N;
+  bo.F_end_N = in.load.end_N;
+  bo.scan_step_N = s.evaluate.eigen_scan_step_N;
+  bo.tolerance_N = s.evaluate.eigen_tolerance_N;
+  return simulate::stability_boundary(truth, schedule.get(), in.controller, bo).F_crossing_N;
+}
+
+double type7_quantile(std::vector<double> x, double q) {
+  const double h = static_cast<double>(x.size() - 1) * q;
+  const std::size_t lo = static_cast<std::size_t>(std::floor(h));
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(lo), x.end());
+  const double x_lo = x[lo];
+  if (lo + 1 >= x.size()) return x_lo;
+  const double x_hi = *std::min_element(x.begin() + static_cast<std::ptrdiff_t>(lo) + 1, x.end());
+  const double w = h - static_cast<double>(lo);
+  return (1 - w) * x_lo + w * x_hi;
+}
+
+class Objectives : public ::testing::TestWithParam<ObjectiveCase> {};
+
+TEST_P(Objectives, EqualTheStatisticOfTheSameInnerSamplesComputedIndependently) {
+  const ObjectiveCase& c = GetParam();
+  TempDir dir;
+  const StudyDefinition s = parse_study_text(objective_case_text(c), dir.write("objective.toml", objective_case_text(c)));
+  const OptimizeReport report = run_optimization(s, options(dir.file("objective.h5")));
+  ASSERT_EQ(report.history.size(), 2u);
+  EXPECT_TRUE(report.confirmed);
+  const bool robust = s.optimize.robust != RobustMeasure::none;
+  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.optimize.seed), s.optimize.inner_samples);
+  for (size_t k = 0; k < report.history.size(); ++k) {
+    const EvaluationRecord& h = report.history[k];
+    ASSERT_TRUE(h.ok) << h.message;
+    const std::vector<io::SampleRow> rows = run_inner_samples(s, h.variables, dir.file("run" + std::to_string(k) + ".h5"));
+    ASSERT_EQ(rows.size(), robust ? 5u : 1u);
+    std::vector<double> values;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_EQ(rows[i].status, "ok") << rows[i].message;
+      if (s.optimize.objective == OptimizeObjective::ramp) {
+        values.push_back(rows[i].F_max_N);
+      } else {
+        const double x = robust ? crossing_of(s, h.variables, plan, static_cast<long long>(i))
+                                : crossing_of(s, h.variables, build_plan(SweepDefinition{}, 0), 0);
+        EXPECT_GE(x, rows[i].F_max_eigen_N) << "sample " << i;
+        EXPECT_LE(x, rows[i].F_max_eigen_N + s.evaluate.eigen_tolerance_N) << "sample " << i;
+        values.push_back(x);
+      }
+    }
+    // The samples differ (the tolerances matter), so that mean, min and quantile differ too.
+    if (robust) {
+      EXPECT_GT(*std::max_element(values.begin(), values.end()) - *std::min_element(values.begin(), values.end()), 1.0);
+    }
+    double expected = 0;
+    switch (s.optimize.robust) {
+      case RobustMeasure::none: expected = values.at(0); break;
+      case RobustMeasure::mean: {
+        long double sum = 0;
+        for (double v : values) sum += v;
+        expected = static_cast<double>(sum / static_cast<long double>(values.size()));
+        break;
+      }
+      case RobustMeasure::min: expected = *std::min_element(values.begin(), values.end()); break;
+      case RobustMeasure::quantile: expected = type7_quantile(values, s.optimize.quantile); break;
+    }
+    if (s.optimize.robust == RobustMeasure::min || s.optimize.robust == RobustMeasure::none)
+      EXPECT_EQ(bits(h.objective), bits(expected)) << k << ": " << h.objective << " vs " << expected;
+    else
+      EXPECT_NEAR(h.objective, expected, 1e-12 * std::abs(expected)) << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Optimizer, Objectives,
+                         ::testing::Values(ObjectiveCase{"eigen_mean", "eigen", "mean"},
+                                           ObjectiveCase{"eigen_min", "eigen", "min"},
+                                           ObjectiveCase{"eigen_quantile", "eigen", "quantile"},
+                                           ObjectiveCase{"eigen_nominal", "eigen", "none"},
+                                           ObjectiveCase{"ramp_nominal", "ramp", "none"},
+                                           ObjectiveCase{"ramp_quantile", "ramp", "quantile"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace buckle::study
