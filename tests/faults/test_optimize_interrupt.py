@@ -17,15 +17,18 @@ What must hold:
     file's history (flushed one by one), the file is valid, the best study file holds the best
     of them;
   - --resume: the history is kept and continued up to max_evaluations in all, the local method
-    restarting at the best design so far (its evaluations equal a fresh run started there), or
-    only the confirmation when the search had ended; a different study is refused (exit 2).
+    restarting at the best design so far (its evaluations equal a fresh run started there; a
+    global method's local_algorithm), or only the confirmation when the search had ended; a
+    different study is refused (exit 2).
 
 Before this behaviour, history rows were flushed every 5 evaluations and the best study was
 written only at the very end: a second Ctrl-C during the confirmation left a history of length 0
 and no best study, and there was no --resume.
 """
 
+import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -241,9 +244,12 @@ def test_two_interrupts_during_the_confirmation_keep_the_history_and_the_best_st
     check_results_ok(out)
     assert_best_study_is_best_of(out, h)
     # --resume only confirms: no new evaluation.
-    r = optimize(study, out, "--resume")
+    r = optimize(study, out, "--resume", "--json")
     assert r.returncode == 0, r.stderr
-    assert "the search had ended" in r.stdout, r.stdout
+    j = json.loads(r.stdout)
+    assert j["stop_reason"] == f"stopped after max_evaluations = {MAX_EVALUATIONS}" and j["result"] == "MAXEVAL_REACHED"
+    assert j["evaluations"] == j["evaluations_from_file"] == MAX_EVALUATIONS and j["restarted_with"] is None
+    assert j["confirmed"] and not j["interrupted"] and j["F_max_confirmed_N"] > 2000
     g = history(out)
     assert np.array_equal(g["objective"], h["objective"]) and g["completed"].all()
 
@@ -278,3 +284,40 @@ def test_resume_refuses_another_study_and_a_missing_file(tmp_path, study):
     assert out.read_bytes() == before
     r = optimize(study, tmp_path / "none.h5", "--resume")
     assert r.returncode == 2 and "none.h5: --resume needs the results file of an earlier" in r.stderr, r.stderr
+
+
+def test_resume_of_a_global_search_runs_its_local_algorithm_from_the_best_design(tmp_path):
+    study = tmp_path / "global.toml"
+    study.write_text(STUDY.format(max_evaluations=MAX_EVALUATIONS).replace(
+        'algorithm = "LN_BOBYQA"', 'algorithm = "GN_DIRECT_L"\nlocal_algorithm = "LN_COBYLA"'))
+    out = tmp_path / "global.h5"
+    code, stdout, stderr = interrupt(stopped_before(study, out, 4), times=1)
+    assert code == 130 and "interrupted after 4 evaluations" in stdout, (code, stdout, stderr)
+    h = history(out)
+    r = optimize(study, out, "--resume", "--json")
+    assert r.returncode == 0, r.stderr
+    j = json.loads(r.stdout)
+    assert j["restarted_with"] == "LN_COBYLA" and j["evaluations_from_file"] == 4
+    assert j["evaluations"] == MAX_EVALUATIONS
+    g = history(out)
+    assert list(g["variables"][4]) == list(h["variables"][argmax(h)])  # COBYLA starts at the best
+
+
+def test_help_describes_resume_with_an_example():
+    r = subprocess.run([BUCKLE, "optimize", "--help"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0
+    text = " ".join(r.stdout.split())
+    assert "--resume" in text and "count towards max_evaluations" in text and "restarts from the best design" in text
+    assert "Example: buckle optimize studies/optimize_q.toml -o results/optimize_q.h5" in text
+    assert "buckle optimize studies/optimize_q.toml -o results/optimize_q.h5 --resume" in text
+
+
+def test_the_readme_optimize_example_is_a_valid_study(tmp_path):
+    """The [optimize] block of the README's Optimisation section, as a study file."""
+    readme = (fault_campaign.ROOT / "README.md").read_text()
+    section = readme.split("## Optimisation", 1)[1]
+    block = re.search(r"```toml\n(.*?)```", section, re.S).group(1)
+    path = tmp_path / "readme.toml"
+    path.write_text(block)
+    r = subprocess.run([BUCKLE, "show", str(path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
