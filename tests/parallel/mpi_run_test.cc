@@ -263,12 +263,13 @@ TEST(MpiOptimize, RobustHistoryEqualsTheSingleProcessRun) {
     j->erase("best_study");
   }
   EXPECT_EQ(js, jm);
-  auto best_text = [&](const std::string& name) {  // without its own path in the comment
+  auto best_text = [&](const std::string& name, const std::string& results) {  // without its own paths
     std::string t = read_text(dir.file(name));
     for (size_t at; (at = t.find(dir.file(name))) != std::string::npos;) t.replace(at, dir.file(name).size(), "BEST");
+    for (size_t at; (at = t.find(results)) != std::string::npos;) t.replace(at, results.size(), "RESULTS");
     return t;
   };
-  EXPECT_EQ(best_text("single_best.toml"), best_text("mpi_best.toml"));
+  EXPECT_EQ(best_text("single_best.toml", single), best_text("mpi_best.toml", mpi));
 }
 
 }  // namespace
