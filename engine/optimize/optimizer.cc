@@ -484,10 +484,12 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     problem.max_time_s = opt.max_time_s > 0 ? opt.max_time_s - time_used_s : 0;
     problem.x_tolerance = opt.x_tolerance;
     problem.seed = static_cast<unsigned long>(opt.seed);
+    // A design at a bound of a log-scale variable can lie an ulp outside it (10^log10(high)):
+    // the restart starts from it clamped to the bounds.
     const std::vector<double>& from = restart ? report.history[static_cast<size_t>(report.best)].variables : start;
     for (size_t j = 0; j < nv; ++j) {
       const OptimizeVariable& v = opt.variables[j];
-      problem.variables.push_back(NloptVariable{v.low, v.high, from[j], v.log_scale});
+      problem.variables.push_back(NloptVariable{v.low, v.high, std::clamp(from[j], v.low, v.high), v.log_scale});
     }
     if (restart) report.restarted_with = problem.algorithm;
     try {

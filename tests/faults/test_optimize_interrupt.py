@@ -303,6 +303,24 @@ def test_resume_of_a_global_search_runs_its_local_algorithm_from_the_best_design
     assert list(g["variables"][4]) == list(h["variables"][argmax(h)])  # COBYLA starts at the best
 
 
+def test_resume_from_a_best_design_on_a_bound(tmp_path):
+    """The start on the upper bounds: the first evaluation lies at 10^log10(200) = 200.00000000000003,
+    an ulp above high = 200, and is the best of a run interrupted after it; the restart begins
+    there, clamped to the bounds (and passes through log10 the same way again)."""
+    study = tmp_path / "bound.toml"
+    study.write_text(STUDY.format(max_evaluations=3).replace("high = 1e14", "high = 1e12").replace(
+        "high = 500.0", "high = 200.0"))
+    out = tmp_path / "bound.h5"
+    code, stdout, stderr = interrupt(stopped_before(study, out, 1), times=1)
+    assert code == 130 and "interrupted after 1 evaluation\n" in stdout, (code, stdout, stderr)
+    first = history(out)["variables"][0]
+    assert first[1] > 200.0  # outside the bound by rounding
+    r = optimize(study, out, "--resume")
+    assert r.returncode == 0, r.stdout + r.stderr
+    g = history(out)
+    assert len(g["objective"]) == 3 and list(g["variables"][1]) == list(first)  # that design again
+
+
 def test_help_describes_resume_with_an_example():
     r = subprocess.run([BUCKLE, "optimize", "--help"], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0
