@@ -19,6 +19,23 @@ CLI::Option* add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required
   return study;
 }
 
+namespace {
+// Single-quoted for a POSIX shell where it holds anything but [A-Za-z0-9_./=+,:-].
+std::string shell_word(const std::string& w) {
+  const bool plain = !w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=+,:-") == std::string::npos;
+  if (plain) return w;
+  std::string q = "'";
+  for (const char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+}  // namespace
+
+std::string study_arguments_text(const StudyArguments& a) {
+  std::string s = shell_word(a.path);
+  for (const std::string& set : a.sets) s += " --set " + shell_word(set);
+  return s;
+}
+
 study::StudyDefinition load_study(const StudyArguments& a) {
   if (a.path == "-" && parallel::active())
     throw study::StudyFileError(study::kStandardInput, {}, "", "",

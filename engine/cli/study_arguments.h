@@ -19,6 +19,10 @@ struct StudyArguments {
 // Adds STUDY (required or optional) and --set to `cmd`; returns the STUDY option.
 CLI::Option* add_study_arguments(CLI::App* cmd, StudyArguments& a, bool required, const std::string& study_help);
 
+// The arguments as a user types them again ("study.toml --set 'a.b=1'"), for hints such as
+// the command that resumes a run.
+std::string study_arguments_text(const StudyArguments& a);
+
 // The study the arguments name, overrides applied and validated. Without a file: the paper's
 // defaults (with the overrides). Standard input is refused under mpirun (only rank 0 has it).
 study::StudyDefinition load_study(const StudyArguments& a);

@@ -59,7 +59,25 @@ void merge(const toml::table& from, toml::table& into, const std::string& prefix
   }
 }
 
+void collect(const toml::table& from, const std::string& prefix, std::vector<OverriddenKey>& out) {
+  for (auto&& [k, node] : from) {
+    const std::string path = prefix + std::string(k.str());
+    if (const toml::table* sub = node.as_table()) {
+      collect(*sub, path + ".", out);
+      continue;
+    }
+    std::erase_if(out, [&](const OverriddenKey& o) { return o.path == path; });
+    out.push_back({path, node_text(node)});
+  }
+}
+
 }  // namespace
+
+std::vector<OverriddenKey> overridden_keys(const std::vector<std::string>& arguments) {
+  std::vector<OverriddenKey> out;
+  for (const std::string& argument : arguments) collect(parse_argument(argument), "", out);
+  return out;
+}
 
 std::string override_source(const std::string& argument) { return "--set " + argument; }
 

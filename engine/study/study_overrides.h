@@ -27,4 +27,13 @@ std::string override_source(const std::string& argument);
 // argument that is not key=value, or whose key runs through a value that is not a table.
 void apply_overrides(toml::table& root, const std::vector<std::string>& arguments, PositionMap& positions);
 
+// Every key the overrides set, with its value as TOML text (study/toml_reader.h node_text), in
+// the order given; a key set twice appears once, with its last value. For writing a study
+// file that holds the overrides (optimize's best study). Throws as apply_overrides does.
+struct OverriddenKey {
+  std::string path;
+  std::string value_text;
+};
+std::vector<OverriddenKey> overridden_keys(const std::vector<std::string>& arguments);
+
 }  // namespace buckle::study

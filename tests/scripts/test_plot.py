@@ -28,7 +28,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PLOT = ROOT / "scripts" / "plot.py"
-SCHEMA = ROOT / "results_schema" / "results.v1.json"
+SCHEMA = ROOT / "results_schema" / "results.v2.json"  # the layout buckle writes
 
 
 def _load_plot_module():
@@ -154,7 +154,7 @@ traces = 0
 
 
 def _add_optimization(path, variable_names, objective, F_max, status, capacity):
-    """Add /optimization to an existing results file exactly as results.v1.json lays it out
+    """Add /optimization to an existing results file exactly as results.v2.json lays it out
     (every group, dataset and attribute, with its dtype, shape, fill, units, description),
     then write len(objective) evaluations and the best design."""
     schema = json.loads(SCHEMA.read_text())

@@ -96,6 +96,24 @@ TEST(StudyOverrides, ErrorsNameTheOverride) {
   }
 }
 
+// The keys the overrides set, each with its value as TOML text; the last of a key wins.
+TEST(StudyOverrides, OverriddenKeysAsTomlText) {
+  const std::vector<OverriddenKey> keys =
+      overridden_keys({"model.nodes=9", "controller.kind=lqr", "load = {end_N = 4500.5, start_N = 100}",
+                       "model.nodes=13", "controller.q.q1_y=1e14"});
+  ASSERT_EQ(keys.size(), 5u);
+  EXPECT_EQ(keys[0].path, "controller.kind");
+  EXPECT_EQ(keys[0].value_text, "\"lqr\"");
+  EXPECT_EQ(keys[1].path, "load.end_N");
+  EXPECT_EQ(keys[1].value_text, "4500.5");
+  EXPECT_EQ(keys[2].path, "load.start_N");
+  EXPECT_EQ(keys[2].value_text, "100");
+  EXPECT_EQ(keys[3].path, "model.nodes");
+  EXPECT_EQ(keys[3].value_text, "13");
+  EXPECT_EQ(keys[4].path, "controller.q.q1_y");
+  EXPECT_EQ(toml::parse("v = " + keys[4].value_text)["v"].value<double>(), 1e14);
+}
+
 // An error in the file itself still points at the file's line, with or without overrides.
 TEST(StudyOverrides, FileErrorsStayAtTheirLine) {
   try {
