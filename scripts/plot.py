@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Plots of buckle results files (HDF5, layout results_schema/results.v1.json).
+"""Plots of buckle results files (HDF5, layout results_schema/results.v1.json; schema v1 and v2).
 
     scripts/plot.py trajectory FILE [--sample I]   Fig. 4a/4b of the paper: |deflection| vs F_x, v vs w
-    scripts/plot.py fmax-vs FILE PARAM             F_max versus one varied parameter
+    scripts/plot.py fmax-vs FILE PARAM             F_max versus one varied parameter (grid: one
+                                                   line per value of the others; random: band)
     scripts/plot.py fmax-map FILE P1 P2            heat map of F_max over a 2-D grid
     scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
     scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
@@ -12,6 +13,12 @@
 Common options: --out DIR (default: the results file's directory), --format png|pdf|svg,
 --quantity auto|ramp|eigen|both (which F_max: auto = F_max_N unless the study evaluated the
 eigenvalue boundary only, then F_max_eigen_N). Figures are named <results stem>_<plot>.<format>.
+
+PARAM, P1, P2: a varied study key or any key tied to it (`tie = [...]` in the study); labels
+name every tied key. F / F_cr axes appear only where every sample has the same F_cr; otherwise
+each sample's own F_cr is drawn (fmax-vs) or its ratio written (fmax-map). Titles say whether
+the varied parameters change the truth model, the controller design or both (applies_to, from
+/samples/parameter_applies_to or the stored study text). Legends sit below their axes.
 
 Reads only what results_schema/README.md documents. A file that does not match the schema, or
 a parameter the file did not vary, is reported in one line with exit code 2.
@@ -63,6 +70,8 @@ if __name__ == "__main__":
 import argparse  # noqa: E402
 import contextlib  # noqa: E402
 import math  # noqa: E402
+import re  # noqa: E402
+import textwrap  # noqa: E402
 
 import numpy as np  # noqa: E402
 import matplotlib  # noqa: E402
@@ -72,10 +81,15 @@ import h5py  # noqa: E402
 from cycler import cycler  # noqa: E402  (a matplotlib dependency)
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
-from matplotlib.ticker import MaxNLocator, NullLocator  # noqa: E402
+from matplotlib.transforms import offset_copy  # noqa: E402
+from matplotlib.ticker import (FixedLocator, FuncFormatter, LogLocator, MaxNLocator,  # noqa: E402
+                               NullLocator)
 
 SCHEMA_NAME = "buckle-results"
-SCHEMA_VERSION = 1
+# Versions read. For what this script reads, v2 differs from v1 only in one /samples/ramp_outcome
+# value: the normal end of a ramp (the admissible deflection reached) is failed_deflection in v1,
+# deflection_limit_reached in v2 (RAMP_OUTCOME_ALIASES reads both as the latter).
+SCHEMA_VERSIONS = (1, 2)
 DPI = 150
 # figure sizes in inches (at DPI): fixed per plot kind
 SIZE_WIDE = (11.0, 4.6)     # trajectory, fmax-hist: two panels side by side
@@ -89,7 +103,7 @@ METADATA = {
 }
 COLORS = {"passive": "#1f77b4", "controlled": "#d62728", "ramp": "#d62728", "eigen": "#ff7f0e",
           "F_cr": "#555555", "F_adm": "#1f77b4", "F_max": "#d62728", "F_max_eigen": "#9467bd",
-          "failed": "#d62728", "no_value": "#7f7f7f", "admissible": "#2ca02c"}
+          "error": "#d62728", "no_value": "#7f7f7f", "admissible": "#2ca02c"}
 STYLE = {
     "figure.dpi": DPI,
     "savefig.dpi": DPI,
@@ -121,6 +135,14 @@ STYLE = {
     "path.simplify": True,
     "agg.path.chunksize": 0,
 }
+
+
+# /samples/ramp_outcome: names of both schema versions -> the one this script uses
+RAMP_OUTCOME_ALIASES = {"failed_deflection": "deflection_limit_reached"}
+HELD = "held"                           # the ramp end was reached: F_max is the end load
+DEFLECTION_LIMIT = "deflection_limit_reached"   # the normal end: admissible deflection reached
+NONFINITE = "failed_nonfinite"
+APPLIES_TO = ("truth", "design", "both")
 
 
 class PlotError(Exception):
@@ -174,9 +196,10 @@ class Results:
             version = int(version)
         except (TypeError, ValueError):
             version = _text(version)
-        if version != SCHEMA_VERSION:
-            raise PlotError(f"{self.path}: schema_version {version} is not supported "
-                            f"(this script reads {SCHEMA_NAME} v{SCHEMA_VERSION})")
+        if version not in SCHEMA_VERSIONS:
+            raise PlotError(f"{self.path}: schema_version {version} is not supported (this script "
+                            f"reads {SCHEMA_NAME} {', '.join(f'v{v}' for v in SCHEMA_VERSIONS)})")
+        self.version = version
         self.study_name = self.root_attr("study_name")
         self.study_kind = self.root_attr("study_kind")
         self.evaluate = self.root_attr("evaluate")
@@ -194,8 +217,7 @@ class Results:
 
     def root_attr(self, name):
         if name not in self.f.attrs:
-            raise PlotError(f"{self.path}: missing root attribute {name} "
-                            f"(not a {SCHEMA_NAME} v{SCHEMA_VERSION} file?)")
+            raise PlotError(f"{self.path}: missing root attribute {name} (not a {SCHEMA_NAME} file?)")
         return _text(self.f.attrs[name])
 
     def has(self, path):
@@ -206,7 +228,7 @@ class Results:
         if not isinstance(obj, h5py.Dataset):
             what = "a group, expected a dataset" if obj is not None else "missing"
             raise PlotError(f"{self.path}: dataset {path} is {what} "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         return obj
 
     def read(self, path):
@@ -220,10 +242,10 @@ class Results:
     def attr(self, path, name):
         obj = self.f.get(path)
         if obj is None:
-            raise PlotError(f"{self.path}: {path} is missing (required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+            raise PlotError(f"{self.path}: {path} is missing (required by {SCHEMA_NAME} v{self.version})")
         if name not in obj.attrs:
             raise PlotError(f"{self.path}: attribute {name} of {path} is missing "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         return obj.attrs[name]
 
     # --- /nominal
@@ -254,20 +276,48 @@ class Results:
     def parameter_units(self):
         return [_text(u) for u in self.read("/samples/parameter_units")]
 
-    def parameter(self, name):
-        """(values over all rows, unit) of a varied parameter; PlotError if not varied."""
+    def ties(self):
+        """{column name: [keys tied to it]} from the stored study text's [[sweep.parameter]]
+        entries (`tie = [...]`: keys that take the column's value in every sample)."""
         names = self.parameter_names()
-        if name not in names:
-            varied = ", ".join(names) if names else "none"
-            raise PlotError(f"{self.path}: parameter '{name}' was not varied in this file "
-                            f"(varied parameters: {varied})")
-        j = names.index(name)
+        out = {n: [] for n in names}
+        for entry in _sweep_entries(self):
+            tied = entry.get("tie", [])
+            if entry.get("path") in out and isinstance(tied, list):
+                out[entry["path"]] = [str(t) for t in tied]
+        return out
+
+    def column(self, name):
+        """Column of /samples/parameters for a varied key or any key tied to it; PlotError if
+        the file did not vary it."""
+        names = self.parameter_names()
+        if name in names:
+            return names.index(name)
+        ties = self.ties()
+        for j, n in enumerate(names):
+            if name in ties[n]:
+                return j
+        varied = ", ".join(n + (f" (tied: {', '.join(ties[n])})" if ties[n] else "") for n in names)
+        raise PlotError(f"{self.path}: parameter '{name}' was not varied in this file "
+                        f"(varied parameters: {varied or 'none'})")
+
+    def parameter(self, name):
+        """(values over all rows, unit) of a varied parameter (or a key tied to one); PlotError
+        if not varied."""
+        names = self.parameter_names()
+        j = self.column(name)
         units = self.parameter_units()
         values = np.asarray(self.read("/samples/parameters"), dtype=float)
         if values.ndim != 2 or values.shape[1] != len(names):
             raise PlotError(f"{self.path}: /samples/parameters has shape {values.shape}, "
                             f"expected [n_rows, {len(names)}]")
         return values[:, j], units[j] if j < len(units) else "?"
+
+    def ramp_outcomes(self):
+        """/samples/ramp_outcome as str, both schema versions' names read as one outcome
+        (RAMP_OUTCOME_ALIASES)."""
+        raw = [_text(v) for v in self.read("/samples/ramp_outcome")]
+        return np.array([RAMP_OUTCOME_ALIASES.get(v, v) for v in raw], dtype=object)
 
     def sample_row(self, index):
         """Row number of the completed row with global sample index `index`, or None."""
@@ -281,7 +331,7 @@ class Results:
         group = self.f.get("/traces")
         if not isinstance(group, h5py.Group):
             raise PlotError(f"{self.path}: group /traces is missing "
-                            f"(required by {SCHEMA_NAME} v{SCHEMA_VERSION})")
+                            f"(required by {SCHEMA_NAME} v{self.version})")
         n_slots = int(self.attr("/traces", "n_slots"))
         out = []
         for k in range(n_slots):
@@ -329,8 +379,90 @@ def _mathlabel(short):
     return {"F_max": r"$F_\mathrm{max}$", "F_max,eigen": r"$F_\mathrm{max,eigen}$"}[short]
 
 
-def _unit_label(name, unit):
-    return f"{name} [{'-' if unit in ('1', '') else unit}]"
+def _study_toml(res):
+    """The stored study text (/study_text) as a dict, None if absent or not TOML."""
+    import tomllib
+    try:
+        return tomllib.loads(_text(res.read("/study_text")))
+    except (PlotError, KeyError, tomllib.TOMLDecodeError):
+        return None
+
+
+def _sweep_entries(res):
+    """The [[sweep.parameter]] tables of the stored study text ([] if none)."""
+    study = _study_toml(res) or {}
+    sweep = study.get("sweep", {})
+    entries = sweep.get("parameter", []) if isinstance(sweep, dict) else []
+    return [e for e in entries if isinstance(e, dict)] if isinstance(entries, list) else []
+
+
+def parameter_applies_to(res):
+    """applies_to ('truth' | 'design' | 'both') of each /samples/parameters column: from
+    /samples/parameter_applies_to where the file has it, else from the stored study text's
+    [[sweep.parameter]] entries (default 'truth', as the study reader's)."""
+    names = res.parameter_names()
+    if res.has("/samples/parameter_applies_to"):
+        values = [_text(v) for v in res.read("/samples/parameter_applies_to")]
+        if len(values) != len(names):
+            raise PlotError(f"{res.path}: /samples/parameter_applies_to has {len(values)} entries, "
+                            f"expected {len(names)} (one per parameter)")
+        source = "/samples/parameter_applies_to"
+    else:
+        given = {e.get("path"): e.get("applies_to", "truth") for e in _sweep_entries(res)}
+        values = [given.get(n, "truth") for n in names]
+        source = "/study_text [[sweep.parameter]] applies_to"
+    for n, v in zip(names, values):
+        if v not in APPLIES_TO:
+            raise PlotError(f"{res.path}: {source} of {n} is '{v}', not one of {', '.join(APPLIES_TO)}")
+    return values
+
+
+def _changes(name, applies_to):
+    """What varying a study key changes: 'truth', 'design' or 'both'. applies_to decides for
+    model.* keys (the only ones that have it); controller.* keys are the controller design;
+    the other sections (imperfection, load, simulation) belong to the simulated test (truth)."""
+    if name.startswith("model."):
+        return applies_to
+    return "design" if name.startswith("controller.") else "truth"
+
+
+def _varied_text(res):
+    """One line for a title: what the varied parameters change ('' without parameters)."""
+    names = res.parameter_names()
+    if not names:
+        return ""
+    kinds = [_changes(n, a) for n, a in zip(names, parameter_applies_to(res))]
+    if all(k == "truth" for k in kinds):
+        return "varied: truth only (the simulated beam; the controller is designed on the nominal model)"
+    if all(k == "design" for k in kinds):
+        return "varied: controller design only (the simulated beam is nominal)"
+    if all(k == "both" for k in kinds):
+        return "varied: truth and controller design (the controller is redesigned on each sample's model)"
+    groups = {k: [_short_name(res, n) for n, kk in zip(names, kinds) if kk == k] for k in APPLIES_TO}
+    return "varied: truth and controller design (" + "; ".join(
+        f"{k}: {', '.join(v)}" for k, v in groups.items() if v) + ")"
+
+
+def _short_name(res, name):
+    """A column's key, '(+n tied)' if other keys take its value."""
+    tied = res.ties().get(name, [])
+    return f"{name} (+{len(tied)} tied)" if tied else name
+
+
+def _param_label(res, name, unit, width=64):
+    """Axis label of a column: every key that takes its value ('a = b = c'), its unit; wrapped
+    at ' = ' to lines of at most `width` characters."""
+    keys = [name, *res.ties().get(name, [])]
+    lines, line = [], ""
+    for k in keys:
+        piece = k if not line else " = " + k
+        if line and len(line) + len(piece) > width:
+            lines.append(line)
+            piece = "= " + k
+            line = ""
+        line += piece
+    lines.append(line)
+    return "\n".join(lines) + f" [{'-' if unit in ('1', '') else unit}]"
 
 
 def _is_logspaced(values):
@@ -351,20 +483,47 @@ def _is_logspaced(values):
     return v[-1] / v[0] > 100.0
 
 
-def _tick_text(v, powers):
-    if powers and v > 0 and abs(math.log10(v) - round(math.log10(v))) < 1e-9:
-        return rf"$10^{{{int(round(math.log10(v)))}}}$"
-    return f"{v:g}"
+def _tick_text(v, _pos=None):
+    """A tick value as a short exact number: '0.5', '2000', '$2\\times10^{7}$', '$10^{-4}$'."""
+    if v == 0 or not math.isfinite(v):
+        return "0" if v == 0 else ""
+    if 1e-3 <= abs(v) < 1e5:
+        return f"{v:.6g}"
+    e = int(math.floor(math.log10(abs(v)) + 1e-9))
+    m = float(f"{v / 10.0 ** e:.6g}")
+    return rf"$10^{{{e}}}$" if m == 1 else (rf"$-10^{{{e}}}$" if m == -1 else rf"${m:g}\times10^{{{e}}}$")
 
 
-def _grid_ticks(axis, values, log, max_ticks=12):
-    """Ticks at the grid values (few distinct values), plain labels, no minor ticks."""
-    u = np.unique(values[np.isfinite(values)])
-    if u.size == 0 or u.size > max_ticks:
-        return
-    axis.set_ticks(u)
-    powers = log and u[0] > 0 and u[-1] / u[0] >= 100.0   # 10^k labels for wide log ranges
-    axis.set_ticklabels([_tick_text(v, powers) for v in u])
+def _is_round(v, digits=3):
+    """True if v is written exactly with at most `digits` significant digits."""
+    return v == 0 or float(f"{v:.{digits}g}") == v
+
+
+def _log_ticks_within(lo, hi, subs):
+    """How many of subs x 10^k lie in [lo, hi] (lo > 0)."""
+    ks = range(int(math.floor(math.log10(lo))) - 1, int(math.ceil(math.log10(hi))) + 1)
+    return sum(1 for k in ks for m in subs if lo * (1 - 1e-9) <= m * 10.0 ** k <= hi * (1 + 1e-9))
+
+
+def _parameter_ticks(axis, values, log, max_ticks=12):
+    """Ticks of a parameter axis at readable numbers: at the grid values if they are few and
+    round (e.g. 0.5, 2, 8), else at matplotlib's round steps (log: 1, 2, 5 per decade, or 10^k
+    over wide ranges); labels from _tick_text (no offset text, no long decimals)."""
+    u = np.unique([float(f"{v:.12g}") for v in values[np.isfinite(values)]])   # no float noise
+    if log:
+        u = u[u > 0]
+    formatter = FuncFormatter(_tick_text)
+    if 0 < u.size <= max_ticks and all(_is_round(v) for v in u):
+        axis.set_major_locator(FixedLocator(u))
+    elif log and u.size and u[-1] / u[0] >= 100.0 * (1 - 1e-9):
+        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0,)))
+    elif log and u.size and _log_ticks_within(u[0], u[-1], (1, 2, 5)) >= 2:
+        axis.set_major_locator(LogLocator(base=10.0, subs=(1.0, 2.0, 5.0)))
+    elif log and u.size and _log_ticks_within(u[0], u[-1], range(1, 10)) >= 2:
+        axis.set_major_locator(LogLocator(base=10.0, subs=tuple(float(k) for k in range(1, 10))))
+    else:
+        axis.set_major_locator(MaxNLocator(nbins="auto", steps=[1, 2, 2.5, 5, 10]))
+    axis.set_major_formatter(formatter)
     axis.set_minor_locator(NullLocator())
 
 
@@ -384,28 +543,55 @@ def _new_figure(size, nrows=1, ncols=1, **kw):
 
 
 def _title(fig, res, what):
-    fig.suptitle(f"{res.study_name} ({res.study_kind}): {what}")
+    """Study, kind and plot; a second line says what the varied parameters change."""
+    lines = [f"{res.study_name} ({res.study_kind}): {what}"]
+    varied = _varied_text(res)
+    if varied:
+        lines.extend(textwrap.wrap(varied, 90))
+    fig.suptitle("\n".join(lines))
 
 
 def _bottom_markers(ax, x, label, color, marker, gid):
-    """Mark rows without a value at the bottom of the axes (x in data, y in axes coords)."""
+    """Mark rows without a value at the bottom of the axes (x in data, y in axes coords).
+    Returns a legend note for rows without a plottable x (None if every row has one)."""
     x = np.asarray(x, dtype=float)
     xs = x[np.isfinite(x)]
     if ax.get_xscale() == "log":
         xs = xs[xs > 0]
     hidden = x.size - xs.size
-    if hidden:
-        label += f" ({hidden} without a plottable x)"
     if xs.size:
         ax.scatter(xs, np.full(xs.size, 0.03), transform=ax.get_xaxis_transform(), marker=marker,
-                   s=30, color=color, label=label, gid=gid, zorder=5, clip_on=False)
+                   s=30, color=color, label=label + (f" ({xs.size} shown)" if hidden else ""),
+                   gid=gid, zorder=5, clip_on=False)
         _extend_xlim(ax, xs)
-    else:  # no parameter value: counted in the legend only
-        ax.plot([], [], linestyle="none", marker=marker, color=color, label=label, gid=gid)
+    return f"{label}: {hidden} without a plottable x" if hidden else None
 
 
-def _proxy(ax, label, gid, marker="none", color="none"):
-    ax.plot([], [], linestyle="none", marker=marker, color=color, label=label, gid=gid)
+def _shown_length(label):
+    """Characters a label shows (mathtext markup not counted)."""
+    return len(re.sub(r"\\math\w+\{([^}]*)\}", r"\1", label).replace("$", "").replace("_", ""))
+
+
+def _legends_below(fig, specs, ncol=2):
+    """Each axes' legend under its x axis, outside the data area. specs: [(ax, notes)], notes
+    being lines without an artist (counts such as rows not completed), shown as the legend's
+    title. Every entry of a legend is an artist with data in its axes."""
+    # the height of the x axis' tick labels and label, in points, sets the offset
+    boxes = [(ax.get_window_extent(), ax.xaxis.get_tightbbox()) for ax, _ in specs]
+    drops = [(a.y0 - x.y0) * 72.0 / fig.dpi if x is not None else 0.0 for a, x in boxes]
+    for (ax, notes), drop in zip(specs, drops):
+        handles, labels = ax.get_legend_handles_labels()
+        notes = [n for n in notes if n]
+        if not handles and not notes:
+            continue
+        anchor = offset_copy(ax.transAxes, fig=fig, y=-(max(drop, 0.0) + 4.0), units="points")
+        # two columns where the labels are short enough to fit the width side by side
+        width_in = ax.get_position().width * fig.get_figwidth()
+        fits = max((_shown_length(t) for t in labels), default=0) * 0.075 <= width_in / ncol - 0.5
+        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                  bbox_transform=anchor, ncol=max(1, min(ncol if fits else 1, len(handles))),
+                  title="\n".join(notes) or None, title_fontsize=STYLE["legend.fontsize"],
+                  alignment="left", borderaxespad=0.0)
 
 
 # ----------------------------------------------------------------------------------- plots
@@ -434,6 +620,10 @@ def plot_trajectory(res, sample=None):
     F_adm = row_value("F_adm_passive_N")
     F_max = row_value("F_max_N")
     F_eig = row_value("F_max_eigen_N")
+    outcome = res.ramp_outcomes()[row] if row is not None else ""
+    how = {DEFLECTION_LIMIT: "controlled, deflection limit reached",
+           HELD: "controlled, held to the ramp end: a lower bound",
+           NONFINITE: "controlled, state became non-finite"}.get(outcome, "controlled")
     adm_mm = res.admissible_deflection * 1e3
 
     with style():
@@ -461,7 +651,7 @@ def plot_trajectory(res, sample=None):
         if math.isfinite(F_max):
             ax.axvline(F_max, color=COLORS["F_max"], linestyle="-.", linewidth=1.0,
                        label=rf"$F_\mathrm{{max}}$ = {F_max:.0f} N = {F_max / F_cr:.3f} $F_\mathrm{{cr}}$"
-                             " (controlled)", gid="F_max")
+                             f" ({how})", gid="F_max")
         if math.isfinite(F_eig):
             ax.axvline(F_eig, color=COLORS["F_max_eigen"], linestyle=(0, (1, 2)), linewidth=1.0,
                        label=rf"$F_\mathrm{{max,eigen}}$ = {F_eig:.0f} N (frozen-load boundary)",
@@ -472,34 +662,33 @@ def plot_trajectory(res, sample=None):
         ax.set_xlabel(r"axial load $F_x$ [N]")
         ax.set_ylabel(r"midspan deflection $\sqrt{v_c^2 + w_c^2}$ [mm]")
         ax.set_title("(a) absolute midspan deflection versus axial load")
-        ax.legend(loc="upper left")
 
         circle = Circle((0.0, 0.0), adm_mm, fill=False, color=COLORS["admissible"], linestyle="--",
                         linewidth=1.0, label=f"admissible {adm_mm:.2f} mm", gid="admissible")
         bx.add_patch(circle)
-        bx.set_xlim(-adm_mm * 1.5, adm_mm * 1.5)   # room for the legend outside the circle
-        bx.set_ylim(-adm_mm * 1.5, adm_mm * 1.5)
+        bx.set_xlim(-adm_mm * 1.15, adm_mm * 1.15)
+        bx.set_ylim(-adm_mm * 1.15, adm_mm * 1.15)
         bx.set_aspect("equal", adjustable="box")
         bx.axhline(0.0, color="#999999", linewidth=0.6)
         bx.axvline(0.0, color="#999999", linewidth=0.6)
         bx.set_xlabel(r"midspan deflection in y, $v_c$ [mm]")
         bx.set_ylabel(r"midspan deflection in z, $w_c$ [mm]")
         bx.set_title("(b) midspan deflection in the y-z plane (dot: end of ramp)")
-        bx.legend(loc="best")
         what = "load-deflection traces (paper Fig. 4)"
         if res.study_kind != "single":
             what += f", sample {sample}"
         _title(fig, res, what)
+        _legends_below(fig, [(ax, []), (bx, [])])
     return fig
 
 
-def _bin_stats(x, y, discrete):
+def _bin_stats(x, y, discrete, counts=False):
     """Per-bin (x, median, 5 %, 95 %) of finite (x, y); bins = unique x values if discrete,
-    else equal-count bins."""
+    else equal-count bins. counts: also return the samples per bin."""
     good = np.isfinite(x) & np.isfinite(y)
     x, y = x[good], y[good]
     if x.size == 0:
-        return np.empty((0, 4))
+        return (np.empty((0, 4)), []) if counts else np.empty((0, 4))
     order = np.argsort(x, kind="stable")
     x, y = x[order], y[order]
     if discrete:
@@ -510,17 +699,99 @@ def _bin_stats(x, y, discrete):
     out = []
     for g in groups:
         out.append((np.median(x[g]), np.median(y[g]), np.percentile(y[g], 5), np.percentile(y[g], 95)))
-    return np.array(out)
+    return (np.array(out), [g.size for g in groups]) if counts else np.array(out)
+
+
+RANDOM_KINDS = ("monte_carlo", "latin_hypercube")
+
+
+def _F_cr_of_samples(res, ok):
+    """(F_cr per row, the common value or None, words): the samples' own /samples/F_cr_N. The
+    common value if every ok row has the same one (relative 1e-9); None if it varies (words:
+    its range); the nominal F_cr if no ok row has one."""
+    F = np.asarray(res.read("/samples/F_cr_N"), dtype=float)
+    fin = F[ok & np.isfinite(F)]
+    if fin.size == 0:
+        return F, res.F_cr, "nominal"
+    if fin.max() - fin.min() <= 1e-9 * abs(fin.max()):
+        return F, float(fin[0]), "every sample"
+    return F, None, f"{fin.min():.0f} .. {fin.max():.0f} N"
+
+
+def _outcome_counts(res, mask):
+    """', deflection limit reached: n, held to the ramp end: m, ...' over the rows of mask."""
+    outcomes = res.ramp_outcomes()[mask]
+    words = ((DEFLECTION_LIMIT, "deflection limit reached"), (HELD, "held to the ramp end"),
+             (NONFINITE, "state became non-finite"))
+    parts = [f"{w}: {int((outcomes == o).sum())}" for o, w in words if (outcomes == o).any()]
+    return f" ({', '.join(parts)})" if parts else ""
+
+
+def _mark_outcomes(ax, res, x_all, y_all, have):
+    """Ramp samples that did not end at the deflection limit, marked over the plot."""
+    outcomes = res.ramp_outcomes()
+    for outcome, marker, text, gid in (
+            (HELD, "^", "held to the ramp end: F_max = end load, a lower bound", "held"),
+            (NONFINITE, "D", "state became non-finite", "nonfinite")):
+        m = have & (outcomes == outcome)
+        if m.any():
+            ax.scatter(x_all[m], y_all[m], marker=marker, s=42, facecolors="none", edgecolors="black",
+                       linewidths=0.9, zorder=4, label=f"{text}: {int(m.sum())}", gid=gid)
+
+
+def _grid_groups(res, done, j):
+    """The rows of each combination of the other varied columns: [(label, mask)]; one group
+    [('', all rows)] if no other column varies."""
+    names, units = res.parameter_names(), res.parameter_units()
+    P = np.asarray(res.read("/samples/parameters"), dtype=float)
+    others = [k for k in range(len(names))
+              if k != j and np.unique(P[done & np.isfinite(P[:, k]), k]).size > 1]
+    if not others:
+        return [("", np.ones(P.shape[0], dtype=bool))]
+    combos = np.unique(P[done][:, others], axis=0)
+    groups = []
+    for c in combos:
+        mask = np.all(P[:, others] == c, axis=1)
+        label = ", ".join(f"{_short_name(res, names[k])} = {v:.4g} {'-' if units[k] in ('1', '') else units[k]}"
+                          for k, v in zip(others, c))
+        groups.append((label, mask))
+    return groups
+
+
+def _group_colors(n, default):
+    if n == 1:
+        return [default]
+    return [matplotlib.colormaps["viridis"](t) for t in np.linspace(0.0, 0.85, n)]
+
+
+def _polygon_area(collection):
+    """Area (data units) of a fill_between PolyCollection."""
+    area = 0.0
+    for path in collection.get_paths():
+        v = path.vertices
+        area += 0.5 * abs(np.dot(v[:, 0], np.roll(v[:, 1], 1)) - np.dot(v[:, 1], np.roll(v[:, 0], 1)))
+    return area
+
+
+MAX_LABELLED_GROUPS = 10
 
 
 def plot_fmax_vs(res, param, quantity="auto"):
-    """F_max versus one varied parameter: scatter, binned median, 5-95 % band, failures apart."""
-    x_all, unit = res.parameter(param)
+    """F_max versus one varied parameter. Grid: one line per value (combination) of the other
+    grid parameters. Monte Carlo / Latin hypercube: the samples, the median and the 5-95 %
+    band per equal-count bin of the parameter. Errors at the bottom, F_cr of the samples."""
+    j = res.column(param)
+    name = res.parameter_names()[j]
+    x_all, unit = res.parameter(name)
     quantities = resolve_quantities(res, quantity)
     done, ok, err = res.rows()
-    F_cr = res.F_cr
-    discrete = res.study_kind == "grid"
+    F_cr_rows, F_cr, F_cr_words = _F_cr_of_samples(res, ok)
+    random = res.study_kind in RANDOM_KINDS
+    groups = [("", np.ones(x_all.size, dtype=bool))] if random else _grid_groups(res, done, j)
+    labelled = len(groups) <= MAX_LABELLED_GROUPS
+    colors = _group_colors(len(groups), None)
     log = _is_logspaced(x_all[done])
+    notes = []
     with style():
         fig, axes = _new_figure(SIZE_SINGLE)
         ax = axes[0][0]
@@ -530,52 +801,97 @@ def plot_fmax_vs(res, param, quantity="auto"):
             ds, _, short, long = QUANTITIES[q]
             y_all = np.asarray(res.read(f"/samples/{ds}"), dtype=float)
             have = ok & np.isfinite(y_all) & np.isfinite(x_all)
-            color = COLORS[q]
-            ax.scatter(x_all[have], y_all[have], s=14, alpha=0.55, color=color, edgecolors="none",
-                       label=f"{long}: {int(have.sum())} samples", gid=f"samples_{q}")
-            stats = _bin_stats(x_all[have], y_all[have], discrete)
-            if stats.shape[0]:
-                ax.fill_between(stats[:, 0], stats[:, 2], stats[:, 3], color=color, alpha=0.18,
-                                linewidth=0, label="5-95 % band" + (" per value" if discrete else " per bin"),
-                                gid=f"band_{q}")
-                ax.plot(stats[:, 0], stats[:, 1], color=color, marker="o", markersize=3.5,
-                        label="median" + (" per value" if discrete else " per bin"), gid=f"median_{q}")
+            outcomes = _outcome_counts(res, have) if q == "ramp" else ""
+            if random:
+                color = COLORS[q]
+                ax.scatter(x_all[have], y_all[have], s=14, alpha=0.55, color=color, edgecolors="none",
+                           label=f"{long}: {int(have.sum())} samples{outcomes}", gid=f"samples_{q}")
+                stats, sizes = _bin_stats(x_all[have], y_all[have], False, counts=True)
+                if stats.shape[0]:
+                    band = ax.fill_between(stats[:, 0], stats[:, 2], stats[:, 3], color=color, alpha=0.2,
+                                           linewidth=0, gid=f"band_{q}")
+                    if _polygon_area(band) > 0:
+                        band.set_label(f"5-95 % of the samples per bin ({_count_range(sizes)} per bin)")
+                    else:   # one sample or equal values per bin: nothing to show
+                        band.remove()
+                    ax.plot(stats[:, 0], stats[:, 1], color=color, marker="o", markersize=3.5,
+                            label="median per bin", gid=f"median_{q}")
+            else:
+                style_q = "-" if q == quantities[0] else "--"
+                for k, (glabel, gmask) in enumerate(groups):
+                    m = have & gmask
+                    stats = _bin_stats(x_all[m], y_all[m], True)
+                    color = colors[k] or COLORS[q]
+                    if glabel and labelled:
+                        label = f"{long}, {glabel}"
+                    elif k == 0:
+                        label = f"{long}: {int(have.sum())} samples{outcomes}" + (
+                            f", one line per combination of the other parameters ({len(groups)} lines)"
+                            if glabel else "")
+                    else:
+                        label = None
+                    ax.plot(stats[:, 0], stats[:, 1], color=color, linestyle=style_q, marker="o",
+                            markersize=3.5, label=label, gid=f"line_{q}")
+            if q == "ramp":
+                _mark_outcomes(ax, res, x_all, y_all, have)
             no_value = ok & ~np.isfinite(y_all)
             if no_value.any():
-                _bottom_markers(ax, x_all[no_value], f"ok, no {short} value: {int(no_value.sum())}",
-                                COLORS["no_value"], "v", f"no_value_{q}")
+                notes.append(_bottom_markers(ax, x_all[no_value], f"ok, no {short} value: {int(no_value.sum())}",
+                                             COLORS["no_value"], "v", f"no_value_{q}"))
         # the passive beam's load at the admissible deflection, where the study simulated it
         adm = np.asarray(res.read("/samples/F_adm_passive_N"), dtype=float)
         adm_ok = ok & np.isfinite(adm) & np.isfinite(x_all)
         passive = bool(adm_ok.any())
-        if passive:
-            stats = _bin_stats(x_all[adm_ok], adm[adm_ok], discrete)
+        adm_label = r"passive $F_\mathrm{adm}$ (load at the admissible deflection)"
+        if passive and random:
+            stats = _bin_stats(x_all[adm_ok], adm[adm_ok], False)
             ax.plot(stats[:, 0], stats[:, 1], color=COLORS["passive"], linestyle="--", marker="s",
-                    markersize=3, alpha=0.8, label=r"passive $F_\mathrm{adm}$ (load at the admissible "
-                    "deflection), median", gid="F_adm_passive")
-            ax.fill_between(stats[:, 0], stats[:, 2], stats[:, 3], color=COLORS["passive"], alpha=0.08,
-                            linewidth=0, gid="band_F_adm_passive")
+                    markersize=3, alpha=0.8, label=adm_label + ", median per bin", gid="F_adm_passive")
+        elif passive:
+            for k, (glabel, gmask) in enumerate(groups):
+                stats = _bin_stats(x_all[adm_ok & gmask], adm[adm_ok & gmask], True)
+                ax.plot(stats[:, 0], stats[:, 1], color=colors[k] or COLORS["passive"], linestyle="--",
+                        marker="s", markersize=3, alpha=0.8, gid="F_adm_passive",
+                        label=(adm_label + (" (dashed, colours as above)" if glabel else "")) if k == 0 else None)
+        # F_cr: one line if every sample has the same, else each sample's own as a curve
+        fcr_ok = ok & np.isfinite(F_cr_rows) & np.isfinite(x_all)
+        if F_cr is not None:
+            ax.axhline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.2,
+                       label=rf"$F_\mathrm{{cr}}$ = {F_cr:.0f} N ({F_cr_words})", gid="F_cr")
+        else:
+            fcr_label = rf"$F_\mathrm{{cr}}$ of each sample's truth model ({F_cr_words})"
+            for k, (glabel, gmask) in enumerate([("", fcr_ok)] if random else groups):
+                stats = _bin_stats(x_all[fcr_ok & gmask], F_cr_rows[fcr_ok & gmask], not random)
+                ax.plot(stats[:, 0], stats[:, 1], color=(None if random else colors[k]) or COLORS["F_cr"],
+                        linestyle=":", linewidth=1.2, gid="F_cr",
+                        label=(fcr_label + (", median per bin" if random else "")
+                               + (" (dotted, colours as above)" if glabel else "")) if k == 0 else None)
         if err.any():
-            _bottom_markers(ax, x_all[err], f"failed (status error): {int(err.sum())}",
-                            COLORS["failed"], "x", "failed")
+            notes.append(_bottom_markers(ax, x_all[err], f"evaluation error (status error): {int(err.sum())}",
+                                         COLORS["error"], "x", "error"))
         pending = int((~done).sum())
         if pending:
-            _proxy(ax, f"not completed (ignored): {pending} rows", "not_completed")
-        ax.axhline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.2,
-                   label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
-        if discrete:
-            _grid_ticks(ax.xaxis, x_all[done], log)
+            notes.append(f"not completed (ignored): {pending} rows")
+        _parameter_ticks(ax.xaxis, x_all[done], log)
         ax.margins(y=0.12)
-        ax.set_xlabel(_unit_label(param, unit))
+        ax.set_xlabel(_param_label(res, name, unit))
         names = " / ".join(_mathlabel(QUANTITIES[q][2]) for q in quantities)
         if passive:
             names += r", $F_\mathrm{adm}$"
-        ax.set_ylabel(f"{names} [N]")
-        sec = ax.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
-        sec.set_ylabel(rf"{names} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$)")
-        ax.legend(loc="best")
-        _title(fig, res, f"F_max versus {param}")
+        if F_cr is not None:
+            ax.set_ylabel(f"{names} [N]")
+            sec = ax.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
+            sec.set_ylabel(rf"{names} / $F_\mathrm{{cr}}$ [-] ($F_\mathrm{{cr}}$ = {F_cr:.0f} N, {F_cr_words})")
+        else:
+            ax.set_ylabel(rf"{names}, $F_\mathrm{{cr}}$ of each sample [N]")
+        _title(fig, res, f"F_max versus {_short_name(res, name)}")
+        _legends_below(fig, [(ax, notes)])
     return fig
+
+
+def _count_range(sizes):
+    lo, hi = int(min(sizes)), int(max(sizes))
+    return f"{lo}" if lo == hi else f"{lo}-{hi}"
 
 
 def _cell_edges(u, log):
@@ -591,8 +907,12 @@ def _cell_edges(u, log):
 
 def plot_fmax_map(res, p1, p2, quantity="auto"):
     """Heat map of F_max over two varied parameters (median over any others)."""
-    if p1 == p2:
-        raise PlotError(f"fmax-map needs two different parameters (got {p1} twice)")
+    j1, j2 = res.column(p1), res.column(p2)
+    names = res.parameter_names()
+    if j1 == j2:
+        same = p1 if p1 == p2 else f"{p1} and {p2} are tied: one parameter"
+        raise PlotError(f"fmax-map needs two different parameters (got {same})")
+    p1, p2 = names[j1], names[j2]
     x_all, ux_unit = res.parameter(p1)
     y_all, uy_unit = res.parameter(p2)
     (q,) = resolve_quantities(res, quantity, allow_both=False)
@@ -600,19 +920,23 @@ def plot_fmax_map(res, p1, p2, quantity="auto"):
     done, ok, err = res.rows()
     z_all = np.asarray(res.read(f"/samples/{ds}"), dtype=float)
     have = ok & np.isfinite(z_all)
-    F_cr = res.F_cr
+    F_cr_rows, F_cr, F_cr_words = _F_cr_of_samples(res, ok)
+    held = have & (res.ramp_outcomes() == HELD) if q == "ramp" else np.zeros(z_all.size, dtype=bool)
     xlog, ylog = _is_logspaced(x_all[done]), _is_logspaced(y_all[done])
-    n_other = len(res.parameter_names()) - 2
+    n_other = len(names) - 2
     ux = np.unique(x_all[done & np.isfinite(x_all)])
     uy = np.unique(y_all[done & np.isfinite(y_all)])
     grid = res.study_kind == "grid" and ux.size * uy.size <= 10000
+    notes = []
     with style():
         fig, axes = _new_figure(SIZE_SINGLE)
         ax = axes[0][0]
         ax.grid(False)
         if grid:
             Z = np.full((uy.size, ux.size), np.nan)
+            ratio = np.full((uy.size, ux.size), np.nan)
             fails = np.zeros((uy.size, ux.size), dtype=int)
+            held_cells = np.zeros((uy.size, ux.size), dtype=bool)
             ix = np.searchsorted(ux, x_all)
             iy = np.searchsorted(uy, y_all)
             for j in range(uy.size):
@@ -621,7 +945,9 @@ def plot_fmax_map(res, p1, p2, quantity="auto"):
                     vals = z_all[cell & have]
                     if vals.size:
                         Z[j, i] = np.median(vals)
+                        ratio[j, i] = np.median(vals / F_cr_rows[cell & have])
                     fails[j, i] = int((cell & err).sum())
+                    held_cells[j, i] = bool((cell & held).any())
             mesh = ax.pcolormesh(_cell_edges(ux, xlog), _cell_edges(uy, ylog),
                                  np.ma.masked_invalid(Z), shading="flat", gid="map")
             mesh.cmap.set_bad("#d9d9d9")
@@ -631,42 +957,59 @@ def plot_fmax_map(res, p1, p2, quantity="auto"):
                 for j in range(uy.size):
                     for i in range(ux.size):
                         if np.isfinite(Z[j, i]):
-                            ax.text(ux[i], uy[j], f"{Z[j, i]:.0f}", ha="center", va="center",
+                            text = ("≥" if held_cells[j, i] else "") + f"{Z[j, i]:.0f}"
+                            if F_cr is None:   # F_cr varies: each cell's own ratio below
+                                text += f"\n{ratio[j, i]:.3f}"
+                            ax.text(ux[i], uy[j], text, ha="center", va="center",
                                     fontsize=6.5, color="black" if Z[j, i] > mid else "white",
                                     gid="cell_value")
+                if held_cells.any():
+                    notes.append("≥: held to the ramp end (F_max = end load, a lower bound)")
+                if F_cr is None:
+                    ax.set_title(rf"cell: {_mathlabel(short)} [N] and {_mathlabel(short)} / $F_\mathrm{{cr}}$ "
+                                 "(each sample's own $F_\\mathrm{cr}$)", fontsize=8)
+            elif held_cells.any():
+                hj, hi = np.nonzero(held_cells)
+                ax.scatter(ux[hi], uy[hj], marker="^", s=42, facecolors="none", edgecolors="black",
+                           linewidths=0.9, label="held to the ramp end: F_max = end load, a lower bound: "
+                           f"{int(held.sum())}", gid="held")
             fj, fi = np.nonzero(fails)
             if fj.size:
-                ax.scatter(ux[fi], uy[fj], marker="x", s=40, color=COLORS["failed"],
-                           label=f"failed (status error): {int(err.sum())}", gid="failed")
+                ax.scatter(ux[fi], uy[fj], marker="x", s=40, color=COLORS["error"],
+                           label=f"evaluation error (status error): {int(err.sum())}", gid="error")
             if ok.any() and (ok & ~np.isfinite(z_all)).any():
-                _proxy(ax, f"ok, no {short} value: {int((ok & ~np.isfinite(z_all)).sum())} (grey)",
-                       "no_value", marker="s", color="#d9d9d9")
+                notes.append(f"ok, no {short} value: {int((ok & ~np.isfinite(z_all)).sum())} (grey cells)")
         else:
             mesh = ax.scatter(x_all[have], y_all[have], c=z_all[have], s=22, gid="map")
             bad = err & np.isfinite(x_all) & np.isfinite(y_all)
-            if err.any():
-                ax.scatter(x_all[bad], y_all[bad], marker="x", s=30, color=COLORS["failed"],
-                           label=f"failed (status error): {int(err.sum())}", gid="failed")
+            if bad.any():
+                ax.scatter(x_all[bad], y_all[bad], marker="x", s=30, color=COLORS["error"],
+                           label=f"evaluation error (status error): {int(bad.sum())}", gid="error")
+            if (err & ~bad).any():
+                notes.append(f"evaluation error (status error): {int((err & ~bad).sum())} without a plottable x, y")
+            if held.any():
+                ax.scatter(x_all[held], y_all[held], marker="^", s=42, facecolors="none", edgecolors="black",
+                           linewidths=0.9, label=f"held to the ramp end: F_max = end load, a lower bound: "
+                           f"{int(held.sum())}", gid="held")
         pending = int((~done).sum())
         if pending:
-            _proxy(ax, f"not completed (ignored): {pending} rows", "not_completed")
+            notes.append(f"not completed (ignored): {pending} rows")
         if xlog:
             ax.set_xscale("log")
         if ylog:
             ax.set_yscale("log")
-        if grid:
-            _grid_ticks(ax.xaxis, ux, xlog)
-            _grid_ticks(ax.yaxis, uy, ylog)
-        ax.set_xlabel(_unit_label(p1, ux_unit))
-        ax.set_ylabel(_unit_label(p2, uy_unit))
+        _parameter_ticks(ax.xaxis, x_all[done], xlog)
+        _parameter_ticks(ax.yaxis, y_all[done], ylog)
+        ax.set_xlabel(_param_label(res, p1, ux_unit))
+        ax.set_ylabel(_param_label(res, p2, uy_unit, width=48))
         cbar = fig.colorbar(mesh, ax=ax)
         cbar.set_label(f"{_mathlabel(short)} [N]" + (f" (median over {n_other} other parameters)"
                                                      if n_other > 0 and grid else ""))
-        cbar.ax.secondary_yaxis("left", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
-            rf"{_mathlabel(short)} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(loc="upper right")
-        _title(fig, res, f"{short} over {p1} x {p2}")
+        if F_cr is not None:
+            cbar.ax.secondary_yaxis("left", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
+                rf"{_mathlabel(short)} / $F_\mathrm{{cr}}$ [-] ($F_\mathrm{{cr}}$ = {F_cr:.0f} N, {F_cr_words})")
+        _title(fig, res, f"{short} over {_short_name(res, p1)} x {_short_name(res, p2)}")
+        _legends_below(fig, [(ax, notes)])
     return fig
 
 
@@ -674,7 +1017,8 @@ def plot_fmax_hist(res, quantity="auto"):
     """Histogram and empirical CDF of F_max with the quantiles of /summary."""
     quantities = resolve_quantities(res, quantity)
     done, ok, err = res.rows()
-    F_cr = res.F_cr
+    F_cr_rows, F_cr, F_cr_words = _F_cr_of_samples(res, ok)
+    notes = []
     with style():
         fig, axes = _new_figure(SIZE_WIDE, 1, 2)
         hx, cx = axes[0]
@@ -692,8 +1036,9 @@ def plot_fmax_hist(res, quantity="auto"):
                 bins = np.histogram_bin_edges(vals, bins="auto")
                 if bins.size > 41:
                     bins = np.linspace(vals[0], vals[-1], 41)
+                outcomes = _outcome_counts(res, ok & np.isfinite(y_all)) if q == "ramp" else ""
                 hx.hist(vals, bins=bins, color=color, alpha=0.55 if len(quantities) > 1 else 0.7,
-                        label=f"{long}: {vals.size} ok samples", gid=f"hist_{q}")
+                        label=f"{long}: {vals.size} ok samples{outcomes}", gid=f"hist_{q}")
                 ecdf_y = np.arange(1, vals.size + 1) / vals.size
                 cx.step(np.concatenate([[vals[0]], vals]), np.concatenate([[0.0], ecdf_y]),
                         where="post", color=color, label=f"{long}: empirical CDF", gid=f"ecdf_{q}")
@@ -702,7 +1047,8 @@ def plot_fmax_hist(res, quantity="auto"):
                 for lev, val in zip(levels[fin], qv[fin]):
                     ax.axvline(val, color=color, linestyle=":", linewidth=0.9, gid=f"quantile_{q}")
             cx.plot(qv[fin], levels[fin], linestyle="none", marker="D", markersize=4, color="black",
-                    label=f"/summary quantiles (n = {count})", gid=f"summary_quantiles_{q}")
+                    label=(f"{long}: " if len(quantities) > 1 else "") + f"/summary quantiles (n = {count})",
+                    gid=f"summary_quantiles_{q}")
             for lev, val in zip(levels[fin], qv[fin]):
                 right = lev > 0.5
                 cx.annotate(f"{100 * lev:g} %: {val:.0f} N", (val, lev), xytext=(-6 if right else 6, 0),
@@ -710,28 +1056,35 @@ def plot_fmax_hist(res, quantity="auto"):
                             ha="right" if right else "left", gid="quantile_text")
             no_value = int((ok & ~np.isfinite(y_all)).sum())
             if no_value:
-                _proxy(hx, f"ok, no {short} value: {no_value}", f"no_value_{q}", "v", COLORS["no_value"])
-        n_err = int(err.sum())
-        _proxy(hx, f"failed (status error, not in histogram): {n_err}", "failed", "x", COLORS["failed"])
+                notes.append(f"ok, no {short} value: {no_value}")
+        notes.append(f"evaluation error (status error, not in histogram): {int(err.sum())}")
         pending = int((~done).sum())
         if pending:
-            _proxy(hx, f"not completed (ignored): {pending} rows", "not_completed")
+            notes.append(f"not completed (ignored): {pending} rows")
         vals = np.concatenate(all_vals) if all_vals else np.empty(0)
-        if vals.size and vals.min() <= F_cr * 1.02 and vals.max() >= F_cr * 0.98:
+        fcr = F_cr_rows[ok & np.isfinite(F_cr_rows)]
+        lo, hi = (F_cr, F_cr) if F_cr is not None else (fcr.min(), fcr.max())
+        if vals.size and vals.min() <= hi * 1.02 and vals.max() >= lo * 0.98:
             for ax in (hx, cx):
-                ax.axvline(F_cr, color=COLORS["F_cr"], linestyle="--", linewidth=1.0,
-                           label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
+                if F_cr is not None:
+                    ax.axvline(F_cr, color=COLORS["F_cr"], linestyle="--", linewidth=1.0,
+                               label=rf"$F_\mathrm{{cr}}$ = {F_cr:.0f} N ({F_cr_words})", gid="F_cr")
+                else:
+                    ax.axvspan(lo, hi, color=COLORS["F_cr"], alpha=0.15, linewidth=0,
+                               label=rf"$F_\mathrm{{cr}}$ of the samples' truth models: {F_cr_words}", gid="F_cr")
+        elif F_cr is None:
+            notes.append(f"F_cr of the samples' truth models: {F_cr_words} (outside the plotted range)")
         names = " / ".join(_mathlabel(QUANTITIES[q][2]) for q in quantities)
         for ax in (hx, cx):
             ax.set_xlabel(f"{names} [N]")
-            sec = ax.secondary_xaxis("top", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
-            sec.set_xlabel(rf"{names} / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
+            if F_cr is not None:   # a ratio axis only where every sample has the same F_cr
+                sec = ax.secondary_xaxis("top", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
+                sec.set_xlabel(rf"{names} / $F_\mathrm{{cr}}$ [-] ($F_\mathrm{{cr}}$ = {F_cr:.0f} N, {F_cr_words})")
         hx.set_ylabel("samples per bin [-]")
         cx.set_ylabel("empirical CDF [-]")
         cx.set_ylim(-0.02, 1.02)
-        hx.legend(loc="best")
-        cx.legend(loc="upper left")
         _title(fig, res, "distribution of F_max")
+        _legends_below(fig, [(hx, notes), (cx, [])])
     return fig
 
 
@@ -769,14 +1122,14 @@ def plot_sensitivity(res, quantity="auto"):
                         ha="left" if (not np.isfinite(v) or v >= 0) else "right", fontsize=7,
                         gid="bar_value")
         ax.set_yticks(ypos)
-        ax.set_yticklabels([names[i] for i in order])
+        ax.set_yticklabels([_short_name(res, names[i]) for i in order])
         ax.invert_yaxis()
         ax.axvline(0.0, color="black", linewidth=0.8)
         ax.set_xlim(-1.15, 1.15)
         ax.set_xlabel("Spearman rank correlation with F_max [-]")
         ax.set_ylabel("varied parameter")
-        ax.legend(loc="lower right")
         _title(fig, res, "sensitivity of F_max (/summary, ranked by |rho|)")
+        _legends_below(fig, [(ax, [])])
     return fig
 
 
@@ -784,11 +1137,10 @@ def _objective_label(res):
     """The optimisation objective in words and units, from the study text the file stores
     ([optimize] objective, robust, quantile, inner_samples; defaults as
     engine/study/optimize_definition.h): every objective is an F_max in N."""
-    import tomllib
-    try:
-        opt = tomllib.loads(_text(res.read("/study_text"))).get("optimize", {})
-    except (PlotError, KeyError, tomllib.TOMLDecodeError):
+    study = _study_toml(res)
+    if study is None:
         return "objective [N]"
+    opt = study.get("optimize", {})
     quantity = {"eigen": r"$F_\mathrm{max,eigen}$", "ramp": r"ramp $F_\mathrm{max}$"}.get(
         opt.get("objective", "eigen"), "objective")
     robust = opt.get("robust", "none")
@@ -845,11 +1197,10 @@ def plot_history(res, direction="auto"):
             ax.axhline(best_obj, color="#555555", linestyle=":", linewidth=1.0,
                        label=f"/optimization/best objective = {best_obj:.6g}", gid="best")
         if err.any():
-            _bottom_markers(ax, evals[err], f"failed (status error): {int(err.sum())}",
-                            COLORS["failed"], "x", "failed")
+            _bottom_markers(ax, evals[err], f"evaluation error (status error): {int(err.sum())}",
+                            COLORS["error"], "x", "error")
         ax.margins(y=0.12)
         ax.set_ylabel(_objective_label(res))
-        ax.legend(loc="best")
         fok = (status == b"ok") & np.isfinite(fmax)
         fx.plot(evals[fok], fmax[fok], linestyle="none", marker="o", markersize=3.5, color="#1f77b4",
                 label=r"$F_\mathrm{max}$ per evaluation", gid="F_max")
@@ -864,16 +1215,16 @@ def plot_history(res, direction="auto"):
         fx.axhline(F_cr, color=COLORS["F_cr"], linestyle=":", linewidth=1.0,
                    label=rf"$F_\mathrm{{cr}}$ (nominal) = {F_cr:.0f} N", gid="F_cr")
         if err.any():
-            _bottom_markers(fx, evals[err], f"failed (status error): {int(err.sum())}",
-                            COLORS["failed"], "x", "failed")
+            _bottom_markers(fx, evals[err], f"evaluation error (status error): {int(err.sum())}",
+                            COLORS["error"], "x", "error")
         fx.margins(y=0.12)
         fx.set_xlabel("evaluation [-]")
         fx.set_ylabel(r"$F_\mathrm{max}$ [N]")
         fx.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
-            r"$F_\mathrm{max}$ / $F_\mathrm{cr}$ [-]")
-        fx.legend(loc="best")
+            rf"$F_\mathrm{{max}}$ / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
         fx.xaxis.set_major_locator(MaxNLocator(integer=True))
         _title(fig, res, f"optimisation history, {n} evaluations of {len(names)} design variables")
+        _legends_below(fig, [(ax, []), (fx, [])])
     return fig
 
 
@@ -931,10 +1282,12 @@ def make_plots(res, command, args):
         fig = plot_trajectory(res, sample)
         emit(fig, "trajectory", _trajectory_name(res, sample))
     elif command == "fmax-vs":
-        emit(plot_fmax_vs(res, args.param, args.quantity), "fmax-vs", args.param,
-             _qsuffix(res, args.quantity))
+        fig = plot_fmax_vs(res, args.param, args.quantity)   # a tied key names its column
+        emit(fig, "fmax-vs", res.parameter_names()[res.column(args.param)], _qsuffix(res, args.quantity))
     elif command == "fmax-map":
-        emit(plot_fmax_map(res, args.p1, args.p2, args.quantity), "fmax-map", args.p1, args.p2,
+        fig = plot_fmax_map(res, args.p1, args.p2, args.quantity)
+        names = res.parameter_names()
+        emit(fig, "fmax-map", names[res.column(args.p1)], names[res.column(args.p2)],
              _qsuffix(res, args.quantity))
     elif command == "fmax-hist":
         emit(plot_fmax_hist(res, args.quantity), "fmax-hist", _qsuffix(res, args.quantity))
@@ -1001,11 +1354,11 @@ def build_parser():
     s.add_argument("--sample", type=int, default=None, help="global sample index (default: first traced)")
     s = sub.add_parser("fmax-vs", parents=[common, quantity], help="F_max versus one varied parameter")
     s.add_argument("file")
-    s.add_argument("param")
+    s.add_argument("param", help="a varied study key or a key tied to one, e.g. model.support_B.k_r_z")
     s = sub.add_parser("fmax-map", parents=[common, quantity], help="heat map over two varied parameters")
     s.add_argument("file")
-    s.add_argument("p1")
-    s.add_argument("p2")
+    s.add_argument("p1", help="x: a varied study key or a key tied to one")
+    s.add_argument("p2", help="y: another varied parameter")
     s = sub.add_parser("fmax-hist", parents=[common, quantity], help="histogram and empirical CDF")
     s.add_argument("file")
     s = sub.add_parser("sensitivity", parents=[common, quantity], help="Spearman rank correlations")

@@ -153,6 +153,97 @@ traces = 0
 """
 
 
+KR_GRID_STUDY = """
+[study]
+name = "small_kr_grid"
+seed = 1
+[model]
+nodes = 15
+[load]
+end_N = 5000.0
+ramp_rate_N_per_s = 4000.0
+[sweep]
+method = "grid"
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"          # four springs, one value: F_cr moves with it
+tie = ["model.support_A.k_r_z", "model.support_B.k_r_y", "model.support_B.k_r_z"]
+logspace = [20.0, 200.0, 4]             # 20, 43.09, 92.83, 200
+[[sweep.parameter]]
+path = "imperfection.force_N"
+values = [1.0, 4.0]
+[evaluate]
+mode = "ramp"
+passive = true
+traces = 1
+"""
+
+KR_MC_STUDY = """
+[study]
+name = "small_kr_mc"
+seed = 2
+[model]
+nodes = 15
+[load]
+end_N = 5000.0
+ramp_rate_N_per_s = 4000.0
+[sweep]
+method = "latin_hypercube"
+samples = 8
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+tie = ["model.support_A.k_r_z", "model.support_B.k_r_y", "model.support_B.k_r_z"]
+distribution = "uniform"
+low = 20.0
+high = 2000.0
+[[sweep.parameter]]
+path = "imperfection.force_N"
+distribution = "uniform"
+low = 0.5
+high = 4.0
+[evaluate]
+mode = "ramp"
+passive = false
+traces = 0
+"""
+
+HELD_STUDY = """
+[study]
+name = "small_held"
+seed = 1
+[model]
+nodes = 15
+[load]
+ramp_rate_N_per_s = 4000.0
+[sweep]
+method = "grid"
+[[sweep.parameter]]
+path = "load.end_N"                     # 3600 N: the ramp ends before the deflection limit
+values = [3600.0, 5000.0]
+[evaluate]
+mode = "ramp"
+passive = false
+traces = 1
+"""
+
+APPLIES_STUDY = """
+[study]
+name = "small_applies"
+seed = 1
+[model]
+nodes = 15
+[sweep]
+method = "grid"
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+tie = ["model.support_B.k_r_y"]
+values = [20.0, 200.0]
+applies_to = "{applies_to}"
+[evaluate]
+mode = "eigen"
+traces = 0
+"""
+
+
 def _add_optimization(path, variable_names, objective, F_max, status, capacity):
     """Add /optimization to an existing results file exactly as results.v1.json lays it out
     (every group, dataset and attribute, with its dtype, shape, fill, units, description),
@@ -227,6 +318,20 @@ def files(tmp_path_factory):
     _engine("run", d / "grid.toml", "-o", out["grid"], "--quiet", "--threads", 2)
     _engine("run", d / "mc.toml", "-o", out["mc"], "--quiet", "--threads", 2, ok_codes=(1,))
     _engine("run", d / "eigen.toml", "-o", out["eigen"], "--quiet", "--threads", 2)
+    for key, text in (("kr_grid", KR_GRID_STUDY), ("kr_mc", KR_MC_STUDY), ("held", HELD_STUDY),
+                      *((f"applies_{a}", APPLIES_STUDY.replace("{applies_to}", a))
+                        for a in ("truth", "design", "both"))):
+        (d / f"{key}.toml").write_text(text)
+        out[key] = d / f"{key}.h5"
+        _engine("run", d / f"{key}.toml", "-o", out[key], "--quiet", "--threads", 2)
+
+    # the same results as schema v2 writes them: the normal end of a ramp renamed
+    out["held_v2"] = d / "held_v2.h5"
+    shutil.copy(out["held"], out["held_v2"])
+    with h5py.File(out["held_v2"], "r+") as f:
+        f.attrs["schema_version"] = np.int64(2)
+        o = f["samples/ramp_outcome"]
+        o[...] = [b"deflection_limit_reached" if v == b"failed_deflection" else v for v in o[:]]
 
     out["opt"] = d / "opt.h5"
     shutil.copy(out["paper"], out["opt"])
@@ -237,7 +342,7 @@ def files(tmp_path_factory):
     out["bad_version"] = d / "bad_version.h5"
     shutil.copy(out["sim"], out["bad_version"])
     with h5py.File(out["bad_version"], "r+") as f:
-        f.attrs["schema_version"] = np.int64(2)
+        f.attrs["schema_version"] = np.int64(3)
     out["missing"] = d / "missing.h5"
     shutil.copy(out["grid"], out["missing"])
     with h5py.File(out["missing"], "r+") as f:
@@ -266,8 +371,12 @@ def by_gid(ax, gid):
 
 
 def legend_texts(ax):
+    """The legend's entries and its note lines (the legend title)."""
     leg = ax.get_legend()
-    return [t.get_text() for t in leg.get_texts()] if leg else []
+    if not leg:
+        return []
+    notes = leg.get_title().get_text()
+    return [t.get_text() for t in leg.get_texts()] + (notes.split("\n") if notes else [])
 
 
 class Run:
@@ -374,22 +483,23 @@ def test_fmax_vs_grid_log_axis(files, tmp_path, cli):
     assert ax.get_xlabel() == "imperfection.force_N [N]"
     assert ax.get_ylabel() == r"$F_\mathrm{max}$, $F_\mathrm{adm}$ [N]"
     F, ok, _ = samples(files["grid"], "F_max_N")
-    (pts,) = by_gid(ax, "samples_ramp")
-    assert pts.get_offsets().shape[0] == ok.sum() == 9
-    (median,) = by_gid(ax, "median_ramp")
-    assert len(median.get_xdata()) == 3                  # one median per grid value
-    assert len(by_gid(ax, "band_ramp")) == 1
-    assert by_gid(ax, "failed") == []
-    # the study simulated the passive beam: its load at the admissible deflection per value
     adm, _, _ = samples(files["grid"], "F_adm_passive_N")
-    force = F_grid_column(files["grid"], 0)
-    (passive,) = by_gid(ax, "F_adm_passive")
-    assert list(passive.get_xdata()) == pytest.approx(list(np.unique(force)))
-    assert list(passive.get_ydata()) == pytest.approx([np.median(adm[ok & (force == v)])
-                                                       for v in np.unique(force)])
-    # second axis in units of F_cr
+    force, angle = F_grid_column(files["grid"], 0), F_grid_column(files["grid"], 1)
+    # one line per angle (the other grid parameter), one point per force, no band
+    lines = by_gid(ax, "line_ramp")
+    passive = by_gid(ax, "F_adm_passive")   # the passive beam's load at the admissible deflection
+    assert len(lines) == len(passive) == 3 and ok.sum() == 9
+    for line, p_line, a in zip(lines, passive, np.unique(angle)):
+        m = ok & (angle == a)
+        order = np.argsort(force[m])
+        assert line.get_label() == f"F_max (ramp), imperfection.angle_deg = {a:g} degree"
+        assert list(line.get_xdata()) == pytest.approx(list(force[m][order]))
+        assert list(line.get_ydata()) == pytest.approx(list(F[m][order]))
+        assert list(p_line.get_ydata()) == pytest.approx(list(adm[m][order]))
+    assert by_gid(ax, "band_ramp") == [] and by_gid(ax, "error") == []
+    # second axis in units of F_cr: the imperfection does not change it
     sec = [c for c in ax.child_axes]
-    assert len(sec) == 1 and "F_\\mathrm{cr}" in sec[0].get_ylabel()
+    assert len(sec) == 1 and "F_\\mathrm{cr}" in sec[0].get_ylabel() and "every sample" in sec[0].get_ylabel()
     r = cli("fmax-vs", files["grid"], "imperfection.force_N", "--out", tmp_path)
     assert r.returncode == 0, r.stderr
     assert png_size(tmp_path / "grid_fmax-vs_imperfection.force_N.png") == expected_px(plot.SIZE_SINGLE)
@@ -404,10 +514,10 @@ def test_fmax_vs_failed_samples_shown(files):
     assert ax.get_xscale() == "linear"
     (pts,) = by_gid(ax, "samples_ramp")
     assert pts.get_offsets().shape[0] == ok.sum()
-    (failed,) = by_gid(ax, "failed")
+    (failed,) = by_gid(ax, "error")
     assert failed.get_offsets().shape[0] == err.sum()
     assert by_gid(ax, "F_adm_passive") == []              # passive = false in this study
-    assert f"failed (status error): {err.sum()}" in legend_texts(ax)
+    assert f"evaluation error (status error): {err.sum()}" in legend_texts(ax)
     # failed samples lie inside the visible x range
     lo, hi = ax.get_xlim()
     assert np.all((failed.get_offsets()[:, 0] >= lo) & (failed.get_offsets()[:, 0] <= hi))
@@ -421,8 +531,7 @@ def test_fmax_vs_ignores_rows_not_completed(files, tmp_path):
     with results(partial) as res:
         fig = plot.plot_fmax_vs(res, "imperfection.angle_deg")
     ax = fig.axes[0]
-    (pts,) = by_gid(ax, "samples_ramp")
-    assert pts.get_offsets().shape[0] == 6
+    assert sum(len(line.get_xdata()) for line in by_gid(ax, "line_ramp")) == 6
     assert "not completed (ignored): 3 rows" in legend_texts(ax)
 
 
@@ -440,7 +549,7 @@ def test_fmax_vs_quantities(files):
     with results(files["eigen"]) as res:   # evaluate = eigen: auto picks F_max_eigen_N
         fig = plot.plot_fmax_vs(res, "controller.q.q1_y")
         ax = fig.axes[0]
-        assert len(by_gid(ax, "samples_eigen")) == 1 and by_gid(ax, "samples_ramp") == []
+        assert len(by_gid(ax, "line_eigen")) == 1 and by_gid(ax, "line_ramp") == []
         assert ax.get_ylabel() == r"$F_\mathrm{max,eigen}$ [N]"
         assert ax.get_xscale() == "log"
         with pytest.raises(plot.PlotError, match="F_max_N was not evaluated"):
@@ -505,7 +614,7 @@ def test_fmax_hist(files, tmp_path, cli):
     (marks,) = by_gid(cx, "summary_quantiles_ramp")
     assert np.allclose(marks.get_xdata(), quantiles) and np.allclose(marks.get_ydata(), levels)
     assert len(by_gid(hx, "quantile_ramp")) == len(levels)
-    assert f"failed (status error, not in histogram): {err.sum()}" in legend_texts(hx)
+    assert f"evaluation error (status error, not in histogram): {err.sum()}" in legend_texts(hx)
     r = cli("fmax-hist", files["mc"], "--out", tmp_path)
     assert r.returncode == 0, r.stderr
     assert png_size(tmp_path / "mc_fmax-hist.png") == expected_px(plot.SIZE_WIDE)
@@ -560,7 +669,7 @@ def test_history(files, tmp_path, cli):
     expected = np.fmin.accumulate(np.where(ok, HISTORY_OBJECTIVE, np.inf))
     assert np.allclose(best.get_ydata(), expected)        # minimised (inferred from /best)
     assert "minimum" in best.get_label()
-    (failed,) = by_gid(ax, "failed")
+    (failed,) = by_gid(ax, "error")
     assert failed.get_offsets()[:, 0].tolist() == [3.0]   # evaluation 3 failed
     (confirmed,) = by_gid(fx, "F_max_confirmed")
     assert np.allclose(confirmed.get_ydata(), -HISTORY_OBJECTIVE[files["opt_best"]] - 3.0)
@@ -667,7 +776,7 @@ def test_wrong_schema_version(files):
     r = run_cli("trajectory", files["bad_version"])
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
-    assert "schema_version 2 is not supported" in r.stderr
+    assert "schema_version 3 is not supported" in r.stderr
 
 
 def test_missing_dataset(files, cli):
@@ -724,3 +833,446 @@ def test_objective_label_names_the_robust_statistic():
         r"objective: 25 % quantile of $F_\mathrm{max,eigen}$ (5 samples) [N]"
     assert label(Stored('[optimize]\nrobust = "mean"\n')) == r"objective: mean of $F_\mathrm{max,eigen}$ (32 samples) [N]"
     assert label(Stored("not toml [")) == "objective [N]"
+
+
+# ----------------------------------------------------------------------------- honest figures
+# Checks on the matplotlib artists of every plot kind: readable ticks, legends that do not cover
+# the data and whose every entry is drawn, titles that say what the varied parameters change,
+# no "failed" for the normal end of a ramp.
+
+
+def _figure(files, kind, key, *args, **kw):
+    """The figure of one plot kind, drawn (positions, tick labels). Not cached: use `shared`."""
+    builders = {"trajectory": plot.plot_trajectory, "fmax-vs": plot.plot_fmax_vs,
+                "fmax-map": plot.plot_fmax_map, "fmax-hist": plot.plot_fmax_hist,
+                "sensitivity": plot.plot_sensitivity, "history": plot.plot_history}
+    with results(files[key]) as res:
+        fig = builders[kind](res, *args, **kw)
+    fig.draw_without_rendering()
+    return fig
+
+
+FIGURES = [   # (plot kind, results file, arguments): every kind, with and without varied parameters
+    ("trajectory", "paper", ()), ("trajectory", "kr_grid", ()), ("trajectory", "mc", ()),
+    ("trajectory", "held", ()),
+    ("fmax-vs", "grid", ("imperfection.force_N",)), ("fmax-vs", "mc", ("model.support_A.k_p_y",)),
+    ("fmax-vs", "kr_grid", ("model.support_A.k_r_y",)), ("fmax-vs", "kr_mc", ("model.support_A.k_r_y",)),
+    ("fmax-vs", "eigen", ("controller.q.q1_y",)), ("fmax-vs", "held", ("load.end_N",)),
+    ("fmax-map", "grid", ("imperfection.force_N", "imperfection.angle_deg")),
+    ("fmax-map", "kr_grid", ("model.support_A.k_r_y", "imperfection.force_N")),
+    ("fmax-map", "mc", ("model.support_A.k_p_y", "imperfection.force_N")),    # scatter, errors
+    ("fmax-hist", "mc", ()), ("fmax-hist", "kr_mc", ()),
+    ("sensitivity", "mc", ()), ("sensitivity", "kr_mc", ()),
+    ("history", "opt", ()),
+]
+FIGURE_IDS = [f"{k}-{f}" for k, f, _ in FIGURES]
+_SHARED = {}
+
+
+def shared(files, kind, key, args):
+    """_figure, made once per pytest run for the checks that only read it."""
+    if (kind, key, args) not in _SHARED:
+        _SHARED[(kind, key, args)] = _figure(files, kind, key, *args)
+    return _SHARED[(kind, key, args)]
+
+
+def all_axes(fig):
+    out = []
+    for ax in fig.axes:
+        out.extend([ax, *ax.child_axes])
+    return out
+
+
+def _tick_value(text):
+    """The number a tick label shows (mathtext 10^k, a x 10^k, unicode minus), None if none."""
+    t = text.replace("\u2212", "-").replace("$", "").replace("\\mathdefault", "")
+    t = t.replace("{", "").replace("}", "")
+    m = re.fullmatch(r"(-?[0-9.]+)\\times10\^(-?\d+)", t)
+    if m:
+        return float(m.group(1)) * 10.0 ** int(m.group(2))
+    m = re.fullmatch(r"(-?)10\^(-?\d+)", t)
+    if m:
+        return (-1.0 if m.group(1) else 1.0) * 10.0 ** int(m.group(2))
+    try:
+        return float(t)
+    except ValueError:
+        return None
+
+
+def _mantissa_digits(v):
+    """Significant digits of a tick value as shown (at most 12)."""
+    return len(f"{abs(v):.12e}".split("e")[0].replace(".", "").rstrip("0")) if v else 1
+
+
+def shown_ticks(axis):
+    """(location, text) of the labelled major ticks in the view (after a draw)."""
+    lo, hi = sorted(axis.get_view_interval())
+    pad = 1e-9 * (hi - lo)
+    out = []
+    for t in axis.get_majorticklabels():
+        loc = t.get_position()[0 if axis.axis_name == "x" else 1]
+        if t.get_visible() and t.get_text() and lo - pad <= loc <= hi + pad:
+            out.append((loc, t.get_text()))
+    return out
+
+
+def assert_readable_ticks(fig):
+    """Every numeric tick label shows its tick's value, as a round number: at most 3
+    significant digits, or a multiple of an even tick step that has at most 2 (4108 at steps of
+    2). No offset text ('1e7' beside the axis)."""
+    for ax in all_axes(fig):
+        for axis in (ax.xaxis, ax.yaxis):
+            ticks = [(loc, _tick_value(text), text) for loc, text in shown_ticks(axis)]
+            numeric = [(loc, v, text) for loc, v, text in ticks if v is not None]
+            assert axis.get_offset_text().get_text() == "", (ax.get_label(), axis.axis_name)
+            if not numeric:
+                continue
+            locs = np.array([loc for loc, _, _ in numeric])
+            span = max(np.ptp(locs), np.abs(locs).max(), 1e-300)
+            steps = np.diff(np.sort(locs))
+            even = steps.size >= 1 and np.allclose(steps, steps[0], rtol=1e-6)
+            for loc, v, text in numeric:
+                assert v == pytest.approx(loc, rel=1e-6, abs=1e-9 * span), f"tick at {loc} labelled {text!r}"
+                round_number = _mantissa_digits(v) <= 3
+                on_step = even and _mantissa_digits(steps[0]) <= 2 and \
+                    abs(v / steps[0] - round(v / steps[0])) < 1e-6
+                assert round_number or on_step, f"tick label {text!r} is not a round number"
+
+
+def _overlap(a, b, tol=1.0):
+    return a.x0 < b.x1 - tol and b.x0 < a.x1 - tol and a.y0 < b.y1 - tol and b.y0 < a.y1 - tol
+
+
+def _area(vertices):
+    x, y = vertices[:, 0], vertices[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
+
+
+def _alpha(artist, rgba):
+    a = artist.get_alpha()
+    return (1.0 if a is None else a) * rgba[3]
+
+
+def has_visible_data(artist):
+    """True if the artist is drawn and shows data: a line with points and a line or marker, a
+    scatter with points, a band or bar of nonzero area, a patch with an edge or a face."""
+    from matplotlib.collections import PathCollection, PolyCollection
+    from matplotlib.colors import to_rgba
+    from matplotlib.container import BarContainer
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    if isinstance(artist, BarContainer):
+        return any(has_visible_data(p) and p.get_width() * p.get_height() != 0 for p in artist.patches)
+    if not artist.get_visible():
+        return False
+    if isinstance(artist, Line2D):
+        x, y = np.asarray(artist.get_xdata(), float), np.asarray(artist.get_ydata(), float)
+        finite = int((np.isfinite(x) & np.isfinite(y)).sum())
+        line = artist.get_linestyle() not in ("None", "none", "", " ") and finite >= 2
+        marker = artist.get_marker() not in (None, "None", "none", "", " ") and finite >= 1
+        return (line or marker) and _alpha(artist, to_rgba(artist.get_color())) > 0
+    if isinstance(artist, PolyCollection):
+        return any(_area(p.vertices) > 0 for p in artist.get_paths()) and \
+            any(_alpha(artist, c) > 0 for c in artist.get_facecolor())
+    if isinstance(artist, PathCollection):
+        colors = [*artist.get_facecolor(), *artist.get_edgecolor()]
+        return len(artist.get_offsets()) > 0 and any(_alpha(artist, c) > 0 for c in colors)
+    if isinstance(artist, Patch):
+        face = artist.get_fill() and _alpha(artist, artist.get_facecolor()) > 0
+        edge = artist.get_linewidth() > 0 and _alpha(artist, artist.get_edgecolor()) > 0
+        return (face or edge) and _area(artist.get_verts()) > 0
+    raise AssertionError(f"legend handle of unexpected type {type(artist).__name__}")
+
+
+def all_texts(fig):
+    texts = [fig._suptitle.get_text() if fig._suptitle else ""]
+    for ax in all_axes(fig):
+        texts += [getattr(ax, "get_title", str)(), ax.get_xlabel(), ax.get_ylabel(), *legend_texts(ax)]
+        texts += [t.get_text() for t in ax.texts]
+        texts += [t.get_text() for t in (*ax.get_xticklabels(), *ax.get_yticklabels())]
+    return texts
+
+
+@pytest.mark.parametrize("kind, key, args", FIGURES, ids=FIGURE_IDS)
+def test_ticks_are_readable_round_numbers(files, kind, key, args):
+    assert_readable_ticks(shared(files, kind, key, args))
+
+
+def test_tick_labels_of_a_log_grid_with_long_values(files):
+    """logspace(20, 200, 4) is 20, 43.0887, 92.8318, 200: the ticks are 20, 50, 100, 200."""
+    fig = _figure(files, "fmax-vs", "kr_grid", "model.support_A.k_r_y")
+    ax = fig.axes[0]
+    assert ax.get_xscale() == "log"
+    assert [text for _, text in shown_ticks(ax.xaxis)] == ["20", "50", "100", "200"]
+    fig = _figure(files, "fmax-map", "kr_grid", "model.support_A.k_r_y", "imperfection.force_N")
+    assert [text for _, text in shown_ticks(fig.axes[0].xaxis)] == ["20", "50", "100", "200"]
+    assert [text for _, text in shown_ticks(fig.axes[0].yaxis)] == ["1", "4"]   # round grid values
+
+
+@pytest.mark.parametrize("kind, key, args", FIGURES, ids=FIGURE_IDS)
+def test_legends_are_outside_the_data_and_show_only_drawn_artists(files, kind, key, args):
+    fig = shared(files, kind, key, args)
+    legends = 0
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None:
+            continue
+        legends += 1
+        box = leg.get_window_extent()
+        for other in fig.axes:                       # over no axes (data area), inside the figure
+            assert not _overlap(box, other.get_window_extent()), f"legend of {ax.get_title()!r} over axes"
+        assert fig.bbox.x0 - 1 <= box.x0 and box.x1 <= fig.bbox.x1 + 1
+        assert fig.bbox.y0 - 1 <= box.y0 and box.y1 <= fig.bbox.y1 + 1
+        handles, labels = ax.get_legend_handles_labels()
+        assert [t.get_text() for t in leg.get_texts()] == labels
+        for handle, label in zip(handles, labels):
+            assert has_visible_data(handle), f"legend entry {label!r} has no visible artist"
+    assert legends >= 1 or kind == "fmax-map"          # a map without errors needs none
+
+
+@pytest.mark.parametrize("kind, key, args", FIGURES, ids=FIGURE_IDS)
+def test_no_failed_for_the_end_of_a_ramp(files, kind, key, args):
+    """A ramp that reaches the admissible deflection ends normally: 'deflection limit reached'.
+    Rows whose evaluation failed are 'evaluation error (status error)'."""
+    texts = all_texts(shared(files, kind, key, args))
+    assert not [t for t in texts if "fail" in t.lower()]
+
+
+# --- 1. tied parameters
+
+
+KR_KEYS = ["model.support_A.k_r_y", "model.support_A.k_r_z", "model.support_B.k_r_y", "model.support_B.k_r_z"]
+
+
+def test_ties_from_the_study_text(files):
+    with results(files["kr_grid"]) as res:
+        assert res.ties() == {KR_KEYS[0]: KR_KEYS[1:], "imperfection.force_N": []}
+        for key in KR_KEYS:
+            assert res.column(key) == 0
+        with pytest.raises(plot.PlotError, match=r"'model.support_A.k_l_y' was not varied .*"
+                           r"model.support_A.k_r_y \(tied: model.support_A.k_r_z, "):
+            res.column("model.support_A.k_l_y")
+
+
+@pytest.mark.parametrize("key", KR_KEYS)
+def test_fmax_vs_any_tied_key(files, key):
+    fig = _figure(files, "fmax-vs", "kr_grid", key)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == ("model.support_A.k_r_y = model.support_A.k_r_z\n"
+                               "= model.support_B.k_r_y = model.support_B.k_r_z [N m/rad]")
+    assert "F_max versus model.support_A.k_r_y (+3 tied)" in fig._suptitle.get_text()
+    k_r = F_grid_column(files["kr_grid"], 0)
+    lines = by_gid(ax, "line_ramp")
+    assert len(lines) == 2 and all(list(line.get_xdata()) == pytest.approx(list(np.unique(k_r)))
+                                   for line in lines)
+
+
+def test_cli_tied_key(files, tmp_path, cli):
+    r = cli("fmax-vs", files["kr_grid"], "model.support_B.k_r_z", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert Path(r.stdout.strip()).name == "kr_grid_fmax-vs_model.support_A.k_r_y.png"
+    r = cli("fmax-map", files["kr_grid"], "imperfection.force_N", "model.support_A.k_r_z", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert Path(r.stdout.strip()).name == "kr_grid_fmax-map_imperfection.force_N_model.support_A.k_r_y.png"
+    r = cli("fmax-map", files["kr_grid"], "model.support_A.k_r_y", "model.support_B.k_r_y")
+    assert r.returncode == 2 and "are tied: one parameter" in r.stderr
+
+
+def test_tied_keys_in_map_and_sensitivity_labels(files):
+    fig = _figure(files, "fmax-map", "kr_grid", "imperfection.force_N", "model.support_B.k_r_y")
+    assert fig.axes[0].get_ylabel() == ("model.support_A.k_r_y = model.support_A.k_r_z\n"
+                                        "= model.support_B.k_r_y = model.support_B.k_r_z [N m/rad]")
+    fig = _figure(files, "sensitivity", "kr_mc")
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert sorted(labels) == ["imperfection.force_N", "model.support_A.k_r_y (+3 tied)"]
+
+
+# --- 2. F / F_cr with each sample's F_cr
+
+
+def test_fmax_vs_F_cr_of_each_sample(files):
+    """k_r changes F_cr: no F_max / F_cr axis over a nominal F_cr; each sample's F_cr as a curve
+    per line, named in the axis label."""
+    F_cr, ok, _ = samples(files["kr_grid"], "F_cr_N")
+    assert np.ptp(F_cr[ok]) > 50.0                   # the test needs an F_cr that moves
+    k_r, force = F_grid_column(files["kr_grid"], 0), F_grid_column(files["kr_grid"], 1)
+    fig = _figure(files, "fmax-vs", "kr_grid", "model.support_A.k_r_y")
+    ax = fig.axes[0]
+    assert ax.child_axes == []
+    assert ax.get_ylabel() == r"$F_\mathrm{max}$, $F_\mathrm{adm}$, $F_\mathrm{cr}$ of each sample [N]"
+    curves = by_gid(ax, "F_cr")
+    assert len(curves) == 2
+    for curve, f in zip(curves, np.unique(force)):
+        m = ok & (force == f)
+        order = np.argsort(k_r[m])
+        assert list(curve.get_ydata()) == pytest.approx(list(F_cr[m][order]))
+    assert "F_\\mathrm{cr}$ of each sample's truth model" in curves[0].get_label()
+    labels = [ax.get_ylabel(), *legend_texts(ax)]
+    assert not [t for t in labels if "nominal" in t]
+
+
+def test_fmax_vs_F_cr_random_sweep(files):
+    F_cr, ok, _ = samples(files["kr_mc"], "F_cr_N")
+    fig = _figure(files, "fmax-vs", "kr_mc", "model.support_A.k_r_y")
+    ax = fig.axes[0]
+    assert ax.child_axes == [] and "of each sample" in ax.get_ylabel()
+    (curve,) = by_gid(ax, "F_cr")
+    assert min(curve.get_ydata()) >= F_cr[ok].min() and max(curve.get_ydata()) <= F_cr[ok].max()
+    assert np.ptp(curve.get_ydata()) > 100.0
+
+
+def test_fmax_map_ratio_of_each_cell(files):
+    F, ok, _ = samples(files["kr_grid"], "F_max_N")
+    ratio, _, _ = samples(files["kr_grid"], "F_max_over_F_cr")
+    fig = _figure(files, "fmax-map", "kr_grid", "model.support_A.k_r_y", "imperfection.force_N")
+    ax = fig.axes[0]
+    (mesh,) = by_gid(ax, "map")
+    assert mesh.colorbar.ax.child_axes == []         # no ratio axis over a nominal F_cr
+    cells = sorted(t.get_text() for t in by_gid(ax, "cell_value"))
+    assert cells == sorted(f"{f:.0f}\n{r:.3f}" for f, r in zip(F[ok], ratio[ok]))
+    assert "each sample's own" in ax.get_title()
+
+
+def test_fmax_map_ratio_axis_where_F_cr_is_common(files):
+    F_cr, ok, _ = samples(files["grid"], "F_cr_N")
+    fig = _figure(files, "fmax-map", "grid", "imperfection.force_N", "imperfection.angle_deg")
+    (sec,) = fig.axes[1].child_axes                  # on the colorbar
+    assert f"= {F_cr[ok][0]:.0f} N, every sample" in sec.get_ylabel()
+
+
+def test_fmax_hist_F_cr_of_the_samples(files):
+    F_cr, ok, _ = samples(files["kr_mc"], "F_cr_N")
+    fig = _figure(files, "fmax-hist", "kr_mc")
+    hx, cx = fig.axes[:2]
+    assert hx.child_axes == [] and cx.child_axes == []
+    assert f"F_cr of the samples' truth models: {F_cr[ok].min():.0f} .. {F_cr[ok].max():.0f} N " \
+           "(outside the plotted range)" in legend_texts(hx)
+    fig = _figure(files, "fmax-hist", "mc")      # k_p and F_imp: F_cr differs too
+    assert fig.axes[0].child_axes == []
+    with results(files["sim"]) as res:
+        fig = plot.plot_fmax_hist(res)          # one sample: its F_cr
+    assert "every sample" in fig.axes[0].child_axes[0].get_xlabel()
+
+
+def test_history_ratio_axis_says_nominal(files):
+    fig = _figure(files, "history", "opt")
+    (sec,) = fig.axes[1].child_axes
+    with results(files["opt"]) as res:
+        assert sec.get_ylabel().endswith(rf"(nominal $F_\mathrm{{cr}}$ = {res.F_cr:.0f} N)")
+
+
+# --- 5. bands: only where drawn, only for random sweeps
+
+
+def test_band_only_for_random_sweeps(files):
+    from matplotlib.collections import PolyCollection
+    for key, param in (("grid", "imperfection.force_N"), ("kr_grid", "model.support_A.k_r_y"),
+                       ("eigen", "controller.q.q1_y")):
+        ax = _figure(files, "fmax-vs", key, param).axes[0]
+        assert not [c for c in ax.collections if isinstance(c, PolyCollection)], key
+        assert not [t for t in legend_texts(ax) if "band" in t or "%" in t], key
+    ax = _figure(files, "fmax-vs", "mc", "model.support_A.k_p_y").axes[0]
+    (band,) = by_gid(ax, "band_ramp")
+    assert has_visible_data(band) and band.get_alpha() > 0
+    assert band.get_label().startswith("5-95 % of the samples per bin")
+
+
+# --- 6. grid: one line per value of the other parameter
+
+
+def test_fmax_vs_one_line_per_other_grid_value(files):
+    F, ok, _ = samples(files["kr_grid"], "F_max_N")
+    k_r, force = F_grid_column(files["kr_grid"], 0), F_grid_column(files["kr_grid"], 1)
+    ax = _figure(files, "fmax-vs", "kr_grid", "model.support_A.k_r_y").axes[0]
+    lines = by_gid(ax, "line_ramp")
+    assert [line.get_label() for line in lines] == ["F_max (ramp), imperfection.force_N = 1 N",
+                                                    "F_max (ramp), imperfection.force_N = 4 N"]
+    for line, f in zip(lines, (1.0, 4.0)):
+        m = ok & (force == f)
+        order = np.argsort(k_r[m])
+        assert list(line.get_ydata()) == pytest.approx(list(F[m][order]))
+    assert lines[0].get_color() != lines[1].get_color()
+    # and the other way round: one line per k_r, labelled with the tied keys' value
+    ax = _figure(files, "fmax-vs", "kr_grid", "imperfection.force_N").axes[0]
+    labels = [line.get_label() for line in by_gid(ax, "line_ramp")]
+    assert labels == [f"F_max (ramp), model.support_A.k_r_y (+3 tied) = {v:.4g} N m/rad" for v in np.unique(k_r)]
+
+
+# --- 7. titles: truth, design or both
+
+
+@pytest.mark.parametrize("key, words", [
+    ("applies_truth", "varied: truth only"),
+    ("applies_design", "varied: controller design only"),
+    ("applies_both", "varied: truth and controller design (the controller is redesigned"),
+    ("eigen", "varied: controller design only"),            # controller.q.* keys
+    ("grid", "varied: truth only"),                         # imperfection.* keys
+])
+def test_title_says_what_the_parameters_change(files, key, words):
+    with results(files[key]) as res:
+        name = res.parameter_names()[0]
+        for fig in (plot.plot_fmax_vs(res, name), plot.plot_fmax_hist(res), plot.plot_sensitivity(res)):
+            assert fig._suptitle.get_text().split("\n")[1].startswith(words)
+
+
+def test_applies_to_from_the_dataset_first(files, tmp_path):
+    with results(files["applies_design"]) as res:
+        assert plot.parameter_applies_to(res) == ["design"]     # from /study_text
+    with results(files["grid"]) as res:
+        assert plot.parameter_applies_to(res) == ["truth", "truth"]   # the default
+    copy = tmp_path / "with_dataset.h5"
+    shutil.copy(files["applies_design"], copy)
+    with h5py.File(copy, "r+") as f:
+        f["samples"].create_dataset("parameter_applies_to", data=np.array([b"both"], dtype="S32"))
+    with results(copy) as res:
+        assert plot.parameter_applies_to(res) == ["both"]
+        title = plot.plot_fmax_vs(res, "model.support_A.k_r_y")._suptitle.get_text()
+    assert "varied: truth and controller design" in title
+    with h5py.File(copy, "r+") as f:
+        f["samples/parameter_applies_to"][0] = b"plant"
+    with results(copy) as res, pytest.raises(plot.PlotError, match="'plant', not one of truth, design, both"):
+        plot.parameter_applies_to(res)
+
+
+def test_title_names_mixed_parameters(files, tmp_path):
+    copy = tmp_path / "mixed.h5"
+    shutil.copy(files["kr_grid"], copy)
+    with h5py.File(copy, "r+") as f:
+        f["samples"].create_dataset("parameter_applies_to", data=np.array([b"design", b"truth"], dtype="S32"))
+    with results(copy) as res:
+        title = " ".join(plot.plot_fmax_vs(res, "imperfection.force_N")._suptitle.get_text().split())
+    assert ("varied: truth and controller design (truth: imperfection.force_N; "
+            "design: model.support_A.k_r_y (+3 tied))") in title
+
+
+# --- 8. ramp outcomes, both schema versions
+
+
+@pytest.mark.parametrize("key", ["held", "held_v2"])
+def test_ramp_outcomes(files, key):
+    end, _, _ = samples(files[key], "F_max_N")
+    with results(files[key]) as res:
+        assert list(res.ramp_outcomes()) == ["held", "deflection_limit_reached"]
+    ax = _figure(files, "fmax-vs", key, "load.end_N").axes[0]
+    (held,) = by_gid(ax, "held")
+    assert held.get_offsets().tolist() == [[3600.0, 3600.0]]
+    texts = legend_texts(ax)
+    assert "held to the ramp end: F_max = end load, a lower bound: 1" in texts
+    assert "F_max (ramp): 2 samples (deflection limit reached: 1, held to the ramp end: 1)" in texts
+    fig = _figure(files, "trajectory", key)
+    (line,) = by_gid(fig.axes[0], "F_max")
+    assert line.get_label().endswith("(controlled, held to the ramp end: a lower bound)")
+    with results(files[key]) as res:
+        hist_texts = legend_texts(plot.plot_fmax_hist(res).axes[0])
+    assert "F_max (ramp): 2 ok samples (deflection limit reached: 1, held to the ramp end: 1)" in hist_texts
+
+
+def test_schema_v2_same_figures(files, tmp_path, cli):
+    for key in ("held", "held_v2"):
+        r = cli("all", files[key], "--out", tmp_path / key)
+        assert r.returncode == 0, r.stderr
+    names = sorted(p.name for p in (tmp_path / "held").iterdir())
+    assert names == sorted(p.name.replace("held_v2", "held") for p in (tmp_path / "held_v2").iterdir())
+    fig = _figure(files, "trajectory", "kr_grid")
+    (line,) = by_gid(fig.axes[0], "F_max")
+    assert line.get_label().endswith("(controlled, deflection limit reached)")
