@@ -70,7 +70,6 @@ if __name__ == "__main__":
 import argparse  # noqa: E402
 import contextlib  # noqa: E402
 import math  # noqa: E402
-import re  # noqa: E402
 import textwrap  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -93,7 +92,7 @@ SCHEMA_VERSIONS = (1, 2)
 DPI = 150
 # figure sizes in inches (at DPI): fixed per plot kind
 SIZE_WIDE = (11.0, 4.6)     # trajectory, fmax-hist: two panels side by side
-SIZE_SINGLE = (7.0, 4.6)    # fmax-vs, fmax-map, sensitivity
+SIZE_SINGLE = (7.0, 5.2)    # fmax-vs, fmax-map, sensitivity (legend below the axes)
 SIZE_TALL = (7.0, 6.0)      # history: two panels stacked
 FORMATS = ("png", "pdf", "svg")
 METADATA = {
@@ -567,15 +566,11 @@ def _bottom_markers(ax, x, label, color, marker, gid):
     return f"{label}: {hidden} without a plottable x" if hidden else None
 
 
-def _shown_length(label):
-    """Characters a label shows (mathtext markup not counted)."""
-    return len(re.sub(r"\\math\w+\{([^}]*)\}", r"\1", label).replace("$", "").replace("_", ""))
-
-
-def _legends_below(fig, specs, ncol=2):
+def _legends_below(fig, specs, ncol=3, side_by_side=False):
     """Each axes' legend under its x axis, outside the data area. specs: [(ax, notes)], notes
     being lines without an artist (counts such as rows not completed), shown as the legend's
-    title. Every entry of a legend is an artist with data in its axes."""
+    title. Every entry of a legend is an artist with data in its axes. Columns (up to ncol):
+    as many as fit the figure's width, or the axes' width for panels side by side."""
     # the height of the x axis' tick labels and label, in points, sets the offset
     boxes = [(ax.get_window_extent(), ax.xaxis.get_tightbbox()) for ax, _ in specs]
     drops = [(a.y0 - x.y0) * 72.0 / fig.dpi if x is not None else 0.0 for a, x in boxes]
@@ -585,13 +580,13 @@ def _legends_below(fig, specs, ncol=2):
         if not handles and not notes:
             continue
         anchor = offset_copy(ax.transAxes, fig=fig, y=-(max(drop, 0.0) + 4.0), units="points")
-        # two columns where the labels are short enough to fit the width side by side
-        width_in = ax.get_position().width * fig.get_figwidth()
-        fits = max((_shown_length(t) for t in labels), default=0) * 0.075 <= width_in / ncol - 0.5
-        ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0),
-                  bbox_transform=anchor, ncol=max(1, min(ncol if fits else 1, len(handles))),
-                  title="\n".join(notes) or None, title_fontsize=STYLE["legend.fontsize"],
-                  alignment="left", borderaxespad=0.0)
+        width = ax.get_window_extent().width if side_by_side else 0.96 * fig.bbox.width
+        for n in range(max(1, min(ncol, len(handles))), 0, -1):
+            leg = ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                            bbox_transform=anchor, ncol=n, title="\n".join(notes) or None,
+                            title_fontsize=STYLE["legend.fontsize"], alignment="left", borderaxespad=0.0)
+            if leg.get_window_extent().width <= width:
+                break
 
 
 # ----------------------------------------------------------------------------------- plots
@@ -678,7 +673,7 @@ def plot_trajectory(res, sample=None):
         if res.study_kind != "single":
             what += f", sample {sample}"
         _title(fig, res, what)
-        _legends_below(fig, [(ax, []), (bx, [])])
+        _legends_below(fig, [(ax, []), (bx, [])], side_by_side=True)
     return fig
 
 
@@ -817,13 +812,13 @@ def plot_fmax_vs(res, param, quantity="auto"):
                     ax.plot(stats[:, 0], stats[:, 1], color=color, marker="o", markersize=3.5,
                             label="median per bin", gid=f"median_{q}")
             else:
-                style_q = "-" if q == quantities[0] else "--"
+                style_q = "-" if q == quantities[0] else "-."   # passive F_adm: dashed
                 for k, (glabel, gmask) in enumerate(groups):
                     m = have & gmask
                     stats = _bin_stats(x_all[m], y_all[m], True)
                     color = colors[k] or COLORS[q]
-                    if glabel and labelled:
-                        label = f"{long}, {glabel}"
+                    if glabel and labelled:   # the y label names the quantity
+                        label = glabel if len(quantities) == 1 else f"{short}, {glabel}"
                     elif k == 0:
                         label = f"{long}: {int(have.sum())} samples{outcomes}" + (
                             f", one line per combination of the other parameters ({len(groups)} lines)"
@@ -842,7 +837,7 @@ def plot_fmax_vs(res, param, quantity="auto"):
         adm = np.asarray(res.read("/samples/F_adm_passive_N"), dtype=float)
         adm_ok = ok & np.isfinite(adm) & np.isfinite(x_all)
         passive = bool(adm_ok.any())
-        adm_label = r"passive $F_\mathrm{adm}$ (load at the admissible deflection)"
+        adm_label = rf"passive $F_\mathrm{{adm}}$ (load at {res.admissible_deflection * 1e3:.2f} mm deflection)"
         if passive and random:
             stats = _bin_stats(x_all[adm_ok], adm[adm_ok], False)
             ax.plot(stats[:, 0], stats[:, 1], color=COLORS["passive"], linestyle="--", marker="s",
@@ -852,7 +847,7 @@ def plot_fmax_vs(res, param, quantity="auto"):
                 stats = _bin_stats(x_all[adm_ok & gmask], adm[adm_ok & gmask], True)
                 ax.plot(stats[:, 0], stats[:, 1], color=colors[k] or COLORS["passive"], linestyle="--",
                         marker="s", markersize=3, alpha=0.8, gid="F_adm_passive",
-                        label=(adm_label + (" (dashed, colours as above)" if glabel else "")) if k == 0 else None)
+                        label=(adm_label + (", dashed" if glabel else "")) if k == 0 else None)
         # F_cr: one line if every sample has the same, else each sample's own as a curve
         fcr_ok = ok & np.isfinite(F_cr_rows) & np.isfinite(x_all)
         if F_cr is not None:
@@ -865,7 +860,7 @@ def plot_fmax_vs(res, param, quantity="auto"):
                 ax.plot(stats[:, 0], stats[:, 1], color=(None if random else colors[k]) or COLORS["F_cr"],
                         linestyle=":", linewidth=1.2, gid="F_cr",
                         label=(fcr_label + (", median per bin" if random else "")
-                               + (" (dotted, colours as above)" if glabel else "")) if k == 0 else None)
+                               + (", dotted" if glabel else "")) if k == 0 else None)
         if err.any():
             notes.append(_bottom_markers(ax, x_all[err], f"evaluation error (status error): {int(err.sum())}",
                                          COLORS["error"], "x", "error"))
@@ -881,7 +876,7 @@ def plot_fmax_vs(res, param, quantity="auto"):
         if F_cr is not None:
             ax.set_ylabel(f"{names} [N]")
             sec = ax.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr))
-            sec.set_ylabel(rf"{names} / $F_\mathrm{{cr}}$ [-] ($F_\mathrm{{cr}}$ = {F_cr:.0f} N, {F_cr_words})")
+            sec.set_ylabel(rf"$F$ / $F_\mathrm{{cr}}$ [-] ($F_\mathrm{{cr}}$ = {F_cr:.0f} N, {F_cr_words})")
         else:
             ax.set_ylabel(rf"{names}, $F_\mathrm{{cr}}$ of each sample [N]")
         _title(fig, res, f"F_max versus {_short_name(res, name)}")
@@ -1084,7 +1079,7 @@ def plot_fmax_hist(res, quantity="auto"):
         cx.set_ylabel("empirical CDF [-]")
         cx.set_ylim(-0.02, 1.02)
         _title(fig, res, "distribution of F_max")
-        _legends_below(fig, [(hx, notes), (cx, [])])
+        _legends_below(fig, [(hx, notes), (cx, [])], side_by_side=True)
     return fig
 
 

@@ -492,7 +492,7 @@ def test_fmax_vs_grid_log_axis(files, tmp_path, cli):
     for line, p_line, a in zip(lines, passive, np.unique(angle)):
         m = ok & (angle == a)
         order = np.argsort(force[m])
-        assert line.get_label() == f"F_max (ramp), imperfection.angle_deg = {a:g} degree"
+        assert line.get_label() == f"imperfection.angle_deg = {a:g} degree"
         assert list(line.get_xdata()) == pytest.approx(list(force[m][order]))
         assert list(line.get_ydata()) == pytest.approx(list(F[m][order]))
         assert list(p_line.get_ydata()) == pytest.approx(list(adm[m][order]))
@@ -1185,8 +1185,7 @@ def test_fmax_vs_one_line_per_other_grid_value(files):
     k_r, force = F_grid_column(files["kr_grid"], 0), F_grid_column(files["kr_grid"], 1)
     ax = _figure(files, "fmax-vs", "kr_grid", "model.support_A.k_r_y").axes[0]
     lines = by_gid(ax, "line_ramp")
-    assert [line.get_label() for line in lines] == ["F_max (ramp), imperfection.force_N = 1 N",
-                                                    "F_max (ramp), imperfection.force_N = 4 N"]
+    assert [line.get_label() for line in lines] == ["imperfection.force_N = 1 N", "imperfection.force_N = 4 N"]
     for line, f in zip(lines, (1.0, 4.0)):
         m = ok & (force == f)
         order = np.argsort(k_r[m])
@@ -1195,7 +1194,7 @@ def test_fmax_vs_one_line_per_other_grid_value(files):
     # and the other way round: one line per k_r, labelled with the tied keys' value
     ax = _figure(files, "fmax-vs", "kr_grid", "imperfection.force_N").axes[0]
     labels = [line.get_label() for line in by_gid(ax, "line_ramp")]
-    assert labels == [f"F_max (ramp), model.support_A.k_r_y (+3 tied) = {v:.4g} N m/rad" for v in np.unique(k_r)]
+    assert labels == [f"model.support_A.k_r_y (+3 tied) = {v:.4g} N m/rad" for v in np.unique(k_r)]
 
 
 # --- 7. titles: truth, design or both
