@@ -277,14 +277,15 @@ class Results:
 
     def ties(self):
         """{column name: [keys tied to it]} from the stored study text's [[sweep.parameter]]
-        entries (`tie = [...]`: keys that take the column's value in every sample)."""
-        names = self.parameter_names()
-        out = {n: [] for n in names}
-        for entry in _sweep_entries(self):
-            tied = entry.get("tie", [])
-            if entry.get("path") in out and isinstance(tied, list):
-                out[entry["path"]] = [str(t) for t in tied]
-        return out
+        and [[optimize.variable]] entries (`tie = [...]`: keys that take the column's value)."""
+        if "ties" not in self._cache:
+            out = {n: [] for n in self.parameter_names()}
+            for entry in _sweep_entries(self):
+                tied = entry.get("tie", [])
+                if entry.get("path") in out and isinstance(tied, list):
+                    out[entry["path"]] = [str(t) for t in tied]
+            self._cache["ties"] = out
+        return self._cache["ties"]
 
     def column(self, name):
         """Column of /samples/parameters for a varied key or any key tied to it; PlotError if
@@ -387,12 +388,15 @@ def _study_toml(res):
         return None
 
 
-def _sweep_entries(res):
-    """The [[sweep.parameter]] tables of the stored study text ([] if none)."""
+def _sweep_entries(res, tables=(("sweep", "parameter"), ("optimize", "variable"))):
+    """The [[sweep.parameter]] and [[optimize.variable]] tables of the stored study text."""
     study = _study_toml(res) or {}
-    sweep = study.get("sweep", {})
-    entries = sweep.get("parameter", []) if isinstance(sweep, dict) else []
-    return [e for e in entries if isinstance(e, dict)] if isinstance(entries, list) else []
+    out = []
+    for section, key in tables:
+        group = study.get(section, {})
+        entries = group.get(key, []) if isinstance(group, dict) else []
+        out += [e for e in entries if isinstance(e, dict)] if isinstance(entries, list) else []
+    return out
 
 
 def parameter_applies_to(res):
@@ -407,7 +411,7 @@ def parameter_applies_to(res):
                             f"expected {len(names)} (one per parameter)")
         source = "/samples/parameter_applies_to"
     else:
-        given = {e.get("path"): e.get("applies_to", "truth") for e in _sweep_entries(res)}
+        given = {e.get("path"): e.get("applies_to", "truth") for e in _sweep_entries(res, (("sweep", "parameter"),))}
         values = [given.get(n, "truth") for n in names]
         source = "/study_text [[sweep.parameter]] applies_to"
     for n, v in zip(names, values):
@@ -432,7 +436,7 @@ def _varied_text(res):
         return ""
     kinds = [_changes(n, a) for n, a in zip(names, parameter_applies_to(res))]
     if all(k == "truth" for k in kinds):
-        return "varied: truth only (the simulated beam; the controller is designed on the nominal model)"
+        return "varied: truth only (the simulation; the controller is designed on the nominal model)"
     if all(k == "design" for k in kinds):
         return "varied: controller design only (the simulated beam is nominal)"
     if all(k == "both" for k in kinds):
@@ -440,6 +444,22 @@ def _varied_text(res):
     groups = {k: [_short_name(res, n) for n, kk in zip(names, kinds) if kk == k] for k in APPLIES_TO}
     return "varied: truth and controller design (" + "; ".join(
         f"{k}: {', '.join(v)}" for k, v in groups.items() if v) + ")"
+
+
+def _optimization_varied_text(res):
+    """The title line of an optimisation: its variables are design parameters; a robust
+    objective is taken over samples of the [sweep] parameters, whose applies_to says what
+    those change."""
+    opt = (_study_toml(res) or {}).get("optimize", {})
+    text = "varied: controller design (the design variables)"
+    if opt.get("robust", "none") in ("mean", "quantile", "min"):
+        entries = _sweep_entries(res, (("sweep", "parameter"),))
+        kinds = sorted({_changes(str(e.get("path", "")), e.get("applies_to", "truth")) for e in entries})
+        text += (f"; each objective over {opt.get('inner_samples', 32)} samples of the [sweep] "
+                 f"parameters ({' and '.join(kinds) or 'none'})")
+    else:
+        text += " only; the simulated beam is nominal"
+    return text
 
 
 def _short_name(res, name):
@@ -541,10 +561,11 @@ def _new_figure(size, nrows=1, ncols=1, **kw):
     return fig, axes
 
 
-def _title(fig, res, what):
-    """Study, kind and plot; a second line says what the varied parameters change."""
+def _title(fig, res, what, varied=None):
+    """Study, kind and plot; a second line says what the varied parameters change (`varied`,
+    default _varied_text)."""
     lines = [f"{res.study_name} ({res.study_kind}): {what}"]
-    varied = _varied_text(res)
+    varied = _varied_text(res) if varied is None else varied
     if varied:
         lines.extend(textwrap.wrap(varied, 90))
     fig.suptitle("\n".join(lines))
@@ -1218,7 +1239,8 @@ def plot_history(res, direction="auto"):
         fx.secondary_yaxis("right", functions=(lambda F: F / F_cr, lambda r: r * F_cr)).set_ylabel(
             rf"$F_\mathrm{{max}}$ / $F_\mathrm{{cr}}$ [-] (nominal $F_\mathrm{{cr}}$ = {F_cr:.0f} N)")
         fx.xaxis.set_major_locator(MaxNLocator(integer=True))
-        _title(fig, res, f"optimisation history, {n} evaluations of {len(names)} design variables")
+        _title(fig, res, f"optimisation history, {n} evaluations of {len(names)} design variables",
+               _optimization_varied_text(res))
         _legends_below(fig, [(ax, []), (fx, [])])
     return fig
 

@@ -697,6 +697,10 @@ def test_history_of_buckle_optimize(files, tmp_path, cli):
         assert "maximum" in line.get_label()
     # The y axis names the objective and its unit, from the study text in the file.
     assert fig.axes[0].get_ylabel() == r"objective: $F_\mathrm{max,eigen}$ [N]"
+    assert fig._suptitle.get_text().endswith("varied: controller design (the design variables) only; "
+                                             "the simulated beam is nominal")
+    with results(tmp_path / "real_opt.h5") as res:   # ties of [[optimize.variable]]
+        assert res.ties() == {"controller.q.q1_y": ["controller.q.q1_z"]}
     r = cli("all", tmp_path / "real_opt.h5", "--out", tmp_path / "figs")
     assert r.returncode == 0, r.stderr
     assert "real_opt_history.png" in [Path(p).name for p in r.stdout.split()]
@@ -1275,3 +1279,15 @@ def test_schema_v2_same_figures(files, tmp_path, cli):
     fig = _figure(files, "trajectory", "kr_grid")
     (line,) = by_gid(fig.axes[0], "F_max")
     assert line.get_label().endswith("(controlled, deflection limit reached)")
+
+
+def test_history_title_of_a_robust_objective():
+    class Stored:
+        def read(self, path):
+            assert path == "/study_text"
+            return (b'[optimize]\nrobust = "quantile"\ninner_samples = 8\n'
+                    b'[[sweep.parameter]]\npath = "model.support_A.k_r_y"\n'
+                    b'[[sweep.parameter]]\npath = "imperfection.force_N"\n')
+    assert plot._optimization_varied_text(Stored()) == (
+        "varied: controller design (the design variables); each objective over 8 samples of the "
+        "[sweep] parameters (truth)")
