@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "engine/evaluation/evaluate.h"
+#include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/simulate/stability.h"
 #include "engine/runner/batch_runner.h"
@@ -33,6 +34,7 @@
 #include "engine/sampling/sampling.h"
 #include "engine/study/study_definition.h"
 #include "engine/study/study_parser.h"
+#include "tests/support/paths.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/temp_dir.h"
 
@@ -438,6 +440,16 @@ TEST_F(Optimizer, ResumeRefusesAnotherStudyARunFileAndNoFile) {
   m = refused(*study_, dir.file("none.h5"));
   EXPECT_NE(m.find("none.h5: --resume needs the results file of an earlier `buckle optimize`"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(dir.file("none.h5")));
+  // An optimization file of layout version 1 (tests/data/results_v1, written by buckle
+  // 7749719): valid, but without /optimization/result, so not resumed (and left untouched).
+  const std::string v1 = test::source_dir() + "/tests/data/results_v1/optimize.h5";
+  ASSERT_TRUE(io::check_results_file(v1).ok());
+  const std::string v1_copy = dir.file("v1.h5");
+  std::filesystem::copy_file(v1, v1_copy);
+  m = refused(parse_study_file(test::source_dir() + "/tests/data/results_v1/optimize.toml"), v1_copy);
+  EXPECT_NE(m.find("v1.h5: has results layout version 1, which does not record how the search ended"), std::string::npos)
+      << m;
+  EXPECT_EQ(test::stored_differences(v1, v1_copy, {}).size(), 0u);
 }
 
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
