@@ -119,9 +119,10 @@ io::ResultsFile open_for_resume(const StudyDefinition& study, const std::string&
         "); resume needs the same study text and --set overrides. Run without --resume (with --force to "
         "overwrite) or use the original study file");
   }
-  if (o.samples > 0 && root.n_samples != o.samples)
+  if (o.samples > 0 && root.n_samples != plan_size(study.sweep, o.samples))
     throw RunInputError(path + ": holds a plan of " + std::to_string(root.n_samples) + " samples, this run asks for " +
-                        std::to_string(o.samples) + " (leave --samples out to resume the file's plan)");
+                        std::to_string(plan_size(study.sweep, o.samples)) +
+                        " (leave --samples out to resume the file's plan)");
   if (root.shard_index != o.shard_index || root.shard_count != o.shard_count)
     throw RunInputError(path + ": is shard " + std::to_string(root.shard_index) + "/" +
                         std::to_string(root.shard_count) + ", this run asks for shard " +

@@ -51,6 +51,13 @@ std::vector<double> SamplePlan::row(long long i) const {
   return r;
 }
 
+long long plan_size(const SweepDefinition& sweep, long long limit) {
+  long long n = sweep.sample_count();
+  if (limit > 0) n = std::min(n, limit);
+  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single) n = limit;
+  return n;
+}
+
 SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long limit) {
   SamplePlan plan;
   plan.method = sweep.method;
@@ -61,9 +68,7 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
     plan.units.push_back(p.unit);
   }
   const size_t P = plan.names.size();
-  long long n = sweep.sample_count();
-  if (limit > 0) n = std::min(n, limit);
-  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single) n = limit;
+  const long long n = plan_size(sweep, limit);
   plan.samples = n;
   if (sweep.method != SweepMethod::latin_hypercube) return plan;
 

@@ -53,4 +53,8 @@ class SamplePlan {
 // limit > 0 overrides the sample count (see above). The sweep was validated when parsed.
 SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long limit = 0);
 
+// The sample count of build_plan(sweep, seed, limit) without building it (a --samples limit
+// caps a grid at its size and sets a random sweep's).
+long long plan_size(const SweepDefinition& sweep, long long limit);
+
 }  // namespace buckle::study

@@ -374,6 +374,13 @@ TEST(RunCli, ResumeTakesThePlanSizeFromTheFile) {
   const RunResult other = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(cut) + " --resume --samples 13 --quiet", dir);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.err.find("holds a plan of 12 samples, this run asks for 13"), std::string::npos) << other.err;
+  // A --samples above a grid's size is capped at it, on resume as in the run.
+  const std::string grid = test::source_dir() + "/tests/data/results_v1/grid.toml", grid_out = dir.file("grid.h5");
+  ASSERT_EQ(buckle_run(test::shell_quoted(grid) + " -o " + test::shell_quoted(grid_out) + " --samples 100 --quiet", dir).exit_code, 0);
+  const RunResult capped =
+      buckle_run(test::shell_quoted(grid) + " -o " + test::shell_quoted(grid_out) + " --resume --samples 100", dir);
+  EXPECT_EQ(capped.exit_code, 0) << capped.err;
+  EXPECT_NE(capped.err.find("complete: nothing left to compute"), std::string::npos) << capped.err;
 }
 
 // --set overrides are validated like the file, change the computation, are stored next to

@@ -90,6 +90,9 @@ TEST(GridPlan, SampleLimitTakesTheFirstPointsInPlanOrder) {
   EXPECT_EQ(build_plan(g, 3, 1000).samples, 24);
   // A single study is one sample whatever the limit.
   EXPECT_EQ(build_plan(SweepDefinition{}, 3, 10).samples, 1);
+  // plan_size says the same without building the plan.
+  for (const long long limit : {0LL, 5LL, 24LL, 1000LL}) EXPECT_EQ(plan_size(g, limit), build_plan(g, 3, limit).samples);
+  EXPECT_EQ(plan_size(SweepDefinition{}, 10), 1);
 }
 
 // ---- Monte Carlo statistics ------------------------------------------------------------------
