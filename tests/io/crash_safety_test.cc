@@ -3,8 +3,9 @@
 // The child writes rows in a loop (flush every 7 rows, with a trace and a summary), starting
 // over with new values when it reaches the end (so later kills also hit rewrites of committed
 // rows); the parent kills it after a pseudo-random delay (fixed seed: the moments differ per
-// trial, not per run of the test, up to scheduling). Set BUCKLE_CRASH_TRIALS for a longer
-// stress run.
+// trial, not per run of the test, up to scheduling), counted from the writer's start in even
+// trials and from its first flush in odd ones (so that some kills hit a file with committed
+// rows however slow the machine is). Set BUCKLE_CRASH_TRIALS for a longer stress run.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -42,6 +43,7 @@ constexpr int64_t kPass = 100000;  // value of row k in pass P: P * kPass + k
           f.write_trace(slot, trace_from(k, pass * kPass + k, 1 + static_cast<std::size_t>(k % 11)));
           f.write_summary(summarize(recent, 3, f.layout().quantile_levels));
           f.flush();
+          if (pass == 0 && k == 6 && write(ready_fd, &c, 1) != 1) _exit(1);  // the first flush is done
         }
       }
     }
@@ -55,7 +57,7 @@ struct TrialResult {
   int64_t traces = 0;
 };
 
-TrialResult kill_and_check(const std::string& path, int delay_us) {
+TrialResult kill_and_check(const std::string& path, int delay_us, bool after_first_flush) {
   TrialResult result;
   ResultsFile::create(path, test_layout(kRows), shard_root(kRows), test_nominal(), true).close();
   int ready[2];
@@ -65,6 +67,9 @@ TrialResult kill_and_check(const std::string& path, int delay_us) {
   if (pid == 0) run_writer(path, ready[1]);
   char c = 0;
   EXPECT_EQ(read(ready[0], &c, 1), 1);
+  if (after_first_flush) {
+    EXPECT_EQ(read(ready[0], &c, 1), 1);
+  }
   usleep(static_cast<useconds_t>(delay_us));
   kill(pid, SIGKILL);
   int status = 0;
@@ -120,9 +125,12 @@ TEST(CrashSafety, WriterKilledAtRandomMomentsLeavesAValidFile) {
   const int trials = env ? std::atoi(env) : 6;
   for (int trial = 0; trial < trials; ++trial) {
     const int d = delay_us(rng);
-    SCOPED_TRACE("trial " + std::to_string(trial) + ", kill after " + std::to_string(d) + " us");
-    const TrialResult r = kill_and_check(dir.file("killed.h5"), d);
-    std::printf("  trial %d: killed after %6d us: %3lld of %lld rows completed, %lld traces\n", trial, d,
+    const bool after_flush = trial % 2 == 1;
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", kill " + std::to_string(d) + " us after the " +
+                 (after_flush ? "first flush" : "start"));
+    const TrialResult r = kill_and_check(dir.file("killed.h5"), d, after_flush);
+    std::printf("  trial %d: killed %6d us after the %s: %3lld of %lld rows completed, %lld traces\n", trial, d,
+                after_flush ? "first flush" : "start",
                 static_cast<long long>(r.completed), static_cast<long long>(kRows), static_cast<long long>(r.traces));
     completed += r.completed;
     traces += r.traces;
