@@ -15,6 +15,9 @@ option(BUCKLE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BUCKLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(BUCKLE_WITH_MPI "Build MPI support (OpenMPI)" OFF)
 option(BUCKLE_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# The Python module `buckle` (python/, pybind11): on by default where pybind11 and the headers
+# of Debian's /usr/bin/python3 are found; <build>/python/buckle*.so.
+option(BUCKLE_BUILD_PYTHON "Build the Python module (pybind11) into <build>/python" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -35,6 +38,24 @@ include(cmake/FindCholmod.cmake)
 # paths are compiled in with BUCKLE_WITH_MPI defined (engine/parallel/CMakeLists.txt).
 if(BUCKLE_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+if(BUCKLE_BUILD_PYTHON)
+  # Debian's interpreter, not the first python3 on PATH (pyenv, conda, a venv).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "buckle: Python module not built (needs pybind11-dev, python3-dev, python3-numpy)")
+    set(BUCKLE_BUILD_PYTHON OFF)
+  else()
+    message(STATUS "buckle: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}), pybind11 ${pybind11_VERSION}")
+  endif()
 endif()
 
 # Eigen must never start its own OpenMP threads: buckle parallelises over samples, and a
@@ -58,6 +79,10 @@ endif()
 
 include(cmake/BuckleLibrary.cmake)
 add_subdirectory(engine)
+
+if(BUCKLE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BUCKLE_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,13 @@ function(buckle_library)
   add_library(buckle_${BL_NAME} STATIC ${_sources})
   target_include_directories(buckle_${BL_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(buckle_${BL_NAME} PUBLIC ${BL_DEPS} PRIVATE buckle_warnings)
+  # The Python module (python/) links these libraries into a shared object, so their code is
+  # position independent; -fno-semantic-interposition keeps GCC inlining within a library as
+  # without -fPIC (the numbers do not change: no fast-math, no FMA contraction).
+  if(BUCKLE_BUILD_PYTHON)
+    set_target_properties(buckle_${BL_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(buckle_${BL_NAME} PRIVATE -fno-semantic-interposition)
+  endif()
 endfunction()
 
 # buckle_test_folder(NAME <folder> DEPS <targets...>)

@@ -6,7 +6,8 @@
 #      cli -> optimize -> runner -> parallel -> evaluation -> sampling -> study -> simulate
 #      -> control -> model, with io and numerics below everything); tests/<folder> is held to
 #      the rules of engine/<folder> (and may use tests/support and the test helpers of the
-#      folders below it), tests/fuzz to those of study, bench/ to those of cli;
+#      folders below it), tests/fuzz to those of study, bench/ and python/ (the Python module)
+#      to those of cli;
 #   3. no cycle between folders, and no cycle between the concepts (a .h/.cc pair) of a folder.
 #
 # Prints one line per violation and exits 1 if there is any, else prints a summary and exits 0.
@@ -61,14 +62,14 @@ def unit_of(path):
 def folder_of(path):
     """(tree, folder) of a repository path: ('engine', 'study'), ('tests', 'support'), ('bench', '')."""
     parts = path.split("/")
-    if parts[0] == "bench":
-        return "bench", ""
+    if parts[0] in ("bench", "python"):
+        return parts[0], ""
     return parts[0], parts[1] if len(parts) > 2 else ""
 
 
 def stage_of(tree, folder):
     """The table row a file is held to (None: not in the table)."""
-    if tree == "bench":
+    if tree in ("bench", "python"):
         return "cli"
     if tree == "tests":
         if folder == "support":
@@ -77,7 +78,7 @@ def stage_of(tree, folder):
     return folder if folder in ALLOWED else None
 
 
-scanned = files_under("engine") + files_under("tests") + files_under("bench")
+scanned = files_under("engine") + files_under("tests") + files_under("bench") + files_under("python")
 edges = {}  # unit -> {unit: (file, line, include)}
 count = 0
 for path in scanned:
@@ -94,7 +95,7 @@ for path in scanned:
                 continue
             inc = m.group(1)
             itree = inc.split("/")[0]
-            if itree not in ("engine", "tests", "bench"):
+            if itree not in ("engine", "tests", "bench", "python"):
                 continue  # generated headers (buckle_version.h, results_schema_text.h)
             count += 1
             where = f"{path}:{lineno}"
@@ -127,6 +128,9 @@ for path in scanned:
                 continue
             if stage == "support":
                 violations.append(f"{where}: tests/support includes test folder file {inc}")
+                continue
+            if jtree == "python":
+                violations.append(f"{where}: {inc}: nothing includes the Python module's sources")
                 continue
             if target == stage or (tree == "bench"):
                 continue

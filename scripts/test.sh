@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command of the README: installs what is missing, configures, builds (warnings are
 # errors), and runs every test: the C++ tests with CTest, then the plot script's and the
-# fault-injection tests (tests/faults) with pytest, then the study-file parser under libFuzzer
+# fault-injection tests (tests/faults) and the Python module's (tests/python) with pytest, then
+# the study-file parser under libFuzzer
 # with ASan + UBSan (tests/fuzz, a clang build in build-fuzz/) for BUCKLE_FUZZ_SECONDS (default
 # 30; 0 skips) on the example studies and tests/fuzz/corpus.
 #
@@ -21,6 +22,9 @@ cmake --build --preset ci
 ctest --preset ci "$@"
 # plot script and fault-injection tests (Debian's python3 with h5py/matplotlib/pytest; the binary just built)
 BUCKLE_BIN="$PWD/build-ci/bin/buckle" /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/scripts tests/faults
+# the Python module (python/, built into build-ci/python) against the same binary
+BUCKLE_BIN="$PWD/build-ci/bin/buckle" BUCKLE_PYTHONPATH="$PWD/build-ci/python" \
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
 if [[ "$mpi" == "ON" ]]; then
   cmake -S . -B build-nompi -DCMAKE_BUILD_TYPE=Release -DBUCKLE_WARNINGS_AS_ERRORS=ON -DBUCKLE_WITH_MPI=OFF \
     -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF >/dev/null

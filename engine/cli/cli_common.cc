@@ -113,6 +113,4 @@ void print_json(const nlohmann::json& j, bool timing) {
   std::cout << out.dump(2) << "\n";
 }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
 }  // namespace buckle::cli

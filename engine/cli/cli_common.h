@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "engine/io/json_number.h"
+
 namespace buckle::cli {
 
 enum ExitCode : int {
@@ -49,6 +51,6 @@ void print_json(const nlohmann::json& j, bool timing = true);
 inline constexpr const char* kNoTimingHelp = "leave wall_time_s out of the JSON (two outputs then diff cleanly)";
 
 // JSON number or null for non-finite values.
-nlohmann::json number_or_null(double x);
+using io::number_or_null;
 
 }  // namespace buckle::cli

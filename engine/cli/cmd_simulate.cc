@@ -11,10 +11,8 @@
 #include "engine/cli/commands.h"
 #include "engine/cli/study_arguments.h"
 #include "engine/control/controller_kinds.h"
-#include "engine/io/sample_outputs.h"
+#include "engine/evaluation/command_reports.h"
 #include "engine/runner/batch_runner.h"
-#include "engine/evaluation/sample_evaluation.h"
-#include "engine/sampling/sampling.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {
@@ -30,20 +28,10 @@ struct SimulateOptions {
 
 int run_simulate(const SimulateOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  study::StudyDefinition s =
-      load_study(o.study);
   // One nominal sample, ramps only (the stability boundary is `buckle stability`).
-  s.sweep = study::SweepDefinition{};
-  s.evaluate.mode = study::EvaluateMode::ramp;
-  s.evaluate.passive = true;
-  s.evaluate.traces = o.output.empty() ? 0 : 1;
+  const study::StudyDefinition s = study::simulation_study(load_study(o.study), !o.output.empty());
   return study::with_study_positions(s, [&] {
-    const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
-    const study::SampleOutcome r = study::evaluate_sample(s, plan, 0, !o.output.empty());
-    if (!r.ok) {  // the sample's own error: bad input, a failed design or solver, or a defect
-      if (r.failure) std::rethrow_exception(r.failure);
-      throw std::runtime_error(r.message);
-    }
+    const study::SampleOutcome r = study::simulate_nominal(s, !o.output.empty());
     if (!o.output.empty()) {
       study::RunOptions ro;
       ro.output = o.output;
@@ -54,12 +42,8 @@ int run_simulate(const SimulateOptions& o) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const bool controlled = control::has_controller(s.controller);
-    nlohmann::json j = io::sample_outputs_json(r);  // every per-sample output, as in the results file
-    j["passive_status"] = r.passive_outcome;
-    j["status"] = r.ramp_outcome;
-    j["steps"] = r.ramp_steps;
     if (o.json) {
-      print_json(j, !o.no_timing);
+      print_json(study::simulate_json(r), !o.no_timing);
       return int{kSuccess};
     }
     std::printf("buckle simulate: %s\n", s.study.name.c_str());

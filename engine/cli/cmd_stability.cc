@@ -8,9 +8,7 @@
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
 #include "engine/cli/study_arguments.h"
-#include "engine/control/controller_kinds.h"
-#include "engine/simulate/stability.h"
-#include "engine/evaluation/evaluate.h"
+#include "engine/evaluation/command_reports.h"
 #include "engine/study/study_parser.h"
 
 namespace buckle::cli {
@@ -30,39 +28,16 @@ int run_stability(const StabilityOptions& o) {
   const study::StudyDefinition s =
       load_study(o.study);
   return study::with_study_positions(s, [&] {
-    const study::EvaluationInput in = study::evaluation_input(s);
-    const simulate::TruthPlant truth = study::build_truth(in, study::TruthUse::frozen_load);
-    std::shared_ptr<control::GainSchedule> schedule;
-    if (control::has_controller(in.controller)) schedule = study::build_schedule(in);
-    simulate::BoundaryOptions bo;
-    bo.F_start_N = in.load.start_N;
-    bo.F_end_N = in.load.end_N;
-    bo.scan_step_N = o.scan_step_N;
-    bo.tolerance_N = o.tolerance_N;
-    bo.threads = o.threads > 0 ? o.threads : omp_get_num_procs();
-    bo.domain = o.continuous ? simulate::TimeDomain::continuous : simulate::TimeDomain::discrete;
-    const simulate::StabilityBoundary b = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
-    const double F_cr = truth.model->F_cr_N;
-    nlohmann::json j;
-    j["F_cr_N"] = F_cr;
-    j["F_max_eigen_N"] = b.F_max_eigen_N;
-    j["F_max_eigen_over_F_cr"] = b.F_max_eigen_N / F_cr;
-    j["status"] = simulate::to_string(b.status);
-    j["time_domain"] = o.continuous ? "continuous" : "discrete";
-    if (b.status != simulate::BoundaryStatus::stable_to_end)
-      j["unstable_mode"] = {{"load_N", b.mode.load_N},
-                            {"plane", b.mode.plane == 0 ? "y" : "z"},
-                            {"frequency_Hz", b.mode.frequency_Hz},
-                            {"growth_rate_per_s", b.mode.growth_rate_per_s},
-                            {"structural_mode", b.mode.structural_mode},
-                            {"structural_fraction", b.mode.structural_fraction},
-                            {"kind", b.mode.kind()}};
-    else
-      j["unstable_mode"] = nullptr;
-    j["evaluations"] = b.evaluations;
-    j["wall_time_s"] = b.wall_time_s;
+    study::StabilityRequest request;
+    request.scan_step_N = o.scan_step_N;
+    request.tolerance_N = o.tolerance_N;
+    request.threads = o.threads > 0 ? o.threads : omp_get_num_procs();
+    request.continuous = o.continuous;
+    const study::StabilityReport report = study::stability_report(s, request);
+    const simulate::StabilityBoundary& b = report.boundary;
+    const double F_cr = report.F_cr_N;
     if (o.json) {
-      print_json(j, !o.no_timing);
+      print_json(study::stability_json(report), !o.no_timing);
       return int{kSuccess};
     }
     std::printf("buckle stability: %s (%s time)\n", s.study.name.c_str(), o.continuous ? "continuous" : "discrete");

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "engine/control/controller_kinds.h"
@@ -120,9 +121,15 @@ std::shared_ptr<const control::GainSchedule> PlantCache::schedule(const Evaluati
 }
 
 EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& plan, long long i) {
+  return sample_input(nominal, plan.row(i));
+}
+
+EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<double>& values) {
+  if (values.size() != nominal.sweep.parameters.size())
+    throw std::invalid_argument("sample_input: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(nominal.sweep.parameters.size()) + " sweep parameters");
   StudyDefinition truth = nominal, design = nominal;
-  const std::vector<double> values = plan.row(i);
-  for (size_t j = 0; j < plan.names.size(); ++j) {
+  for (size_t j = 0; j < values.size(); ++j) {
     const SweepParameter& p = nominal.sweep.parameters[j];
     const double v = values[j];
     std::vector<std::string> paths = p.tied;
@@ -151,13 +158,19 @@ EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& p
 
 SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& plan, long long i,
                               bool keep_traces, PlantCache* cache) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SampleOutcome out;
+  SampleOutcome out = evaluate_values(nominal, plan.row(i), keep_traces, cache);
   out.index = i;
   out.seed = plan.seed(i);
-  out.parameters = plan.row(i);
+  return out;
+}
+
+SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<double>& values,
+                              bool keep_traces, PlantCache* cache) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SampleOutcome out;
+  out.parameters = values;
   try {
-    const EvaluationInput in = sample_input(nominal, plan, i);
+    const EvaluationInput in = sample_input(nominal, values);
     const EvaluateParameters& ev = nominal.evaluate;
     const bool ramp = ev.mode != EvaluateMode::eigen;
     const bool eigen = ev.mode != EvaluateMode::ramp;

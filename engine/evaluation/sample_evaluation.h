@@ -47,8 +47,15 @@ struct SampleOutcome : io::SampleOutputs {
 // The evaluation input of sample i (truth/design split of model.* values, ties applied).
 // Throws InvalidParameter for values the models refuse.
 EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& plan, long long i);
+// The same for given values of the sweep's parameters (column order of SamplePlan::names;
+// values.size() == nominal.sweep.parameters.size()).
+EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<double>& values);
 
 SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& plan, long long i,
+                              bool keep_traces, PlantCache* cache = nullptr);
+// One sample with given parameter values (index and seed of the outcome are left 0): exactly
+// what evaluate_sample gives for a plan row holding the same values.
+SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<double>& values,
                               bool keep_traces, PlantCache* cache = nullptr);
 
 // Shares truth plants (exact-ZOH families) and gain schedules between samples whose truth

@@ -1,0 +1,221 @@
+#include "engine/evaluation/command_reports.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/control/controller_kinds.h"
+#include "engine/control/design_failure.h"
+#include "engine/control/integral_lqr.h"
+#include "engine/control/modal_model.h"
+#include "engine/io/json_number.h"
+#include "engine/io/sample_outputs.h"
+#include "engine/model/invalid_parameter.h"
+#include "engine/model/structural_model.h"
+#include "engine/sampling/sampling.h"
+#include "engine/study/study_file_error.h"
+
+namespace buckle::study {
+namespace {
+
+using io::number_or_null;
+
+// F_cr of the controller's reduced model (control/modal_model.h) for the study's modal basis,
+// at the basis of the highest design load (where it matters: the gains beyond F_cr).
+double reduced_critical_load(const StudyDefinition& study) {
+  const model::StructuralModel design = model::build_structural_model(study.model);
+  const double F_top = study.controller.schedule.design_loads_N.back();
+  const double F_b = control::basis_load_for(study.controller.modal_basis, F_top, design.F_cr_N);
+  return control::reduce(design, control::compute_modal_basis(design, F_b)).F_cr_reduced_N;
+}
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(number_or_null(m(i, j)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The CARE data of one design point, exactly as design_lqr() (integral_lqr.cc) forms them.
+void add_matrices(nlohmann::json& point, const control::SchedulePoint& p, const control::ControllerParameters& c) {
+  const control::AugmentedSystem s = control::augment(p.reduced, p.load_N);
+  const control::Matrix12 Q = control::state_weight_matrix(c.q);
+  const int n = static_cast<int>(p.design.care.K.cols());  // 8 (lqr) or 12 (integral_lqr)
+  point["A"] = matrix_json(s.A.topLeftCorner(n, n));
+  point["B"] = matrix_json(s.B.topRows(n));
+  point["Q"] = matrix_json(Q.topLeftCorner(n, n));
+  point["R"] = matrix_json(control::input_weight_matrix(c.r));
+}
+
+}  // namespace
+
+ModelReport model_report(const StudyDefinition& study) {
+  // A refusal found only while analysing the model (e.g. a Rayleigh fit with negative modal
+  // damping, model.damping.model) is still bad input: reported where the file sets the key.
+  return with_study_positions(study, [&] {
+    ModelReport r;
+    r.summary = model::summarize_model(model::assemble_fe_model(study.model), study.imperfection);
+    if (control::has_controller(study.controller)) r.F_cr_reduced_N = reduced_critical_load(study);
+    return r;
+  });
+}
+
+nlohmann::json model_json(const ModelReport& report) {
+  const model::ModelSummary& s = report.summary;
+  nlohmann::json freqs = nlohmann::json::array(), ratios = nlohmann::json::array();
+  for (const auto& m : s.modes) {
+    freqs.push_back(m.frequency_Hz);
+    ratios.push_back(m.damping_ratio);
+  }
+  const double zero = s.rayleigh.zero_crossing_rad_per_s;
+  nlohmann::json j;
+  j["nodes"] = s.nodes;
+  j["dofs"] = s.dofs;
+  j["F_cr_N"] = s.F_cr_N;
+  j["buckling_loads_N"] = s.buckling_loads_N;
+  j["natural_frequencies_Hz"] = freqs;
+  j["F_cr_reduced_N"] = number_or_null(report.F_cr_reduced_N);
+  j["damping"] = {
+      {"model", s.damping_model == model::DampingModel::modal ? "modal" : "rayleigh"},
+      {"rayleigh_alpha_per_s", s.rayleigh.fit.alpha_per_s},
+      {"rayleigh_beta_s", s.rayleigh.fit.beta_s},
+      {"modal_damping_ratios", ratios},
+      {"rayleigh_negative_modes", s.rayleigh.negative_modes},
+      {"rayleigh_zero_crossing_Hz", number_or_null(zero > 0 ? zero / (2 * std::numbers::pi) : NAN)},
+  };
+  j["F_adm_static_N"] = s.F_adm_static_N;
+  j["admissible_deflection_m"] = s.admissible_deflection_m;
+  return j;
+}
+
+std::shared_ptr<control::GainSchedule> design_schedule(const StudyDefinition& s, const EvaluationInput& in) {
+  try {
+    if (!control::has_controller(in.controller))
+      throw InvalidParameter("controller.kind", "\"none\"", "there is no controller to design");
+    return build_schedule(in);
+  } catch (const InvalidParameter& e) {
+    throw StudyFileError(s.file, s.position_of_path(e.field()), e.field(), e.value(), e.reason());
+  } catch (const control::DesignFailure& e) {
+    throw StudyFileError(s.file, {}, "", "", std::string("controller design failed: ") + e.what());
+  }
+}
+
+std::vector<std::complex<double>> sorted_poles(const control::SchedulePoint& point) {
+  const Eigen::VectorXcd& poles = point.design.care.closed_loop_poles;
+  std::vector<std::complex<double>> v(poles.data(), poles.data() + poles.size());
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+  return v;
+}
+
+nlohmann::json design_json(const EvaluationInput& in, const control::GainSchedule& schedule, bool matrices) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const control::SchedulePoint& p : schedule.points()) {
+    nlohmann::json poles = nlohmann::json::array();
+    for (const auto& z : sorted_poles(p)) poles.push_back({{"re", z.real()}, {"im", z.imag()}});
+    nlohmann::json point = {{"load_N", p.load_N},
+                            {"basis_load_N", p.reduced.basis_load_N},
+                            {"F_cr_reduced_N", number_or_null(p.reduced.F_cr_reduced_N)},
+                            {"care_relative_residual", number_or_null(p.design.care.relative_residual)},
+                            {"care_condition_estimate", number_or_null(p.design.care.condition_estimate)},
+                            {"modal_filter_condition", number_or_null(p.modal_filter_condition)},
+                            {"K", matrix_json(p.design.K)},
+                            {"closed_loop_poles", poles}};
+    if (matrices) add_matrices(point, p, in.controller);
+    points.push_back(std::move(point));
+  }
+  const control::SchedulePoint& first = schedule.points().front();
+  nlohmann::json j;
+  j["kind"] = control::kind_name(in.controller.kind);
+  j["F_cr_N"] = schedule.plant().F_cr_N;
+  j["F_cr_reduced_N"] = number_or_null(first.reduced.F_cr_reduced_N);
+  j["modal_filter_condition"] = number_or_null(first.modal_filter_condition);
+  j["state_order"] = {"q1_y",     "q1_z",     "q2_y",          "q2_z",          "q1_dot_y",      "q1_dot_z",
+                      "q2_dot_y", "q2_dot_z", "integral_q1_y", "integral_q1_z", "integral_q2_y", "integral_q2_z"};
+  j["input_order"] = {"F_y_A", "F_z_A", "F_y_B", "F_z_B"};
+  j["schedule"] = points;
+  return j;
+}
+
+StabilityReport stability_report(const StudyDefinition& s, const StabilityRequest& request) {
+  return with_study_positions(s, [&] {
+    const EvaluationInput in = evaluation_input(s);
+    const simulate::TruthPlant truth = build_truth(in, TruthUse::frozen_load);
+    std::shared_ptr<control::GainSchedule> schedule;
+    if (control::has_controller(in.controller)) schedule = build_schedule(in);
+    simulate::BoundaryOptions bo;
+    bo.F_start_N = in.load.start_N;
+    bo.F_end_N = in.load.end_N;
+    bo.scan_step_N = request.scan_step_N;
+    bo.tolerance_N = request.tolerance_N;
+    bo.threads = request.threads;
+    bo.domain = request.continuous ? simulate::TimeDomain::continuous : simulate::TimeDomain::discrete;
+    StabilityReport r;
+    r.boundary = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
+    r.F_cr_N = truth.model->F_cr_N;
+    r.continuous = request.continuous;
+    return r;
+  });
+}
+
+nlohmann::json stability_json(const StabilityReport& report) {
+  const simulate::StabilityBoundary& b = report.boundary;
+  nlohmann::json j;
+  j["F_cr_N"] = report.F_cr_N;
+  j["F_max_eigen_N"] = b.F_max_eigen_N;
+  j["F_max_eigen_over_F_cr"] = b.F_max_eigen_N / report.F_cr_N;
+  j["status"] = simulate::to_string(b.status);
+  j["time_domain"] = report.continuous ? "continuous" : "discrete";
+  if (b.status != simulate::BoundaryStatus::stable_to_end)
+    j["unstable_mode"] = {{"load_N", b.mode.load_N},
+                          {"plane", b.mode.plane == 0 ? "y" : "z"},
+                          {"frequency_Hz", b.mode.frequency_Hz},
+                          {"growth_rate_per_s", b.mode.growth_rate_per_s},
+                          {"structural_mode", b.mode.structural_mode},
+                          {"structural_fraction", b.mode.structural_fraction},
+                          {"kind", b.mode.kind()}};
+  else
+    j["unstable_mode"] = nullptr;
+  j["evaluations"] = b.evaluations;
+  j["wall_time_s"] = b.wall_time_s;
+  return j;
+}
+
+StudyDefinition simulation_study(const StudyDefinition& study, bool keep_traces) {
+  StudyDefinition s = study;
+  s.sweep = SweepDefinition{};
+  s.evaluate.mode = EvaluateMode::ramp;
+  s.evaluate.passive = true;
+  s.evaluate.traces = keep_traces ? 1 : 0;
+  return s;
+}
+
+SampleOutcome simulate_nominal(const StudyDefinition& s, bool keep_traces) {
+  return with_study_positions(s, [&] {
+    const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+    SampleOutcome r = evaluate_sample(s, plan, 0, keep_traces);
+    if (!r.ok) {  // the sample's own error: bad input, a failed design or solver, or a defect
+      if (r.failure) std::rethrow_exception(r.failure);
+      throw std::runtime_error(r.message);
+    }
+    return r;
+  });
+}
+
+nlohmann::json simulate_json(const SampleOutcome& r) {
+  nlohmann::json j = io::sample_outputs_json(r);  // every per-sample output, as in the results file
+  j["passive_status"] = r.passive_outcome;
+  j["status"] = r.ramp_outcome;
+  j["steps"] = r.ramp_steps;
+  return j;
+}
+
+}  // namespace buckle::study
