@@ -125,7 +125,7 @@ EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& p
 }
 
 EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<double>& values) {
-  if (values.size() != nominal.sweep.parameters.size())
+  if (values.size() > nominal.sweep.parameters.size())
     throw std::invalid_argument("sample_input: " + std::to_string(values.size()) + " values for " +
                                 std::to_string(nominal.sweep.parameters.size()) + " sweep parameters");
   StudyDefinition truth = nominal, design = nominal;

@@ -47,8 +47,9 @@ struct SampleOutcome : io::SampleOutputs {
 // The evaluation input of sample i (truth/design split of model.* values, ties applied).
 // Throws InvalidParameter for values the models refuse.
 EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& plan, long long i);
-// The same for given values of the sweep's parameters (column order of SamplePlan::names;
-// values.size() == nominal.sweep.parameters.size()).
+// The same for given values of the sweep's parameters, in column order (SamplePlan::names):
+// value j goes to parameter j; a plan without columns (the nominal sample of a study that has
+// a sweep, as the optimizer evaluates it) gives none, and the study's values stay.
 EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<double>& values);
 
 SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& plan, long long i,
