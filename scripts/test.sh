@@ -27,7 +27,7 @@ BUCKLE_BIN="$PWD/build-ci/bin/buckle" BUCKLE_PYTHONPATH="$PWD/build-ci/python" \
   /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python
 if [[ "$mpi" == "ON" ]]; then
   cmake -S . -B build-nompi -DCMAKE_BUILD_TYPE=Release -DBUCKLE_WARNINGS_AS_ERRORS=ON -DBUCKLE_WITH_MPI=OFF \
-    -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF >/dev/null
+    -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF -DBUCKLE_BUILD_PYTHON=OFF >/dev/null
   for src in $(grep -l BUCKLE_WITH_MPI engine/*/*.cc); do
     echo "compiling $src without MPI"
     make -s -C "build-nompi/$(dirname "$src")" "$(basename "$src").o"
@@ -39,7 +39,7 @@ fi
 fuzz_seconds=${BUCKLE_FUZZ_SECONDS:-30}
 if [[ "$fuzz_seconds" != "0" ]]; then
   CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBUCKLE_BUILD_FUZZ=ON \
-    -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF >/dev/null
+    -DBUCKLE_BUILD_TESTS=OFF -DBUCKLE_BUILD_BENCH=OFF -DBUCKLE_BUILD_PYTHON=OFF >/dev/null
   cmake --build build-fuzz -j 2 --target study_parser_fuzz
   scratch=$(mktemp -d)
   trap 'rm -rf "$scratch"' EXIT
