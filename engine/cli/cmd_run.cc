@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
@@ -44,6 +45,20 @@ void print_headline(const io::SummaryData& s) {
   }
 }
 
+// The Spearman correlations of a summarised output, one object per parameter: `parameter`,
+// `rho`, and where the summary has them `n` and `interval_95` [low, high] (null where NaN).
+nlohmann::json spearman_json(const io::SummarisedQuantity& q, const std::vector<std::string>& names) {
+  nlohmann::json list = nlohmann::json::array();
+  for (size_t j = 0; j < q.spearman.size(); ++j) {
+    nlohmann::json e = {{"parameter", j < names.size() ? names[j] : ""}, {"rho", number_or_null(q.spearman[j])}};
+    if (j < q.spearman_n.size()) e["n"] = q.spearman_n[j];
+    if (j < q.spearman_ci.size())
+      e["interval_95"] = {number_or_null(q.spearman_ci[j].low), number_or_null(q.spearman_ci[j].high)};
+    list.push_back(e);
+  }
+  return list;
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
 // summarised output (null where there is no value).
 nlohmann::json run_json(const study::RunReport& r) {
@@ -54,7 +69,8 @@ nlohmann::json run_json(const study::RunReport& r) {
       quantiles.push_back({{"level", q.stats.quantile_levels[k]}, {"value", number_or_null(q.stats.quantiles[k])}});
     stats[q.name] = {{"count", q.stats.count},        {"mean", number_or_null(q.stats.mean)},
                      {"std", number_or_null(q.stats.std)}, {"min", number_or_null(q.stats.min)},
-                     {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles}};
+                     {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles},
+                     {"spearman", spearman_json(q, r.parameter_names)}};
   }
   return {{"output", r.output},
           {"rows", r.samples_in_file},

@@ -114,6 +114,10 @@ std::string spearman_path(const std::string& name) {
     if (d.info.name == name) return "/summary/" + std::string(d.info.spearman);
   throw std::logic_error("no sample output " + name);
 }
+// Beside it: the rows each coefficient is over and its 95 % interval (absent in files that
+// predate them: version 1 and early version 2).
+std::string spearman_n_path(const std::string& name) { return spearman_path(name) + "_n"; }
+std::string spearman_ci_path(const std::string& name) { return spearman_path(name) + "_ci"; }
 
 // Visitors of the per-sample outputs (sample_outputs.h) for write_row / read_row; M is
 // ResultsFile::Impl.
@@ -1102,6 +1106,10 @@ void ResultsFile::write_summary(const SummaryData& s) {
                "'");
     if (sq.spearman.size() != p)
       m.refuse("summary: " + spearman_path(sq.name) + " needs " + std::to_string(p) + " entries (one per parameter)");
+    if (sq.spearman_n.size() != p)
+      m.refuse("summary: " + spearman_n_path(sq.name) + " needs " + std::to_string(p) + " entries (one per parameter)");
+    if (sq.spearman_ci.size() != p)
+      m.refuse("summary: " + spearman_ci_path(sq.name) + " needs " + std::to_string(p) + " entries (one per parameter)");
     if (sq.stats.quantiles.size() != q || sq.stats.quantile_levels != m.layout.quantile_levels)
       m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
   }
@@ -1118,6 +1126,14 @@ void ResultsFile::write_summary(const SummaryData& s) {
       put(g + "/max", st->max);
       write_doubles(m.dataset(g + "/quantiles"), st->quantiles);
       write_doubles(m.dataset(spearman_path(sq.name)), sq.spearman);
+      // A file that predates them (resumed or merged into in its own layout) stays without.
+      if (h5::exists(m.file, spearman_n_path(sq.name))) {
+        if (!sq.spearman_n.empty())
+          m.dataset(spearman_n_path(sq.name)).write(sq.spearman_n.data(), H5::PredType::NATIVE_INT64);
+        std::vector<double> ci;
+        for (const SpearmanInterval& i : sq.spearman_ci) ci.insert(ci.end(), {i.low, i.high});
+        write_doubles(m.dataset(spearman_ci_path(sq.name)), ci);
+      }
     }
     put_int("/summary/n_completed", s.n_completed);
     put_int("/summary/n_ok", s.n_ok);
@@ -1146,6 +1162,13 @@ SummaryData ResultsFile::read_summary() const {
       st->quantile_levels = read_doubles(m.dataset(g + "/quantile_levels"));
       st->quantiles = read_doubles(m.dataset(g + "/quantiles"));
       sq.spearman = read_doubles(m.dataset(spearman_path(sq.name)));
+      if (h5::exists(m.file, spearman_n_path(sq.name))) {
+        const H5::DataSet& n = m.dataset(spearman_n_path(sq.name));
+        sq.spearman_n.assign(static_cast<std::size_t>(n.getSpace().getSimpleExtentNpoints()), 0);
+        if (!sq.spearman_n.empty()) n.read(sq.spearman_n.data(), H5::PredType::NATIVE_INT64);
+        const std::vector<double> ci = read_doubles(m.dataset(spearman_ci_path(sq.name)));
+        for (std::size_t k = 0; k + 1 < ci.size(); k += 2) sq.spearman_ci.push_back({ci[k], ci[k + 1]});
+      }
     }
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);

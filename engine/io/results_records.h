@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/io/sample_outputs.h"
+#include "engine/io/spearman_interval.h"
 
 namespace buckle::io {
 
@@ -95,12 +96,17 @@ struct QuantityStats {
   std::vector<double> quantiles;       // [q] numpy 'linear'
 };
 
-// One summarised output (sample_outputs.h, Summary::statistics): /summary/<name>/ and its
-// Spearman correlations /summary/<spearman>.
+// One summarised output (sample_outputs.h, Summary::statistics): /summary/<name>/, its
+// Spearman correlations /summary/<spearman>, the number of rows each is over
+// /summary/<spearman>_n and their 95 % intervals /summary/<spearman>_ci (spearman_interval.h).
+// spearman_n and spearman_ci are empty when read from a file that predates them (version 1, or
+// version 2 written before they were added).
 struct SummarisedQuantity {
   std::string name;                    // the output, e.g. F_max_N
   QuantityStats stats;
   std::vector<double> spearman;        // [n_parameters]
+  std::vector<int64_t> spearman_n;     // [n_parameters] ok rows where parameter and output are finite
+  std::vector<SpearmanInterval> spearman_ci;  // [n_parameters] (low, high), Fisher z
 };
 
 // /summary.
@@ -115,7 +121,7 @@ struct SummaryData {
 
   static std::vector<SummarisedQuantity> empty_quantities() {
     std::vector<SummarisedQuantity> q;
-    for (const std::string& name : summarised_outputs()) q.push_back({name, {}, {}});
+    for (const std::string& name : summarised_outputs()) q.push_back({name, {}, {}, {}, {}});
     return q;
   }
 };

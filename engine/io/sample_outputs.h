@@ -35,7 +35,8 @@ inline constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN()
 
 // Whether /summary describes an output: statistics = the group /summary/<name> (count, mean,
 // std, min, max, quantiles over the ok rows with a finite value, summary.h) and the Spearman
-// correlation of each parameter with it in /summary/<spearman>.
+// correlation of each parameter with it in /summary/<spearman> (the rows it is over in
+// <spearman>_n, its 95 % interval in <spearman>_ci).
 enum class Summary { none, statistics };
 
 // Whether a completed row with status "ok" must hold a finite value of a number output (the
@@ -49,7 +50,8 @@ struct OutputInfo {
   std::string_view unit;         // number: its units attribute (CF style, "1" dimensionless); else ""
   std::string_view description;  // its description attribute
   Summary summary = Summary::none;
-  std::string_view spearman = {};  // Summary::statistics: the dataset /summary/<spearman>
+  std::string_view spearman = {};  // Summary::statistics: the dataset /summary/<spearman>, beside
+                                   // it /summary/<spearman>_n and /summary/<spearman>_ci
   FiniteIfOk finite_if_ok = FiniteIfOk::no;
 };
 

@@ -173,6 +173,8 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) 
     quantity_ranks[q] = ranks_by_index(sorted);
     std::vector<double>().swap(values[q]);
     s.quantities[q].spearman.assign(n_parameters, kNotEvaluated);
+    s.quantities[q].spearman_n.assign(n_parameters, 0);
+    s.quantities[q].spearman_ci.assign(n_parameters, spearman_interval(kNotEvaluated, 0));
   }
 
   // Per parameter one read for all quantities: the parameter where it is finite and the
@@ -192,9 +194,12 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) 
           }
     });
     for (std::size_t q = 0; q < n_quantities; ++q) {
+      SummarisedQuantity& sq = s.quantities[q];
+      sq.spearman_n[j] = static_cast<int64_t>(x[q].size());
       if (x[q].size() < 2) continue;
       const bool all_finite = x[q].size() == quantity_ranks[q].size();
-      s.quantities[q].spearman[j] = pearson_of_ranks(ranks_of(x[q]), all_finite ? quantity_ranks[q] : ranks_of(y[q]));
+      sq.spearman[j] = pearson_of_ranks(ranks_of(x[q]), all_finite ? quantity_ranks[q] : ranks_of(y[q]));
+      sq.spearman_ci[j] = spearman_interval(sq.spearman[j], sq.spearman_n[j]);
     }
   }
   return s;

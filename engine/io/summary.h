@@ -11,7 +11,9 @@
 // Spearman rank correlation of each parameter column with the quantity, over the ok rows where
 // both are finite: the Pearson correlation of their ranks, ties getting the average of the ranks
 // they span (scipy.stats.spearmanr). NaN if fewer than 2 such rows or either rank column is
-// constant.
+// constant. The number of those rows (spearman_n) and the coefficient's 95 % confidence
+// interval over them (spearman_ci: Fisher z, se = sqrt(1.06 / (n - 3)), spearman_interval.h;
+// NaN if n < 4 or the coefficient is NaN).
 // n_completed = the completed rows, n_ok / n_error count status.
 //
 // The rows are read a block at a time (row_source.h): once for the quantities, then once per
@@ -28,6 +30,7 @@
 
 #include "engine/io/results_records.h"
 #include "engine/io/row_source.h"
+#include "engine/io/spearman_interval.h"
 
 namespace buckle::io {
 

@@ -402,6 +402,7 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
   }
   report.failed = final_summary.n_error;
   report.summary = final_summary;
+  report.parameter_names = file->layout().parameter_names;
   file->close();
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ostringstream tail;

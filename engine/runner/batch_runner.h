@@ -84,6 +84,7 @@ struct RunReport {
   bool interrupted = false;
   double wall_time_s = 0;
   io::SummaryData summary;      // of the file's committed rows at the end (its /summary)
+  std::vector<std::string> parameter_names;  // the file's varied parameters (summary's Spearman order)
 };
 
 RunReport run_study(const StudyDefinition& study, const RunOptions& options);

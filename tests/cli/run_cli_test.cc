@@ -655,6 +655,22 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
       EXPECT_EQ(got.at("quantiles")[k].at("level").get<double>(), q.quantile_levels[k]) << name;
       EXPECT_EQ(got.at("quantiles")[k].at("value").get<double>(), q.quantiles[k]) << name;
     }
+    // The Spearman coefficients with the rows they are over and their 95 % intervals.
+    const io::SummarisedQuantity& sq = summary.at(name);
+    const std::vector<std::string> names = io::ResultsFile::open_existing(dir.file("j.h5"), false).layout().parameter_names;
+    ASSERT_EQ(got.at("spearman").size(), names.size()) << name;
+    ASSERT_EQ(sq.spearman_ci.size(), names.size()) << name;
+    for (size_t j = 0; j < names.size(); ++j) {
+      const nlohmann::json& e = got.at("spearman")[j];
+      EXPECT_EQ(e.at("parameter"), names[j]) << name;
+      EXPECT_EQ(e.at("n"), sq.spearman_n[j]) << name;
+      ASSERT_FALSE(e.at("rho").is_null()) << name << " " << names[j];
+      EXPECT_EQ(e.at("rho").get<double>(), sq.spearman[j]) << name;
+      EXPECT_EQ(e.at("interval_95")[0].get<double>(), sq.spearman_ci[j].low) << name;
+      EXPECT_EQ(e.at("interval_95")[1].get<double>(), sq.spearman_ci[j].high) << name;
+      EXPECT_LT(sq.spearman_ci[j].low, sq.spearman[j]) << name;
+      EXPECT_GT(sq.spearman_ci[j].high, sq.spearman[j]) << name;
+    }
   }
   // Resuming the complete file says so (no rate of 0/s, no ETA "?").
   const RunResult again = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("p.h5")) + " --resume", dir);

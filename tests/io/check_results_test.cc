@@ -154,6 +154,29 @@ TEST(CheckResults, ReportsInconsistentDimensions) {
   EXPECT_EQ(r.problems.size(), 2u) << problems_text(r);
 }
 
+// The Spearman counts and intervals are optional (a version 2 file written before them is
+// valid) but validated where they exist.
+TEST(CheckResults, ValidatesTheSpearmanIntervalsWhereTheyExist) {
+  TempDir dir;
+  const std::string path = good_file(dir);
+  replace_dataset(path, "/summary/spearman_F_max_ci", H5::PredType::IEEE_F64LE, {3, 3});
+  replace_dataset(path, "/summary/spearman_F_max_eigen_ci", H5::PredType::IEEE_F64LE, {4, 2});
+  replace_dataset(path, "/summary/spearman_F_max_n", H5::PredType::IEEE_F64LE, {3});
+  {
+    H5::H5File h(path, H5F_ACC_RDWR);
+    h.openDataSet("/summary/spearman_F_max_eigen_n").removeAttr("description");
+  }
+  const CheckReport r = check_results_file(path);
+  EXPECT_TRUE(has_problem(r, "/summary/spearman_F_max_ci: extent 3 of axis 1, the schema says 2 (shape [n_parameters, 2])"))
+      << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/spearman_F_max_eigen_ci: extent 4 of dimension 'n_parameters' differs from 3 "
+                             "(set by /samples/parameter_names)"))
+      << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/spearman_F_max_n: dtype is float64, the schema says int64")) << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/spearman_F_max_eigen_n: attribute 'description' is missing")) << problems_text(r);
+  EXPECT_EQ(r.problems.size(), 4u) << problems_text(r);
+}
+
 TEST(CheckResults, ChecksEnumsOfCompletedRowsOnly) {
   TempDir dir;
   const std::string path = good_file(dir);

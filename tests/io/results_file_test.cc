@@ -19,8 +19,10 @@
 #include <regex>
 
 #include "engine/io/check_results.h"
+#include "engine/io/hdf5_access.h"
 #include "engine/io/results_schema.h"
 #include "engine/io/study_hash.h"
+#include "engine/io/summary.h"
 #include "tests/io/results_fixtures.h"
 
 namespace buckle::io::test {
@@ -104,6 +106,10 @@ TEST(ResultsFile, RoundTripsEveryField) {
                                        layout.quantile_levels, std::vector<double>(5, kNotEvaluated)};
   summary.at("F_max_N").spearman = {1.0, -1.0, kNotEvaluated};
   summary.at("F_max_eigen_N").spearman = {0.5, -0.5, 0.25};
+  summary.at("F_max_N").spearman_n = {5, 5, 3};
+  summary.at("F_max_N").spearman_ci = {{1.0, 1.0}, {-1.0, -1.0}, {kNotEvaluated, kNotEvaluated}};
+  summary.at("F_max_eigen_N").spearman_n = {0, 1, 2};
+  summary.at("F_max_eigen_N").spearman_ci = {{0.125, 0.75}, {-0.75, -0.125}, {-0.5, 0.625}};
   const OptimizationEntry e0{{1.5, 2.5}, -3100, 3100, "ok", 1.25};
   const OptimizationEntry e1{{1.75, 2.25}, kNotEvaluated, kNotEvaluated, "error", 0.5};
   const OptimizationBest best{{1.5, 2.5}, 3100, 3099.5, -3100};
@@ -196,6 +202,29 @@ TEST(ResultsFile, RoundTripsEveryField) {
   EXPECT_EQ(s.at("F_max_N").spearman[1], -1.0);
   EXPECT_TRUE(std::isnan(s.at("F_max_N").spearman[2]));
   EXPECT_EQ(s.at("F_max_eigen_N").spearman, summary.at("F_max_eigen_N").spearman);
+  EXPECT_EQ(s.at("F_max_N").spearman_n, summary.at("F_max_N").spearman_n);
+  EXPECT_EQ(s.at("F_max_eigen_N").spearman_n, summary.at("F_max_eigen_N").spearman_n);
+  ASSERT_EQ(s.at("F_max_N").spearman_ci.size(), 3u);
+  EXPECT_EQ(s.at("F_max_N").spearman_ci[1].low, -1.0);
+  EXPECT_EQ(s.at("F_max_N").spearman_ci[1].high, -1.0);
+  EXPECT_TRUE(std::isnan(s.at("F_max_N").spearman_ci[2].low));
+  ASSERT_EQ(s.at("F_max_eigen_N").spearman_ci.size(), 3u);
+  for (std::size_t j = 0; j < 3; ++j) {  // stored as rows (low, high) of [n_parameters, 2]
+    EXPECT_EQ(s.at("F_max_eigen_N").spearman_ci[j].low, summary.at("F_max_eigen_N").spearman_ci[j].low) << j;
+    EXPECT_EQ(s.at("F_max_eigen_N").spearman_ci[j].high, summary.at("F_max_eigen_N").spearman_ci[j].high) << j;
+  }
+  {
+    H5::H5File h(path, H5F_ACC_RDONLY);
+    const H5::DataSet ci = h.openDataSet("/summary/spearman_F_max_eigen_ci");
+    hsize_t dims[2] = {0, 0};
+    ASSERT_EQ(ci.getSpace().getSimpleExtentDims(dims), 2);
+    EXPECT_EQ(dims[0], 3u);
+    EXPECT_EQ(dims[1], 2u);
+    double raw[6];
+    ci.read(raw, H5::PredType::NATIVE_DOUBLE);
+    EXPECT_EQ(raw[2], -0.75);
+    EXPECT_EQ(raw[3], -0.125);
+  }
   // optimization
   EXPECT_EQ(f.optimization_length(), 2);
   const OptimizationEntry r0 = f.read_optimization_entry(0), r1 = f.read_optimization_entry(1);
@@ -235,6 +264,36 @@ TEST(ResultsFile, FreshFileHoldsFillValues) {
   EXPECT_EQ(f.read_summary().n_completed, 0);
   EXPECT_EQ(f.optimization_length(), 0);
   EXPECT_EQ(f.read_optimization_result(), "not_ended");  // fill value
+  EXPECT_TRUE(check_results_file(path).ok());
+}
+
+// A version 2 file written before /summary/spearman_*_n and _ci were added: valid, its summary
+// reads without them, and rewriting its summary (a resume) keeps its layout.
+TEST(ResultsFile, AFileWithoutSpearmanIntervalsStaysWithout) {
+  TempDir dir;
+  const std::string path = dir.file("early_v2.h5");
+  ResultsFile::create(path, test_layout(4), shard_root(4), test_nominal(), false).close();
+  const std::vector<std::string> added = {"/summary/spearman_F_max_n", "/summary/spearman_F_max_ci",
+                                          "/summary/spearman_F_max_eigen_n", "/summary/spearman_F_max_eigen_ci"};
+  {
+    H5::H5File h(path, H5F_ACC_RDWR);
+    for (const std::string& p : added) h.unlink(p);
+  }
+  EXPECT_TRUE(check_results_file(path).ok()) << ::testing::PrintToString(check_results_file(path).problems);
+  {
+    ResultsFile f = ResultsFile::open_existing(path, true);
+    const SummaryData before = f.read_summary();
+    EXPECT_TRUE(before.at("F_max_N").spearman_n.empty());
+    EXPECT_TRUE(before.at("F_max_N").spearman_ci.empty());
+    EXPECT_EQ(before.at("F_max_N").spearman.size(), 3u);
+    f.write_row(0, row_from(0, 0));
+    f.write_row(1, row_from(1, 1));
+    f.flush();
+    f.write_summary(summarize(CommittedRows(f), f.layout().quantile_levels));
+    f.close();
+  }
+  H5::H5File h(path, H5F_ACC_RDONLY);
+  for (const std::string& p : added) EXPECT_FALSE(h5::exists(h, p)) << p;
   EXPECT_TRUE(check_results_file(path).ok());
 }
 

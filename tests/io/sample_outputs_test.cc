@@ -60,8 +60,9 @@ ordered sample_object(const OutputDeclaration& d) {
   return o;
 }
 
-// The /summary objects of a summarised output: its group of statistics and its Spearman
-// correlations (whose description is free, but names the output).
+// The /summary objects of a summarised output: its group of statistics, its Spearman
+// correlations, the rows each is over and their intervals (whose descriptions are free, but
+// name the output).
 std::vector<ordered> summary_objects(const OutputDeclaration& d) {
   const std::string name(d.info.name), g = "/summary/" + name;
   auto scalar = [&](const char* child, const char* description) {
@@ -88,8 +89,18 @@ std::vector<ordered> summary_objects(const OutputDeclaration& d) {
        {"shape", {"n_parameters"}}, {"fill", "NaN"}, {"units", "1"}, {"written", "summary"},
        {"description", "Spearman rank correlation (average ranks for ties) of each parameter with " + name +
                            " over ok rows where both are finite; NaN if fewer than 2 such rows or a constant column"}},
+      {{"path", "/summary/" + std::string(d.info.spearman) + "_n"}, {"kind", "dataset"}, {"dtype", "int64"},
+       {"shape", {"n_parameters"}}, {"fill", 0}, {"written", "summary"}, {"optional", true},
+       {"description", "the rows the coefficients of " + name + " are over"}},
+      {{"path", "/summary/" + std::string(d.info.spearman) + "_ci"}, {"kind", "dataset"}, {"dtype", "float64"},
+       {"shape", {"n_parameters", 2}}, {"fill", "NaN"}, {"units", "1"}, {"written", "summary"}, {"optional", true},
+       {"description", "95 % confidence interval of the coefficients of " + name}},
   };
 }
+
+// The last objects of summary_objects() whose descriptions are free (they need only name the
+// output): the Spearman coefficients, their counts and their intervals.
+constexpr std::size_t kFreeDescriptions = 3;
 
 // The schema's objects by path, as written in the current results.v<N>.json.
 std::map<std::string, nlohmann::json> schema_objects() {
@@ -131,7 +142,7 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
     if (d.info.summary != Summary::statistics) continue;
     const std::vector<ordered> objects = summary_objects(d);
     for (std::size_t k = 0; k < objects.size(); ++k) {
-      expect_in_schema(schema, objects[k], k + 1 == objects.size() ? std::string(d.info.name) : "");
+      expect_in_schema(schema, objects[k], k + kFreeDescriptions >= objects.size() ? std::string(d.info.name) : "");
       declared.insert(objects[k].at("path").get<std::string>());
     }
   }
@@ -285,7 +296,12 @@ TEST(SampleOutputs, CheckResultsMissesNoOutput) {
     const std::string where = "/samples/" + std::string(d.info.name);
     EXPECT_EQ(problems_without(where), std::vector<std::string>{where + ": dataset is missing"});
     if (d.info.summary != Summary::statistics) continue;
-    for (const std::string& s : {"/summary/" + std::string(d.info.name), "/summary/" + std::string(d.info.spearman)}) {
+    const std::string rho = "/summary/" + std::string(d.info.spearman);
+    // The coefficients' counts and intervals are optional (conventions.additions): a file
+    // without them is valid.
+    EXPECT_EQ(problems_without(rho + "_ci"), std::vector<std::string>{});
+    EXPECT_EQ(problems_without(rho + "_n"), std::vector<std::string>{});
+    for (const std::string& s : {"/summary/" + std::string(d.info.name), rho}) {
       const std::vector<std::string> p = problems_without(s);
       ASSERT_FALSE(p.empty()) << s;
       EXPECT_EQ(p.front().rfind(s + ":", 0), 0u) << p.front();
@@ -331,6 +347,14 @@ TEST(SampleOutputs, EverySummarisedOutputIsInTheSummary) {
     std::vector<double> rho(3);
     file.openDataSet("/summary/" + std::string(d.info.spearman)).read(rho.data(), H5::PredType::NATIVE_DOUBLE);
     EXPECT_EQ(rho, std::vector<double>(3, 1.0)) << d.info.spearman;
+    // n = 4 rows each; rho = 1: the interval [1, 1].
+    EXPECT_EQ(in_memory.at(name).spearman_n, std::vector<int64_t>(3, kRows)) << name;
+    std::vector<int64_t> n(3);
+    file.openDataSet("/summary/" + std::string(d.info.spearman) + "_n").read(n.data(), H5::PredType::NATIVE_INT64);
+    EXPECT_EQ(n, std::vector<int64_t>(3, kRows)) << d.info.spearman;
+    std::vector<double> ci(6);
+    file.openDataSet("/summary/" + std::string(d.info.spearman) + "_ci").read(ci.data(), H5::PredType::NATIVE_DOUBLE);
+    EXPECT_EQ(ci, std::vector<double>(6, 1.0)) << d.info.spearman;
     std::vector<double> stored_levels(levels.size());
     file.openDataSet("/summary/" + name + "/quantile_levels").read(stored_levels.data(), H5::PredType::NATIVE_DOUBLE);
     EXPECT_EQ(stored_levels, levels) << name;
@@ -341,6 +365,8 @@ TEST(SampleOutputs, EverySummarisedOutputIsInTheSummary) {
   for (const std::string& name : summarised_outputs()) {
     EXPECT_EQ(back.at(name).stats.mean, in_memory.at(name).stats.mean) << name;
     EXPECT_EQ(back.at(name).spearman, in_memory.at(name).spearman) << name;
+    EXPECT_EQ(back.at(name).spearman_n, in_memory.at(name).spearman_n) << name;
+    EXPECT_EQ(back.at(name).spearman_ci.size(), in_memory.at(name).spearman_ci.size()) << name;
   }
 }
 

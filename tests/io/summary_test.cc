@@ -277,11 +277,58 @@ TEST(Summary, MatchesAReferenceWithTiesFailedRowsAndNonFiniteValues) {
           y.push_back(r.*value);
         }
       EXPECT_NEAR((*rho)[j], reference_spearman(x, y), 1e-12) << j;
+      // The rows it is over and its Fisher-z interval, by the formula written out.
+      const auto m = static_cast<int64_t>(x.size());
+      EXPECT_EQ(s.at(name).spearman_n[j], m) << j;
+      const double z = std::atanh(reference_spearman(x, y)), h = 1.959964 * std::sqrt(1.06 / (m - 3.0));
+      EXPECT_NEAR(s.at(name).spearman_ci[j].low, std::tanh(z - h), 1e-12) << j;
+      EXPECT_NEAR(s.at(name).spearman_ci[j].high, std::tanh(z + h), 1e-12) << j;
     }
+    EXPECT_LT(s.at(name).spearman_n[2], s.at(name).spearman_n[0]);  // p2 is NaN in some rows
   }
   // F rises with p1: 40 sd(p1) = 80 N against the 150 N spread of p0, a correlation near
   // 80 / sqrt(80^2 + 150^2) = 0.47.
   EXPECT_NEAR(s.at("F_max_N").spearman[1], 0.45, 0.05);
+}
+
+// The intervals over the rows that count, against SciPy on the data set of
+// spearman_interval_test.cc (ties in both columns; n = 12 ok rows with both finite):
+//   /usr/bin/python3 -c 'import numpy as np, scipy.stats as st
+//     x=[3.1,1.2,4.4,1.2,5.0,9.3,2.6,5.0,3.8,7.7,6.1,0.4]; y=[2.0,0.5,3.3,1.9,1.9,8.8,0.7,4.1,4.6,6.0,3.9,1.1]
+//     r=st.spearmanr(x,y).statistic; h=1.959964*np.sqrt(1.06/9)
+//     print(repr(r), repr(np.tanh(np.arctanh(r)-h)), repr(np.tanh(np.arctanh(r)+h)))'
+//   -> 0.8189819326332775 0.44710990450420945 0.9494680673459491
+// plus an error row and a row whose parameter 0 is NaN, which do not count; parameter 1 is
+// constant (rho NaN, no interval), parameter 2 equals F_max (rho = 1: [1, 1]), parameter 3 is
+// finite in 3 ok rows only (n < 4: rho defined, no interval).
+TEST(Summary, SpearmanIntervalsAgreeWithScipy) {
+  const double nan = kNotEvaluated;
+  const std::vector<double> x{3.1, 1.2, 4.4, 1.2, 5.0, 9.3, 2.6, 5.0, 3.8, 7.7, 6.1, 0.4};
+  const std::vector<double> y{2.0, 0.5, 3.3, 1.9, 1.9, 8.8, 0.7, 4.1, 4.6, 6.0, 3.9, 1.1};
+  std::vector<SampleRow> rows;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    rows.push_back(row("ok", y[i], -y[i], {x[i], 7.0, y[i], i < 3 ? static_cast<double>(i) : nan}));
+  rows.push_back(row("error", 100, 100, {100, 7.0, 100, 100}));
+  rows.push_back(row("ok", 50, -50, {nan, 7.0, 50, nan}));
+  const SummaryData s = summarize(rows, 4, {0.5});
+  const SummarisedQuantity& F = s.at("F_max_N");
+  EXPECT_NEAR(F.spearman[0], 0.8189819326332775, 1e-14);
+  EXPECT_EQ(F.spearman_n, (std::vector<int64_t>{12, 13, 13, 3}));
+  EXPECT_NEAR(F.spearman_ci[0].low, 0.44710990450420945, 1e-14);
+  EXPECT_NEAR(F.spearman_ci[0].high, 0.9494680673459491, 1e-14);
+  EXPECT_TRUE(std::isnan(F.spearman[1]));
+  EXPECT_TRUE(std::isnan(F.spearman_ci[1].low) && std::isnan(F.spearman_ci[1].high));
+  EXPECT_NEAR(F.spearman[2], 1.0, 1e-15);
+  EXPECT_EQ(F.spearman_ci[2].low, F.spearman[2]);
+  EXPECT_EQ(F.spearman_ci[2].high, F.spearman[2]);
+  EXPECT_FALSE(std::isnan(F.spearman[3]));
+  EXPECT_TRUE(std::isnan(F.spearman_ci[3].low) && std::isnan(F.spearman_ci[3].high));
+  // F_max_eigen = -F_max: the mirrored intervals.
+  const SummarisedQuantity& E = s.at("F_max_eigen_N");
+  EXPECT_NEAR(E.spearman_ci[0].low, -0.9494680673459491, 1e-14);
+  EXPECT_NEAR(E.spearman_ci[0].high, -0.44710990450420945, 1e-14);
+  EXPECT_EQ(E.spearman_ci[2].low, E.spearman[2]);
+  EXPECT_NEAR(E.spearman[2], -1.0, 1e-15);
 }
 
 TEST(Summary, RefusesInconsistentRows) {
@@ -290,6 +337,9 @@ TEST(Summary, RefusesInconsistentRows) {
   const SummaryData empty = summarize({}, 3, {0.5});
   EXPECT_EQ(empty.n_completed, 0);
   EXPECT_EQ(empty.at("F_max_N").spearman.size(), 3u);
+  EXPECT_EQ(empty.at("F_max_N").spearman_n, (std::vector<int64_t>{0, 0, 0}));
+  ASSERT_EQ(empty.at("F_max_N").spearman_ci.size(), 3u);
+  EXPECT_TRUE(std::isnan(empty.at("F_max_N").spearman_ci[0].low));
   EXPECT_TRUE(std::isnan(empty.at("F_max_N").stats.quantiles[0]));
 }
 
