@@ -1108,39 +1108,124 @@ def plot_fmax_hist(res, quantity="auto"):
     return fig
 
 
+# The 95 % interval of a Spearman coefficient (engine/io/spearman_interval.h): Fisher z with the
+# standard error of Fieller, Hartley & Pearson (1957), se = sqrt(1.06 / (n - 3)).
+NORMAL_QUANTILE_975 = 1.959964
+SPEARMAN_VARIANCE_FACTOR = 1.06
+
+
+def spearman_interval(rho, n):
+    """(low, high) arrays: tanh(atanh(rho) -/+ 1.959964 sqrt(1.06 / (n - 3))); NaN where n < 4
+    or rho is NaN, [rho, rho] where |rho| >= 1. The engine stores the same in
+    /summary/spearman_*_ci; this serves files without it (version 1, early version 2)."""
+    rho = np.asarray(rho, dtype=float)
+    n = np.broadcast_to(np.asarray(n, dtype=float), rho.shape)
+    low = np.full(rho.shape, np.nan)
+    high = np.full(rho.shape, np.nan)
+    ok = (n >= 4) & np.isfinite(rho)
+    perfect = ok & (np.abs(rho) >= 1)
+    inner = ok & ~perfect
+    half = NORMAL_QUANTILE_975 * np.sqrt(SPEARMAN_VARIANCE_FACTOR / (n[inner] - 3))
+    z = np.arctanh(rho[inner])
+    low[inner], high[inner] = np.tanh(z - half), np.tanh(z + half)
+    low[perfect] = high[perfect] = rho[perfect]
+    return low, high
+
+
+def spearman_noise_level(n):
+    """|rho| below which the 95 % interval over n rows contains 0 (NaN if n < 4)."""
+    if n < 4:
+        return float("nan")
+    return float(np.tanh(NORMAL_QUANTILE_975 * np.sqrt(SPEARMAN_VARIANCE_FACTOR / (n - 3))))
+
+
+def sensitivity_data(res, q, n_parameters):
+    """rho, n and (low, high) of quantity q's Spearman coefficients: the stored
+    /summary/spearman_*_n and _ci where the file has them, else n = /summary/<quantity>/count
+    (the rows every coefficient is over when the parameters are finite in every ok row, as
+    buckle samples them) and the interval computed from rho and n."""
+    path = "/summary/spearman_F_max" + ("_eigen" if q == "eigen" else "")
+    rho = np.asarray(res.read(path), dtype=float)
+    if rho.shape != (n_parameters,):
+        raise PlotError(f"{res.path}: {path} has shape {rho.shape}, expected [{n_parameters}]")
+    if res.has(path + "_n"):
+        n = np.asarray(res.read(path + "_n"), dtype=np.int64)
+        if n.shape != (n_parameters,):
+            raise PlotError(f"{res.path}: {path}_n has shape {n.shape}, expected [{n_parameters}]")
+    else:
+        n = np.full(n_parameters, int(res.read(f"/summary/{QUANTITIES[q][1]}/count")), dtype=np.int64)
+    if res.has(path + "_ci"):
+        ci = np.asarray(res.read(path + "_ci"), dtype=float)
+        if ci.shape != (n_parameters, 2):
+            raise PlotError(f"{res.path}: {path}_ci has shape {ci.shape}, expected [{n_parameters}, 2]")
+        low, high = ci[:, 0], ci[:, 1]
+    else:
+        low, high = spearman_interval(rho, n)
+    return rho, n, low, high
+
+
+def _n_text(ns):
+    ns = sorted(set(int(v) for v in ns))
+    return f"{ns[0]}" if len(ns) == 1 else f"{ns[0]}-{ns[-1]}"
+
+
 def plot_sensitivity(res, quantity="auto"):
-    """Ranked bars of the Spearman rank correlations of /summary."""
+    """Ranked bars of the Spearman rank correlations of /summary, each with its 95 % interval
+    (Fisher z) as an error bar, over a shaded band of the |rho| that cannot be told from 0 with
+    this many rows."""
     quantities = resolve_quantities(res, quantity)
     names = res.parameter_names()
     if not names:
         raise PlotError(f"{res.path}: no varied parameters (/samples/parameter_names is empty)")
-    rho = {}
-    for q in quantities:
-        path = "/summary/spearman_F_max" + ("_eigen" if q == "eigen" else "")
-        r = np.asarray(res.read(path), dtype=float)
-        if r.shape != (len(names),):
-            raise PlotError(f"{res.path}: {path} has shape {r.shape}, expected [{len(names)}]")
-        rho[q] = r
-    primary = rho[quantities[0]]
+    data = {q: sensitivity_data(res, q, len(names)) for q in quantities}
+    primary = data[quantities[0]][0]
     key = np.where(np.isfinite(primary), -np.abs(primary), np.inf)
     order = np.argsort(key, kind="stable")   # largest |rho| first, undefined last
     n = len(names)
     height = 0.8 / len(quantities)
+    # One band per distinct n (the smallest n of a quantity: its widest band), drawn once.
+    bands = {}
+    for q in quantities:
+        counts = data[q][1][np.isfinite(data[q][0])]
+        if counts.size and counts.min() >= 4:
+            bands.setdefault(int(counts.min()), []).append(q)
     with style():
         fig, axes = _new_figure(SIZE_SINGLE)
         ax = axes[0][0]
         ypos = np.arange(n)
+        for k, (band_n, qs) in enumerate(sorted(bands.items(), reverse=True)):
+            c = spearman_noise_level(band_n)
+            which = "" if len(bands) == 1 else f" ({', '.join(QUANTITIES[q][2] for q in qs)}, n = {band_n})"
+            ax.axvspan(-c, c, color="0.88" if k == 0 else "0.78", zorder=0, linewidth=0,
+                       label=f"|rho| < {c:.2f}: not distinguishable from 0{which}", gid=f"noise_band_{band_n}")
+        # One legend entry for the error bars (all black) when every quantity has the same n.
+        interval_ns = {q: data[q][1][np.isfinite(data[q][2]) & np.isfinite(data[q][3])] for q in quantities}
+        one_n = len({_n_text(v) for v in interval_ns.values() if v.size}) <= 1
+        labelled = False
         for k, q in enumerate(quantities):
-            r = rho[q][order]
+            rho, counts, low, high = (a[order] for a in data[q])
             offs = ypos + (k - (len(quantities) - 1) / 2) * height
             count = int(res.read(f"/summary/{QUANTITIES[q][1]}/count"))
-            ax.barh(offs, np.nan_to_num(r, nan=0.0), height=height * 0.9, color=COLORS[q],
-                    label=f"{QUANTITIES[q][3]} (n = {count})", gid=f"bars_{q}")
-            for y, v in zip(offs, r):
-                ax.text(v + (0.02 if v >= 0 else -0.02) if np.isfinite(v) else 0.02, y,
-                        f"{v:+.2f}" if np.isfinite(v) else "undefined", va="center",
-                        ha="left" if (not np.isfinite(v) or v >= 0) else "right", fontsize=7,
-                        gid="bar_value")
+            ax.barh(offs, np.nan_to_num(rho, nan=0.0), height=height * 0.9, color=COLORS[q],
+                    label=f"{QUANTITIES[q][3]} (n = {count})", gid=f"bars_{q}", zorder=2)
+            have = np.isfinite(low) & np.isfinite(high) & np.isfinite(rho)
+            if have.any():
+                label = f"95 % interval (Fisher z, n = {_n_text(counts[have])})"
+                if not one_n:
+                    label += f", {QUANTITIES[q][2]}"
+                elif labelled:
+                    label = "_nolegend_"
+                labelled = True
+                bars = ax.errorbar(rho[have], offs[have], xerr=[rho[have] - low[have], high[have] - rho[have]],
+                                   fmt="none", ecolor="black", elinewidth=0.9, capsize=2.0, zorder=3, label=label)
+                bars.lines[2][0].set_gid(f"interval_{q}")
+            for y, v, lo, hi in zip(offs, rho, low, high):
+                if not np.isfinite(v):
+                    ax.text(0.02, y, "undefined", va="center", ha="left", fontsize=7, gid="bar_value")
+                    continue
+                end = (hi if v >= 0 else lo) if np.isfinite(lo) and np.isfinite(hi) else v
+                ax.text(end + (0.02 if v >= 0 else -0.02), y, f"{v:+.2f}", va="center",
+                        ha="left" if v >= 0 else "right", fontsize=7, gid="bar_value")
         ax.set_yticks(ypos)
         ax.set_yticklabels([_short_name(res, names[i]) for i in order])
         ax.invert_yaxis()
@@ -1149,7 +1234,7 @@ def plot_sensitivity(res, quantity="auto"):
         ax.set_xlabel("Spearman rank correlation with F_max [-]")
         ax.set_ylabel("varied parameter")
         _title(fig, res, "sensitivity of F_max (/summary, ranked by |rho|)")
-        _legends_below(fig, [(ax, [])])
+        _legends_below(fig, [(ax, [])], ncol=1)
     return fig
 
 

@@ -623,9 +623,46 @@ def test_fmax_hist(files, tmp_path, cli):
 # ----------------------------------------------------------------------------- sensitivity
 
 
+def fisher_interval(rho, n):
+    """The 95 % Spearman interval written out here (Fisher z, se = sqrt(1.06 / (n - 3)); rho =
+    +-1 gives [rho, rho], as tanh(+-inf) does)."""
+    half = 1.959964 * np.sqrt(1.06 / (np.asarray(n, dtype=float) - 3))
+    with np.errstate(divide="ignore"):
+        z = np.arctanh(rho)
+    return np.tanh(z - half), np.tanh(z + half)
+
+
+def band_extent(patch):
+    """(x0, x1) of an axvspan in data coordinates (a Polygon before matplotlib 3.9, then a
+    Rectangle)."""
+    if hasattr(patch, "get_width"):
+        return patch.get_x(), patch.get_x() + patch.get_width()
+    xs = np.asarray(patch.get_xy())[:, 0]
+    return xs.min(), xs.max()
+
+
+def check_sensitivity_intervals(ax, rho, low, high, n):
+    """The figure's error bars are the intervals (low, high), in the bars' order, and the band
+    is the noise level of n rows, with their legend entries."""
+    order = np.argsort(-np.abs(rho), kind="stable")
+    (segments,) = by_gid(ax, "interval_ramp")
+    ends = np.array([[seg[0][0], seg[1][0]] for seg in segments.get_segments()])
+    assert ends[:, 0] == pytest.approx(list(low[order]), abs=1e-12)
+    assert ends[:, 1] == pytest.approx(list(high[order]), abs=1e-12)
+    level = np.tanh(1.959964 * np.sqrt(1.06 / (n - 3)))
+    (band,) = by_gid(ax, f"noise_band_{n}")
+    assert band_extent(band) == pytest.approx((-level, level), abs=1e-12)
+    texts = legend_texts(ax)
+    assert f"95 % interval (Fisher z, n = {n})" in texts
+    assert f"|rho| < {level:.2f}: not distinguishable from 0" in texts
+
+
 def test_sensitivity(files, tmp_path, cli):
     with h5py.File(files["mc"], "r") as f:
         rho = f["summary/spearman_F_max"][:]
+        ci = f["summary/spearman_F_max_ci"][:]
+        n = f["summary/spearman_F_max_n"][:]
+        count = int(f["summary/F_max_N/count"][()])
         names = [n.decode() for n in f["samples/parameter_names"][:]]
     with results(files["mc"]) as res:
         fig = plot.plot_sensitivity(res)
@@ -637,9 +674,71 @@ def test_sensitivity(files, tmp_path, cli):
     order = np.argsort(-np.abs(rho), kind="stable")
     assert widths == pytest.approx(list(rho[order]))
     assert [t.get_text() for t in ax.get_yticklabels()] == [names[i] for i in order]
+    # every parameter is finite in every row: each coefficient is over the ok rows with a value
+    assert list(n) == [count, count] and count >= 4
+    check_sensitivity_intervals(ax, rho, ci[:, 0], ci[:, 1], count)
     r = cli("sensitivity", files["mc"], "--out", tmp_path)
     assert r.returncode == 0, r.stderr
     assert png_size(tmp_path / "mc_sensitivity.png") == expected_px(plot.SIZE_SINGLE)
+
+
+def test_stored_spearman_and_interval_agree_with_scipy(files):
+    """buckle's /summary against scipy.stats.spearmanr of the file's own rows and the interval
+    formula."""
+    scipy_stats = pytest.importorskip("scipy.stats")
+    F, ok, _ = samples(files["mc"], "F_max_N")
+    with h5py.File(files["mc"], "r") as f:
+        P = f["samples/parameters"][:]
+        rho = f["summary/spearman_F_max"][:]
+        ci = f["summary/spearman_F_max_ci"][:]
+        n = f["summary/spearman_F_max_n"][:]
+    use = ok & np.isfinite(F)
+    for j in range(P.shape[1]):
+        expected = scipy_stats.spearmanr(P[use, j], F[use]).correlation
+        assert rho[j] == pytest.approx(expected, abs=1e-12)
+        assert n[j] == use.sum()
+        assert ci[j] == pytest.approx(list(fisher_interval(expected, use.sum())), abs=1e-12)
+    # the script's own interval (for files without the datasets) is the same
+    low, high = plot.spearman_interval(rho, n)
+    assert low == pytest.approx(list(ci[:, 0]), abs=1e-15) and high == pytest.approx(list(ci[:, 1]), abs=1e-15)
+
+
+def test_spearman_interval_edge_cases():
+    low, high = plot.spearman_interval([0.5, np.nan, 1.0, -1.0, 0.5, 0.0], [3, 50, 10, 10, 4, 50])
+    assert np.isnan(low[0]) and np.isnan(high[0])          # n < 4
+    assert np.isnan(low[1]) and np.isnan(high[1])          # rho undefined
+    assert (low[2], high[2]) == (1.0, 1.0) and (low[3], high[3]) == (-1.0, -1.0)
+    assert (low[4], high[4]) == pytest.approx(fisher_interval(0.5, 4))
+    assert (low[5], high[5]) == pytest.approx((-plot.spearman_noise_level(50), plot.spearman_noise_level(50)))
+    assert plot.spearman_noise_level(50) == pytest.approx(0.28612618838388254, abs=1e-15)
+    assert np.isnan(plot.spearman_noise_level(3))
+
+
+def test_sensitivity_without_stored_intervals(files, tmp_path):
+    """A file without /summary/spearman_*_ci and _n (version 1, early version 2): the interval
+    from rho and /summary/<quantity>/count."""
+    early = tmp_path / "early_v2.h5"
+    shutil.copy(files["mc"], early)
+    with h5py.File(early, "r+") as f:
+        for q in ("F_max", "F_max_eigen"):
+            del f[f"summary/spearman_{q}_ci"], f[f"summary/spearman_{q}_n"]
+        rho = f["summary/spearman_F_max"][:]
+        count = int(f["summary/F_max_N/count"][()])
+    assert _engine("check-results", early).returncode == 0
+    with results(early) as res:
+        fig = plot.plot_sensitivity(res)
+    low, high = fisher_interval(rho, count)
+    check_sensitivity_intervals(fig.axes[0], rho, low, high, count)
+    # a version 1 file (tests/data/results_v1, written by buckle 7749719)
+    v1 = ROOT / "tests" / "data" / "results_v1" / "grid.h5"
+    with h5py.File(v1, "r") as f:
+        assert "spearman_F_max_ci" not in f["summary"]
+        rho = f["summary/spearman_F_max"][:]
+        count = int(f["summary/F_max_N/count"][()])
+    with results(v1) as res:
+        fig = plot.plot_sensitivity(res, "ramp")
+    low, high = fisher_interval(rho, count)
+    check_sensitivity_intervals(fig.axes[0], rho, low, high, count)
 
 
 def test_sensitivity_needs_parameters(files, cli):
@@ -960,15 +1059,21 @@ def _alpha(artist, rgba):
 def has_visible_data(artist):
     """True if the artist is drawn and shows data: a line with points and a line or marker, a
     scatter with points, a band or bar of nonzero area, a patch with an edge or a face."""
-    from matplotlib.collections import PathCollection, PolyCollection
+    from matplotlib.collections import LineCollection, PathCollection, PolyCollection
     from matplotlib.colors import to_rgba
-    from matplotlib.container import BarContainer
+    from matplotlib.container import BarContainer, ErrorbarContainer
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
     if isinstance(artist, BarContainer):
         return any(has_visible_data(p) and p.get_width() * p.get_height() != 0 for p in artist.patches)
+    if isinstance(artist, ErrorbarContainer):             # (data line, caplines, bar collections)
+        _, caps, lines = artist.lines
+        return any(has_visible_data(a) for a in (*caps, *lines))
     if not artist.get_visible():
         return False
+    if isinstance(artist, LineCollection):                # error bars: segments of nonzero length
+        long = any(np.ptp(np.asarray(seg, float), axis=0).max() > 0 for seg in artist.get_segments())
+        return long and any(_alpha(artist, c) > 0 for c in artist.get_color())
     if isinstance(artist, Line2D):
         x, y = np.asarray(artist.get_xdata(), float), np.asarray(artist.get_ydata(), float)
         finite = int((np.isfinite(x) & np.isfinite(y)).sum())
