@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <cstdlib>
@@ -644,6 +645,7 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
   EXPECT_EQ(run.at("failed"), summary.n_error);
   EXPECT_GT(summary.n_error, 0);  // the study has error rows by design
   EXPECT_EQ(run.at("interrupted"), false);
+  int defined = 0;  // Spearman coefficients that exist
   for (const char* name : {"F_max_N", "F_max_eigen_N"}) {
     const io::QuantityStats& q = summary.at(name).stats;
     const nlohmann::json& got = run.at("statistics").at(name);
@@ -664,7 +666,12 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
       const nlohmann::json& e = got.at("spearman")[j];
       EXPECT_EQ(e.at("parameter"), names[j]) << name;
       EXPECT_EQ(e.at("n"), sq.spearman_n[j]) << name;
-      ASSERT_FALSE(e.at("rho").is_null()) << name << " " << names[j];
+      if (e.at("rho").is_null()) {  // a constant column (every ramp held to the end): no interval
+        EXPECT_TRUE(std::isnan(sq.spearman[j])) << name;
+        EXPECT_TRUE(e.at("interval_95")[0].is_null() && e.at("interval_95")[1].is_null()) << name;
+        continue;
+      }
+      ++defined;
       EXPECT_EQ(e.at("rho").get<double>(), sq.spearman[j]) << name;
       EXPECT_EQ(e.at("interval_95")[0].get<double>(), sq.spearman_ci[j].low) << name;
       EXPECT_EQ(e.at("interval_95")[1].get<double>(), sq.spearman_ci[j].high) << name;
@@ -672,6 +679,7 @@ TEST(RunCli, ProgressLineWithoutATerminalAndQuiet) {
       EXPECT_GT(sq.spearman_ci[j].high, sq.spearman[j]) << name;
     }
   }
+  EXPECT_GT(defined, 0);
   // Resuming the complete file says so (no rate of 0/s, no ETA "?").
   const RunResult again = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(dir.file("p.h5")) + " --resume", dir);
   EXPECT_EQ(again.exit_code, 1) << again.err;
