@@ -154,9 +154,8 @@ TEST(CheckResults, ReportsInconsistentDimensions) {
   EXPECT_EQ(r.problems.size(), 2u) << problems_text(r);
 }
 
-// The Spearman counts and intervals are optional (a version 2 file written before them is
-// valid) but validated where they exist.
-TEST(CheckResults, ValidatesTheSpearmanIntervalsWhereTheyExist) {
+// The Spearman counts and intervals are validated like every other dataset.
+TEST(CheckResults, ValidatesTheSpearmanIntervals) {
   TempDir dir;
   const std::string path = good_file(dir);
   replace_dataset(path, "/summary/spearman_F_max_ci", H5::PredType::IEEE_F64LE, {3, 3});

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <regex>
 
@@ -24,6 +25,7 @@
 #include "engine/io/study_hash.h"
 #include "engine/io/summary.h"
 #include "tests/io/results_fixtures.h"
+#include "tests/support/paths.h"
 
 namespace buckle::io::test {
 namespace {
@@ -269,32 +271,36 @@ TEST(ResultsFile, FreshFileHoldsFillValues) {
 
 // A version 2 file written before /summary/spearman_*_n and _ci were added: valid, its summary
 // reads without them, and rewriting its summary (a resume) keeps its layout.
-TEST(ResultsFile, AFileWithoutSpearmanIntervalsStaysWithout) {
+// A version 1 file (tests/data/results_v1, written by buckle 7749719) has no Spearman counts and
+// intervals; its summary is rewritten without them, and the file stays valid.
+TEST(ResultsFile, AVersion1FileKeepsItsSummaryLayout) {
   TempDir dir;
-  const std::string path = dir.file("early_v2.h5");
-  ResultsFile::create(path, test_layout(4), shard_root(4), test_nominal(), false).close();
+  const std::string path = dir.file("v1.h5");
+  std::filesystem::copy_file(buckle::test::source_dir() + "/tests/data/results_v1/grid.h5", path);
   const std::vector<std::string> added = {"/summary/spearman_F_max_n", "/summary/spearman_F_max_ci",
                                           "/summary/spearman_F_max_eigen_n", "/summary/spearman_F_max_eigen_ci"};
-  {
-    H5::H5File h(path, H5F_ACC_RDWR);
-    for (const std::string& p : added) h.unlink(p);
-  }
-  EXPECT_TRUE(check_results_file(path).ok()) << ::testing::PrintToString(check_results_file(path).problems);
   {
     ResultsFile f = ResultsFile::open_existing(path, true);
     const SummaryData before = f.read_summary();
     EXPECT_TRUE(before.at("F_max_N").spearman_n.empty());
     EXPECT_TRUE(before.at("F_max_N").spearman_ci.empty());
-    EXPECT_EQ(before.at("F_max_N").spearman.size(), 3u);
-    f.write_row(0, row_from(0, 0));
-    f.write_row(1, row_from(1, 1));
-    f.flush();
+    EXPECT_EQ(before.at("F_max_N").spearman.size(), 1u);
     f.write_summary(summarize(CommittedRows(f), f.layout().quantile_levels));
     f.close();
   }
   H5::H5File h(path, H5F_ACC_RDONLY);
   for (const std::string& p : added) EXPECT_FALSE(h5::exists(h, p)) << p;
   EXPECT_TRUE(check_results_file(path).ok());
+}
+
+// A version 2 file must have them.
+TEST(ResultsFile, AVersion2FileWithoutSpearmanIntervalsIsInvalid) {
+  TempDir dir;
+  const std::string path = dir.file("v2.h5");
+  ResultsFile::create(path, test_layout(4), shard_root(4), test_nominal(), false).close();
+  H5::H5File(path, H5F_ACC_RDWR).unlink("/summary/spearman_F_max_ci");
+  const CheckReport r = check_results_file(path);
+  EXPECT_EQ(r.problems, std::vector<std::string>{"/summary/spearman_F_max_ci: dataset is missing"});
 }
 
 // A single run of a passive study: no parameters, no trace slots, no gain schedule, no

@@ -90,10 +90,10 @@ std::vector<ordered> summary_objects(const OutputDeclaration& d) {
        {"description", "Spearman rank correlation (average ranks for ties) of each parameter with " + name +
                            " over ok rows where both are finite; NaN if fewer than 2 such rows or a constant column"}},
       {{"path", "/summary/" + std::string(d.info.spearman) + "_n"}, {"kind", "dataset"}, {"dtype", "int64"},
-       {"shape", {"n_parameters"}}, {"fill", 0}, {"written", "summary"}, {"optional", true},
+       {"shape", {"n_parameters"}}, {"fill", 0}, {"written", "summary"},
        {"description", "the rows the coefficients of " + name + " are over"}},
       {{"path", "/summary/" + std::string(d.info.spearman) + "_ci"}, {"kind", "dataset"}, {"dtype", "float64"},
-       {"shape", {"n_parameters", 2}}, {"fill", "NaN"}, {"units", "1"}, {"written", "summary"}, {"optional", true},
+       {"shape", {"n_parameters", 2}}, {"fill", "NaN"}, {"units", "1"}, {"written", "summary"},
        {"description", "95 % confidence interval of the coefficients of " + name}},
   };
 }
@@ -297,11 +297,7 @@ TEST(SampleOutputs, CheckResultsMissesNoOutput) {
     EXPECT_EQ(problems_without(where), std::vector<std::string>{where + ": dataset is missing"});
     if (d.info.summary != Summary::statistics) continue;
     const std::string rho = "/summary/" + std::string(d.info.spearman);
-    // The coefficients' counts and intervals are optional (conventions.additions): a file
-    // without them is valid.
-    EXPECT_EQ(problems_without(rho + "_ci"), std::vector<std::string>{});
-    EXPECT_EQ(problems_without(rho + "_n"), std::vector<std::string>{});
-    for (const std::string& s : {"/summary/" + std::string(d.info.name), rho}) {
+    for (const std::string& s : {"/summary/" + std::string(d.info.name), rho, rho + "_ci", rho + "_n"}) {
       const std::vector<std::string> p = problems_without(s);
       ASSERT_FALSE(p.empty()) << s;
       EXPECT_EQ(p.front().rfind(s + ":", 0), 0u) << p.front();

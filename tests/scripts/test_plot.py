@@ -715,16 +715,17 @@ def test_spearman_interval_edge_cases():
 
 
 def test_sensitivity_without_stored_intervals(files, tmp_path):
-    """A file without /summary/spearman_*_ci and _n (version 1, early version 2): the interval
-    from rho and /summary/<quantity>/count."""
-    early = tmp_path / "early_v2.h5"
+    """A file without /summary/spearman_*_ci and _n (version 1; also a version 2 file with them
+    deleted, which check-results rejects but the plot still reads): the interval from rho and
+    /summary/<quantity>/count."""
+    early = tmp_path / "without_intervals.h5"
     shutil.copy(files["mc"], early)
     with h5py.File(early, "r+") as f:
         for q in ("F_max", "F_max_eigen"):
             del f[f"summary/spearman_{q}_ci"], f[f"summary/spearman_{q}_n"]
         rho = f["summary/spearman_F_max"][:]
         count = int(f["summary/F_max_N/count"][()])
-    assert _engine("check-results", early).returncode == 0
+    assert "spearman_F_max_ci: dataset is missing" in _engine("check-results", early, ok_codes=(2,)).stdout
     with results(early) as res:
         fig = plot.plot_sensitivity(res)
     low, high = fisher_interval(rho, count)
