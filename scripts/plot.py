@@ -1117,7 +1117,7 @@ SPEARMAN_VARIANCE_FACTOR = 1.06
 def spearman_interval(rho, n):
     """(low, high) arrays: tanh(atanh(rho) -/+ 1.959964 sqrt(1.06 / (n - 3))); NaN where n < 4
     or rho is NaN, [rho, rho] where |rho| >= 1. The engine stores the same in
-    /summary/spearman_*_ci; this serves files without it (version 1, early version 2)."""
+    /summary/spearman_*_ci; this serves files without it (version 1)."""
     rho = np.asarray(rho, dtype=float)
     n = np.broadcast_to(np.asarray(n, dtype=float), rho.shape)
     low = np.full(rho.shape, np.nan)

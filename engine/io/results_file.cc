@@ -114,8 +114,8 @@ std::string spearman_path(const std::string& name) {
     if (d.info.name == name) return "/summary/" + std::string(d.info.spearman);
   throw std::logic_error("no sample output " + name);
 }
-// Beside it: the rows each coefficient is over and its 95 % interval (absent in files that
-// predate them: version 1 and early version 2).
+// Beside it: the rows each coefficient is over and its 95 % interval (absent in version 1
+// files, whose summary keeps that layout when resumed).
 std::string spearman_n_path(const std::string& name) { return spearman_path(name) + "_n"; }
 std::string spearman_ci_path(const std::string& name) { return spearman_path(name) + "_ci"; }
 

@@ -41,10 +41,8 @@ struct SchemaObject {
   std::string path;
   bool is_group = false;
   bool optional = false;                 // may be absent: a group (then so is its subtree), or a
-                                         // dataset added to the layout after files of its version
-                                         // were written (conventions.additions); the writer
-                                         // creates optional datasets always, the checker
-                                         // validates them where they exist
+                                         // dataset so marked (the writer creates it always, the
+                                         // checker validates it where it exists)
   std::string repeat;                    // dimension that "{slot}" runs over ("" if none; objects
                                          // below a repeated group inherit it)
   std::string description;
