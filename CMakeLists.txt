@@ -32,6 +32,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(spectra REQUIRED)
+find_package(Boost 1.71 REQUIRED)  # header-only: boost/random/sobol.hpp (engine/sampling)
 include(cmake/Blas.cmake)
 include(cmake/FindCholmod.cmake)
 # MPI (Debian: libopenmpi-dev openmpi-bin; scripts/setup.sh with BUCKLE_WITH_MPI=1). The code

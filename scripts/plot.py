@@ -722,7 +722,7 @@ def _bin_stats(x, y, discrete, counts=False):
     return (np.array(out), [g.size for g in groups]) if counts else np.array(out)
 
 
-RANDOM_KINDS = ("monte_carlo", "latin_hypercube")
+RANDOM_KINDS = ("monte_carlo", "latin_hypercube", "sobol_sequence")
 
 
 def _F_cr_of_samples(res, ok):
@@ -1422,7 +1422,7 @@ def plan_all(res):
         if h is not None and int(h.attrs.get("length", 0)) > 0:
             plan.append(("history", {"direction": "auto"}))
     done, ok, err = res.rows()
-    if kind in ("grid", "monte_carlo", "latin_hypercube") and done.any():
+    if (kind == "grid" or kind in RANDOM_KINDS) and done.any():
         if kind != "grid":
             plan.append(("fmax-hist", {}))
             if names:

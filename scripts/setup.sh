@@ -9,6 +9,7 @@ packages=(
   libhdf5-dev hdf5-tools libssl-dev libnlopt-dev libnlopt-cxx-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev   # boost/random/sobol.hpp (header-only): the sobol_sequence sweep
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
   python3-dev pybind11-dev python3-pybind11 python3-scipy python3-openturns   # the Python module (python/) and its examples
   clang libclang-rt-14-dev libomp-dev   # the fuzz build (tests/fuzz): libFuzzer, sanitizers, OpenMP for clang

@@ -20,4 +20,4 @@ endif()
 buckle_test_folder(NAME runner DEPS buckle_runner)
 buckle_test_folder(NAME optimize DEPS buckle_optimize)
 # tests/cli: the buckle executable, run as a program.
-buckle_test_folder(NAME cli DEPS buckle_control buckle_io)
+buckle_test_folder(NAME cli DEPS buckle_control buckle_io buckle_sampling)

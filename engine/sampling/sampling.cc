@@ -1,5 +1,8 @@
 #include "engine/sampling/sampling.h"
 
+#include <boost/random/sobol.hpp>
+
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -7,7 +10,25 @@
 #include "engine/sampling/random_stream.h"
 
 namespace buckle::study {
+
+struct SobolSequence {
+  boost::random::sobol engine;  // 64-bit points, at x_1 (Boost's first point)
+};
+
+static_assert(SweepDefinition::kMaxSobolDimensions == boost::random::default_sobol_table::max_dimension,
+              "the parser's dimension limit is Boost's table size");
+
 namespace {
+
+// The engine at point sample + 1 of the sequence (see sampling.h).
+boost::random::sobol sobol_at(const SobolSequence& sequence, long long sample) {
+  boost::random::sobol e = sequence.engine;
+  e.seed(static_cast<boost::uint_least64_t>(sample));
+  return e;
+}
+
+// A 64-bit Sobol coordinate as u in (0, 1): exact for the first 2^53 points.
+double sobol_unit(boost::uint_least64_t x) { return std::ldexp(static_cast<double>(x), -64); }
 
 // Position of parameter j's value in grid point i (the last parameter varying fastest).
 size_t grid_position(const std::vector<SweepParameter>& parameters, long long i, size_t j) {
@@ -36,6 +57,11 @@ double SamplePlan::value(long long i, size_t j) const {
       return quantile(parameters_[j].distribution, u);
     }
     case SweepMethod::latin_hypercube: return stored_[static_cast<size_t>(i) * names.size() + j];
+    case SweepMethod::sobol_sequence: {
+      boost::random::sobol e = sobol_at(*sobol_, i);
+      e.discard(j);  // coordinate j of the point
+      return quantile(parameters_[j].distribution, sobol_unit(e()));
+    }
   }
   return 0.0;
 }
@@ -45,6 +71,11 @@ std::vector<double> SamplePlan::row(long long i) const {
   if (method == SweepMethod::monte_carlo && i >= 0 && i < samples) {  // one pass over the stream
     RandomStream s(seed(i));
     for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, s.open_uniform());
+    return r;
+  }
+  if (method == SweepMethod::sobol_sequence && i >= 0 && i < samples) {  // one point
+    boost::random::sobol e = sobol_at(*sobol_, i);
+    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, sobol_unit(e()));
     return r;
   }
   for (size_t j = 0; j < r.size(); ++j) r[j] = value(i, j);
@@ -70,6 +101,13 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
   const size_t P = plan.names.size();
   const long long n = plan_size(sweep, limit);
   plan.samples = n;
+  if (sweep.method == SweepMethod::sobol_sequence) {
+    if (P < 1 || P > static_cast<size_t>(SweepDefinition::kMaxSobolDimensions))
+      throw std::invalid_argument("sample plan: a Sobol sequence takes 1.." +
+                                  std::to_string(SweepDefinition::kMaxSobolDimensions) + " parameters, not " +
+                                  std::to_string(P));
+    plan.sobol_ = std::make_shared<const SobolSequence>(SobolSequence{boost::random::sobol(P)});
+  }
   if (sweep.method != SweepMethod::latin_hypercube) return plan;
 
   plan.stored_.assign(static_cast<size_t>(n) * P, 0.0);

@@ -10,22 +10,37 @@
 //   latin_hypercube  per parameter j the n strata [k/n, (k+1)/n) are assigned to samples by a
 //                    permutation pi_j drawn from RandomStream(seed, 2^62 + j) (Fisher-Yates);
 //                    sample i takes u_ij = (pi_j(i) + v_ij) / n with v_ij from its own stream
+//   sobol_sequence   quasi-random: u_ij is coordinate j of point i + 1 of the unscrambled Sobol
+//                    sequence x_0 = 0, x_1 = (1/2, ..., 1/2), x_2, ... (Gray-code order, Joe-Kuo
+//                    new-joe-kuo-6.21201 direction numbers: boost::random::sobol, the table SciPy's
+//                    qmc.Sobol(scramble=False) uses too; SciPy's random(n + 1)[1:]). The all-zero
+//                    x_0 is skipped: u = 0 maps to -inf for unbounded distributions, and every
+//                    later point has all coordinates in (0, 1). Boost's engine starts at x_1, so
+//                    sample i is engine.seed(i). u_ij goes through the parameter's inverse CDF as
+//                    for monte_carlo. The values depend on i only (no seed); at most
+//                    kMaxSobolDimensions parameters. The sample's own stream (seed(i)) still
+//                    comes from the study seed, as for the other methods.
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
-// N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube).
+// N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
+// N points).
 //
-// Memory: single, grid and Monte Carlo plans store nothing per sample; a sample's values and
+// Memory: single, grid, Monte Carlo and Sobol plans store nothing per sample (Sobol: 64 direction
+// numbers per parameter); a sample's values and
 // stream key are computed when asked for (a grid index decomposed into its value positions, a
 // Monte Carlo sample's draws replayed from its counter-based stream: a few ns per draw), so a
 // sweep's memory does not grow with its sample count. Only a Latin hypercube keeps its n x P
 // values: its permutations couple all samples.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/study/sweep_definition.h"
 
 namespace buckle::study {
+
+struct SobolSequence;  // the Boost engine of a sobol_sequence plan (sampling.cc)
 
 class SamplePlan {
  public:
@@ -48,6 +63,7 @@ class SamplePlan {
   uint64_t study_seed_ = 0;
   std::vector<SweepParameter> parameters_;  // grid values and distributions
   std::vector<double> stored_;              // latin_hypercube: [samples x P], row-major
+  std::shared_ptr<const SobolSequence> sobol_;  // sobol_sequence: the engine at x_1, copied per query
 };
 
 // limit > 0 overrides the sample count (see above). The sweep was validated when parsed.

@@ -182,7 +182,8 @@ std::string show_study(const StudyDefinition& study) {
   emit(root, out);
   const SweepDefinition& sw = study.sweep;
   out += "\n[sweep]\nmethod = " + toml_string(to_string(sw.method)) + "\n";
-  if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube)
+  if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube ||
+      sw.method == SweepMethod::sobol_sequence)
     out += "samples = " + std::to_string(sw.samples) + "\n";
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
   for (const SweepParameter& p : sw.parameters) {

@@ -21,7 +21,8 @@ long long SweepDefinition::sample_count() const {
       return n;
     }
     case SweepMethod::monte_carlo:
-    case SweepMethod::latin_hypercube: return samples;
+    case SweepMethod::latin_hypercube:
+    case SweepMethod::sobol_sequence: return samples;
   }
   return 0;
 }
@@ -32,6 +33,7 @@ const char* to_string(SweepMethod m) {
     case SweepMethod::grid: return "grid";
     case SweepMethod::monte_carlo: return "monte_carlo";
     case SweepMethod::latin_hypercube: return "latin_hypercube";
+    case SweepMethod::sobol_sequence: return "sobol_sequence";
   }
   return "?";
 }

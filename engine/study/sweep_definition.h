@@ -2,8 +2,8 @@
 // [sweep] and [evaluate] of a study file.
 //
 //   [sweep]
-//   method = "grid"            # single | grid | monte_carlo | latin_hypercube
-//   samples = 1000             # monte_carlo, latin_hypercube
+//   method = "grid"            # single | grid | monte_carlo | latin_hypercube | sobol_sequence
+//   samples = 1000             # monte_carlo, latin_hypercube, sobol_sequence
 //
 //   [[sweep.parameter]]        # one entry per varied study key
 //   path = "model.support_A.k_r_y"      # any numeric key of the file
@@ -11,7 +11,7 @@
 //   values = [100.0, 150.0, 192.4]
 //   linspace = [start, stop, count]
 //   logspace = [start, stop, count]     # start, stop are values (> 0), not exponents
-//   # monte_carlo / latin_hypercube: a distribution around the nominal (the study's value of
+//   # monte_carlo / latin_hypercube / sobol_sequence: a distribution around the nominal (the study's value of
 //   # `path`, or `nominal = ...`):
 //   distribution = "uniform"            # uniform | normal | truncated_normal | lognormal
 //   tolerance = "± 5 %"                 # uniform: nominal ± 5 % (or "± 0.3" in the key's unit)
@@ -42,7 +42,7 @@
 
 namespace buckle::study {
 
-enum class SweepMethod { single, grid, monte_carlo, latin_hypercube };
+enum class SweepMethod { single, grid, monte_carlo, latin_hypercube, sobol_sequence };
 enum class AppliesTo { truth, design, both };
 
 struct SweepParameter {
@@ -51,7 +51,7 @@ struct SweepParameter {
   std::string unit;
   AppliesTo applies_to = AppliesTo::truth;
   std::vector<double> values;      // grid
-  DistributionSpec distribution;   // monte_carlo / latin_hypercube
+  DistributionSpec distribution;   // monte_carlo / latin_hypercube / sobol_sequence
   double nominal = 0;
   std::string description;         // e.g. "uniform 182.8 .. 202.0 (192.4 ± 5 %)"
   SourcePosition position;
@@ -63,6 +63,8 @@ struct SweepDefinition {
   std::vector<SweepParameter> parameters;
 
   static constexpr long long kMaxSamples = 10'000'000;
+  // Parameters of a sobol_sequence sweep: the dimensions of Boost's Joe-Kuo table.
+  static constexpr long long kMaxSobolDimensions = 3667;
 
   // Number of samples of the plan (grid: product of the value counts).
   long long sample_count() const;

@@ -110,7 +110,8 @@ class ParameterReader {
     const int given = !values.empty() + !lin.empty() + !log.empty();
     for (const char* k : {"distribution", "tolerance", "low", "high", "std", "relative_std", "mean"})
       if (const toml::node* n = table_.get(k))
-        reader_.fail(*n, k, "belongs to monte_carlo / latin_hypercube sweeps; a grid takes values, linspace or logspace");
+        reader_.fail(*n, k, "belongs to monte_carlo / latin_hypercube / sobol_sequence sweeps; a grid takes values, linspace or "
+                     "logspace");
     if (given != 1) fail_table("a grid parameter needs exactly one of values, linspace, logspace");
     if (!values.empty()) {
       p.values = values;
@@ -178,7 +179,7 @@ class ParameterReader {
   void read_distribution(SweepParameter& p) {
     for (const char* k : {"values", "linspace", "logspace"})
       if (const toml::node* n = table_.get(k))
-        reader_.fail(*n, k, "belongs to grid sweeps; monte_carlo / latin_hypercube take a distribution");
+        reader_.fail(*n, k, "belongs to grid sweeps; monte_carlo / latin_hypercube / sobol_sequence take a distribution");
     std::string kind = "uniform", tolerance;
     reader_.text("distribution", kind, "");
     reader_.text("tolerance", tolerance, "");
@@ -296,10 +297,11 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   else if (method == "grid") sweep.method = SweepMethod::grid;
   else if (method == "monte_carlo") sweep.method = SweepMethod::monte_carlo;
   else if (method == "latin_hypercube") sweep.method = SweepMethod::latin_hypercube;
+  else if (method == "sobol_sequence") sweep.method = SweepMethod::sobol_sequence;
   else
     reader.fail(*t->get("method"), "method",
-                "must be one of: single, grid, monte_carlo, latin_hypercube" +
-                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube"}));
+                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence" +
+                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence"}));
   int samples = 0;
   const toml::node* samples_node = t->get("samples");
   if (samples_node) {
@@ -313,15 +315,22 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
     sweep.samples = *v;
   }
   reader.integer("samples", samples, "", "");  // marks the key as known
-  const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube;
+  const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube ||
+                      sweep.method == SweepMethod::sobol_sequence;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
-                         "monte_carlo and latin_hypercube sweeps need samples = <count>");
+                         "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>");
   if (!random && samples_node)
-    reader.fail(*samples_node, "samples", "applies to monte_carlo and latin_hypercube only");
+    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only");
   if (const toml::node* params = reader.take("parameter")) {
     const toml::array* a = params->as_array();
     if (!a) reader.fail(*params, "parameter", "must be an array of tables: [[sweep.parameter]]");
+    if (sweep.method == SweepMethod::sobol_sequence &&
+        static_cast<long long>(a->size()) > SweepDefinition::kMaxSobolDimensions)
+      throw StudyFileError(study.file, position_of(*params), "sweep.parameter", "",
+                           "has " + std::to_string(a->size()) + " entries; a sobol_sequence sweep takes at most " +
+                               std::to_string(SweepDefinition::kMaxSobolDimensions) +
+                               " (the dimensions of Boost's Joe-Kuo direction numbers)");
     int i = 0;
     for (const toml::node& e : *a) {
       const toml::table* pt = e.as_table();
@@ -335,7 +344,7 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                          std::string(to_string(sweep.method)) + " sweep without [[sweep.parameter]] entries");
   if (sweep.method == SweepMethod::single && !sweep.parameters.empty())
     throw StudyFileError(study.file, position_of(*t), "sweep.method", "\"single\"",
-                         "has [[sweep.parameter]] entries; use grid, monte_carlo or latin_hypercube");
+                         "has [[sweep.parameter]] entries; use grid, monte_carlo, latin_hypercube or sobol_sequence");
   // A path may be varied once only (directly or tied).
   std::vector<std::string> seen;
   for (const auto& p : sweep.parameters)

@@ -34,6 +34,8 @@
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/io/results_schema.h"
+#include "engine/sampling/sampling.h"
+#include "engine/study/study_parser.h"
 #include "tests/support/results_compare.h"
 #include "tests/support/paths.h"
 #include "tests/support/temp_dir.h"
@@ -294,6 +296,16 @@ INSTANTIATE_TEST_SUITE_P(
                {"{FILE}:3:11: ", "sweep.samples = 0", "must be >= 1"}},
         BadRun{"samples_above_limit", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 20000000\n", "",
                {"{FILE}:3:11: ", "sweep.samples = 20000000", "above the limit of 10000000"}},
+        BadRun{"sobol_samples_above_limit", "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 20000000\n", "",
+               {"{FILE}:3:11: ", "sweep.samples = 20000000", "above the limit of 10000000"}},
+        BadRun{"sobol_too_many_dimensions",
+               [] {
+                 std::string t = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 4\n";
+                 for (int j = 0; j < 3668; ++j) t += "[[sweep.parameter]]\npath = \"imperfection.force_N\"\n";
+                 return t;
+               }(),
+               "",
+               {"{FILE}:4:1: ", "sweep.parameter", "has 3668 entries; a sobol_sequence sweep takes at most 3667"}},
         BadRun{"grid_without_values",
                "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n", "",
                {"{FILE}:3:1: ", "sweep.parameter[0]", "exactly one of values, linspace, logspace"}},
@@ -546,6 +558,30 @@ TEST(ExampleStudies, ListCoversEveryStudyFile) {
   for (const auto& e : fs::directory_iterator(fs::path(test::source_dir()) / "studies"))
     if (e.path().extension() == ".toml") files.insert(e.path().stem().string());
   EXPECT_EQ(files, listed) << "update kExampleStudies";
+}
+
+// A sobol_sequence study runs like a Monte Carlo one: the file passes check-results, records
+// study_kind sobol_sequence and the plan's values (sample i: Sobol point i + 1), and is the same
+// on one and on two threads.
+TEST(RunCli, SobolSequenceStudyIsTheSameOnOneAndTwoThreads) {
+  const TempDir dir;
+  std::string text = small_study(12);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"sobol_sequence\"");
+  const std::string study = dir.write("sobol.toml", text);
+  const std::string one = dir.file("one.h5"), two = dir.file("two.h5");
+  const RunResult a = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(one) + " --threads 1 --quiet", dir);
+  const RunResult b = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --threads 2 --quiet", dir);
+  ASSERT_LE(a.exit_code, 1) << a.err;  // relative_std = 0.8 may give error rows (exit 1)
+  EXPECT_EQ(b.exit_code, a.exit_code) << b.err;
+  EXPECT_EQ(check_results(one), 0);
+  EXPECT_EQ(check_results(two), 0);
+  EXPECT_EQ(test::differences_text(one, two), "");
+  const io::ResultsFile f = io::ResultsFile::open_existing(one, false);
+  EXPECT_EQ(f.root().study_kind, "sobol_sequence");
+  const study::StudyDefinition s = study::parse_study_text(text, "sobol.toml");
+  const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  ASSERT_EQ(f.layout().n_samples_in_file, 12);
+  for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
 }
 
 class ExampleStudy : public ::testing::TestWithParam<const char*> {};

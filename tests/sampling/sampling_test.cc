@@ -1,6 +1,6 @@
 // Tests of engine/sampling/sampling (build_plan): grid order, --samples overrides, Monte Carlo
 // statistics against the distributions' own moments and CDFs, Latin hypercube stratification,
-// and the independence of a sample's values from the plan size. Plan generation only: nothing
+// the Sobol points against SciPy's, and the independence of a sample's values from the plan size. Plan generation only: nothing
 // is evaluated, so 20000-sample plans take milliseconds.
 
 #include "engine/sampling/sampling.h"
@@ -296,6 +296,106 @@ TEST(LatinHypercubePlan, SampleLimitIsAFreshHypercubeAndPlansAreReproducible) {
     r1.push_back(static_cast<long long>(cdf(s.sweep.parameters[1].distribution, plan.value(i, 1)) * 200));
   }
   EXPECT_NE(r0, r1);
+}
+
+// ---- Sobol sequence --------------------------------------------------------------------------
+
+// A sobol_sequence sweep over `dims` uniform (0, 1) parameters: its values are the points' u.
+SweepDefinition unit_sobol(size_t dims, long long samples) {
+  SweepDefinition d;
+  d.method = SweepMethod::sobol_sequence;
+  d.samples = samples;
+  // Default distribution: uniform on [0, 1], quantile(u) = u exactly; names do not matter.
+  for (size_t j = 0; j < dims; ++j) d.parameters.push_back(grid_parameter("u", {}));
+  return d;
+}
+
+// Points 1..8 of the unscrambled sequence (point 0 is all zeros and is skipped), from
+//   /usr/bin/python3 -c "from scipy.stats import qmc; print(qmc.Sobol(d=3, scramble=False).random(9))"
+// (SciPy 1.10.1; both it and Boost use Joe and Kuo's new-joe-kuo-6.21201 direction numbers).
+// Dyadic rationals: the comparison is exact.
+TEST(SobolPlan, PointsAreSciPysUnscrambledSobolAfterTheZeroPoint) {
+  const double scipy[9][3] = {{0., 0., 0.},           {0.5, 0.5, 0.5},       {0.75, 0.25, 0.25},
+                              {0.25, 0.75, 0.75},     {0.375, 0.375, 0.625}, {0.875, 0.875, 0.125},
+                              {0.625, 0.125, 0.875},  {0.125, 0.625, 0.375}, {0.1875, 0.3125, 0.9375}};
+  const SamplePlan plan = build_plan(unit_sobol(3, 8), 1);
+  ASSERT_EQ(plan.samples, 8);
+  for (long long i = 0; i < 8; ++i) {
+    for (size_t j = 0; j < 3; ++j) EXPECT_EQ(plan.value(i, j), scipy[i + 1][j]) << "sample " << i << ", dim " << j;
+    EXPECT_EQ(plan.row(i), std::vector<double>(scipy[i + 1], scipy[i + 1] + 3)) << "sample " << i;
+  }
+  EXPECT_EQ(plan.stored_values(), 0u);
+}
+
+// Sample i is point i + 1 whatever the sample count, the --samples limit, the study seed or the
+// order the values are asked for; the sample's own stream still follows the study seed.
+TEST(SobolPlan, ValuesDependOnTheSampleIndexOnly) {
+  const SamplePlan small = build_plan(unit_sobol(5, 37), 3);
+  const SamplePlan big = build_plan(unit_sobol(5, 1000), 3);
+  const SamplePlan limited = build_plan(unit_sobol(5, 1000), 3, 37);  // --samples 37
+  const SamplePlan reseeded = build_plan(unit_sobol(5, 1000), 4);
+  ASSERT_EQ(limited.samples, 37);
+  EXPECT_TRUE(is_prefix(all_values(small), all_values(big)));
+  EXPECT_EQ(all_values(limited), all_values(small));
+  EXPECT_EQ(all_values(reseeded), all_values(big));
+  EXPECT_EQ(all_values(build_plan(unit_sobol(5, 37), 3, 1000)), all_values(big));  // --samples above
+  // Backwards, one value at a time, equals forwards by rows.
+  std::vector<double> backwards(static_cast<size_t>(big.samples) * 5);
+  for (long long i = big.samples; i-- > 0;)
+    for (size_t j = 5; j-- > 0;) backwards[static_cast<size_t>(i) * 5 + j] = big.value(i, j);
+  EXPECT_EQ(backwards, all_values(big));
+  // The stream keys are the Monte Carlo ones: RandomStream(study seed, i).
+  for (long long i : {0LL, 1LL, 999LL}) EXPECT_EQ(big.seed(i), RandomStream(3, static_cast<uint64_t>(i)).key());
+  EXPECT_NE(all_seeds(reseeded), all_seeds(big));
+  // Every coordinate lies in (0, 1): no point but the skipped first has a zero coordinate.
+  for (double u : all_values(big)) {
+    EXPECT_GT(u, 0.0);
+    EXPECT_LT(u, 1.0);
+  }
+  EXPECT_THROW(big.value(1000, 0), std::out_of_range);
+  EXPECT_THROW(big.value(0, 5), std::out_of_range);
+}
+
+// u goes through each parameter's inverse CDF as for monte_carlo: the values of a parsed study
+// are quantile(distribution_j, u_ij) with u_ij from a plan of uniform (0, 1) parameters.
+TEST(SobolPlan, MapsThePointsThroughTheInverseCdfs) {
+  const StudyDefinition s = parse_study_text(mc_study("sobol_sequence", 256), "sobol.toml");
+  ASSERT_EQ(s.sweep.method, SweepMethod::sobol_sequence);
+  const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  const SamplePlan unit = build_plan(unit_sobol(s.sweep.parameters.size(), 256), 1);
+  ASSERT_EQ(plan.samples, 256);
+  for (long long i = 0; i < plan.samples; ++i)
+    for (size_t j = 0; j < plan.names.size(); ++j) {
+      const double x = plan.value(i, j);
+      EXPECT_TRUE(std::isfinite(x)) << i << " " << j;
+      EXPECT_EQ(x, quantile(s.sweep.parameters[j].distribution, unit.value(i, j))) << i << " " << j;
+    }
+}
+
+// At N = 1024 a uniform parameter's sample mean is within 0.1 standard errors of a pseudo-random
+// mean (1/sqrt(12 N) = 0.0090) in every dimension: each one-dimensional projection of the first
+// 2^10 points is the set {k / 1024}; with point 1024 in place of point 0 the error is below
+// 1/2048. A pseudo-random mean stays that close with probability about 0.08 per dimension.
+TEST(SobolPlan, UniformMeansConvergeFasterThanPseudoRandom) {
+  const long long n = 1024;
+  const double mc_error = 1.0 / std::sqrt(12.0 * static_cast<double>(n));
+  const SamplePlan plan = build_plan(unit_sobol(8, n), 1);
+  for (size_t j = 0; j < 8; ++j) {
+    double sum = 0;
+    for (long long i = 0; i < n; ++i) sum += plan.value(i, j);
+    const double error = std::fabs(sum / static_cast<double>(n) - 0.5);
+    EXPECT_LT(error, 0.1 * mc_error) << "dimension " << j;
+    EXPECT_LE(error, 1.0 / 2048) << "dimension " << j;
+  }
+}
+
+// Boost's table has kMaxSobolDimensions dimensions; the parser refuses more
+// (tests/study/sweep_parser_test.cc), the plan too.
+TEST(SobolPlan, TakesUpToBoostsDimensionCount) {
+  const auto P = static_cast<size_t>(SweepDefinition::kMaxSobolDimensions);
+  const SamplePlan widest = build_plan(unit_sobol(P, 2), 1);
+  EXPECT_EQ(widest.value(0, P - 1), 0.5);  // point 1 is (1/2, ..., 1/2)
+  EXPECT_THROW(build_plan(unit_sobol(P + 1, 2), 1), std::invalid_argument);
 }
 
 }  // namespace

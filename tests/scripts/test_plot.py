@@ -317,6 +317,10 @@ def files(tmp_path_factory):
     _engine("simulate", paper_study, "-o", out["sim"])
     _engine("run", d / "grid.toml", "-o", out["grid"], "--quiet", "--threads", 2)
     _engine("run", d / "mc.toml", "-o", out["mc"], "--quiet", "--threads", 2, ok_codes=(1,))
+    # the same sweep on the quasi-random Sobol points
+    (d / "sobol.toml").write_text(MC_STUDY.replace('method = "monte_carlo"', 'method = "sobol_sequence"'))
+    out["sobol"] = d / "sobol.h5"
+    _engine("run", d / "sobol.toml", "-o", out["sobol"], "--quiet", "--threads", 2, ok_codes=(0, 1))
     _engine("run", d / "eigen.toml", "-o", out["eigen"], "--quiet", "--threads", 2)
     for key, text in (("kr_grid", KR_GRID_STUDY), ("kr_mc", KR_MC_STUDY), ("held", HELD_STUDY),
                       *((f"applies_{a}", APPLIES_STUDY.replace("{applies_to}", a))
@@ -1281,10 +1285,13 @@ def test_band_only_for_random_sweeps(files):
         ax = _figure(files, "fmax-vs", key, param).axes[0]
         assert not [c for c in ax.collections if isinstance(c, PolyCollection)], key
         assert not [t for t in legend_texts(ax) if "band" in t or "%" in t], key
-    ax = _figure(files, "fmax-vs", "mc", "model.support_A.k_p_y").axes[0]
-    (band,) = by_gid(ax, "band_ramp")
-    assert has_visible_data(band) and band.get_alpha() > 0
-    assert band.get_label().startswith("5-95 % of the samples per bin")
+    for key in ("mc", "sobol"):
+        with results(files[key]) as res:
+            assert res.study_kind == {"mc": "monte_carlo", "sobol": "sobol_sequence"}[key]
+        ax = _figure(files, "fmax-vs", key, "model.support_A.k_p_y").axes[0]
+        (band,) = by_gid(ax, "band_ramp")
+        assert has_visible_data(band) and band.get_alpha() > 0, key
+        assert band.get_label().startswith("5-95 % of the samples per bin"), key
 
 
 # --- 6. grid: one line per value of the other parameter

@@ -75,11 +75,13 @@ def test_show_marks_overrides_reads_stdin_and_resolves_the_sweep(tmp_path):
     assert bad.stderr.startswith("buckle: error: --set model.nodes=-3: model.nodes = -3: ")
 
 
-def test_show_states_the_monte_carlo_draws(tmp_path):
+@pytest.mark.parametrize("method", ["monte_carlo", "sobol_sequence"])
+def test_show_states_the_monte_carlo_draws(tmp_path, method):
     study = tmp_path / "mc.toml"
-    study.write_text('[sweep]\nmethod = "monte_carlo"\nsamples = 40\n[[sweep.parameter]]\n'
+    study.write_text(f'[sweep]\nmethod = "{method}"\nsamples = 40\n[[sweep.parameter]]\n'
                      'path = "model.support_A.k_r_y"\ndistribution = "uniform"\ntolerance = "± 5 %"\n')
     text = show(study)
     t = tomllib.loads(text)
+    assert t["sweep"]["method"] == method
     assert t["sweep"]["samples"] == 40
     assert "uniform 182.78 .. 202.02 (192.4 ± 5 %)" in text

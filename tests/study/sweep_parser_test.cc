@@ -157,6 +157,33 @@ TEST_P(BadSweepText, IsReportedWithPositionKeyValueAndReason) {
   }
 }
 
+// A sobol_sequence sweep is parsed like a monte_carlo one: samples and per-parameter distributions.
+TEST(SweepParser, SobolSequenceTakesSamplesAndDistributions) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 64\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"uniform\"\nlow = 1.0\nhigh = 3.0\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\nstd = 1e5\n");
+  EXPECT_EQ(s.sweep.method, SweepMethod::sobol_sequence);
+  EXPECT_STREQ(to_string(s.sweep.method), "sobol_sequence");
+  EXPECT_EQ(s.sweep.sample_count(), 64);
+  ASSERT_EQ(s.sweep.parameters.size(), 2u);
+  EXPECT_EQ(s.sweep.parameters[0].distribution.kind, Distribution::uniform);
+  EXPECT_EQ(s.sweep.parameters[0].distribution.low, 1.0);
+  EXPECT_EQ(s.sweep.parameters[0].distribution.high, 3.0);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.kind, Distribution::normal);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.std, 1e5);
+}
+
+// kMaxSobolDimensions + 1 entries (the count is checked before the entries are read).
+std::string too_wide_sobol() {
+  std::string t = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 4\n";
+  for (long long j = 0; j <= SweepDefinition::kMaxSobolDimensions; ++j)
+    t += "[[sweep.parameter]]\npath = \"imperfection.force_N\"\n";
+  return t;
+}
+
+const std::string kSobol = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 10\n[[sweep.parameter]]\n";  // entry at line 4
+
 const std::string kMc = "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10\n[[sweep.parameter]]\n";  // entry at line 4
 const std::string kGrid = "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\n";                     // entry at line 3
 
@@ -237,8 +264,19 @@ INSTANTIATE_TEST_SUITE_P(
                  "[sweep]\nmethod = \"monte_carlo\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
                  "tolerance = \"± 5 %\"\n",
                  1, 1, "sweep.samples", "", "need samples"},
+        BadSweep{"sobol_too_many_samples", "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 10000001\n", 3, 11,
+                 "sweep.samples", "10000001", "above the limit of 10000000"},
+        BadSweep{"sobol_without_samples",
+                 "[sweep]\nmethod = \"sobol_sequence\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n",
+                 1, 1, "sweep.samples", "", "sobol_sequence sweeps need samples"},
+        BadSweep{"sobol_too_many_dimensions", too_wide_sobol(), 4, 1, "sweep.parameter", "",
+                 "has 3668 entries; a sobol_sequence sweep takes at most 3667"},
+        BadSweep{"sobol_with_grid_values", kSobol + "path = \"imperfection.force_N\"\nvalues = [1.0]\n", 6, 10,
+                 "sweep.parameter[0].values", "[1]", "belongs to grid sweeps; monte_carlo / latin_hypercube / sobol_sequence"},
+        BadSweep{"sobol_typo", "[sweep]\nmethod = \"sobol_sequense\"\n", 2, 10, "sweep.method", "\"sobol_sequense\"",
+                 "did you mean 'sobol_sequence'"},
         BadSweep{"samples_in_grid", "[sweep]\nmethod = \"grid\"\nsamples = 4\n", 3, 11, "sweep.samples", "4",
-                 "monte_carlo and latin_hypercube only"},
+                 "monte_carlo, latin_hypercube and sobol_sequence only"},
         BadSweep{"grid_without_parameters", "[sweep]\nmethod = \"grid\"\n", 1, 1, "sweep", "",
                  "without [[sweep.parameter]]"},
         BadSweep{"method_typo", "[sweep]\nmethod = \"gird\"\n", 2, 10, "sweep.method", "\"gird\"",
