@@ -84,6 +84,12 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
   if (d.robust != RobustMeasure::none && study.sweep.parameters.empty())
     check("robust", false,
           "needs tolerances to be robust against: add [sweep] method = \"monte_carlo\" with [[sweep.parameter]] entries");
+  // The confirmation draws fresh samples with another seed; a Sobol' sequence ignores the seed,
+  // so its fresh samples would be the inner ones again.
+  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::sobol_sequence)
+    check("robust", false,
+          "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
+          "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
 
   const toml::node* vars = r.take("variable");
   if (!vars) throw StudyFileError(study.file, position_of(*t), "optimize.variable", "", "needs [[optimize.variable]] entries");

@@ -452,6 +452,27 @@ TEST_F(Optimizer, ResumeRefusesAnotherStudyARunFileAndNoFile) {
   EXPECT_EQ(test::stored_differences(v1, v1_copy, {}).size(), 0u);
 }
 
+// A robust objective confirms on fresh samples drawn with another seed; a sobol_sequence sweep
+// gives the same points for every seed, so it is refused (a monte_carlo sweep is accepted).
+TEST(OptimizerInput, ARobustObjectiveRefusesASobolSequenceSweep) {
+  auto with_sweep = [](const std::string& method) {
+    std::string text = kNominal;
+    text.replace(text.find("max_evaluations = 9"), 19, "max_evaluations = 9\nrobust = \"mean\"");
+    return text + "\n[sweep]\nmethod = \"" + method + "\"\nsamples = 8\n[[sweep.parameter]]\n" +
+           "path = \"model.support_A.k_r_y\"\ndistribution = \"uniform\"\ntolerance = \"± 5 %\"\n";
+  };
+  EXPECT_EQ(parse_study_text(with_sweep("monte_carlo"), "mc.toml").optimize.robust, RobustMeasure::mean);
+  try {
+    parse_study_text(with_sweep("sobol_sequence"), "sobol.toml");
+    ADD_FAILURE() << "a robust objective over a sobol_sequence sweep was accepted";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key(), "optimize.robust");
+    EXPECT_NE(e.reason().find("which a sobol_sequence sweep (the same points for every seed) cannot give"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
 struct BadCase {
   const char* name;
