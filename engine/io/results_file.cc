@@ -298,8 +298,6 @@ H5::DataSet create_dataset(H5::H5File& file, const SchemaObject& o, const std::s
   return ds;
 }
 
-std::string overrides_text(const RootInfo& r) { return overrides_line_text(r.study_overrides); }
-
 json root_attribute_values(const RootInfo& r) {
   return {
       {"schema_name", kSchemaName},   {"schema_version", kCurrentResultsVersion}, {"buckle_version", r.buckle_version},
@@ -358,7 +356,7 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
         object = &group;
       } else {
         const std::size_t exact = path == "/study_text"        ? root.study_text.size()
-                                  : path == "/study_overrides" ? overrides_text(root).size()
+                                  : path == "/study_overrides" ? overrides_line_text(root.study_overrides).size()
                                                                : 1;
         dataset = create_dataset(file, o, path, dims, exact);
         object = &dataset;
@@ -386,7 +384,7 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
   {
     const H5::DataSet ds = file.openDataSet("/study_overrides");
     const H5::DataType type = ds.getDataType();
-    const std::vector<char> buffer = h5::pack({overrides_text(root)}, type.getSize());
+    const std::vector<char> buffer = h5::pack({overrides_line_text(root.study_overrides)}, type.getSize());
     ds.write(buffer.data(), type);
   }
   auto scalar = [&](const char* path, double v) { file.openDataSet(path).write(&v, H5::PredType::NATIVE_DOUBLE); };

@@ -569,10 +569,10 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
     c.ramp_F_max_N = evaluate_sample(single, build_plan(single.sweep, 0), 0, false).F_max_N;
     const long long n = fresh.samples;
     std::vector<double> quantity(static_cast<size_t>(n), NAN);
-    std::vector<long long> todo;
+    std::vector<long long> to_compute;
     for (long long i = 0; i < n; ++i) {
       if (kept_row(values, first_row + i, row)) quantity[static_cast<size_t>(i)] = quantity_of(row);
-      else todo.push_back(i);
+      else to_compute.push_back(i);
     }
 #ifdef BUCKLE_WITH_MPI
     if (distributed) {
@@ -582,23 +582,23 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
       for (long long i = 0; i < n; ++i)
         quantity[static_cast<size_t>(i)] = quantity_of(write_outcome(outcomes[static_cast<size_t>(i)], values, first_row + i));
       file.flush();
-      todo.clear();
+      to_compute.clear();
     }
 #endif
     PlantCache cache(8);
-    for (size_t first = 0; first < todo.size() && !interrupt_requested(); first += static_cast<size_t>(quantity_rows)) {
-      const long long m = static_cast<long long>(std::min(todo.size() - first, static_cast<size_t>(quantity_rows)));
+    for (size_t first = 0; first < to_compute.size() && !interrupt_requested(); first += static_cast<size_t>(quantity_rows)) {
+      const long long m = static_cast<long long>(std::min(to_compute.size() - first, static_cast<size_t>(quantity_rows)));
       std::vector<SampleOutcome> outcomes(static_cast<size_t>(m));
       std::vector<char> computed(static_cast<size_t>(m), 0);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
       for (long long k = 0; k < m; ++k) {
         if (interrupt_requested()) continue;
-        outcomes[k] = evaluate_sample(s, fresh, todo[first + k], false, &cache);
+        outcomes[k] = evaluate_sample(s, fresh, to_compute[first + k], false, &cache);
         computed[k] = 1;
       }
       for (long long k = 0; k < m; ++k)
         if (computed[k]) {
-          const long long i = todo[first + k];
+          const long long i = to_compute[first + k];
           quantity[static_cast<size_t>(i)] = quantity_of(write_outcome(outcomes[k], values, first_row + i));
         }
       file.flush();

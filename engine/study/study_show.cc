@@ -47,65 +47,85 @@ std::string toml_string(std::string_view s) {
   return out + "\"";
 }
 
-// One table: its own keys first, then its sub-tables (TOML puts a table's keys before the
-// headers of its sub-tables).
-struct Section {
-  std::string name;  // full dotted path, "" for the root
-  std::vector<std::string> lines;
-  std::vector<Section> subs;
-};
-
-class ShowVisitor {
+// Walks a field list (model/field_visitor.h) and hands every key to
+// sink.key(table, key, value, unit, doc), its value as TOML text, and every table's dotted path
+// to sink.table(path) where the table starts (tables before their sub-tables).
+template <class Sink>
+class FieldTextVisitor {
  public:
-  ShowVisitor(Section& section, const PositionMap& positions) : section_(section), positions_(positions) {}
+  FieldTextVisitor(std::string table, Sink& sink) : table_(std::move(table)), sink_(sink) {}
 
   void number(std::string_view key, double& v, std::string_view unit, std::string_view doc) {
-    add(key, toml_number(v), unit, doc);
+    sink_.key(table_, key, toml_number(v), unit, doc);
   }
   void integer(std::string_view key, int& v, std::string_view unit, std::string_view doc) {
-    add(key, std::to_string(v), unit, doc);
+    sink_.key(table_, key, std::to_string(v), unit, doc);
   }
-  void flag(std::string_view key, bool& v, std::string_view doc) { add(key, v ? "true" : "false", "", doc); }
-  void text(std::string_view key, std::string& v, std::string_view doc) { add(key, toml_string(v), "", doc); }
+  void flag(std::string_view key, bool& v, std::string_view doc) { sink_.key(table_, key, v ? "true" : "false", "", doc); }
+  void text(std::string_view key, std::string& v, std::string_view doc) { sink_.key(table_, key, toml_string(v), "", doc); }
   void number_list(std::string_view key, std::vector<double>& v, std::string_view unit, std::string_view doc) {
-    add(key, toml_list(v), unit, doc);
+    sink_.key(table_, key, toml_list(v), unit, doc);
   }
   template <class Enum>
   void choice(std::string_view key, Enum& v, ChoiceList<Enum> choices, std::string_view doc) {
-    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + choice_names(choices) + ")");
+    sink_.key(table_, key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + choice_names(choices) + ")");
   }
   template <class Fn>
   void table(std::string_view key, Fn&& visit_sub) {
-    section_.subs.push_back({path(key), {}, {}});
-    ShowVisitor sub(section_.subs.back(), positions_);
+    const std::string path = dotted(table_, key);
+    sink_.table(path);
+    FieldTextVisitor sub(path, sink_);
     visit_sub(sub);
   }
 
- private:
-  std::string path(std::string_view key) const {
-    return section_.name.empty() ? std::string(key) : section_.name + "." + std::string(key);
+  static std::string dotted(const std::string& table, std::string_view key) {
+    return table.empty() ? std::string(key) : table + "." + std::string(key);
   }
-  void add(std::string_view key, const std::string& value, std::string_view unit, std::string_view doc) {
+
+ private:
+  std::string table_;
+  Sink& sink_;
+};
+
+// show_study's TOML: one section per table in the order the tables start, each with its own
+// keys (TOML puts a table's keys before the headers of its sub-tables, and a table starts
+// before its sub-tables, so this order is valid).
+struct Section {
+  std::string name;  // full dotted path, "" for the root
+  std::vector<std::string> lines;
+};
+
+struct ShowSink {
+  const PositionMap& positions;
+  std::vector<Section> sections{Section{}};
+
+  Section& section(const std::string& name) {
+    for (Section& s : sections)
+      if (s.name == name) return s;
+    return sections.emplace_back(Section{name, {}});
+  }
+  void table(const std::string& path) { section(path); }
+  void key(const std::string& table, std::string_view key, const std::string& value, std::string_view unit,
+           std::string_view doc) {
     std::string comment = "# ";
     if (!unit.empty() && unit != "1") comment.append("[").append(unit).append("] ");
     comment.append(doc);
-    const auto at = positions_.find(path(key));
-    if (at == positions_.end())
+    const auto at = positions.find(FieldTextVisitor<ShowSink>::dotted(table, key));
+    if (at == positions.end())
       comment += " (default)";
     else if (!at->second.source.empty())
       comment += " (" + at->second.source + ")";
-    section_.lines.push_back(std::string(key) + " = " + value + "  " + comment);
+    section(table).lines.push_back(std::string(key) + " = " + value + "  " + comment);
   }
-
-  Section& section_;
-  const PositionMap& positions_;
+  std::string text() const {
+    std::string out;
+    for (const Section& s : sections) {
+      if (!s.name.empty()) out += "\n[" + s.name + "]\n";
+      for (const std::string& line : s.lines) out += line + "\n";
+    }
+    return out;
+  }
 };
-
-void emit(const Section& s, std::string& out) {
-  if (!s.name.empty()) out += "\n[" + s.name + "]\n";
-  for (const std::string& line : s.lines) out += line + "\n";
-  for (const Section& sub : s.subs) emit(sub, out);
-}
 
 const char* applies_to_words(AppliesTo a) {
   switch (a) {
@@ -117,33 +137,9 @@ const char* applies_to_words(AppliesTo a) {
 }
 
 // The rows of study_keys_markdown: one per key, with its full path.
-class KeysVisitor {
- public:
-  KeysVisitor(std::string prefix, std::vector<std::string>& rows) : prefix_(std::move(prefix)), rows_(rows) {}
+struct KeysSink {
+  std::vector<std::string> rows;
 
-  void number(std::string_view key, double& v, std::string_view unit, std::string_view doc) {
-    add(key, toml_number(v), unit, doc);
-  }
-  void integer(std::string_view key, int& v, std::string_view unit, std::string_view doc) {
-    add(key, std::to_string(v), unit, doc);
-  }
-  void flag(std::string_view key, bool& v, std::string_view doc) { add(key, v ? "true" : "false", "", doc); }
-  void text(std::string_view key, std::string& v, std::string_view doc) { add(key, toml_string(v), "", doc); }
-  void number_list(std::string_view key, std::vector<double>& v, std::string_view unit, std::string_view doc) {
-    add(key, toml_list(v), unit, doc);
-  }
-  template <class Enum>
-  void choice(std::string_view key, Enum& v, ChoiceList<Enum> choices, std::string_view doc) {
-    add(key, toml_string(choice_name(v, choices)), "", std::string(doc) + " (" + choice_names(choices) + ")");
-  }
-  template <class Fn>
-  void table(std::string_view key, Fn&& visit_sub) {
-    KeysVisitor sub(path(key), rows_);
-    visit_sub(sub);
-  }
-
- private:
-  std::string path(std::string_view key) const { return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key); }
   static std::string cell(std::string_view text) {
     std::string out;
     for (char c : text) {
@@ -152,34 +148,34 @@ class KeysVisitor {
     }
     return out;
   }
-  void add(std::string_view key, const std::string& value, std::string_view unit, std::string_view doc) {
-    rows_.push_back("| `" + cell(path(key)) + "` | `" + cell(value) + "` | " + cell(unit) + " | " + cell(doc) + " |");
+  void table(const std::string&) {}
+  void key(const std::string& table, std::string_view key, const std::string& value, std::string_view unit,
+           std::string_view doc) {
+    rows.push_back("| `" + cell(FieldTextVisitor<KeysSink>::dotted(table, key)) + "` | `" + cell(value) + "` | " +
+                   cell(unit) + " | " + cell(doc) + " |");
   }
-
-  std::string prefix_;
-  std::vector<std::string>& rows_;
 };
 
 }  // namespace
 
 std::string study_keys_markdown() {
   StudyDefinition defaults;  // what the reader starts from: every key at its default
-  std::vector<std::string> rows;
-  KeysVisitor v("", rows);
+  KeysSink sink;
+  FieldTextVisitor<KeysSink> v("", sink);
   defaults.visit(v);
   std::string out = "| key | default | unit | description |\n|---|---|---|---|\n";
-  for (const std::string& row : rows) out += row + "\n";
+  for (const std::string& row : sink.rows) out += row + "\n";
   return out;
 }
 
 std::string show_study(const StudyDefinition& study) {
   StudyDefinition copy = study;  // visit() takes the fields by reference
-  Section root;
-  ShowVisitor v(root, study.positions);
+  ShowSink sink{study.positions};
+  FieldTextVisitor<ShowSink> v("", sink);
   copy.visit(v);
   std::string out = "# " + study.file + " as buckle resolves it: every key, its value, [unit], what it is;\n"
                     "# (default) where the file does not set it, (--set ...) where the command line does.\n";
-  emit(root, out);
+  out += sink.text();
   const SweepDefinition& sw = study.sweep;
   out += "\n[sweep]\nmethod = " + toml_string(to_string(sw.method)) + "\n";
   if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube ||
@@ -193,11 +189,8 @@ std::string show_study(const StudyDefinition& study) {
       for (const std::string& t : p.tied) list += (list.empty() ? "" : ", ") + toml_string(t);
       out += "tie = [" + list + "]\n";
     }
-    if (sw.method == SweepMethod::grid) {
-      std::string list;
-      for (double v : p.values) list += (list.empty() ? "" : ", ") + toml_number(v);
-      out += "values = [" + list + "]  # as resolved (" + std::to_string(p.values.size()) + " values)\n";
-    }
+    if (sw.method == SweepMethod::grid)
+      out += "values = " + toml_list(p.values) + "  # as resolved (" + std::to_string(p.values.size()) + " values)\n";
     if (p.path.rfind("model.", 0) == 0)
       out += "applies_to = " + toml_string(to_string(p.applies_to)) + "  # " + applies_to_words(p.applies_to) + "\n";
   }
