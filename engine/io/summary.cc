@@ -138,7 +138,8 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return pearson_of_ranks(ranks_of(x), ranks_of(y));
 }
 
-SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) {
+SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
+                      [[maybe_unused]] const DesignLayout& design) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;  // one quantity per summarised output (sample_outputs.h)
@@ -205,8 +206,9 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels) 
   return s;
 }
 
-SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters, const std::vector<double>& levels) {
-  return summarize(SampleRowsSource(rows, n_parameters), levels);
+SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters, const std::vector<double>& levels,
+                      const DesignLayout& design) {
+  return summarize(SampleRowsSource(rows, n_parameters), levels, design);
 }
 
 }  // namespace buckle::io

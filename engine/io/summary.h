@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "engine/io/design_layout.h"
 #include "engine/io/results_records.h"
 #include "engine/io/row_source.h"
 #include "engine/io/spearman_interval.h"
@@ -35,11 +36,13 @@
 namespace buckle::io {
 
 // Throws std::invalid_argument if a level is outside [0, 1].
-SummaryData summarize(const RowSource& rows, const std::vector<double>& quantile_levels);
+// `design`: the plan's structure; a Saltelli, Morris or nested design adds its part of /summary.
+SummaryData summarize(const RowSource& rows, const std::vector<double>& quantile_levels,
+                      const DesignLayout& design = {});
 // The same for a list of completed rows (all of them count). Throws std::invalid_argument if a
 // row has a parameter count other than n_parameters or a level is outside [0, 1].
 SummaryData summarize(const std::vector<SampleRow>& rows, std::size_t n_parameters,
-                      const std::vector<double>& quantile_levels);
+                      const std::vector<double>& quantile_levels, const DesignLayout& design = {});
 
 // The pieces, for tests and other callers; they run the same sorts as summarize().
 QuantityStats describe_values(const std::vector<double>& values, const std::vector<double>& quantile_levels);

@@ -251,7 +251,8 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     }
   }
   // /summary covers the committed rows; the writer computes it after a flush.
-  auto summary = [&] { return io::summarize(io::CommittedRows(*file), file->layout().quantile_levels); };
+  const io::DesignLayout design = plan.design_layout();
+  auto summary = [&] { return io::summarize(io::CommittedRows(*file), file->layout().quantile_levels, design); };
   io::SummaryData final_summary;
 
   install_interrupt_handler();

@@ -266,7 +266,8 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
         ++report.trace_slots_used;
       }
     }
-    out.write_summary(io::summarize(rows, layout.parameter_names.size(), layout.quantile_levels));
+    const io::DesignLayout design = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), n).design_layout();
+    out.write_summary(io::summarize(rows, layout.parameter_names.size(), layout.quantile_levels, design));
     out.close();
   } catch (...) {
     fs::remove(temp, ec);

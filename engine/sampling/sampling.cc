@@ -39,6 +39,36 @@ size_t grid_position(const std::vector<SweepParameter>& parameters, long long i,
 
 }  // namespace
 
+io::DesignLayout SamplePlan::design_layout() const {
+  io::DesignLayout d;
+  d.seed = study_seed_;
+  d.bootstrap = bootstrap_;
+  switch (method) {
+    case SweepMethod::sobol:
+      d.kind = io::DesignKind::saltelli;
+      d.n_parameters = names.size();
+      d.groups = samples / static_cast<long long>(names.size() + 2);
+      break;
+    case SweepMethod::morris:
+      d.kind = io::DesignKind::morris;
+      d.n_parameters = names.size();
+      d.groups = samples / static_cast<long long>(names.size() + 1);
+      d.morris_levels = morris_levels_;
+      break;
+    case SweepMethod::nested: {
+      d.kind = io::DesignKind::nested;
+      d.n_outer_parameters = outer_.size();
+      d.n_parameters = names.size() - outer_.size();
+      d.outer_points = 1;
+      for (const SweepParameter& p : outer_) d.outer_points *= static_cast<long long>(p.values.size());
+      d.groups = samples / d.outer_points;
+      break;
+    }
+    default: break;
+  }
+  return d;
+}
+
 uint64_t SamplePlan::seed(long long sample) const {
   return RandomStream(study_seed_, static_cast<uint64_t>(sample)).key();
 }
@@ -62,6 +92,9 @@ double SamplePlan::value(long long i, size_t j) const {
       e.discard(j);  // coordinate j of the point
       return quantile(parameters_[j].distribution, sobol_unit(e()));
     }
+    case SweepMethod::sobol:
+    case SweepMethod::morris:
+    case SweepMethod::nested: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
   }
   return 0.0;
 }

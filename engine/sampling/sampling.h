@@ -36,11 +36,15 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/design_layout.h"
 #include "engine/study/sweep_definition.h"
 
 namespace buckle::study {
 
-struct SobolSequence;  // the Boost engine of a sobol_sequence plan (sampling.cc)
+struct SobolSequence;   // the Boost engine of a sobol_sequence plan (sampling.cc)
+struct SaltelliDesign;  // method sobol (saltelli_design.h)
+struct MorrisDesign;    // method morris (morris_design.h)
+struct GaussianCopula;  // [sweep.copula] (gaussian_copula.h)
 
 class SamplePlan {
  public:
@@ -64,6 +68,16 @@ class SamplePlan {
   std::vector<SweepParameter> parameters_;  // grid values and distributions
   std::vector<double> stored_;              // latin_hypercube: [samples x P], row-major
   std::shared_ptr<const SobolSequence> sobol_;  // sobol_sequence: the engine at x_1, copied per query
+  std::shared_ptr<const SaltelliDesign> saltelli_;
+  std::shared_ptr<const MorrisDesign> morris_;
+  std::shared_ptr<const GaussianCopula> copula_;
+  std::vector<SweepParameter> outer_;  // nested: the outer grid
+  long long bootstrap_ = 0;
+  int morris_levels_ = 0;
+
+ public:
+  // What /summary needs to know of the plan's structure (io/design_layout.h).
+  io::DesignLayout design_layout() const;
 };
 
 // limit > 0 overrides the sample count (see above). The sweep was validated when parsed.

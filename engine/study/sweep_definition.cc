@@ -1,11 +1,21 @@
 #include "engine/study/sweep_definition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "engine/model/invalid_parameter.h"
 
 namespace buckle::study {
+namespace {
+
+// a b for a, b >= 0, saturated at kMaxSamples + 1 (sample_count's "above the limit").
+long long saturated_product(long long a, long long b) {
+  if (a != 0 && b > (SweepDefinition::kMaxSamples + 1) / a) return SweepDefinition::kMaxSamples + 1;
+  return std::min(a * b, SweepDefinition::kMaxSamples + 1);
+}
+
+}  // namespace
 
 long long SweepDefinition::sample_count() const {
   switch (method) {
@@ -23,8 +33,21 @@ long long SweepDefinition::sample_count() const {
     case SweepMethod::monte_carlo:
     case SweepMethod::latin_hypercube:
     case SweepMethod::sobol_sequence: return samples;
+    case SweepMethod::sobol: return saturated_product(samples, static_cast<long long>(parameters.size()) + 2);
+    case SweepMethod::morris: return saturated_product(samples, static_cast<long long>(parameters.size()) + 1);
+    case SweepMethod::nested: {
+      long long n = samples;
+      for (const auto& p : outer) n = saturated_product(n, static_cast<long long>(p.values.size()));
+      return n;
+    }
   }
   return 0;
+}
+
+std::vector<SweepParameter> SweepDefinition::columns() const {
+  std::vector<SweepParameter> c = outer;
+  c.insert(c.end(), parameters.begin(), parameters.end());
+  return c;
 }
 
 const char* to_string(SweepMethod m) {
@@ -34,6 +57,9 @@ const char* to_string(SweepMethod m) {
     case SweepMethod::monte_carlo: return "monte_carlo";
     case SweepMethod::latin_hypercube: return "latin_hypercube";
     case SweepMethod::sobol_sequence: return "sobol_sequence";
+    case SweepMethod::sobol: return "sobol";
+    case SweepMethod::morris: return "morris";
+    case SweepMethod::nested: return "nested";
   }
   return "?";
 }

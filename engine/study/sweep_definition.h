@@ -3,7 +3,10 @@
 //
 //   [sweep]
 //   method = "grid"            # single | grid | monte_carlo | latin_hypercube | sobol_sequence
-//   samples = 1000             # monte_carlo, latin_hypercube, sobol_sequence
+//                              # | sobol (Sobol indices) | morris (screening) | nested (outer x inner)
+//   samples = 1000             # monte_carlo, latin_hypercube, sobol_sequence: samples;
+//                              # sobol: base size N (plan: N (P + 2) rows); morris: trajectories r
+//                              # (plan: r (P + 1) rows); nested: inner samples per outer point
 //
 //   [[sweep.parameter]]        # one entry per varied study key
 //   path = "model.support_A.k_r_y"      # any numeric key of the file
@@ -32,6 +35,8 @@
 //   traces = 1         # keep load-deflection traces of this many samples
 //   trace_selection = "first"   # first (the first samples in plan order) | worst (lowest F_max)
 
+#include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +47,7 @@
 
 namespace buckle::study {
 
-enum class SweepMethod { single, grid, monte_carlo, latin_hypercube, sobol_sequence };
+enum class SweepMethod { single, grid, monte_carlo, latin_hypercube, sobol_sequence, sobol, morris, nested };
 enum class AppliesTo { truth, design, both };
 
 struct SweepParameter {
@@ -57,10 +62,26 @@ struct SweepParameter {
   SourcePosition position;
 };
 
+// [sweep.copula]: a Gaussian copula over some of the distribution parameters (their inputs
+// become dependent; the marginals stay as given, Nataf transform in sampling/).
+struct CopulaSpec {
+  std::vector<std::size_t> columns;        // positions in SweepDefinition::parameters
+  std::vector<double> rank_correlation;    // requested Spearman matrix, k x k row-major
+  std::vector<double> normal_correlation;  // the copula's matrix R_ij = 2 sin(pi rho_S,ij / 6)
+  SourcePosition position;
+};
+
 struct SweepDefinition {
   SweepMethod method = SweepMethod::single;
-  long long samples = 1;
-  std::vector<SweepParameter> parameters;
+  long long samples = 1;                   // see the table above, per method
+  std::vector<SweepParameter> parameters;  // nested: the inner parameters (distributions)
+  std::vector<SweepParameter> outer;       // nested: the outer design keys (grid values)
+  int morris_levels = 4;                   // morris: levels of the grid in the unit cube
+  long long bootstrap = 1000;              // sobol, morris: resamples of the bootstrap intervals
+  std::optional<CopulaSpec> copula;        // monte_carlo, latin_hypercube, sobol_sequence, nested
+
+  // The varied keys in the order of the results file's columns: outer (nested) then parameters.
+  std::vector<SweepParameter> columns() const;
 
   static constexpr long long kMaxSamples = 10'000'000;
   // Parameters of a sobol_sequence sweep: the dimensions of Boost's Joe-Kuo table.
