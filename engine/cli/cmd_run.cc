@@ -2,6 +2,7 @@
 //            [--force] [--quiet] [--json]: every sample of the study into one results file, then
 //            its headline statistics (count, mean, quantiles of F_max and F_max_eigen).
 
+#include <array>
 #include <cstdio>
 #include <regex>
 #include <string>
@@ -59,6 +60,27 @@ nlohmann::json spearman_json(const io::SummarisedQuantity& q, const std::vector<
   return list;
 }
 
+// /summary/sobol as JSON, the file's names: per output first_order, total, first_order_ci,
+// total_ci (per parameter, in column order; null for NaN), groups_used, groups_dropped.
+nlohmann::json sobol_json(const io::SobolData& d, const std::vector<std::string>& names) {
+  nlohmann::json out = {{"base_size", d.base_size}, {"bootstrap", d.bootstrap}, {"parameters", names}};
+  auto list = [](const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(number_or_null(x));
+    return a;
+  };
+  auto pairs = [](const std::vector<std::array<double, 2>>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& p : v) a.push_back({number_or_null(p[0]), number_or_null(p[1])});
+    return a;
+  };
+  for (const io::SobolQuantity& q : d.quantities)
+    out[q.name] = {{"first_order", list(q.first_order)},       {"total", list(q.total)},
+                   {"first_order_ci", pairs(q.first_order_ci)}, {"total_ci", pairs(q.total_ci)},
+                   {"groups_used", q.groups_used},              {"groups_dropped", q.groups_dropped}};
+  return out;
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
 // summarised output (null where there is no value).
 nlohmann::json run_json(const study::RunReport& r) {
@@ -72,6 +94,7 @@ nlohmann::json run_json(const study::RunReport& r) {
                      {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles},
                      {"spearman", spearman_json(q, r.parameter_names)}};
   }
+  if (r.summary.sobol) stats["sobol"] = sobol_json(*r.summary.sobol, r.parameter_names);
   return {{"output", r.output},
           {"rows", r.samples_in_file},
           {"completed", r.summary.n_completed},

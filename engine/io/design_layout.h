@@ -15,6 +15,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace buckle::io {
 
@@ -29,6 +31,8 @@ struct DesignLayout {
   int morris_levels = 0;               // morris: grid levels p in the unit cube
   long long bootstrap = 0;             // saltelli, morris: resamples of the bootstrap intervals
   uint64_t seed = 0;                   // the study seed: the bootstrap's streams
+  // saltelli: the outputs to estimate indices of (the evaluated ones, sobol_indices.h)
+  std::vector<std::string> quantities;
 };
 
 }  // namespace buckle::io

@@ -329,6 +329,14 @@ std::string& current_object() {
   return path;
 }
 
+// /summary/sobol without Sobol quantities, or its group of a quantity not in the list.
+bool is_unused_sobol_group(const std::string& path, const std::vector<std::string>& quantities) {
+  if (path == "/summary/sobol") return quantities.empty();
+  const std::string prefix = "/summary/sobol/";
+  if (path.compare(0, prefix.size(), prefix) != 0) return false;
+  return std::find(quantities.begin(), quantities.end(), path.substr(prefix.size())) == quantities.end();
+}
+
 // Builds the complete layout in `file` and writes everything known at creation.
 void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& root, const NominalInfo& nominal) {
   const ResultsSchema& schema = current_results_schema();
@@ -340,6 +348,10 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
     if (std::any_of(skipped_groups.begin(), skipped_groups.end(), [&](const std::string& g) { return under(o.path, g); }))
       continue;
     if (o.optional && o.path == "/optimization" && layout.optimization_capacity == 0) {
+      skipped_groups.push_back(o.path);
+      continue;
+    }
+    if (o.optional && is_unused_sobol_group(o.path, layout.sobol_quantities)) {
       skipped_groups.push_back(o.path);
       continue;
     }
@@ -728,6 +740,8 @@ void ResultsFile::Impl::load() {
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
   layout.quantile_levels = read_doubles(dataset("/summary/" + summarised_outputs().front() + "/quantile_levels"));
+  for (const char* name : {"F_max_N", "F_max_eigen_N", "F_adm_passive_N"})
+    if (h5::exists(file, std::string("/summary/sobol/") + name)) layout.sobol_quantities.push_back(name);
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -909,6 +923,8 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
   b.values.resize(summarised_outputs().size());
   for (std::vector<double>& column : b.values) column.assign(n, kNotEvaluated);
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
+  b.index.assign(n, -1);
+  b.F_adm_passive_N.assign(n, kNotEvaluated);
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
     const H5::DataSet& status = m.dataset("/samples/status");
@@ -924,6 +940,9 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     if (parameter != RowSource::kNoParameter)
       h5::read_column(m.dataset("/samples/parameters"), first, count, static_cast<hsize_t>(parameter),
                       H5::PredType::NATIVE_DOUBLE, b.parameter.data());
+    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
+    h5::read_rows(m.dataset("/samples/F_adm_passive_N"), first, count, H5::PredType::NATIVE_DOUBLE,
+                  b.F_adm_passive_N.data());
   } catch (const H5::Exception& e) {
     m.io_error("reading rows " + std::to_string(first) + " + " + std::to_string(count) + " of /samples", e);
   }
@@ -1111,6 +1130,11 @@ void ResultsFile::write_summary(const SummaryData& s) {
     if (sq.stats.quantiles.size() != q || sq.stats.quantile_levels != m.layout.quantile_levels)
       m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
   }
+  if (s.sobol)
+    for (const SobolQuantity& sq : s.sobol->quantities)
+      if (sq.first_order.size() != p || sq.total.size() != p || sq.first_order_ci.size() != p ||
+          sq.total_ci.size() != p)
+        m.refuse("summary: /summary/sobol/" + sq.name + " needs " + std::to_string(p) + " entries (one per parameter)");
   try {
     auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
     auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
@@ -1136,6 +1160,25 @@ void ResultsFile::write_summary(const SummaryData& s) {
     put_int("/summary/n_completed", s.n_completed);
     put_int("/summary/n_ok", s.n_ok);
     put_int("/summary/n_error", s.n_error);
+    if (s.sobol) {
+      put_int("/summary/sobol/base_size", s.sobol->base_size);
+      put_int("/summary/sobol/bootstrap", s.sobol->bootstrap);
+      for (const SobolQuantity& sq : s.sobol->quantities) {
+        const std::string g = "/summary/sobol/" + sq.name;
+        if (!h5::exists(m.file, g)) continue;  // not an output of this file's study
+        auto pairs = [](const std::vector<std::array<double, 2>>& v) {
+          std::vector<double> flat;
+          for (const auto& a : v) flat.insert(flat.end(), {a[0], a[1]});
+          return flat;
+        };
+        write_doubles(m.dataset(g + "/first_order"), sq.first_order);
+        write_doubles(m.dataset(g + "/total"), sq.total);
+        write_doubles(m.dataset(g + "/first_order_ci"), pairs(sq.first_order_ci));
+        write_doubles(m.dataset(g + "/total_ci"), pairs(sq.total_ci));
+        put_int(g + "/groups_used", sq.groups_used);
+        put_int(g + "/groups_dropped", sq.groups_dropped);
+      }
+    }
   } catch (const H5::Exception& e) {
     m.io_error("cannot write /summary", e);
   }
@@ -1167,6 +1210,29 @@ SummaryData ResultsFile::read_summary() const {
         const std::vector<double> ci = read_doubles(m.dataset(spearman_ci_path(sq.name)));
         for (std::size_t k = 0; k + 1 < ci.size(); k += 2) sq.spearman_ci.push_back({ci[k], ci[k + 1]});
       }
+    }
+    if (!m.layout.sobol_quantities.empty()) {
+      SobolData d;
+      d.base_size = read_scalar_int(m.dataset("/summary/sobol/base_size"));
+      d.bootstrap = read_scalar_int(m.dataset("/summary/sobol/bootstrap"));
+      auto pairs = [](const std::vector<double>& flat) {
+        std::vector<std::array<double, 2>> v;
+        for (std::size_t k = 0; k + 1 < flat.size(); k += 2) v.push_back({flat[k], flat[k + 1]});
+        return v;
+      };
+      for (const std::string& name : m.layout.sobol_quantities) {
+        const std::string g = "/summary/sobol/" + name;
+        SobolQuantity sq;
+        sq.name = name;
+        sq.first_order = read_doubles(m.dataset(g + "/first_order"));
+        sq.total = read_doubles(m.dataset(g + "/total"));
+        sq.first_order_ci = pairs(read_doubles(m.dataset(g + "/first_order_ci")));
+        sq.total_ci = pairs(read_doubles(m.dataset(g + "/total_ci")));
+        sq.groups_used = read_scalar_int(m.dataset(g + "/groups_used"));
+        sq.groups_dropped = read_scalar_int(m.dataset(g + "/groups_dropped"));
+        d.quantities.push_back(std::move(sq));
+      }
+      s.sobol = std::move(d);
     }
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);

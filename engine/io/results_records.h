@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -109,12 +110,33 @@ struct SummarisedQuantity {
   std::vector<SpearmanInterval> spearman_ci;  // [n_parameters] (low, high), Fisher z
 };
 
+// One output's Sobol indices (/summary/sobol/<name>/, io/sobol_indices.h): per parameter the
+// first-order (Saltelli 2010) and total (Jansen 1999) index and their 95 % bootstrap
+// percentile intervals (NaN without bootstrap), over the complete groups of the Saltelli design.
+struct SobolQuantity {
+  std::string name;                               // the output, e.g. F_max_eigen_N
+  std::vector<double> first_order;                // [n_parameters]
+  std::vector<double> total;                      // [n_parameters]
+  std::vector<std::array<double, 2>> first_order_ci;  // [n_parameters] (low, high)
+  std::vector<std::array<double, 2>> total_ci;        // [n_parameters] (low, high)
+  int64_t groups_used = 0;     // groups whose P + 2 rows are all ok with a finite value
+  int64_t groups_dropped = 0;  // groups with a completed row that is not (failed or not finite)
+};
+
+// /summary/sobol: present for a sobol sweep (method = "sobol").
+struct SobolData {
+  int64_t base_size = 0;   // N, the design's groups
+  int64_t bootstrap = 0;   // resamples of the intervals (0: none)
+  std::vector<SobolQuantity> quantities;  // the evaluated outputs, FileLayout::sobol_quantities order
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
   int64_t n_ok = 0;
   int64_t n_error = 0;
   std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
+  std::optional<SobolData> sobol;  // a sobol sweep's indices (summary.h)
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -181,6 +203,9 @@ struct FileLayout {
   // which sample a pending row is). Not given: /samples/index stays -1 until write_row sets it.
   // When given, write_row refuses a row whose index differs.
   SampleIndexRule sample_index;
+  // A sobol sweep: the outputs /summary/sobol holds indices of (sobol_indices.h); empty: no
+  // /summary/sobol group.
+  std::vector<std::string> sobol_quantities;
 };
 
 }  // namespace buckle::io

@@ -15,6 +15,8 @@
 // interval over them (spearman_ci: Fisher z, se = sqrt(1.06 / (n - 3)), spearman_interval.h;
 // NaN if n < 4 or the coefficient is NaN).
 // n_completed = the completed rows, n_ok / n_error count status.
+// A Saltelli design (design.kind == saltelli, method sobol) adds the Sobol indices of its
+// quantities (SummaryData::sobol, io/sobol_summary.h).
 //
 // The rows are read a block at a time (row_source.h): once for the quantities, then once per
 // parameter the blocks that hold a row that counts. Each column that counts is sorted in memory

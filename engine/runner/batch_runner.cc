@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/control/controller_kinds.h"
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/io/study_hash.h"
@@ -160,6 +161,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
   layout.sample_index = shard.index;
+  if (study.sweep.method == SweepMethod::sobol) layout.sobol_quantities = sobol_quantities(study);
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -183,6 +185,16 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
 }
 
 }  // namespace
+
+std::vector<std::string> sobol_quantities(const StudyDefinition& study) {
+  const EvaluateParameters& ev = study.evaluate;
+  const bool ramp = ev.mode != EvaluateMode::eigen;
+  std::vector<std::string> q;
+  if (ramp) q.push_back("F_max_N");
+  if (ev.mode != EvaluateMode::ramp) q.push_back("F_max_eigen_N");
+  if (ramp && (ev.passive || !control::has_controller(study.controller))) q.push_back("F_adm_passive_N");
+  return q;
+}
 
 std::string default_output_path(const StudyDefinition& s) {
   if (!s.study.output.empty()) return s.study.output;
@@ -251,7 +263,8 @@ RunReport run_study(const StudyDefinition& study, const RunOptions& o) {
     }
   }
   // /summary covers the committed rows; the writer computes it after a flush.
-  const io::DesignLayout design = plan.design_layout();
+  io::DesignLayout design = plan.design_layout();
+  design.quantities = file->layout().sobol_quantities;
   auto summary = [&] { return io::summarize(io::CommittedRows(*file), file->layout().quantile_levels, design); };
   io::SummaryData final_summary;
 
@@ -448,6 +461,14 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
             : p.applies_to == AppliesTo::design ? " (design model only)" : " (truth and design)");
     for (const auto& t : p.tied) s << ", tied: " << t;
     s << "\n";
+  }
+  if (study.sweep.method == SweepMethod::sobol) {
+    const io::DesignLayout d = plan.design_layout();
+    s << "design     Saltelli: N = " << d.groups << " base samples, P = " << d.n_parameters << " parameters, N (P + 2) = "
+      << d.groups * static_cast<long long>(d.n_parameters + 2) << " evaluations (groups A, B, AB^(1..P)); "
+      << "Sobol indices of";
+    for (const std::string& q : sobol_quantities(study)) s << " " << q;
+    s << ", " << study.sweep.bootstrap << " bootstrap resamples\n";
   }
   if (time_one_sample && shard.rows > 0) {
     const auto t0 = std::chrono::steady_clock::now();

@@ -97,6 +97,10 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
 // study.output if set, else results/<study file stem>.h5 (results/<study name>.h5 without file).
 std::string default_output_path(const StudyDefinition& study);
 
+// The outputs a sobol sweep's /summary/sobol holds indices of: those the study evaluates
+// (F_max_N with a ramp, F_max_eigen_N with eigen, F_adm_passive_N with the passive ramp).
+std::vector<std::string> sobol_quantities(const StudyDefinition& study);
+
 // The rows of shard K of N: `rows` of them, row p holding plan index K - 1 + p N.
 struct ShardRows {
   int64_t rows = 0;

@@ -244,6 +244,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;
   layout.sample_index = {0, 1};
+  layout.sobol_quantities = ref_layout.sobol_quantities;
 
   const fs::path target(output);
   std::string temp_name = ".";
@@ -266,7 +267,8 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
         ++report.trace_slots_used;
       }
     }
-    const io::DesignLayout design = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), n).design_layout();
+    io::DesignLayout design = build_plan(study.sweep, static_cast<uint64_t>(study.study.seed), n).design_layout();
+    design.quantities = layout.sobol_quantities;
     out.write_summary(io::summarize(rows, layout.parameter_names.size(), layout.quantile_levels, design));
     out.close();
   } catch (...) {

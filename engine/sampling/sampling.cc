@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/sampling/random_stream.h"
+#include "engine/sampling/saltelli_design.h"
 
 namespace buckle::study {
 
@@ -92,7 +93,7 @@ double SamplePlan::value(long long i, size_t j) const {
       e.discard(j);  // coordinate j of the point
       return quantile(parameters_[j].distribution, sobol_unit(e()));
     }
-    case SweepMethod::sobol:
+    case SweepMethod::sobol: return quantile(parameters_[j].distribution, saltelli_->unit(i, j));
     case SweepMethod::morris:
     case SweepMethod::nested: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
   }
@@ -111,6 +112,11 @@ std::vector<double> SamplePlan::row(long long i) const {
     for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, sobol_unit(e()));
     return r;
   }
+  if (method == SweepMethod::sobol && i >= 0 && i < samples) {  // one point
+    const std::vector<double> u = saltelli_->unit_row(i);
+    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, u[j]);
+    return r;
+  }
   for (size_t j = 0; j < r.size(); ++j) r[j] = value(i, j);
   return r;
 }
@@ -118,7 +124,9 @@ std::vector<double> SamplePlan::row(long long i) const {
 long long plan_size(const SweepDefinition& sweep, long long limit) {
   long long n = sweep.sample_count();
   if (limit > 0) n = std::min(n, limit);
-  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single) n = limit;
+  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single &&
+      sweep.method != SweepMethod::sobol)  // sobol: the first N plan rows, like a grid
+    n = limit;
   return n;
 }
 
@@ -140,6 +148,14 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
                                   std::to_string(SweepDefinition::kMaxSobolDimensions) + " parameters, not " +
                                   std::to_string(P));
     plan.sobol_ = std::make_shared<const SobolSequence>(SobolSequence{boost::random::sobol(P)});
+  }
+  if (sweep.method == SweepMethod::sobol) {
+    if (P < 1 || 2 * P > static_cast<size_t>(SweepDefinition::kMaxSobolDimensions))
+      throw std::invalid_argument("sample plan: a sobol design takes 1.." +
+                                  std::to_string(SweepDefinition::kMaxSobolDimensions / 2) + " parameters, not " +
+                                  std::to_string(P));
+    plan.saltelli_ = std::make_shared<const SaltelliDesign>(P, seed);
+    plan.bootstrap_ = sweep.bootstrap;
   }
   if (sweep.method != SweepMethod::latin_hypercube) return plan;
 

@@ -90,6 +90,13 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
     check("robust", false,
           "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
           "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
+  // A Saltelli design is not a sample of the inputs' distribution (its AB rows repeat the A rows
+  // but for one column): a robust measure over it would weight those rows P + 2 times.
+  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::sobol)
+    check("robust", false,
+          "needs a sample of the tolerances' distribution; a sobol sweep is a Saltelli design for sensitivity "
+          "indices (groups of rows that differ in one column): use [sweep] method = \"monte_carlo\" or "
+          "\"latin_hypercube\"");
 
   const toml::node* vars = r.take("variable");
   if (!vars) throw StudyFileError(study.file, position_of(*t), "optimize.variable", "", "needs [[optimize.variable]] entries");

@@ -181,6 +181,12 @@ std::string show_study(const StudyDefinition& study) {
   if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube ||
       sw.method == SweepMethod::sobol_sequence)
     out += "samples = " + std::to_string(sw.samples) + "\n";
+  if (sw.method == SweepMethod::sobol) {
+    out += "samples = " + std::to_string(sw.samples) + "  # base size N\n";
+    out += "bootstrap = " + std::to_string(sw.bootstrap) + "  # resamples of the indices' 95 % intervals\n";
+    out += "# Saltelli design: N (P + 2) = " + std::to_string(sw.samples) + " x " +
+           std::to_string(sw.parameters.size() + 2) + " evaluations (A, B and one AB^(j) per parameter)\n";
+  }
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
   for (const SweepParameter& p : sw.parameters) {
     out += "\n[[sweep.parameter]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";

@@ -86,6 +86,8 @@ struct SweepDefinition {
   static constexpr long long kMaxSamples = 10'000'000;
   // Parameters of a sobol_sequence sweep: the dimensions of Boost's Joe-Kuo table.
   static constexpr long long kMaxSobolDimensions = 3667;
+  // sobol, morris: upper limit of `bootstrap` (each resample re-runs the estimators).
+  static constexpr long long kMaxBootstrap = 100'000;
 
   // Number of samples of the plan (grid: product of the value counts).
   long long sample_count() const;

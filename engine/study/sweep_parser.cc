@@ -261,6 +261,23 @@ class ParameterReader {
   TomlReader reader_;
 };
 
+// [sweep] bootstrap: resamples of the bootstrap intervals of the designs that estimate
+// indices (sobol, morris); refused for the other methods.
+void read_bootstrap(const toml::table& t, TomlReader& reader, SweepDefinition& sweep) {
+  const toml::node* n = t.get("bootstrap");
+  if (!n) return;
+  const bool takes = sweep.method == SweepMethod::sobol || sweep.method == SweepMethod::morris;
+  const auto v = n->value<int64_t>();
+  if (!v || !n->is_integer()) reader.fail(*n, "bootstrap", "must be an integer");
+  if (!takes) reader.fail(*n, "bootstrap", "applies to sobol and morris sweeps only (their index intervals)");
+  if (*v < 0 || *v > SweepDefinition::kMaxBootstrap)
+    reader.fail(*n, "bootstrap",
+                "must be 0 (no intervals) .. " + std::to_string(SweepDefinition::kMaxBootstrap) + " resamples");
+  sweep.bootstrap = *v;
+  int marked = 0;
+  reader.integer("bootstrap", marked, "", "");  // marks the key as known
+}
+
 }  // namespace
 
 bool parse_tolerance(const std::string& text, Tolerance& out) {
@@ -298,10 +315,11 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   else if (method == "monte_carlo") sweep.method = SweepMethod::monte_carlo;
   else if (method == "latin_hypercube") sweep.method = SweepMethod::latin_hypercube;
   else if (method == "sobol_sequence") sweep.method = SweepMethod::sobol_sequence;
+  else if (method == "sobol") sweep.method = SweepMethod::sobol;
   else
     reader.fail(*t->get("method"), "method",
-                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence" +
-                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence"}));
+                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence, sobol" +
+                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence", "sobol"}));
   int samples = 0;
   const toml::node* samples_node = t->get("samples");
   if (samples_node) {
@@ -316,15 +334,29 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   }
   reader.integer("samples", samples, "", "");  // marks the key as known
   const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube ||
-                      sweep.method == SweepMethod::sobol_sequence;
+                      sweep.method == SweepMethod::sobol_sequence || sweep.method == SweepMethod::sobol;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
-                         "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>");
+                         "monte_carlo, latin_hypercube, sobol_sequence and sobol sweeps need samples = <count>");
   if (!random && samples_node)
-    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only");
+    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube, sobol_sequence and sobol only");
+  if (sweep.method == SweepMethod::sobol && samples_node) {
+    const long long n = sweep.samples;
+    if (n < 2 || (n & (n - 1)) != 0)
+      reader.fail(*samples_node, "samples",
+                  "is the base size N of a sobol sweep and must be a power of two >= 2 (the Sobol points 0 .. N-1 "
+                  "of a power-of-two N form a net: every elementary interval holds its share of the points)");
+  }
+  read_bootstrap(*t, reader, sweep);
   if (const toml::node* params = reader.take("parameter")) {
     const toml::array* a = params->as_array();
     if (!a) reader.fail(*params, "parameter", "must be an array of tables: [[sweep.parameter]]");
+    if (sweep.method == SweepMethod::sobol &&
+        2 * static_cast<long long>(a->size()) > SweepDefinition::kMaxSobolDimensions)
+      throw StudyFileError(study.file, position_of(*params), "sweep.parameter", "",
+                           "has " + std::to_string(a->size()) + " entries; a sobol sweep takes at most " +
+                               std::to_string(SweepDefinition::kMaxSobolDimensions / 2) +
+                               " (its 2P-dimensional Sobol points use Boost's Joe-Kuo direction numbers)");
     if (sweep.method == SweepMethod::sobol_sequence &&
         static_cast<long long>(a->size()) > SweepDefinition::kMaxSobolDimensions)
       throw StudyFileError(study.file, position_of(*params), "sweep.parameter", "",

@@ -151,7 +151,8 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
-                                path != "/summary/n_ok" && path != "/summary/n_error";
+                                path != "/summary/n_ok" && path != "/summary/n_error" &&
+                                path.rfind("/summary/sobol", 0) != 0;  // a design's indices, not a sample output
     if (row_output || summary_object) {
       EXPECT_TRUE(declared.count(path)) << path << " is in results.v1.json but not in visit_sample_outputs";
     }
