@@ -7,6 +7,9 @@
     scripts/plot.py fmax-map FILE P1 P2            heat map of F_max over a 2-D grid
     scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
     scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
+    scripts/plot.py sobol FILE                     Sobol indices of a sobol study (/summary/sobol):
+                                                   first-order and total per parameter, one figure
+                                                   per output
     scripts/plot.py history FILE                   optimisation objective versus evaluation
     scripts/plot.py all FILE                       every plot that fits the file
 
@@ -722,7 +725,7 @@ def _bin_stats(x, y, discrete, counts=False):
     return (np.array(out), [g.size for g in groups]) if counts else np.array(out)
 
 
-RANDOM_KINDS = ("monte_carlo", "latin_hypercube", "sobol_sequence")
+RANDOM_KINDS = ("monte_carlo", "latin_hypercube", "sobol_sequence", "sobol")
 
 
 def _F_cr_of_samples(res, ok):
@@ -1337,6 +1340,71 @@ def plot_history(res, direction="auto"):
 # ----------------------------------------------------------------------------------- output
 
 
+SOBOL_LABELS = {"F_max_N": "F_max (ramp)", "F_max_eigen_N": "F_max,eigen (frozen-load boundary)",
+                "F_adm_passive_N": "F_adm (passive ramp)"}
+
+
+def sobol_outputs(res):
+    """The outputs /summary/sobol holds indices of, in the file's order."""
+    if not res.has("/summary/sobol"):
+        raise PlotError(f"{res.path}: no /summary/sobol (study_kind {res.study_kind}; "
+                        "Sobol indices come from [sweep] method = \"sobol\")")
+    return [name for name in SOBOL_LABELS if res.has(f"/summary/sobol/{name}")]
+
+
+def sobol_data(res, name, n_parameters):
+    """first_order, total and their (n, 2) intervals of /summary/sobol/<name>, and the groups used
+    and dropped."""
+    g = f"/summary/sobol/{name}"
+    out = {}
+    for key, shape in (("first_order", (n_parameters,)), ("total", (n_parameters,)),
+                       ("first_order_ci", (n_parameters, 2)), ("total_ci", (n_parameters, 2))):
+        out[key] = np.asarray(res.read(f"{g}/{key}"), dtype=float)
+        if out[key].shape != shape:
+            raise PlotError(f"{res.path}: {g}/{key} has shape {out[key].shape}, expected {list(shape)}")
+    out["used"] = int(res.read(f"{g}/groups_used"))
+    out["dropped"] = int(res.read(f"{g}/groups_dropped"))
+    return out
+
+
+def plot_sobol(res, name):
+    """Horizontal bars of the first-order (Saltelli) and total (Jansen) Sobol index of every
+    parameter for output `name`, each with its 95 % bootstrap interval as an error bar, ranked by
+    the total index."""
+    names = res.parameter_names()
+    d = sobol_data(res, name, len(names))
+    key = np.where(np.isfinite(d["total"]), -d["total"], np.inf)
+    order = np.argsort(key, kind="stable")   # largest total index first, undefined last
+    ypos = np.arange(len(names))
+    height = 0.4
+    n_base = int(res.read("/summary/sobol/base_size"))
+    with style():
+        fig, axes = _new_figure(SIZE_SINGLE)
+        ax = axes[0][0]
+        for k, (what, label, color) in enumerate((("first_order", "first order S_j (Saltelli 2010)", COLORS["F_adm"]),
+                                                  ("total", "total ST_j (Jansen 1999)", COLORS["F_max"]))):
+            v, ci = d[what][order], d[what + "_ci"][order]
+            offs = ypos + (k - 0.5) * height
+            ax.barh(offs, np.nan_to_num(v, nan=0.0), height=height * 0.9, color=color, label=label,
+                    gid=f"bars_{what}", zorder=2)
+            have = np.isfinite(v) & np.isfinite(ci[:, 0]) & np.isfinite(ci[:, 1])
+            if have.any():
+                bars = ax.errorbar(v[have], offs[have], xerr=[v[have] - ci[have, 0], ci[have, 1] - v[have]],
+                                   fmt="none", ecolor="black", elinewidth=0.9, capsize=2.0, zorder=3,
+                                   label="95 % bootstrap interval" if k == 0 else "_nolegend_")
+                bars.lines[2][0].set_gid(f"interval_{what}")
+        ax.set_yticks(ypos)
+        ax.set_yticklabels([_short_name(res, names[i]) for i in order])
+        ax.invert_yaxis()
+        ax.axvline(0.0, color="black", linewidth=0.8)
+        ax.set_xlabel(f"Sobol index of {SOBOL_LABELS[name]} [-]")
+        ax.set_ylabel("varied parameter")
+        _title(fig, res, f"Sobol indices of {SOBOL_LABELS[name]} (N = {n_base}, {d['used']} groups used, "
+                         f"{d['dropped']} dropped)")
+        _legends_below(fig, [(ax, [])], ncol=1)
+    return fig
+
+
 def save(fig, path, fmt):
     with style():
         fig.savefig(path, format=fmt, dpi=DPI, metadata=METADATA[fmt])
@@ -1399,6 +1467,9 @@ def make_plots(res, command, args):
         emit(plot_fmax_hist(res, args.quantity), "fmax-hist", _qsuffix(res, args.quantity))
     elif command == "sensitivity":
         emit(plot_sensitivity(res, args.quantity), "sensitivity", _qsuffix(res, args.quantity))
+    elif command == "sobol":
+        for name in sobol_outputs(res):
+            emit(plot_sobol(res, name), "sobol", name)
     elif command == "history":
         emit(plot_history(res, args.direction), "history")
     elif command == "all":
@@ -1433,6 +1504,8 @@ def plan_all(res):
             for i in range(len(names)):
                 for j in range(i + 1, len(names)):
                     plan.append(("fmax-map", {"p1": names[i], "p2": names[j]}))
+    if res.has("/summary/sobol") and done.any():
+        plan.append(("sobol", {}))
     if res.has("/traces"):
         for s in sorted({t["sample_index"] for t in res.traces()}):
             plan.append(("trajectory", {"sample": s}))
@@ -1468,6 +1541,8 @@ def build_parser():
     s = sub.add_parser("fmax-hist", parents=[common, quantity], help="histogram and empirical CDF")
     s.add_argument("file")
     s = sub.add_parser("sensitivity", parents=[common, quantity], help="Spearman rank correlations")
+    s.add_argument("file")
+    s = sub.add_parser("sobol", parents=[common], help="Sobol indices of a sobol study")
     s.add_argument("file")
     s = sub.add_parser("history", parents=[common], help="optimisation history")
     s.add_argument("file")

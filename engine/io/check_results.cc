@@ -455,6 +455,7 @@ class Checker {
         }
       }
     }
+    check_sobol(n_samples);
     if (history_length_ >= 0 && dims_.count("n_optimization_capacity") &&
         history_length_ > dims_["n_optimization_capacity"])
       problem("/optimization/history", "length " + std::to_string(history_length_) + " exceeds the capacity " +
@@ -462,6 +463,34 @@ class Checker {
   }
 
   int64_t traces_used_ = 0;
+
+  // /summary/sobol where present: a sobol study's, its base size N = floor(n_samples / (P + 2))
+  // (a --samples run keeps complete groups only), and used + dropped groups <= N.
+  void check_sobol(int64_t n_samples) {
+    if (!h5::exists(file_, "/summary/sobol")) return;
+    if (root_string("study_kind") != "sobol")
+      problem("/summary/sobol", "is present in a " + in_quotes(root_string("study_kind")) + " study (sobol only)");
+    std::vector<int64_t> base;
+    if (!read_all("/summary/sobol/base_size", H5::PredType::NATIVE_INT64, base) || base.size() != 1 ||
+        !dims_.count("n_parameters"))
+      return;
+    const int64_t width = dims_["n_parameters"] + 2;
+    if (n_samples >= 0 && base[0] != n_samples / width)
+      problem("/summary/sobol/base_size", "is " + std::to_string(base[0]) + "; n_samples = " + std::to_string(n_samples) +
+                                              " holds " + std::to_string(n_samples / width) + " groups of P + 2 = " +
+                                              std::to_string(width));
+    for (const char* name : {"F_max_N", "F_max_eigen_N", "F_adm_passive_N"}) {
+      const std::string g = std::string("/summary/sobol/") + name;
+      std::vector<int64_t> used, dropped;
+      if (!h5::exists(file_, g) || !read_all(g + "/groups_used", H5::PredType::NATIVE_INT64, used) ||
+          !read_all(g + "/groups_dropped", H5::PredType::NATIVE_INT64, dropped) || used.size() != 1 ||
+          dropped.size() != 1)
+        continue;
+      if (used[0] < 0 || dropped[0] < 0 || used[0] + dropped[0] > base[0])
+        problem(g, "groups_used = " + std::to_string(used[0]) + " and groups_dropped = " + std::to_string(dropped[0]) +
+                       " do not fit in base_size = " + std::to_string(base[0]));
+    }
+  }
 
   // The schema's finite_if_ok: completed rows with status ok hold finite values of these
   // datasets under the root's evaluate.

@@ -5,8 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/io/summary.h"
-
 namespace buckle::io {
 namespace {
 
@@ -84,11 +82,21 @@ SobolEstimate estimate(const std::vector<double>& f_A, const std::vector<double>
   return e;
 }
 
+// Q(p) of sorted values, numpy's 'linear' (Hyndman & Fan type 7), as summary.h's
+// quantile_linear (summary.cc uses this file through sobol_summary.h, so it cannot include
+// summary.h).
+double quantile_sorted(const std::vector<double>& sorted, double p) {
+  const double h = (static_cast<double>(sorted.size()) - 1) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+}
+
 std::array<double, 2> percentile_interval(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
   if (values.empty()) return {kNaN, kNaN};
   std::sort(values.begin(), values.end());
-  return {quantile_linear(values, 0.025), quantile_linear(values, 0.975)};
+  return {quantile_sorted(values, 0.025), quantile_sorted(values, 0.975)};
 }
 
 }  // namespace

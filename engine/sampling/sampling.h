@@ -20,9 +20,12 @@
 //                    for monte_carlo. The values depend on i only (no seed); at most
 //                    kMaxSobolDimensions parameters. The sample's own stream (seed(i)) still
 //                    comes from the study seed, as for the other methods.
+//   sobol            a Saltelli design (saltelli_design.h): plan index i is group i / (P + 2),
+//                    role i % (P + 2): A_k, B_k, then A_k with column j from B_k; A and B are the
+//                    halves of the scrambled points 0 .. N-1 of a 2P-dimensional Sobol sequence
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
-// N points).
+// N points; sobol: the first N plan rows, capped at N (P + 2) like a grid).
 //
 // Memory: single, grid, Monte Carlo and Sobol plans store nothing per sample (Sobol: 64 direction
 // numbers per parameter); a sample's values and

@@ -7,6 +7,9 @@
 //   samples = 1000             # monte_carlo, latin_hypercube, sobol_sequence: samples;
 //                              # sobol: base size N (plan: N (P + 2) rows); morris: trajectories r
 //                              # (plan: r (P + 1) rows); nested: inner samples per outer point
+//   bootstrap = 1000           # sobol, morris: resamples of the indices' 95 % intervals
+//                              # (0: none; at most kMaxBootstrap); refused for other methods
+//                              # sobol: samples must be a power of two >= 2, 2P <= 3667
 //
 //   [[sweep.parameter]]        # one entry per varied study key
 //   path = "model.support_A.k_r_y"      # any numeric key of the file

@@ -306,6 +306,26 @@ INSTANTIATE_TEST_SUITE_P(
                }(),
                "",
                {"{FILE}:4:1: ", "sweep.parameter", "has 3668 entries; a sobol_sequence sweep takes at most 3667"}},
+        BadRun{"sobol_samples_not_a_power_of_two", "[sweep]\nmethod = \"sobol\"\nsamples = 12\n", "",
+               {"{FILE}:3:11: ", "sweep.samples = 12", "must be a power of two >= 2", "form a net"}},
+        BadRun{"sobol_samples_one", "[sweep]\nmethod = \"sobol\"\nsamples = 1\n", "",
+               {"{FILE}:3:11: ", "sweep.samples = 1", "must be a power of two >= 2"}},
+        BadRun{"sobol_bootstrap_negative", "[sweep]\nmethod = \"sobol\"\nsamples = 4\nbootstrap = -1\n", "",
+               {"{FILE}:4:13: ", "sweep.bootstrap = -1", "must be 0 (no intervals) .. 100000"}},
+        BadRun{"sobol_bootstrap_above_limit", "[sweep]\nmethod = \"sobol\"\nsamples = 4\nbootstrap = 100001\n", "",
+               {"{FILE}:4:13: ", "sweep.bootstrap = 100001", "must be 0 (no intervals) .. 100000"}},
+        BadRun{"sobol_bootstrap_not_integer", "[sweep]\nmethod = \"sobol\"\nsamples = 4\nbootstrap = 2.5\n", "",
+               {"{FILE}:4:13: ", "sweep.bootstrap = 2.5", "must be an integer"}},
+        BadRun{"bootstrap_on_monte_carlo", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\nbootstrap = 10\n", "",
+               {"{FILE}:4:13: ", "sweep.bootstrap = 10", "applies to sobol and morris sweeps only"}},
+        BadRun{"sobol_design_too_many_dimensions",
+               [] {
+                 std::string t = "[sweep]\nmethod = \"sobol\"\nsamples = 4\n";
+                 for (int j = 0; j < 1834; ++j) t += "[[sweep.parameter]]\npath = \"imperfection.force_N\"\n";
+                 return t;
+               }(),
+               "",
+               {"{FILE}:4:1: ", "sweep.parameter", "has 1834 entries; a sobol sweep takes at most 1833"}},
         BadRun{"grid_without_values",
                "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n", "",
                {"{FILE}:3:1: ", "sweep.parameter[0]", "exactly one of values, linspace, logspace"}},
@@ -551,7 +571,7 @@ TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
 
 const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "optimize_q",
                                        "optimize_q_robust", "paper_baseline",   "qr_weights_grid",
-                                       "stiffness_tolerance_mc"};
+                                       "sobol_tolerances",  "stiffness_tolerance_mc"};
 
 TEST(ExampleStudies, ListCoversEveryStudyFile) {
   std::set<std::string> files, listed(std::begin(kExampleStudies), std::end(kExampleStudies));
@@ -582,6 +602,74 @@ TEST(RunCli, SobolSequenceStudyIsTheSameOnOneAndTwoThreads) {
   const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
   ASSERT_EQ(f.layout().n_samples_in_file, 12);
   for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+}
+
+// A sobol study (a Saltelli design): the file passes check-results, records study_kind sobol
+// and the plan's rows, holds /summary/sobol for the evaluated outputs, and is the same on one
+// and two threads and after a resume; `--json` carries the indices; --dry-run explains the plan.
+TEST(RunCli, SobolStudyIsTheSameOnOneAndTwoThreadsAndResumed) {
+  const TempDir dir;
+  std::string text = small_study(4);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"sobol\"");
+  text.replace(text.find("samples = 4\n"), 12, "samples = 4\nbootstrap = 50\n");
+  const std::string study = dir.write("sobol.toml", text);
+  const std::string one = dir.file("one.h5"), two = dir.file("two.h5");
+  const RunResult a = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(one) + " --threads 1 --quiet --json --no-timing", dir);
+  const RunResult b = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --threads 2 --quiet", dir);
+  ASSERT_LE(a.exit_code, 1) << a.err;
+  EXPECT_EQ(b.exit_code, a.exit_code) << b.err;
+  EXPECT_EQ(check_results(one), 0);
+  EXPECT_EQ(test::differences_text(one, two), "");
+  const io::ResultsFile f = io::ResultsFile::open_existing(one, false);
+  EXPECT_EQ(f.root().study_kind, "sobol");
+  const study::StudyDefinition s = study::parse_study_text(text, "sobol.toml");
+  const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  ASSERT_EQ(f.layout().n_samples_in_file, 16);  // N (P + 2) = 4 x 4
+  for (long long i = 0; i < 16; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+  EXPECT_EQ(f.layout().sobol_quantities, (std::vector<std::string>{"F_max_N", "F_max_eigen_N", "F_adm_passive_N"}));
+  const io::SummaryData summary = f.read_summary();
+  ASSERT_TRUE(summary.sobol.has_value());
+  EXPECT_EQ(summary.sobol->base_size, 4);
+  EXPECT_EQ(summary.sobol->bootstrap, 50);
+  const io::SobolQuantity& q = summary.sobol->quantities.at(1);
+  EXPECT_EQ(q.name, "F_max_eigen_N");
+  EXPECT_EQ(q.groups_used + q.groups_dropped, 4);
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  const nlohmann::json& js = j.at("statistics").at("sobol");
+  EXPECT_EQ(js.at("base_size"), 4);
+  EXPECT_EQ(js.at("F_max_eigen_N").at("groups_used"), q.groups_used);
+  EXPECT_EQ(js.at("F_max_eigen_N").at("first_order").size(), 2u);
+  if (q.groups_used >= 2 && std::isfinite(q.total[0])) {
+    EXPECT_EQ(js.at("F_max_eigen_N").at("total")[0].get<double>(), q.total[0]);
+  }
+  {  // rows 5.. count as not computed: resume gives the same file
+    H5::H5File h(two, H5F_ACC_RDWR);
+    H5::DataSet d = h.openDataSet("/samples/completed");
+    std::vector<uint8_t> flags(16, 0);
+    for (int k = 0; k < 5; ++k) flags[k] = 1;
+    d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+  }
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --resume --threads 2 --quiet", dir);
+  EXPECT_EQ(r.exit_code, a.exit_code) << r.err;
+  EXPECT_EQ(test::differences_text(one, two), "");
+  {  // check-results reads /summary/sobol: more groups than N is refused
+    const std::string bad = dir.file("bad.h5");
+    fs::copy_file(one, bad);
+    H5::H5File h(bad, H5F_ACC_RDWR);
+    const int64_t too_many = 5;
+    h.openDataSet("/summary/sobol/F_max_N/groups_used").write(&too_many, H5::PredType::NATIVE_INT64);
+    h.close();
+    EXPECT_EQ(check_results(bad), 2);
+  }
+  const test::CommandResult show =
+      test::run_command(test::shell_quoted(test::buckle_binary()) + " show " + test::shell_quoted(study));
+  EXPECT_EQ(show.exit_code, 0) << show.output;
+  EXPECT_NE(show.output.find("bootstrap = 50"), std::string::npos) << show.output;
+  EXPECT_NE(show.output.find("# Saltelli design: N (P + 2) = 4 x 4 evaluations"), std::string::npos) << show.output;
+  const RunResult dry = buckle_run(test::shell_quoted(study) + " --dry-run", dir);
+  EXPECT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_NE(dry.out.find("Saltelli: N = 4 base samples, P = 2 parameters, N (P + 2) = 16 evaluations"), std::string::npos)
+      << dry.out;
 }
 
 class ExampleStudy : public ::testing::TestWithParam<const char*> {};

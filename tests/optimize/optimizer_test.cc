@@ -473,6 +473,22 @@ TEST(OptimizerInput, ARobustObjectiveRefusesASobolSequenceSweep) {
   }
 }
 
+// A sobol sweep is a Saltelli design (groups of rows that differ in one column), not a sample of
+// the tolerances' distribution: a robust objective over it is refused.
+TEST(OptimizerInput, ARobustObjectiveRefusesASobolSweep) {
+  std::string text = kNominal;
+  text.replace(text.find("max_evaluations = 9"), 19, "max_evaluations = 9\nrobust = \"mean\"");
+  text += "\n[sweep]\nmethod = \"sobol\"\nsamples = 8\n[[sweep.parameter]]\n"
+          "path = \"model.support_A.k_r_y\"\ndistribution = \"uniform\"\ntolerance = \"± 5 %\"\n";
+  try {
+    parse_study_text(text, "sobol.toml");
+    ADD_FAILURE() << "a robust objective over a sobol sweep was accepted";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key(), "optimize.robust");
+    EXPECT_NE(e.reason().find("a sobol sweep is a Saltelli design"), std::string::npos) << e.what();
+  }
+}
+
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
 struct BadCase {
   const char* name;

@@ -91,6 +91,27 @@ TEST(Merge, ThreeShardsEqualTheSingleRunWorstTraces) {
   expect_merge_equals_single(s, s.dir.file("merged.h5"), "213");
 }
 
+// A sobol study's shards hold scattered plan indices, so a shard alone has incomplete Saltelli
+// groups only (no indices); the merged file equals the single run, /summary/sobol included.
+TEST(Merge, SobolShardsEqualTheSingleRunAndCompleteTheGroups) {
+  std::string text = cheap_study(4, kEvaluateFirst);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"sobol\"");
+  Sharded s(text, 16);  // N (P + 2) = 4 x 4
+  {
+    const io::ResultsFile part = io::ResultsFile::open_existing(s.part(1), false);
+    const io::SummaryData summary = part.read_summary();
+    ASSERT_TRUE(summary.sobol.has_value());
+    for (const io::SobolQuantity& q : summary.sobol->quantities) {
+      EXPECT_EQ(q.groups_used, 0) << q.name;
+      EXPECT_EQ(q.groups_dropped, 0) << q.name;
+    }
+  }
+  expect_merge_equals_single(s, s.dir.file("merged.h5"), "231");
+  const io::SummaryData merged = io::ResultsFile::open_existing(s.dir.file("merged.h5"), false).read_summary();
+  ASSERT_TRUE(merged.sobol.has_value());
+  for (const io::SobolQuantity& q : merged.sobol->quantities) EXPECT_EQ(q.groups_used + q.groups_dropped, 4) << q.name;
+}
+
 // Every per-sample output of the list (io/sample_outputs.h) goes through merge, each with a
 // value of its own in every row: two shards written with the io API, merged in process.
 TEST(Merge, EveryOutputOfTheListIsMerged) {

@@ -1413,3 +1413,71 @@ def test_history_title_of_a_robust_objective():
     assert plot._optimization_varied_text(Stored()) == (
         "varied: controller design (the design variables); each objective over 8 samples of the "
         "[sweep] parameters (truth)")
+
+
+# ----------------------------------------------------------------------------- sobol
+
+SOBOL_STUDY = """
+[study]
+name = "small_sobol"
+seed = 3
+[model]
+nodes = 9
+[evaluate]
+mode = "eigen"
+passive = false
+[sweep]
+method = "sobol"
+samples = 16
+bootstrap = 50
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+tolerance = "± 30 %"
+[[sweep.parameter]]
+path = "model.beam_youngs_modulus_Pa"
+tolerance = "± 5 %"
+"""
+
+
+@pytest.fixture(scope="module")
+def sobol_file(tmp_path_factory):
+    d = tmp_path_factory.mktemp("sobol")
+    (d / "small_sobol.toml").write_text(SOBOL_STUDY)
+    path = d / "small_sobol.h5"
+    _engine("run", d / "small_sobol.toml", "-o", path, "--quiet", "--threads", 2)
+    return path
+
+
+def test_sobol_bars_and_intervals_are_the_files(sobol_file, tmp_path, cli):
+    with h5py.File(sobol_file, "r") as f:
+        g = f["summary/sobol/F_max_eigen_N"]
+        first, total = g["first_order"][:], g["total"][:]
+        first_ci, total_ci = g["first_order_ci"][:], g["total_ci"][:]
+        names = [n.decode() for n in f["samples/parameter_names"][:]]
+        assert "F_max_N" not in f["summary/sobol"]
+    assert np.all(np.isfinite(total)) and np.all(np.isfinite(first_ci))
+    with results(sobol_file) as res:
+        assert plot.sobol_outputs(res) == ["F_max_eigen_N"]
+        fig = plot.plot_sobol(res, "F_max_eigen_N")
+    ax = fig.axes[0]
+    order = np.argsort(-total, kind="stable")
+    assert [t.get_text() for t in ax.get_yticklabels()] == [names[i] for i in order]
+    containers = [c for c in ax.containers if hasattr(c, "patches")]
+    first_bars, total_bars = containers[0], containers[1]
+    assert [b.get_width() for b in first_bars] == pytest.approx(list(first[order]))
+    assert [b.get_width() for b in total_bars] == pytest.approx(list(total[order]))
+    for what, ci, v in (("first_order", first_ci, first), ("total", total_ci, total)):
+        (segments,) = by_gid(ax, f"interval_{what}")
+        ends = np.array([[s[0][0], s[1][0]] for s in segments.get_segments()])
+        np.testing.assert_allclose(ends, ci[order], rtol=0, atol=1e-12)
+    assert ax.get_xlabel() == "Sobol index of F_max,eigen (frozen-load boundary) [-]"
+    r = cli("sobol", sobol_file, "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert [Path(p).name for p in r.stdout.split()] == ["small_sobol_sobol_F_max_eigen_N.png"]
+    assert png_size(tmp_path / "small_sobol_sobol_F_max_eigen_N.png") == expected_px(plot.SIZE_SINGLE)
+
+
+def test_sobol_needs_a_sobol_study(files, cli):
+    r = cli("sobol", files["mc"])
+    assert r.returncode == 2
+    assert "no /summary/sobol" in r.stderr

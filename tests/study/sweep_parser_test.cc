@@ -174,6 +174,27 @@ TEST(SweepParser, SobolSequenceTakesSamplesAndDistributions) {
   EXPECT_EQ(s.sweep.parameters[1].distribution.std, 1e5);
 }
 
+// A sobol sweep: samples is the base size N, the plan N (P + 2) rows; distributions as for
+// monte_carlo; bootstrap defaults to 1000 and may be set (0: no intervals).
+TEST(SweepParser, SobolTakesABaseSizeDistributionsAndBootstrap) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"sobol\"\nsamples = 64\nbootstrap = 0\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"uniform\"\nlow = 1.0\nhigh = 3.0\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\nstd = 1e5\n");
+  EXPECT_EQ(s.sweep.method, SweepMethod::sobol);
+  EXPECT_STREQ(to_string(s.sweep.method), "sobol");
+  EXPECT_EQ(s.sweep.samples, 64);
+  EXPECT_EQ(s.sweep.sample_count(), 64 * 4);
+  EXPECT_EQ(s.sweep.bootstrap, 0);
+  ASSERT_EQ(s.sweep.parameters.size(), 2u);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.kind, Distribution::normal);
+  const StudyDefinition d = parse(
+      "[sweep]\nmethod = \"sobol\"\nsamples = 2\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ntolerance = \"± 5 %\"\n");
+  EXPECT_EQ(d.sweep.bootstrap, 1000);
+  EXPECT_EQ(d.sweep.sample_count(), 6);
+}
+
 // kMaxSobolDimensions + 1 entries (the count is checked before the entries are read).
 std::string too_wide_sobol() {
   std::string t = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 4\n";
@@ -268,7 +289,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "sweep.samples", "10000001", "above the limit of 10000000"},
         BadSweep{"sobol_without_samples",
                  "[sweep]\nmethod = \"sobol_sequence\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n",
-                 1, 1, "sweep.samples", "", "sobol_sequence sweeps need samples"},
+                 1, 1, "sweep.samples", "", "sobol_sequence and sobol sweeps need samples"},
         BadSweep{"sobol_too_many_dimensions", too_wide_sobol(), 4, 1, "sweep.parameter", "",
                  "has 3668 entries; a sobol_sequence sweep takes at most 3667"},
         BadSweep{"sobol_with_grid_values", kSobol + "path = \"imperfection.force_N\"\nvalues = [1.0]\n", 6, 10,
@@ -276,7 +297,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"sobol_typo", "[sweep]\nmethod = \"sobol_sequense\"\n", 2, 10, "sweep.method", "\"sobol_sequense\"",
                  "did you mean 'sobol_sequence'"},
         BadSweep{"samples_in_grid", "[sweep]\nmethod = \"grid\"\nsamples = 4\n", 3, 11, "sweep.samples", "4",
-                 "monte_carlo, latin_hypercube and sobol_sequence only"},
+                 "monte_carlo, latin_hypercube, sobol_sequence and sobol only"},
         BadSweep{"grid_without_parameters", "[sweep]\nmethod = \"grid\"\n", 1, 1, "sweep", "",
                  "without [[sweep.parameter]]"},
         BadSweep{"method_typo", "[sweep]\nmethod = \"gird\"\n", 2, 10, "sweep.method", "\"gird\"",
