@@ -376,7 +376,8 @@ py::dict py_simulate(const std::optional<Study>& s, bool traces) {
 
 py::dict py_evaluate(const Study& s, const py::object& samples, const std::optional<int>& threads) {
   const study::StudyDefinition& def = s.definition;
-  const std::size_t P = def.sweep.parameters.size();
+  const std::vector<study::SweepParameter> sweep_columns = def.sweep.columns();  // nested: outer, then inner
+  const std::size_t P = sweep_columns.size();
   if (P == 0)
     throw py::value_error("evaluate: the study has no sweep parameters ([[sweep.parameter]]); its columns are "
                           "study.sweep_parameters");
@@ -393,14 +394,14 @@ py::dict py_evaluate(const Study& s, const py::object& samples, const std::optio
     for (py::ssize_t k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
     shape += a.ndim() == 1 ? ",)" : ")";
     std::string columns;
-    for (const auto& p : def.sweep.parameters) columns += (columns.empty() ? "" : ", ") + p.path;
+    for (const auto& p : sweep_columns) columns += (columns.empty() ? "" : ", ") + p.path;
     throw py::value_error("evaluate: samples has shape " + shape + "; it needs [n, " + std::to_string(P) +
                           "] (or one row of " + std::to_string(P) + "), columns " + columns);
   }
   std::vector<double> rows(a.data(), a.data() + n * P);
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (!std::isfinite(rows[i])) {
-      const std::string& key = def.sweep.parameters[i % P].path;
+      const std::string& key = sweep_columns[i % P].path;
       std::ostringstream v;
       v << rows[i];
       raise_study_error("samples row " + std::to_string(i / P) + ": " + key + " = " + v.str() +
@@ -586,7 +587,7 @@ PYBIND11_MODULE(buckle, m) {
       .def_property_readonly("sweep_parameters",
                              [](const Study& s) {
                                std::vector<std::string> paths;
-                               for (const auto& p : s.definition.sweep.parameters) paths.push_back(p.path);
+                               for (const auto& p : s.definition.sweep.columns()) paths.push_back(p.path);
                                return paths;
                              })
       .def("__repr__", [](const Study& s) {

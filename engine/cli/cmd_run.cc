@@ -59,19 +59,44 @@ nlohmann::json spearman_json(const io::SummarisedQuantity& q, const std::vector<
   return list;
 }
 
+// count, mean, std, min, max and quantiles [{level, value}] of one set of statistics.
+nlohmann::json stats_json(const io::QuantityStats& st) {
+  nlohmann::json quantiles = nlohmann::json::array();
+  for (size_t k = 0; k < st.quantiles.size(); ++k)
+    quantiles.push_back({{"level", st.quantile_levels[k]}, {"value", number_or_null(st.quantiles[k])}});
+  return {{"count", st.count},        {"mean", number_or_null(st.mean)}, {"std", number_or_null(st.std)},
+          {"min", number_or_null(st.min)}, {"max", number_or_null(st.max)}, {"quantiles", quantiles}};
+}
+
+// /summary/nested as JSON: the outer keys, each outer point's values and n_error, and per
+// summarised output one statistics object per outer point.
+nlohmann::json nested_json(const io::NestedSummary& n, const std::vector<std::string>& names) {
+  nlohmann::json j;
+  j["outer_parameters"] =
+      std::vector<std::string>(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(n.n_outer_parameters));
+  nlohmann::json values = nlohmann::json::array();
+  for (size_t o = 0; o < n.points(); ++o)
+    values.push_back(std::vector<double>(n.outer_values.begin() + static_cast<std::ptrdiff_t>(o * n.n_outer_parameters),
+                                         n.outer_values.begin() + static_cast<std::ptrdiff_t>((o + 1) * n.n_outer_parameters)));
+  j["outer_values"] = values;
+  j["n_error"] = n.n_error;
+  for (const io::NestedQuantity& q : n.quantities) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const io::QuantityStats& st : q.points) points.push_back(stats_json(st));
+    j[q.name] = points;
+  }
+  return j;
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
-// summarised output (null where there is no value).
+// summarised output (null where there is no value); a nested design's per outer point too.
 nlohmann::json run_json(const study::RunReport& r) {
   nlohmann::json stats = nlohmann::json::object();
   for (const io::SummarisedQuantity& q : r.summary.quantities) {
-    nlohmann::json quantiles = nlohmann::json::array();
-    for (size_t k = 0; k < q.stats.quantiles.size(); ++k)
-      quantiles.push_back({{"level", q.stats.quantile_levels[k]}, {"value", number_or_null(q.stats.quantiles[k])}});
-    stats[q.name] = {{"count", q.stats.count},        {"mean", number_or_null(q.stats.mean)},
-                     {"std", number_or_null(q.stats.std)}, {"min", number_or_null(q.stats.min)},
-                     {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles},
-                     {"spearman", spearman_json(q, r.parameter_names)}};
+    stats[q.name] = stats_json(q.stats);
+    stats[q.name]["spearman"] = spearman_json(q, r.parameter_names);
   }
+  if (r.summary.nested) stats["nested"] = nested_json(*r.summary.nested, r.parameter_names);
   return {{"output", r.output},
           {"rows", r.samples_in_file},
           {"completed", r.summary.n_completed},

@@ -125,12 +125,13 @@ EvaluationInput sample_input(const StudyDefinition& nominal, const SamplePlan& p
 }
 
 EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<double>& values) {
-  if (values.size() > nominal.sweep.parameters.size())
+  const std::vector<SweepParameter> columns = nominal.sweep.columns();  // nested: outer, then inner
+  if (values.size() > columns.size())
     throw std::invalid_argument("sample_input: " + std::to_string(values.size()) + " values for " +
-                                std::to_string(nominal.sweep.parameters.size()) + " sweep parameters");
+                                std::to_string(columns.size()) + " sweep parameters");
   StudyDefinition truth = nominal, design = nominal;
   for (size_t j = 0; j < values.size(); ++j) {
-    const SweepParameter& p = nominal.sweep.parameters[j];
+    const SweepParameter& p = columns[j];
     const double v = values[j];
     std::vector<std::string> paths = p.tied;
     paths.insert(paths.begin(), p.path);

@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace buckle::io {
 
@@ -26,6 +27,7 @@ struct DesignLayout {
   long long groups = 0;                // saltelli: base size N; morris: trajectories r; nested: inner samples
   std::size_t n_outer_parameters = 0;  // nested: the outer columns (the first ones of the file)
   long long outer_points = 0;          // nested: points of the outer grid
+  std::vector<double> outer_values;    // nested: [outer_points x n_outer_parameters], grid order
   int morris_levels = 0;               // morris: grid levels p in the unit cube
   long long bootstrap = 0;             // saltelli, morris: resamples of the bootstrap intervals
   uint64_t seed = 0;                   // the study seed: the bootstrap's streams

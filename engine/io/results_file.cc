@@ -75,6 +75,8 @@ Dims dims_of(const FileLayout& layout, const NominalInfo& nominal) {
       {"n_quantiles", static_cast<int64_t>(layout.quantile_levels.size())},
       {"n_optimization_capacity", layout.optimization_capacity},
       {"n_optimization_variables", static_cast<int64_t>(layout.optimization_variable_names.size())},
+      {"n_outer_points", layout.nested_outer_points},
+      {"n_outer_parameters", layout.nested_outer_parameters},
   };
 }
 
@@ -340,6 +342,10 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
     if (std::any_of(skipped_groups.begin(), skipped_groups.end(), [&](const std::string& g) { return under(o.path, g); }))
       continue;
     if (o.optional && o.path == "/optimization" && layout.optimization_capacity == 0) {
+      skipped_groups.push_back(o.path);
+      continue;
+    }
+    if (o.optional && o.path == "/summary/nested" && layout.nested_outer_points == 0) {
       skipped_groups.push_back(o.path);
       continue;
     }
@@ -728,6 +734,11 @@ void ResultsFile::Impl::load() {
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
   layout.quantile_levels = read_doubles(dataset("/summary/" + summarised_outputs().front() + "/quantile_levels"));
+  if (h5::exists(file, "/summary/nested")) {
+    const std::vector<hsize_t> outer = h5::extents(dataset("/summary/nested/outer_values"));
+    layout.nested_outer_points = static_cast<int64_t>(outer.at(0));
+    layout.nested_outer_parameters = static_cast<int64_t>(outer.at(1));
+  }
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -909,8 +920,10 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
   b.values.resize(summarised_outputs().size());
   for (std::vector<double>& column : b.values) column.assign(n, kNotEvaluated);
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
+  b.index.assign(n, -1);
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
+    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
     const H5::DataSet& status = m.dataset("/samples/status");
     const H5::DataType type = status.getDataType();
     const std::size_t length = type.getSize();
@@ -1090,6 +1103,83 @@ TraceData ResultsFile::read_trace(int slot) const {
   return t;
 }
 
+namespace {
+
+// /summary/nested: one entry per outer point (nested_summary.h).
+template <class Impl>
+void write_nested_summary(Impl& m, const NestedSummary& n) {
+  const auto points = static_cast<std::size_t>(m.layout.nested_outer_points);
+  const auto p = static_cast<std::size_t>(m.layout.nested_outer_parameters);
+  const std::size_t q = m.layout.quantile_levels.size();
+  if (n.points() != points || n.n_outer_parameters != p || n.outer_values.size() != points * p ||
+      n.quantities.size() != summarised_outputs().size())
+    m.refuse("summary: /summary/nested needs " + std::to_string(points) + " outer points of " + std::to_string(p) +
+             " values and every summarised output");
+  write_doubles(m.dataset("/summary/nested/outer_values"), n.outer_values);
+  m.dataset("/summary/nested/n_error").write(n.n_error.data(), H5::PredType::NATIVE_INT64);
+  for (std::size_t k = 0; k < n.quantities.size(); ++k) {
+    const NestedQuantity& nq = n.quantities[k];
+    if (nq.name != summarised_outputs()[k] || nq.points.size() != points)
+      m.refuse("summary: /summary/nested quantity " + std::to_string(k) + " is '" + nq.name + "' with " +
+               std::to_string(nq.points.size()) + " points");
+    std::vector<int64_t> count;
+    std::vector<double> mean, sd, min, max, quantiles;
+    for (const QuantityStats& st : nq.points) {
+      if (st.quantiles.size() != q) m.refuse("summary: /summary/nested quantile levels differ from the file's");
+      count.push_back(st.count);
+      mean.push_back(st.mean);
+      sd.push_back(st.std);
+      min.push_back(st.min);
+      max.push_back(st.max);
+      quantiles.insert(quantiles.end(), st.quantiles.begin(), st.quantiles.end());
+    }
+    const std::string g = "/summary/nested/" + nq.name;
+    m.dataset(g + "/count").write(count.data(), H5::PredType::NATIVE_INT64);
+    write_doubles(m.dataset(g + "/mean"), mean);
+    write_doubles(m.dataset(g + "/std"), sd);
+    write_doubles(m.dataset(g + "/min"), min);
+    write_doubles(m.dataset(g + "/max"), max);
+    write_doubles(m.dataset(g + "/quantiles"), quantiles);
+  }
+}
+
+// /summary/nested read back; the quantile levels are the file's.
+template <class Impl>
+NestedSummary read_nested_summary(Impl& m) {
+  NestedSummary n;
+  const auto points = static_cast<std::size_t>(m.layout.nested_outer_points);
+  const std::size_t q = m.layout.quantile_levels.size();
+  n.n_outer_parameters = static_cast<std::size_t>(m.layout.nested_outer_parameters);
+  n.outer_values = read_doubles(m.dataset("/summary/nested/outer_values"));
+  n.n_error.assign(points, 0);
+  if (points > 0) m.dataset("/summary/nested/n_error").read(n.n_error.data(), H5::PredType::NATIVE_INT64);
+  for (const std::string& name : summarised_outputs()) {
+    const std::string g = "/summary/nested/" + name;
+    std::vector<int64_t> count(points, 0);
+    if (points > 0) m.dataset(g + "/count").read(count.data(), H5::PredType::NATIVE_INT64);
+    const std::vector<double> mean = read_doubles(m.dataset(g + "/mean")), sd = read_doubles(m.dataset(g + "/std")),
+                              min = read_doubles(m.dataset(g + "/min")), max = read_doubles(m.dataset(g + "/max")),
+                              quantiles = read_doubles(m.dataset(g + "/quantiles"));
+    NestedQuantity nq{name, {}};
+    for (std::size_t o = 0; o < points; ++o) {
+      QuantityStats st;
+      st.count = count[o];
+      st.mean = mean.at(o);
+      st.std = sd.at(o);
+      st.min = min.at(o);
+      st.max = max.at(o);
+      st.quantile_levels = m.layout.quantile_levels;
+      st.quantiles.assign(quantiles.begin() + static_cast<std::ptrdiff_t>(o * q),
+                          quantiles.begin() + static_cast<std::ptrdiff_t>((o + 1) * q));
+      nq.points.push_back(std::move(st));
+    }
+    n.quantities.push_back(std::move(nq));
+  }
+  return n;
+}
+
+}  // namespace
+
 void ResultsFile::write_summary(const SummaryData& s) {
   Impl& m = *impl_;
   m.require_writable();
@@ -1136,6 +1226,7 @@ void ResultsFile::write_summary(const SummaryData& s) {
     put_int("/summary/n_completed", s.n_completed);
     put_int("/summary/n_ok", s.n_ok);
     put_int("/summary/n_error", s.n_error);
+    if (s.nested && m.layout.nested_outer_points > 0) write_nested_summary(m, *s.nested);
   } catch (const H5::Exception& e) {
     m.io_error("cannot write /summary", e);
   }
@@ -1168,6 +1259,7 @@ SummaryData ResultsFile::read_summary() const {
         for (std::size_t k = 0; k + 1 < ci.size(); k += 2) sq.spearman_ci.push_back({ci[k], ci[k + 1]});
       }
     }
+    if (m.layout.nested_outer_points > 0) s.nested = read_nested_summary(m);
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);
   }

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -109,12 +110,28 @@ struct SummarisedQuantity {
   std::vector<SpearmanInterval> spearman_ci;  // [n_parameters] (low, high), Fisher z
 };
 
+// /summary/nested (method nested, nested_summary.h): per outer point o of the outer grid
+// (grid order), over the rows of that point: its outer values, n_error, and per summarised
+// output the statistics of summary.h (count = ok rows with a finite value).
+struct NestedQuantity {
+  std::string name;                    // the output, e.g. F_max_N
+  std::vector<QuantityStats> points;   // [n_outer_points]
+};
+struct NestedSummary {
+  std::size_t n_outer_parameters = 0;
+  std::vector<double> outer_values;    // [n_outer_points x n_outer_parameters] row-major
+  std::vector<int64_t> n_error;        // [n_outer_points] completed rows with status error
+  std::vector<NestedQuantity> quantities;  // summarised_outputs() order
+  std::size_t points() const { return n_error.size(); }
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
   int64_t n_ok = 0;
   int64_t n_error = 0;
   std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
+  std::optional<NestedSummary> nested;  // /summary/nested: a nested design's files only
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -181,6 +198,10 @@ struct FileLayout {
   // which sample a pending row is). Not given: /samples/index stays -1 until write_row sets it.
   // When given, write_row refuses a row whose index differs.
   SampleIndexRule sample_index;
+  // A nested design's outer grid (/summary/nested, dimensions n_outer_points and
+  // n_outer_parameters); 0 points: no /summary/nested group.
+  int64_t nested_outer_points = 0;
+  int64_t nested_outer_parameters = 0;
 };
 
 }  // namespace buckle::io

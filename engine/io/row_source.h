@@ -22,6 +22,7 @@ struct RowBlock {
   std::vector<RowState> state;
   std::vector<std::vector<double>> values;  // [q][row]: the summarised outputs, summarised_outputs() order
   std::vector<double> parameter;  // the column asked for; empty when none was
+  std::vector<int64_t> index;     // each row's plan index (/samples/index; -1 where not set)
   // The column of summarised output `name` (throws std::out_of_range for another name).
   const std::vector<double>& column(std::string_view name) const { return values.at(summarised_position(name)); }
 };

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/io/nested_summary.h"
+
 namespace buckle::io {
 namespace {
 
@@ -138,8 +140,7 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return pearson_of_ranks(ranks_of(x), ranks_of(y));
 }
 
-SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
-                      [[maybe_unused]] const DesignLayout& design) {
+SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, const DesignLayout& design) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;  // one quantity per summarised output (sample_outputs.h)
@@ -203,6 +204,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
       sq.spearman_ci[j] = spearman_interval(sq.spearman[j], sq.spearman_n[j]);
     }
   }
+  if (design.kind == DesignKind::nested) s.nested = summarize_nested(rows, levels, design, &describe_values);
   return s;
 }
 

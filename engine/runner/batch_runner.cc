@@ -156,10 +156,14 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   layout.n_samples_in_file = shard.rows;
   layout.parameter_names = plan.names;
   layout.parameter_units = plan.units;
-  for (const SweepParameter& p : study.sweep.parameters) layout.parameter_applies_to.push_back(applies_to_column(p));
+  for (const SweepParameter& p : study.sweep.columns()) layout.parameter_applies_to.push_back(applies_to_column(p));
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
   layout.sample_index = shard.index;
+  if (const io::DesignLayout design = plan.design_layout(); design.kind == io::DesignKind::nested) {
+    layout.nested_outer_points = design.outer_points;
+    layout.nested_outer_parameters = static_cast<int64_t>(design.n_outer_parameters);
+  }
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -441,6 +445,11 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
   s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
     << ", traces of " << study.evaluate.traces << " sample(s)\n";
   s << "output     " << (o.output.empty() ? default_output_path(study) : o.output) << "\n";
+  for (const SweepParameter& p : study.sweep.outer) {
+    s << "outer      " << p.path << " [" << p.unit << "]: " << p.description;
+    for (const auto& t : p.tied) s << ", tied: " << t;
+    s << "\n";
+  }
   for (const SweepParameter& p : study.sweep.parameters) {
     s << "parameter  " << p.path << " [" << p.unit << "]: " << p.description;
     if (p.path.rfind("model.", 0) == 0)

@@ -239,10 +239,12 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.n_samples_in_file = n;
   layout.parameter_names = ref_layout.parameter_names;
   layout.parameter_units = ref_layout.parameter_units;
-  for (const SweepParameter& p : study.sweep.parameters) layout.parameter_applies_to.push_back(applies_to_column(p));
+  for (const SweepParameter& p : study.sweep.columns()) layout.parameter_applies_to.push_back(applies_to_column(p));
   layout.n_trace_slots = traced_samples * per_sample;
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;
+  layout.nested_outer_points = ref_layout.nested_outer_points;
+  layout.nested_outer_parameters = ref_layout.nested_outer_parameters;
   layout.sample_index = {0, 1};
 
   const fs::path target(output);

@@ -9,9 +9,9 @@ namespace buckle::study {
 
 RowBatch evaluate_rows(const StudyDefinition& study, const std::vector<double>& rows, std::size_t columns,
                        int threads, const std::atomic<bool>& stop, std::atomic<long long>* done) {
-  if (columns != study.sweep.parameters.size())
+  if (columns != study.sweep.columns().size())
     throw std::invalid_argument("evaluate_rows: " + std::to_string(columns) + " columns for " +
-                                std::to_string(study.sweep.parameters.size()) + " sweep parameters");
+                                std::to_string(study.sweep.columns().size()) + " sweep parameters");
   if (columns == 0 ? !rows.empty() : rows.size() % columns != 0)
     throw std::invalid_argument("evaluate_rows: " + std::to_string(rows.size()) + " values are not rows of " +
                                 std::to_string(columns));

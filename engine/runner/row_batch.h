@@ -21,7 +21,7 @@ struct RowBatch {
   bool stopped = false;                 // some rows were left out
 };
 
-// rows: [n x P] row-major, P = study.sweep.parameters.size(). threads >= 1. Rows not yet begun
+// rows: [n x P] row-major, P = study.sweep.columns().size(). threads >= 1. Rows not yet begun
 // when `stop` becomes true are left out; `done` (if given) counts the rows finished. The study
 // must be valid (parsed); a row's own problems (values a model refuses, a failed design) are
 // that row's error outcome, as in a sweep.

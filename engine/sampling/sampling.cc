@@ -2,11 +2,14 @@
 
 #include <boost/random/sobol.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "engine/sampling/nested_design.h"
 #include "engine/sampling/random_stream.h"
 
 namespace buckle::study {
@@ -59,9 +62,10 @@ io::DesignLayout SamplePlan::design_layout() const {
       d.kind = io::DesignKind::nested;
       d.n_outer_parameters = outer_.size();
       d.n_parameters = names.size() - outer_.size();
-      d.outer_points = 1;
-      for (const SweepParameter& p : outer_) d.outer_points *= static_cast<long long>(p.values.size());
+      d.outer_points = outer_point_count(outer_);
       d.groups = samples / d.outer_points;
+      for (long long o = 0; o < d.outer_points; ++o)
+        for (size_t j = 0; j < outer_.size(); ++j) d.outer_values.push_back(outer_value(outer_, o, j));
       break;
     }
     default: break;
@@ -70,7 +74,16 @@ io::DesignLayout SamplePlan::design_layout() const {
 }
 
 uint64_t SamplePlan::seed(long long sample) const {
+  if (method == SweepMethod::nested)  // the inner sample's stream (nested_design.h)
+    return RandomStream(study_seed_, static_cast<uint64_t>(nested_index(sample, outer_point_count(outer_)).inner)).key();
   return RandomStream(study_seed_, static_cast<uint64_t>(sample)).key();
+}
+
+std::vector<double> SamplePlan::monte_carlo_row(long long k) const {
+  RandomStream s(RandomStream(study_seed_, static_cast<uint64_t>(k)).key());
+  std::vector<double> r(parameters_.size());
+  for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, s.open_uniform());
+  return r;
 }
 
 double SamplePlan::value(long long i, size_t j) const {
@@ -80,30 +93,32 @@ double SamplePlan::value(long long i, size_t j) const {
   switch (method) {
     case SweepMethod::single: return parameters_[j].nominal;
     case SweepMethod::grid: return parameters_[j].values[grid_position(parameters_, i, j)];
-    case SweepMethod::monte_carlo: {
-      RandomStream s(seed(i));
-      double u = 0;
-      for (size_t k = 0; k <= j; ++k) u = s.open_uniform();  // draw j of the sample's stream
-      return quantile(parameters_[j].distribution, u);
-    }
+    case SweepMethod::monte_carlo: return monte_carlo_row(i)[j];
     case SweepMethod::latin_hypercube: return stored_[static_cast<size_t>(i) * names.size() + j];
     case SweepMethod::sobol_sequence: {
       boost::random::sobol e = sobol_at(*sobol_, i);
       e.discard(j);  // coordinate j of the point
       return quantile(parameters_[j].distribution, sobol_unit(e()));
     }
+    case SweepMethod::nested: {
+      const NestedIndex at = nested_index(i, outer_point_count(outer_));
+      if (j < outer_.size()) return outer_value(outer_, at.outer, j);
+      return monte_carlo_row(at.inner)[j - outer_.size()];
+    }
     case SweepMethod::sobol:
-    case SweepMethod::morris:
-    case SweepMethod::nested: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
+    case SweepMethod::morris: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
   }
   return 0.0;
 }
 
 std::vector<double> SamplePlan::row(long long i) const {
   std::vector<double> r(names.size());
-  if (method == SweepMethod::monte_carlo && i >= 0 && i < samples) {  // one pass over the stream
-    RandomStream s(seed(i));
-    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, s.open_uniform());
+  if (method == SweepMethod::monte_carlo && i >= 0 && i < samples) return monte_carlo_row(i);  // one pass
+  if (method == SweepMethod::nested && i >= 0 && i < samples) {  // outer point, then the inner MC row
+    const NestedIndex at = nested_index(i, outer_point_count(outer_));
+    for (size_t j = 0; j < outer_.size(); ++j) r[j] = outer_value(outer_, at.outer, j);
+    const std::vector<double> inner = monte_carlo_row(at.inner);
+    std::copy(inner.begin(), inner.end(), r.begin() + static_cast<std::ptrdiff_t>(outer_.size()));
     return r;
   }
   if (method == SweepMethod::sobol_sequence && i >= 0 && i < samples) {  // one point
@@ -127,7 +142,8 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
   plan.method = sweep.method;
   plan.study_seed_ = seed;
   plan.parameters_ = sweep.parameters;
-  for (const auto& p : sweep.parameters) {
+  plan.outer_ = sweep.outer;
+  for (const auto& p : sweep.columns()) {
     plan.names.push_back(p.path);
     plan.units.push_back(p.unit);
   }

@@ -20,9 +20,14 @@
 //                    for monte_carlo. The values depend on i only (no seed); at most
 //                    kMaxSobolDimensions parameters. The sample's own stream (seed(i)) still
 //                    comes from the study seed, as for the other methods.
+//   nested           plan index i = inner sample k = i / n_outer at outer point o = i % n_outer
+//                    (nested_design.h): columns outer (the grid point o, in grid order) then
+//                    inner (monte_carlo row k of the same seed: common random numbers across the
+//                    outer points); seed(i) = RandomStream(seed, k).key(), the inner sample's
+//                    key, so that what the evaluation draws is common to the outer points too
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
-// N points).
+// N points; nested: the first N plan rows, every outer point with about N / n_outer inner samples).
 //
 // Memory: single, grid, Monte Carlo and Sobol plans store nothing per sample (Sobol: 64 direction
 // numbers per parameter); a sample's values and
@@ -74,6 +79,10 @@ class SamplePlan {
   std::vector<SweepParameter> outer_;  // nested: the outer grid
   long long bootstrap_ = 0;
   int morris_levels_ = 0;
+  // The inner parameters' (parameters_) values of monte_carlo sample k: draw j of the stream
+  // RandomStream(study seed, k) through parameter j's inverse CDF. Method monte_carlo's rows
+  // and a nested design's inner values (common random numbers) both come from here.
+  std::vector<double> monte_carlo_row(long long k) const;
 
  public:
   // What /summary needs to know of the plan's structure (io/design_layout.h).

@@ -90,6 +90,12 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
     check("robust", false,
           "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
           "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
+  // A nested sweep's outer keys are design keys of their own: the robust objective takes its
+  // inner samples from a plain tolerance Monte Carlo over the [[sweep.parameter]] entries.
+  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::nested)
+    check("robust", false,
+          "takes its inner samples from a tolerance sweep; a nested sweep has outer design keys ([[sweep.outer]]) "
+          "as well: use [sweep] method = \"monte_carlo\" with the [[sweep.parameter]] entries alone");
 
   const toml::node* vars = r.take("variable");
   if (!vars) throw StudyFileError(study.file, position_of(*t), "optimize.variable", "", "needs [[optimize.variable]] entries");

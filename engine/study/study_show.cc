@@ -179,9 +179,25 @@ std::string show_study(const StudyDefinition& study) {
   const SweepDefinition& sw = study.sweep;
   out += "\n[sweep]\nmethod = " + toml_string(to_string(sw.method)) + "\n";
   if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube ||
-      sw.method == SweepMethod::sobol_sequence)
-    out += "samples = " + std::to_string(sw.samples) + "\n";
+      sw.method == SweepMethod::sobol_sequence || sw.method == SweepMethod::nested)
+    out += "samples = " + std::to_string(sw.samples) + (sw.method == SweepMethod::nested ? "  # inner samples per outer point" : "") + "\n";
+  if (sw.method == SweepMethod::nested) {
+    long long points = 1;
+    for (const SweepParameter& p : sw.outer) points *= static_cast<long long>(p.values.size());
+    out += "# " + std::to_string(points) + " outer points x " + std::to_string(sw.samples) + " inner samples\n";
+  }
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
+  for (const SweepParameter& p : sw.outer) {
+    out += "\n[[sweep.outer]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";
+    if (!p.tied.empty()) {
+      std::string list;
+      for (const std::string& t : p.tied) list += (list.empty() ? "" : ", ") + toml_string(t);
+      out += "tie = [" + list + "]\n";
+    }
+    out += "values = " + toml_list(p.values) + "  # as resolved (" + std::to_string(p.values.size()) + " values)\n";
+    if (p.path.rfind("model.", 0) == 0)
+      out += "applies_to = " + toml_string(to_string(p.applies_to)) + "  # " + applies_to_words(p.applies_to) + "\n";
+  }
   for (const SweepParameter& p : sw.parameters) {
     out += "\n[[sweep.parameter]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";
     if (!p.tied.empty()) {

@@ -285,6 +285,34 @@ bool parse_tolerance(const std::string& text, Tolerance& out) {
   return false;
 }
 
+namespace {
+
+// [[sweep.outer]] of a nested sweep: grid entries (path, values | linspace | logspace, tie,
+// applies_to), read by the grid's ParameterReader. Refused on every other method.
+void parse_outer(TomlReader& reader, const toml::table& t, StudyDefinition& study, SweepDefinition& sweep) {
+  const toml::node* outer = reader.take("outer");
+  if (sweep.method != SweepMethod::nested) {
+    if (outer)
+      reader.fail(*outer, "outer", std::string("belongs to nested sweeps (method = \"nested\"), not to ") +
+                                       to_string(sweep.method) + " sweeps");
+    return;
+  }
+  if (!outer)
+    throw StudyFileError(study.file, position_of(t), "sweep.outer", "",
+                         "a nested sweep needs [[sweep.outer]] entries (the outer grid of design keys)");
+  const toml::array* a = outer->as_array();
+  if (!a || a->empty()) reader.fail(*outer, "outer", "must be an array of tables: [[sweep.outer]]");
+  int i = 0;
+  for (const toml::node& e : *a) {
+    const toml::table* pt = e.as_table();
+    if (!pt) reader.fail(e, "outer", "entries must be tables: [[sweep.outer]]");
+    ParameterReader pr(*pt, study.file, "sweep.outer[" + std::to_string(i++) + "].", study, SweepMethod::grid);
+    sweep.outer.push_back(pr.read());
+  }
+}
+
+}  // namespace
+
 SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   SweepDefinition sweep;
   if (!node) return sweep;
@@ -298,10 +326,11 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   else if (method == "monte_carlo") sweep.method = SweepMethod::monte_carlo;
   else if (method == "latin_hypercube") sweep.method = SweepMethod::latin_hypercube;
   else if (method == "sobol_sequence") sweep.method = SweepMethod::sobol_sequence;
+  else if (method == "nested") sweep.method = SweepMethod::nested;
   else
     reader.fail(*t->get("method"), "method",
-                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence" +
-                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence"}));
+                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence, nested" +
+                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence", "nested"}));
   int samples = 0;
   const toml::node* samples_node = t->get("samples");
   if (samples_node) {
@@ -317,11 +346,16 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   reader.integer("samples", samples, "", "");  // marks the key as known
   const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube ||
                       sweep.method == SweepMethod::sobol_sequence;
+  const bool nested = sweep.method == SweepMethod::nested;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
                          "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>");
-  if (!random && samples_node)
-    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only");
+  if (nested && !samples_node)
+    throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
+                         "nested sweeps need samples = <inner Monte Carlo samples per outer point>");
+  if (!random && !nested && samples_node)
+    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only (and "
+                                          "nested: inner samples)");
   if (const toml::node* params = reader.take("parameter")) {
     const toml::array* a = params->as_array();
     if (!a) reader.fail(*params, "parameter", "must be an array of tables: [[sweep.parameter]]");
@@ -339,6 +373,7 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
       sweep.parameters.push_back(pr.read());
     }
   }
+  parse_outer(reader, *t, study, sweep);
   if (sweep.method != SweepMethod::single && sweep.parameters.empty())
     throw StudyFileError(study.file, position_of(*t), "sweep", "",
                          std::string(to_string(sweep.method)) + " sweep without [[sweep.parameter]] entries");
@@ -354,10 +389,29 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                              "is varied twice (directly or through tie)");
       else
         seen.push_back(path);
-  if (sweep.method == SweepMethod::grid && sweep.sample_count() > SweepDefinition::kMaxSamples) {
+  // Nested: an outer key is neither an inner key nor another outer key (directly or tied).
+  std::vector<std::string> outer_seen;
+  for (const auto& p : sweep.outer)
+    for (const auto& path : [&] { auto v = p.tied; v.insert(v.begin(), p.path); return v; }()) {
+      if (std::find(seen.begin(), seen.end(), path) != seen.end())
+        throw StudyFileError(study.file, p.position, "sweep.outer", "\"" + path + "\"",
+                             "is also an inner [[sweep.parameter]] key (directly or through tie); a key is either "
+                             "an outer design key or an inner tolerance");
+      if (std::find(outer_seen.begin(), outer_seen.end(), path) != outer_seen.end())
+        throw StudyFileError(study.file, p.position, "sweep.outer", "\"" + path + "\"",
+                             "is varied twice (directly or through tie)");
+      outer_seen.push_back(path);
+    }
+  if ((sweep.method == SweepMethod::grid || sweep.method == SweepMethod::nested) &&
+      sweep.sample_count() > SweepDefinition::kMaxSamples) {
     std::string counts;
-    for (const auto& p : sweep.parameters)
+    for (const auto& p : sweep.method == SweepMethod::nested ? sweep.outer : sweep.parameters)
       counts += (counts.empty() ? "" : " x ") + std::to_string(p.values.size());
+    if (sweep.method == SweepMethod::nested)
+      throw StudyFileError(study.file, position_of(*t), "sweep", "",
+                           "the nested design has " + counts + " outer points x " + std::to_string(sweep.samples) +
+                               " inner samples, above the limit of " + std::to_string(SweepDefinition::kMaxSamples) +
+                               " samples");
     throw StudyFileError(study.file, position_of(*t), "sweep", "",
                          "the grid has " + counts + " points, above the limit of " +
                              std::to_string(SweepDefinition::kMaxSamples) + " samples");

@@ -400,3 +400,89 @@ TEST(SobolPlan, TakesUpToBoostsDimensionCount) {
 
 }  // namespace
 }  // namespace buckle::study
+
+namespace buckle::study {
+namespace {
+
+// A nested study: outer f_c (3 values) x load.end_N (2 values), inner 3 tolerances.
+std::string nested_study(long long inner) {
+  return "[study]\nseed = 11\n[sweep]\nmethod = \"nested\"\nsamples = " + std::to_string(inner) +
+         "\n[[sweep.outer]]\npath = \"controller.highpass_cutoff_Hz\"\nvalues = [100.0, 200.0, 400.0]\n"
+         "[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4500.0, 5000.0]\n"
+         "[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\ntolerance = \"± 10 %\"\n"
+         "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\nrelative_std = 0.03\n"
+         "[[sweep.parameter]]\npath = \"model.beam_radius_m\"\ndistribution = \"lognormal\"\nrelative_std = 0.01\n";
+}
+
+// The same inner parameters as a monte_carlo study with the same seed.
+std::string inner_as_monte_carlo(long long n) {
+  std::string t = nested_study(n);
+  t.replace(t.find("\"nested\""), 8, "\"monte_carlo\"");
+  const auto first = t.find("[[sweep.outer]]"), end = t.find("[[sweep.parameter]]");
+  return t.erase(first, end - first);
+}
+
+// Plan index i = k * 6 + o; the columns are the outer point's values (grid order, load.end_N
+// fastest), then monte_carlo row k of the same seed: the inner values are common to every outer
+// point (common random numbers) and seed(i) is the inner sample's stream key.
+TEST(NestedPlan, InnerValuesAreTheMonteCarloRowsOfTheSameSeedAtEveryOuterPoint) {
+  const long long inner = 25;
+  const StudyDefinition s = parse_study_text(nested_study(inner), "nested.toml");
+  const StudyDefinition mc = parse_study_text(inner_as_monte_carlo(inner), "mc.toml");
+  const SamplePlan plan = build_plan(s.sweep, 11), reference = build_plan(mc.sweep, 11);
+  ASSERT_EQ(plan.samples, inner * 6);
+  EXPECT_EQ(plan.names, (std::vector<std::string>{"controller.highpass_cutoff_Hz", "load.end_N",
+                                                  "model.support_A.k_r_y", "model.support_A.k_p_y",
+                                                  "model.beam_radius_m"}));
+  EXPECT_EQ(plan.units.at(0), "Hz");
+  const double fc[] = {100, 100, 200, 200, 400, 400}, end[] = {4500, 5000, 4500, 5000, 4500, 5000};
+  for (long long i = 0; i < plan.samples; ++i) {
+    const long long k = i / 6, o = i % 6;
+    const std::vector<double> row = plan.row(i), mc_row = reference.row(k);
+    ASSERT_EQ(row.size(), 5u);
+    EXPECT_EQ(row[0], fc[o]) << i;
+    EXPECT_EQ(row[1], end[o]) << i;
+    for (size_t j = 0; j < 3; ++j) {
+      EXPECT_EQ(row[2 + j], mc_row[j]) << "sample " << i << ", inner " << j;  // bit for bit
+      EXPECT_EQ(plan.value(i, 2 + j), row[2 + j]) << i;
+    }
+    EXPECT_EQ(plan.value(i, 0), row[0]);
+    EXPECT_EQ(plan.seed(i), reference.seed(k)) << i;
+    EXPECT_EQ(plan.seed(i), RandomStream(11, static_cast<uint64_t>(k)).key()) << i;
+  }
+  // Not one constant row: the inner values differ between inner samples.
+  EXPECT_NE(plan.row(0)[2], plan.row(6)[2]);
+  EXPECT_EQ(plan.stored_values(), 0u);
+}
+
+// --samples N keeps the first N plan rows: every outer point with the first inner samples.
+TEST(NestedPlan, SampleLimitKeepsTheFirstPlanRows) {
+  const StudyDefinition s = parse_study_text(nested_study(25), "nested.toml");
+  const SamplePlan full = build_plan(s.sweep, 11), part = build_plan(s.sweep, 11, 14);
+  EXPECT_EQ(plan_size(s.sweep, 14), 14);
+  EXPECT_EQ(plan_size(s.sweep, 0), 150);
+  ASSERT_EQ(part.samples, 14);
+  for (long long i = 0; i < part.samples; ++i) {
+    EXPECT_EQ(part.row(i), full.row(i)) << i;
+    EXPECT_EQ(part.seed(i), full.seed(i)) << i;
+  }
+  EXPECT_THROW(part.value(14, 0), std::out_of_range);
+}
+
+// design_layout(): what /summary needs (io/design_layout.h).
+TEST(NestedPlan, DesignLayoutNamesTheOuterGrid) {
+  const StudyDefinition s = parse_study_text(nested_study(4), "nested.toml");
+  const io::DesignLayout d = build_plan(s.sweep, 11).design_layout();
+  EXPECT_EQ(d.kind, io::DesignKind::nested);
+  EXPECT_EQ(d.n_outer_parameters, 2u);
+  EXPECT_EQ(d.n_parameters, 3u);
+  EXPECT_EQ(d.outer_points, 6);
+  EXPECT_EQ(d.groups, 4);
+  EXPECT_EQ(d.seed, 11u);
+  EXPECT_EQ(d.outer_values, (std::vector<double>{100, 4500, 100, 5000, 200, 4500, 200, 5000, 400, 4500, 400, 5000}));
+  const StudyDefinition mc = parse_study_text(inner_as_monte_carlo(4), "mc.toml");
+  EXPECT_EQ(build_plan(mc.sweep, 11).design_layout().kind, io::DesignKind::independent);
+}
+
+}  // namespace
+}  // namespace buckle::study

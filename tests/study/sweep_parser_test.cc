@@ -174,6 +174,40 @@ TEST(SweepParser, SobolSequenceTakesSamplesAndDistributions) {
   EXPECT_EQ(s.sweep.parameters[1].distribution.std, 1e5);
 }
 
+// A nested sweep: [[sweep.outer]] grid entries (values | linspace | logspace, tie, applies_to)
+// in SweepDefinition::outer, [[sweep.parameter]] distributions as for monte_carlo, samples = the
+// inner samples per outer point; columns() = outer, then inner.
+TEST(SweepParser, NestedTakesAnOuterGridAndInnerDistributions) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"nested\"\nsamples = 7\n"
+      "[[sweep.outer]]\npath = \"controller.highpass_cutoff_Hz\"\nvalues = [100.0, 200.0, 300.0]\n"
+      "[[sweep.outer]]\npath = \"model.support_A.k_r_y\"\nlinspace = [150.0, 250.0, 2]\n"
+      "tie = [\"model.support_B.k_r_y\"]\napplies_to = \"both\"\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_l_y\"\ntolerance = \"± 10 %\"\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"normal\"\nstd = 0.1\n");
+  EXPECT_EQ(s.sweep.method, SweepMethod::nested);
+  EXPECT_STREQ(to_string(s.sweep.method), "nested");
+  EXPECT_EQ(s.sweep.samples, 7);
+  EXPECT_EQ(s.sweep.sample_count(), 7 * 3 * 2);
+  ASSERT_EQ(s.sweep.outer.size(), 2u);
+  EXPECT_EQ(s.sweep.outer[0].path, "controller.highpass_cutoff_Hz");
+  EXPECT_EQ(s.sweep.outer[0].values, (std::vector<double>{100.0, 200.0, 300.0}));
+  EXPECT_EQ(s.sweep.outer[0].unit, "Hz");
+  EXPECT_EQ(s.sweep.outer[1].values, (std::vector<double>{150.0, 250.0}));
+  EXPECT_EQ(s.sweep.outer[1].tied, (std::vector<std::string>{"model.support_B.k_r_y"}));
+  EXPECT_EQ(s.sweep.outer[1].applies_to, AppliesTo::both);
+  ASSERT_EQ(s.sweep.parameters.size(), 2u);
+  EXPECT_EQ(s.sweep.parameters[0].distribution.kind, Distribution::uniform);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.kind, Distribution::normal);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.std, 0.1);
+  const std::vector<SweepParameter> c = s.sweep.columns();
+  ASSERT_EQ(c.size(), 4u);
+  EXPECT_EQ(c[0].path, "controller.highpass_cutoff_Hz");
+  EXPECT_EQ(c[1].path, "model.support_A.k_r_y");
+  EXPECT_EQ(c[2].path, "model.support_A.k_l_y");
+  EXPECT_EQ(c[3].path, "imperfection.force_N");
+}
+
 // kMaxSobolDimensions + 1 entries (the count is checked before the entries are read).
 std::string too_wide_sobol() {
   std::string t = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 4\n";
@@ -185,6 +219,10 @@ std::string too_wide_sobol() {
 const std::string kSobol = "[sweep]\nmethod = \"sobol_sequence\"\nsamples = 10\n[[sweep.parameter]]\n";  // entry at line 4
 
 const std::string kMc = "[sweep]\nmethod = \"monte_carlo\"\nsamples = 10\n[[sweep.parameter]]\n";  // entry at line 4
+// A nested sweep with one inner entry (lines 1-5); what follows starts at line 6.
+const std::string kNested =
+    "[sweep]\nmethod = \"nested\"\nsamples = 10\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+    "tolerance = \"± 5 %\"\n";
 const std::string kGrid = "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\n";                     // entry at line 3
 
 INSTANTIATE_TEST_SUITE_P(
@@ -332,7 +370,55 @@ INSTANTIATE_TEST_SUITE_P(
                  kGrid + "path = \"imperfection.force_N\"\nlinspace = [1, 2, 2097152]\n[[sweep.parameter]]\n"
                          "path = \"imperfection.angle_deg\"\nlinspace = [0, 1, 2097152]\n[[sweep.parameter]]\n"
                          "path = \"load.end_N\"\nlinspace = [4000, 5000, 2097152]\n",
-                 1, 1, "sweep", "", "above the limit of 10000000"}),
+                 1, 1, "sweep", "", "above the limit of 10000000"},
+        // nested: [[sweep.outer]] grid entries and [[sweep.parameter]] distributions
+        BadSweep{"nested_outer_also_inner",
+                 kNested + "[[sweep.outer]]\npath = \"imperfection.force_N\"\nvalues = [1.0, 2.0]\n", 7, 1,
+                 "sweep.outer", "\"imperfection.force_N\"", "is also an inner [[sweep.parameter]] key"},
+        BadSweep{"nested_outer_tied_to_inner",
+                 kNested + "[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4000.0]\n"
+                           "tie = [\"imperfection.force_N\"]\n",
+                 7, 1, "sweep.outer", "\"imperfection.force_N\"", "is also an inner [[sweep.parameter]] key"},
+        BadSweep{"nested_outer_is_an_inner_tie",
+                 "[sweep]\nmethod = \"nested\"\nsamples = 10\n[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\n"
+                 "tolerance = \"± 5 %\"\ntie = [\"model.support_B.k_r_y\"]\n"
+                 "[[sweep.outer]]\npath = \"model.support_B.k_r_y\"\nvalues = [150.0]\n",
+                 8, 1, "sweep.outer", "\"model.support_B.k_r_y\"", "is also an inner [[sweep.parameter]] key"},
+        BadSweep{"nested_outer_twice",
+                 kNested + "[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4000.0]\n"
+                           "[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4500.0]\n",
+                 10, 1, "sweep.outer", "\"load.end_N\"", "varied twice"},
+        BadSweep{"nested_without_outer", kNested, 1, 1, "sweep.outer", "", "needs [[sweep.outer]] entries"},
+        BadSweep{"nested_without_inner",
+                 "[sweep]\nmethod = \"nested\"\nsamples = 10\n[[sweep.outer]]\npath = \"load.end_N\"\n"
+                 "values = [4000.0]\n",
+                 1, 1, "sweep", "", "nested sweep without [[sweep.parameter]] entries"},
+        BadSweep{"nested_without_samples",
+                 "[sweep]\nmethod = \"nested\"\n[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4000.0]\n",
+                 1, 1, "sweep.samples", "", "nested sweeps need samples"},
+        BadSweep{"outer_on_monte_carlo",
+                 kMc + "path = \"imperfection.force_N\"\ntolerance = \"± 5 %\"\n"
+                       "[[sweep.outer]]\npath = \"load.end_N\"\nvalues = [4000.0]\n",
+                 7, 1, "sweep.outer", "[{table}]",
+                 "belongs to nested sweeps (method = \"nested\"), not to monte_carlo sweeps"},
+        BadSweep{"nested_outer_with_distribution",
+                 kNested + "[[sweep.outer]]\npath = \"load.end_N\"\ndistribution = \"normal\"\n", 9, 16,
+                 "sweep.outer[0].distribution", "\"normal\"", "a grid takes values, linspace or logspace"},
+        BadSweep{"nested_outer_without_values", kNested + "[[sweep.outer]]\npath = \"load.end_N\"\n", 7, 1,
+                 "sweep.outer[0]", "", "exactly one of values, linspace, logspace"},
+        BadSweep{"nested_outer_value_out_of_range",
+                 kNested + "[[sweep.outer]]\npath = \"controller.highpass_cutoff_Hz\"\nvalues = [100.0, -5.0]\n", 9, 10,
+                 "sweep.outer[0].values", "[100, -5]", "holds -5, which the study refuses"},
+        BadSweep{"nested_outer_linspace_huge",
+                 kNested + "[[sweep.outer]]\npath = \"load.end_N\"\nlinspace = [4000, 5000, 5e14]\n", 9, 12,
+                 "sweep.outer[0].linspace", "[4000, 5000, 5e+14]", "above the limit of 10000000 grid points"},
+        BadSweep{"nested_plan_above_limit",
+                 "[sweep]\nmethod = \"nested\"\nsamples = 100000\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+                 "tolerance = \"± 5 %\"\n[[sweep.outer]]\npath = \"load.end_N\"\nlinspace = [4000, 5000, 101]\n",
+                 1, 1, "sweep", "", "the nested design has 101 outer points x 100000 inner samples, above the limit"},
+        BadSweep{"nested_outer_unknown_key",
+                 kNested + "[[sweep.outer]]\npath = \"controller.highpass_cutof_Hz\"\nvalues = [100.0]\n", 8, 8,
+                 "sweep.outer[0].path", "\"controller.highpass_cutof_Hz\"", "did you mean 'controller.highpass_cutoff_Hz'"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
