@@ -7,6 +7,7 @@
     scripts/plot.py fmax-map FILE P1 P2            heat map of F_max over a 2-D grid
     scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
     scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
+    scripts/plot.py robust-vs FILE PARAM           nested design: mean and quantile band of F_max per outer point
     scripts/plot.py history FILE                   optimisation objective versus evaluation
     scripts/plot.py all FILE                       every plot that fits the file
 
@@ -1108,6 +1109,76 @@ def plot_fmax_hist(res, quantity="auto"):
     return fig
 
 
+def robust_vs_data(res, param, quantity="auto"):
+    """Per outer point of a nested design (/summary/nested): the outer values, the mean, the
+    lowest and highest stored quantile and the 5 % quantile (None if not stored) of F_max
+    (F_max_eigen for an eigen study), for `param`, an outer key (or a key tied to one)."""
+    if not res.has("/summary/nested"):
+        raise PlotError(f"{res.path}: no /summary/nested (robust-vs needs a nested study, study_kind "
+                        f"{res.study_kind})")
+    q = resolve_quantities(res, quantity, allow_both=False)[0]
+    ds, summ, short, long = QUANTITIES[q]
+    outer = np.asarray(res.read("/summary/nested/outer_values"), dtype=float)
+    n_outer = outer.shape[1]
+    j = res.column(param)
+    if j >= n_outer:
+        raise PlotError(f"{res.path}: {param} is not an outer key of the nested design (outer keys: "
+                        f"{', '.join(res.parameter_names()[:n_outer])})")
+    levels = np.asarray(res.read(f"/summary/{summ}/quantile_levels"), dtype=float)
+    qv = np.asarray(res.read(f"/summary/nested/{summ}/quantiles"), dtype=float)
+    lo, hi = int(np.argmin(levels)), int(np.argmax(levels))
+    k05 = [k for k, p in enumerate(levels) if abs(p - 0.05) < 1e-12]
+    return {
+        "quantity": q, "column": j, "outer": outer, "n_outer": n_outer,
+        "mean": np.asarray(res.read(f"/summary/nested/{summ}/mean"), dtype=float),
+        "count": np.asarray(res.read(f"/summary/nested/{summ}/count")),
+        "low_level": float(levels[lo]), "high_level": float(levels[hi]),
+        "low": qv[:, lo], "high": qv[:, hi], "q05": qv[:, k05[0]] if k05 else None,
+    }
+
+
+def plot_robust_vs(res, param, quantity="auto"):
+    """A nested design's robust F_max per outer point: the mean and the band between the lowest
+    and highest stored quantile (and the 5 % quantile line) against one outer key; with two
+    outer keys one line per value of the other."""
+    d = robust_vs_data(res, param, quantity)
+    names, units = res.parameter_names(), res.parameter_units()
+    j, outer = d["column"], d["outer"]
+    others = [k for k in range(d["n_outer"]) if k != j]
+    if len(others) > 1:
+        raise PlotError(f"{res.path}: robust-vs draws one or two outer keys; the design has {d['n_outer']}")
+    if others:
+        other = others[0]
+        groups = [(v, outer[:, other] == v) for v in np.unique(outer[:, other])]
+    else:
+        other, groups = None, [(None, np.ones(outer.shape[0], dtype=bool))]
+    short = QUANTITIES[d["quantity"]][2]
+    colors = _group_colors(len(groups), COLORS[d["quantity"]])
+    with style():
+        fig, axes = _new_figure(SIZE_SINGLE)
+        ax = axes[0][0]
+        for (value, sel), color in zip(groups, colors):
+            order = np.argsort(outer[sel, j], kind="stable")
+            x = outer[sel, j][order]
+            tag = "" if other is None else f", {_short_name(res, names[other])} = {_tick_text(value)} {units[other]}"
+            ax.fill_between(x, d["low"][sel][order], d["high"][sel][order], color=color, alpha=0.2, linewidth=0,
+                            label=f"{d['low_level'] * 100:g}-{d['high_level'] * 100:g} % quantiles{tag}",
+                            gid="band")
+            ax.plot(x, d["mean"][sel][order], color=color, marker="o", label=f"mean{tag}", gid="mean")
+            if d["q05"] is not None:
+                ax.plot(x, d["q05"][sel][order], color=color, linestyle="--", label=f"5 % quantile{tag}",
+                        gid="q05")
+        ax.set_xlabel(_param_label(res, names[j], units[j]))
+        ax.set_ylabel(f"{_mathlabel(short)} [N]")
+        if _is_logspaced(np.unique(outer[:, j])):
+            ax.set_xscale("log")
+        counts = d["count"]
+        notes = [f"inner samples per outer point: {_count_range(counts)}"]
+        _title(fig, res, f"robust {short} over the outer grid")
+        _legends_below(fig, [(ax, notes)])
+    return fig
+
+
 # The 95 % interval of a Spearman coefficient (engine/io/spearman_interval.h): Fisher z with the
 # standard error of Fieller, Hartley & Pearson (1957), se = sqrt(1.06 / (n - 3)).
 NORMAL_QUANTILE_975 = 1.959964
@@ -1401,6 +1472,9 @@ def make_plots(res, command, args):
         emit(plot_sensitivity(res, args.quantity), "sensitivity", _qsuffix(res, args.quantity))
     elif command == "history":
         emit(plot_history(res, args.direction), "history")
+    elif command == "robust-vs":
+        fig = plot_robust_vs(res, args.param, args.quantity)
+        emit(fig, "robust-vs", res.parameter_names()[res.column(args.param)], _qsuffix(res, args.quantity))
     elif command == "all":
         for cmd, extra in plan_all(res):
             sub = argparse.Namespace(**vars(args))
@@ -1473,6 +1547,10 @@ def build_parser():
     s.add_argument("file")
     s.add_argument("--direction", choices=("auto", "min", "max"), default="auto",
                    help="whether the objective is minimised or maximised (auto: from /optimization/best)")
+    s = sub.add_parser("robust-vs", parents=[common, quantity],
+                       help="nested design: mean and quantile band of F_max per outer point")
+    s.add_argument("file")
+    s.add_argument("param", help="an outer key ([[sweep.outer]]) of the nested study")
     s = sub.add_parser("all", parents=[common], help="every plot that fits the file")
     s.add_argument("file")
     return p

@@ -551,7 +551,7 @@ TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
 
 const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "optimize_q",
                                        "optimize_q_robust", "paper_baseline",   "qr_weights_grid",
-                                       "stiffness_tolerance_mc"};
+                                       "robust_vs_fc",      "stiffness_tolerance_mc"};
 
 TEST(ExampleStudies, ListCoversEveryStudyFile) {
   std::set<std::string> files, listed(std::begin(kExampleStudies), std::end(kExampleStudies));
@@ -582,6 +582,70 @@ TEST(RunCli, SobolSequenceStudyIsTheSameOnOneAndTwoThreads) {
   const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
   ASSERT_EQ(f.layout().n_samples_in_file, 12);
   for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+}
+
+// A nested study (3 outer f_c x 4 inner samples): its plan's values in the file, study_kind
+// nested, /summary/nested per outer point; the same file on one and two threads, as two shards
+// merged, and resumed after rows were lost; --json carries statistics.nested.
+TEST(RunCli, NestedStudyIsTheSameOverThreadsShardsMergeAndResume) {
+  const TempDir dir;
+  std::string text = small_study(4);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"nested\"");
+  text.replace(text.find("[[sweep.parameter]]"), 0,
+               "[[sweep.outer]]\npath = \"controller.highpass_cutoff_Hz\"\nvalues = [100.0, 200.0, 500.0]\n");
+  const std::string study = dir.write("nested.toml", text);
+  auto q = [](const std::string& p) { return test::shell_quoted(p); };
+  const std::string one = dir.file("one.h5"), two = dir.file("two.h5"), merged = dir.file("merged.h5");
+  const RunResult a = buckle_run(q(study) + " -o " + q(one) + " --threads 1 --quiet --json --no-timing", dir);
+  ASSERT_LE(a.exit_code, 1) << a.err;  // relative_std = 0.8 may give error rows (exit 1)
+  const RunResult b = buckle_run(q(study) + " -o " + q(two) + " --threads 2 --quiet", dir);
+  EXPECT_EQ(b.exit_code, a.exit_code) << b.err;
+  EXPECT_EQ(check_results(one), 0);
+  EXPECT_EQ(test::differences_text(one, two), "");
+  for (const char* k : {"1/2", "2/2"}) {
+    const RunResult r = buckle_run(q(study) + " -o " + q(dir.file(std::string("part") + k[0] + ".h5")) +
+                                       " --shard " + k + " --threads 2 --quiet", dir);
+    ASSERT_LE(r.exit_code, 1) << r.err;
+  }
+  const test::CommandResult m = test::run_command(q(test::buckle_binary()) + " merge " + q(merged) + " " +
+                                                  q(dir.file("part1.h5")) + " " + q(dir.file("part2.h5")));
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(test::differences_text(one, merged), "");
+  {  // rows 5.. count as not computed; --resume computes them again
+    H5::H5File h(two, H5F_ACC_RDWR);
+    H5::DataSet d = h.openDataSet("/samples/completed");
+    std::vector<uint8_t> flags(12, 0);
+    std::fill(flags.begin(), flags.begin() + 5, 1);
+    d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+  }
+  const RunResult r = buckle_run(q(study) + " -o " + q(two) + " --resume --threads 2 --quiet", dir);
+  EXPECT_EQ(r.exit_code, a.exit_code) << r.err;
+  EXPECT_EQ(test::differences_text(one, two), "");
+
+  const io::ResultsFile f = io::ResultsFile::open_existing(one, false);
+  EXPECT_EQ(f.root().study_kind, "nested");
+  EXPECT_EQ(f.layout().parameter_names.front(), "controller.highpass_cutoff_Hz");
+  EXPECT_EQ(f.layout().parameter_applies_to, (std::vector<std::string>{"", "truth", ""}));
+  const study::StudyDefinition s = study::parse_study_text(text, "nested.toml");
+  const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  ASSERT_EQ(f.layout().n_samples_in_file, 12);
+  for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+  const io::SummaryData summary = f.read_summary();
+  ASSERT_TRUE(summary.nested.has_value());
+  EXPECT_EQ(summary.nested->outer_values, (std::vector<double>{100, 200, 500}));
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  const nlohmann::json& n = j.at("statistics").at("nested");
+  EXPECT_EQ(n.at("outer_parameters"), nlohmann::json::array({"controller.highpass_cutoff_Hz"}));
+  EXPECT_EQ(n.at("outer_values"), nlohmann::json::parse("[[100.0], [200.0], [500.0]]"));
+  for (std::size_t o = 0; o < 3; ++o) {
+    int64_t count = 0;  // ok rows of outer point o (plan index % 3) with a finite F_max
+    for (long long i = static_cast<long long>(o); i < 12; i += 3) {
+      const io::SampleRow row = f.read_row(i);
+      count += row.status == "ok" && std::isfinite(row.F_max_N);
+    }
+    EXPECT_EQ(n.at("F_max_N").at(o).at("count"), count) << o;
+    EXPECT_EQ(summary.nested->quantities.front().points.at(o).count, count) << o;
+  }
 }
 
 class ExampleStudy : public ::testing::TestWithParam<const char*> {};

@@ -473,6 +473,23 @@ TEST(OptimizerInput, ARobustObjectiveRefusesASobolSequenceSweep) {
   }
 }
 
+// A nested sweep has outer design keys besides its tolerances: a robust objective refuses it
+// (the same sweep as a monte_carlo one is accepted above).
+TEST(OptimizerInput, ARobustObjectiveRefusesANestedSweep) {
+  std::string text = kNominal;
+  text.replace(text.find("max_evaluations = 9"), 19, "max_evaluations = 9\nrobust = \"mean\"");
+  text += "\n[sweep]\nmethod = \"nested\"\nsamples = 8\n[[sweep.outer]]\npath = \"load.end_N\"\n"
+          "values = [4000.0, 4500.0]\n[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\n"
+          "distribution = \"uniform\"\ntolerance = \"± 5 %\"\n";
+  try {
+    parse_study_text(text, "nested.toml");
+    ADD_FAILURE() << "a robust objective over a nested sweep was accepted";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key(), "optimize.robust");
+    EXPECT_NE(e.reason().find("a nested sweep has outer design keys ([[sweep.outer]])"), std::string::npos) << e.what();
+  }
+}
+
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
 struct BadCase {
   const char* name;

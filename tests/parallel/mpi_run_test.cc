@@ -218,6 +218,38 @@ TEST(MpiRun, SobolSequenceGivesTheSingleProcessFile) {
   EXPECT_SAME_RESULTS(single, mpi);
 }
 
+// A nested study (outer f_c x inner Monte Carlo; sample i: inner sample i / 3 at outer point
+// i % 3) gives the single-process file, /summary/nested included, under mpirun, and resumes to
+// it after rows were lost.
+TEST(MpiRun, NestedGivesTheSingleProcessFile) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  std::string text = cheap_study(4, kEvaluateFirst);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"nested\"");
+  text.replace(text.find("[[sweep.parameter]]"), 0,
+               "[[sweep.outer]]\npath = \"controller.highpass_cutoff_Hz\"\nvalues = [100.0, 200.0, 500.0]\n");
+  const std::string study = dir.write("nested.toml", text);
+  const std::string single = dir.file("single.h5"), mpi = dir.file("mpi.h5");
+  const CommandResult s = buckle("run " + shell_quoted(study) + " -o " + shell_quoted(single) + " --threads 1 --quiet");
+  ASSERT_LE(s.exit_code, 1) << s.output;
+  const CommandResult m = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --threads 1 --quiet");
+  ASSERT_EQ(m.exit_code, s.exit_code) << m.output;
+  EXPECT_SAME_RESULTS(single, mpi);
+  {  // rows 3.. count as not computed
+    H5::H5File h(mpi, H5F_ACC_RDWR);
+    H5::DataSet d = h.openDataSet("/samples/completed");
+    std::vector<uint8_t> flags(12, 0);
+    flags[0] = flags[1] = flags[2] = 1;
+    d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+  }
+  const CommandResult r = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --resume --threads 1");
+  EXPECT_EQ(r.exit_code, s.exit_code) << r.output;
+  EXPECT_NE(r.output.find("3 from the file"), std::string::npos) << r.output;
+  EXPECT_SAME_RESULTS(single, mpi);
+  H5::H5File h(mpi, H5F_ACC_RDONLY);
+  EXPECT_TRUE(h.nameExists("/summary/nested"));
+}
+
 TEST(MpiRun, KilledRankLeavesAFileThatResumeCompletes) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
