@@ -1507,6 +1507,11 @@ def plan_all(res):
             for i in range(len(names)):
                 for j in range(i + 1, len(names)):
                     plan.append(("fmax-map", {"p1": names[i], "p2": names[j]}))
+    if kind == "nested" and res.has("/summary/nested") and done.any():
+        n_outer = res.dataset("/summary/nested/outer_values").shape[1]
+        if n_outer <= 2:  # (no fmax-hist: it would pool the outer points' designs)
+            for name in names[:n_outer]:
+                plan.append(("robust-vs", {"param": name}))
     if res.has("/traces"):
         for s in sorted({t["sample_index"] for t in res.traces()}):
             plan.append(("trajectory", {"sample": s}))

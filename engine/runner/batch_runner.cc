@@ -441,6 +441,10 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
   std::ostringstream s;
   s << "study      " << study.study.name << " (" << study.file << ")\n";
   s << "method     " << to_string(study.sweep.method) << ", " << plan.samples << " samples";
+  if (const io::DesignLayout design = plan.design_layout(); design.kind == io::DesignKind::nested)
+    s << " (" << design.outer_points << " outer points x " << design.groups
+      << (plan.samples % design.outer_points ? " or " + std::to_string(design.groups + 1) : std::string())
+      << " inner samples)";
   if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << shard.rows;
   s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
     << ", traces of " << study.evaluate.traces << " sample(s)\n";

@@ -29,7 +29,7 @@
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
 // N points; nested: the first N plan rows, every outer point with about N / n_outer inner samples).
 //
-// Memory: single, grid, Monte Carlo and Sobol plans store nothing per sample (Sobol: 64 direction
+// Memory: single, grid, Monte Carlo, Sobol and nested plans store nothing per sample (Sobol: 64 direction
 // numbers per parameter); a sample's values and
 // stream key are computed when asked for (a grid index decomposed into its value positions, a
 // Monte Carlo sample's draws replayed from its counter-based stream: a few ns per draw), so a

@@ -609,7 +609,7 @@ TEST(RunCli, NestedStudyIsTheSameOverThreadsShardsMergeAndResume) {
   }
   const test::CommandResult m = test::run_command(q(test::buckle_binary()) + " merge " + q(merged) + " " +
                                                   q(dir.file("part1.h5")) + " " + q(dir.file("part2.h5")));
-  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(m.exit_code, a.exit_code) << m.output;  // 1 where the study has error rows
   EXPECT_EQ(test::differences_text(one, merged), "");
   {  // rows 5.. count as not computed; --resume computes them again
     H5::H5File h(two, H5F_ACC_RDWR);

@@ -297,3 +297,40 @@ def test_read_results_equals_h5py(mc_run):
             assert np.array_equal(r["summary"][q]["quantiles"], f["summary"][q]["quantiles"][()])
     with pytest.raises(buckle.ResultsFileError):
         buckle.read_results(str(mc_run) + ".missing")
+
+
+NESTED = """[model]
+nodes = 7
+[load]
+end_N = 5000.0
+[sweep]
+method = "nested"
+samples = 3
+[[sweep.outer]]
+path = "controller.highpass_cutoff_Hz"
+values = [100.0, 500.0]
+[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+tolerance = "± 10 %"
+[evaluate]
+mode = "eigen"
+passive = false
+"""
+
+
+def test_nested_columns_are_outer_then_inner_and_evaluate_equals_run(buckle_bin, tmp_path):
+    """A nested study's columns (sweep_parameters, evaluate's) are the results file's: outer
+    keys first; evaluate() of the file's rows gives the file's F_max_eigen bit for bit."""
+    study = buckle.Study.from_toml(NESTED)
+    assert study.sweep_parameters == ["controller.highpass_cutoff_Hz", "model.support_A.k_r_y"]
+    (tmp_path / "nested.toml").write_text(NESTED)
+    out = tmp_path / "nested.h5"
+    subprocess.run([buckle_bin, "run", str(tmp_path / "nested.toml"), "-o", str(out), "--threads", "2"],
+                   check=True, capture_output=True)
+    with h5py.File(out, "r") as f:
+        params = f["/samples/parameters"][()]
+        stored = f["/samples/F_max_eigen_N"][()]
+    assert params[:, 0].tolist() == [100.0, 500.0] * 3
+    r = buckle.evaluate(study, params, threads=2)
+    assert r["F_max_eigen_N"].tobytes() == stored.tobytes()
+    assert r["F_max_eigen_N"][0] != r["F_max_eigen_N"][1]  # the cutoff reaches the controller design

@@ -161,3 +161,10 @@ def test_robust_vs_artists(run, tmp_path):
 def test_robust_vs_refuses_an_inner_key_and_other_studies(run, tmp_path, capsys):
     assert plot.main(["robust-vs", str(run["file"]), "model.support_A.k_r_y", "--out", str(tmp_path)]) == 2
     assert "is not an outer key of the nested design" in capsys.readouterr().err
+
+
+def test_all_draws_robust_vs_for_each_outer_key(run, tmp_path):
+    assert plot.main(["all", str(run["file"]), "--out", str(tmp_path)]) == 0
+    made = sorted(p.name for p in tmp_path.iterdir())
+    assert "nested_robust-vs_controller.highpass_cutoff_Hz.png" in made, made
+    assert "nested_robust-vs_controller.command_lowpass_Hz.png" in made, made

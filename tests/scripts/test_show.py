@@ -85,3 +85,26 @@ def test_show_states_the_monte_carlo_draws(tmp_path, method):
     assert t["sweep"]["method"] == method
     assert t["sweep"]["samples"] == 40
     assert "uniform 182.78 .. 202.02 (192.4 ± 5 %)" in text
+
+
+def test_show_lists_a_nested_design(tmp_path):
+    """buckle show: the outer grid as [[sweep.outer]] with its resolved values, the inner
+    distributions, the inner samples and the plan size (outer points x inner samples); the
+    output is TOML that reads back."""
+    study = tmp_path / "nested.toml"
+    study.write_text('[sweep]\nmethod = "nested"\nsamples = 40\n'
+                     '[[sweep.outer]]\npath = "controller.highpass_cutoff_Hz"\nlinspace = [100.0, 300.0, 3]\n'
+                     '[[sweep.parameter]]\npath = "model.support_A.k_r_y"\ndistribution = "uniform"\n'
+                     'tolerance = "± 5 %"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["sweep"]["method"] == "nested"
+    assert t["sweep"]["samples"] == 40
+    assert t["sweep"]["outer"] == [{"path": "controller.highpass_cutoff_Hz", "values": [100.0, 200.0, 300.0]}]
+    assert t["sweep"]["parameter"][0]["path"] == "model.support_A.k_r_y"
+    assert "uniform 182.78 .. 202.02 (192.4 ± 5 %)" in text
+    assert "# 3 outer points x 40 inner samples\n# 120 samples in the plan\n" in text
+    dry = subprocess.run([_buckle(), "run", str(study), "--dry-run"], capture_output=True, text=True, timeout=60)
+    assert dry.returncode == 0, dry.stderr
+    assert "method     nested, 120 samples (3 outer points x 40 inner samples)\n" in dry.stdout
+    assert "outer      controller.highpass_cutoff_Hz [Hz]: 3 values 100 .. 300\n" in dry.stdout
