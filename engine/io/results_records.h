@@ -130,6 +130,21 @@ struct SobolData {
   std::vector<SobolQuantity> quantities;  // the evaluated outputs, FileLayout::sobol_quantities order
 };
 
+// /summary/nested (method nested, nested_summary.h): per outer point o of the outer grid
+// (grid order), over the rows of that point: its outer values, n_error, and per summarised
+// output the statistics of summary.h (count = ok rows with a finite value).
+struct NestedQuantity {
+  std::string name;                    // the output, e.g. F_max_N
+  std::vector<QuantityStats> points;   // [n_outer_points]
+};
+struct NestedSummary {
+  std::size_t n_outer_parameters = 0;
+  std::vector<double> outer_values;    // [n_outer_points x n_outer_parameters] row-major
+  std::vector<int64_t> n_error;        // [n_outer_points] completed rows with status error
+  std::vector<NestedQuantity> quantities;  // summarised_outputs() order
+  std::size_t points() const { return n_error.size(); }
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
@@ -137,6 +152,7 @@ struct SummaryData {
   int64_t n_error = 0;
   std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
   std::optional<SobolData> sobol;  // a sobol sweep's indices (summary.h)
+  std::optional<NestedSummary> nested;  // /summary/nested: a nested design's files only
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -206,6 +222,10 @@ struct FileLayout {
   // A sobol sweep: the outputs /summary/sobol holds indices of (sobol_indices.h); empty: no
   // /summary/sobol group.
   std::vector<std::string> sobol_quantities;
+  // A nested design's outer grid (/summary/nested, dimensions n_outer_points and
+  // n_outer_parameters); 0 points: no /summary/nested group.
+  int64_t nested_outer_points = 0;
+  int64_t nested_outer_parameters = 0;
 };
 
 }  // namespace buckle::io

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/io/sobol_summary.h"
+#include "engine/io/nested_summary.h"
 
 namespace buckle::io {
 namespace {
@@ -205,6 +206,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
     }
   }
   if (design.kind == DesignKind::saltelli) s.sobol = sobol_summary(rows, design);
+  if (design.kind == DesignKind::nested) s.nested = summarize_nested(rows, levels, design, &describe_values);
   return s;
 }
 
