@@ -150,12 +150,24 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   for (const auto& [path, o] : schema) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
+    // A design's own group (/summary/nested) is per design, not per output: checked below.
+    const bool design_group = path.rfind("/summary/nested", 0) == 0;
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
-                                path != "/summary/n_ok" && path != "/summary/n_error";
+                                path != "/summary/n_ok" && path != "/summary/n_error" && !design_group;
     if (row_output || summary_object) {
       EXPECT_TRUE(declared.count(path)) << path << " is in results.v1.json but not in visit_sample_outputs";
     }
   }
+  // /summary/nested has the statistics of every summarised output, and only theirs.
+  std::set<std::string> nested_groups, expected_groups;
+  for (const auto& [path, o] : schema)
+    if (path.rfind("/summary/nested/", 0) == 0 && o.value("kind", "") == "group") nested_groups.insert(path);
+  for (const std::string& name : summarised_outputs()) {
+    expected_groups.insert("/summary/nested/" + name);
+    for (const char* d : {"count", "mean", "std", "min", "max", "quantiles"})
+      EXPECT_TRUE(schema.count("/summary/nested/" + name + "/" + d)) << "/summary/nested/" << name << "/" << d;
+  }
+  EXPECT_EQ(nested_groups, expected_groups);
 }
 
 // The fill of each dataset is what an unset output holds, so pending rows read as defaults.
