@@ -8,6 +8,7 @@
     scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
     scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
     scripts/plot.py history FILE                   optimisation objective versus evaluation
+    scripts/plot.py morris FILE                    Morris screening: mu* (95 % interval) vs sigma
     scripts/plot.py all FILE                       every plot that fits the file
 
 Common options: --out DIR (default: the results file's directory), --format png|pdf|svg,
@@ -1238,6 +1239,79 @@ def plot_sensitivity(res, quantity="auto"):
     return fig
 
 
+MORRIS_QUANTITIES = (
+    # /summary/morris/<group>, label
+    ("F_max_N", r"$F_\mathrm{max}$ (ramp)"),
+    ("F_max_eigen_N", r"$F_\mathrm{max,eigen}$ (frozen-load boundary)"),
+    ("F_adm_passive_N", r"$F_\mathrm{adm}$ (passive ramp)"),
+)
+
+
+def morris_data(res):
+    """{group: (mu_star, sigma, low, high, count)} of /summary/morris, for the outputs with at
+    least one counted effect; PlotError if the file has no /summary/morris."""
+    if not res.has("/summary/morris"):
+        raise PlotError(f"{res.path}: group /summary/morris is missing (only morris studies have it; "
+                        f"study_kind {res.study_kind})")
+    n = len(res.parameter_names())
+    out = {}
+    for group, _ in MORRIS_QUANTITIES:
+        g = f"/summary/morris/{group}"
+        mu_star = np.asarray(res.read(g + "/mu_star"), dtype=float)
+        sigma = np.asarray(res.read(g + "/sigma"), dtype=float)
+        count = np.asarray(res.read(g + "/count"), dtype=np.int64)
+        ci = np.asarray(res.read(g + "/mu_star_ci"), dtype=float)
+        if mu_star.shape != (n,) or sigma.shape != (n,) or count.shape != (n,) or ci.shape != (n, 2):
+            raise PlotError(f"{res.path}: {g} does not hold one entry per parameter ({n})")
+        if (count > 0).any():
+            out[group] = (mu_star, sigma, ci[:, 0], ci[:, 1], count)
+    if not out:
+        raise PlotError(f"{res.path}: /summary/morris has no counted elementary effects yet")
+    return out
+
+
+def plot_morris(res):
+    """Morris screening (/summary/morris): per output with effects, sigma against mu* of every
+    parameter, labelled, with mu*'s 95 % bootstrap interval as a horizontal error bar. Far right:
+    influential; high: nonlinear or interacting (the line sigma = mu* for reference)."""
+    data = morris_data(res)
+    names = res.parameter_names()
+    levels = int(res.read("/summary/morris/levels"))
+    trajectories = int(res.read("/summary/morris/trajectories"))
+    bootstrap = int(res.read("/summary/morris/bootstrap"))
+    groups = [g for g, _ in MORRIS_QUANTITIES if g in data]
+    labels = dict(MORRIS_QUANTITIES)
+    with style():
+        fig, axes = _new_figure((SIZE_SINGLE[0], SIZE_SINGLE[1] * (0.55 + 0.45 * len(groups))), len(groups), 1)
+        for k, group in enumerate(groups):
+            ax = axes[k][0]
+            mu_star, sigma, low, high, count = data[group]
+            have = np.isfinite(mu_star)
+            y = np.nan_to_num(sigma, nan=0.0)
+            ax.plot(mu_star[have], y[have], linestyle="none", marker="o", markersize=4, color=COLORS["eigen"]
+                    if group == "F_max_eigen_N" else COLORS["ramp"], zorder=3,
+                    label=f"parameter (effects per parameter: {_n_text(count[have])})", gid=f"points_{group}")
+            ci = have & np.isfinite(low) & np.isfinite(high)
+            if ci.any():
+                bars = ax.errorbar(mu_star[ci], y[ci], xerr=[mu_star[ci] - low[ci], high[ci] - mu_star[ci]], fmt="none",
+                                   ecolor="black", elinewidth=0.9, capsize=2.0, zorder=2,
+                                   label=f"95 % interval of mu* (bootstrap, {bootstrap} resamples)")
+                bars.lines[2][0].set_gid(f"interval_{group}")
+            right = np.where(ci, high, mu_star)  # the interval's end where there is one
+            top = max(float(right[have].max()), float(y[have].max()), 1e-12)
+            ax.plot([0, top], [0, top], color="0.6", linestyle=":", linewidth=1.0, label="sigma = mu*", gid="diagonal")
+            for j in np.flatnonzero(have):
+                ax.annotate(_short_name(res, names[j]), (mu_star[j], y[j]), xytext=(3, 3), textcoords="offset points",
+                            fontsize=6.5, gid="label")
+            ax.set_xlim(left=0, right=1.08 * top)
+            ax.set_ylim(bottom=0, top=1.08 * top)
+            ax.set_xlabel(f"mu* of {labels[group]} [N per unit level]")
+            ax.set_ylabel("sigma [N per unit level]")
+        _title(fig, res, f"Morris screening: {trajectories} trajectories, {levels} levels (/summary/morris)")
+        _legends_below(fig, [(axes[k][0], []) for k in range(len(groups))], ncol=1)
+    return fig
+
+
 def _objective_label(res):
     """The optimisation objective in words and units, from the study text the file stores
     ([optimize] objective, robust, quantile, inner_samples; defaults as
@@ -1401,6 +1475,8 @@ def make_plots(res, command, args):
         emit(plot_sensitivity(res, args.quantity), "sensitivity", _qsuffix(res, args.quantity))
     elif command == "history":
         emit(plot_history(res, args.direction), "history")
+    elif command == "morris":
+        emit(plot_morris(res), "morris")
     elif command == "all":
         for cmd, extra in plan_all(res):
             sub = argparse.Namespace(**vars(args))
@@ -1433,6 +1509,8 @@ def plan_all(res):
             for i in range(len(names)):
                 for j in range(i + 1, len(names)):
                     plan.append(("fmax-map", {"p1": names[i], "p2": names[j]}))
+    if kind == "morris" and res.has("/summary/morris") and done.any():
+        plan.append(("morris", {}))
     if res.has("/traces"):
         for s in sorted({t["sample_index"] for t in res.traces()}):
             plan.append(("trajectory", {"sample": s}))
@@ -1473,6 +1551,8 @@ def build_parser():
     s.add_argument("file")
     s.add_argument("--direction", choices=("auto", "min", "max"), default="auto",
                    help="whether the objective is minimised or maximised (auto: from /optimization/best)")
+    s = sub.add_parser("morris", parents=[common], help="Morris screening: mu* against sigma")
+    s.add_argument("file")
     s = sub.add_parser("all", parents=[common], help="every plot that fits the file")
     s.add_argument("file")
     return p

@@ -2,6 +2,7 @@
 //            [--force] [--quiet] [--json]: every sample of the study into one results file, then
 //            its headline statistics (count, mean, quantiles of F_max and F_max_eigen).
 
+#include <algorithm>
 #include <cstdio>
 #include <regex>
 #include <string>
@@ -59,6 +60,26 @@ nlohmann::json spearman_json(const io::SummarisedQuantity& q, const std::vector<
   return list;
 }
 
+// /summary/morris as JSON: levels, trajectories, bootstrap, and per output that was evaluated
+// (some effect counted) one object per parameter: `parameter`, `mu`, `mu_star`, `sigma`, `count`,
+// `mu_star_ci` [low, high] (null where NaN).
+nlohmann::json morris_json(const io::MorrisSummary& m, const std::vector<std::string>& names) {
+  nlohmann::json j = {{"levels", m.levels}, {"trajectories", m.trajectories}, {"bootstrap", m.bootstrap}};
+  for (const io::MorrisQuantity& q : m.quantities) {
+    if (std::none_of(q.count.begin(), q.count.end(), [](int64_t c) { return c > 0; })) continue;
+    nlohmann::json list = nlohmann::json::array();
+    for (size_t k = 0; k < q.mu.size(); ++k)
+      list.push_back({{"parameter", k < names.size() ? names[k] : ""},
+                      {"mu", number_or_null(q.mu[k])},
+                      {"mu_star", number_or_null(q.mu_star[k])},
+                      {"sigma", number_or_null(q.sigma[k])},
+                      {"count", q.count[k]},
+                      {"mu_star_ci", {number_or_null(q.mu_star_ci[k][0]), number_or_null(q.mu_star_ci[k][1])}}});
+    j[q.name] = list;
+  }
+  return j;
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
 // summarised output (null where there is no value).
 nlohmann::json run_json(const study::RunReport& r) {
@@ -72,6 +93,7 @@ nlohmann::json run_json(const study::RunReport& r) {
                      {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles},
                      {"spearman", spearman_json(q, r.parameter_names)}};
   }
+  if (r.summary.morris) stats["morris"] = morris_json(*r.summary.morris, r.parameter_names);
   return {{"output", r.output},
           {"rows", r.samples_in_file},
           {"completed", r.summary.n_completed},

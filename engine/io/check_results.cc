@@ -455,6 +455,7 @@ class Checker {
         }
       }
     }
+    check_morris_summary();
     if (history_length_ >= 0 && dims_.count("n_optimization_capacity") &&
         history_length_ > dims_["n_optimization_capacity"])
       problem("/optimization/history", "length " + std::to_string(history_length_) + " exceeds the capacity " +
@@ -462,6 +463,42 @@ class Checker {
   }
 
   int64_t traces_used_ = 0;
+
+  // /summary/morris: present exactly in morris studies; counts within the trajectories, mu_star,
+  // sigma >= 0 and interval bounds in order where they are numbers.
+  void check_morris_summary() {
+    const bool morris = root_string("study_kind") == "morris";
+    const bool present = h5::exists(file_, "/summary/morris");
+    if (morris != present) {
+      problem("/summary/morris", morris ? "is missing in a morris study" : "is present in a study that is not morris");
+      return;
+    }
+    if (!present) return;
+    std::vector<int64_t> trajectories;
+    if (!read_all("/summary/morris/trajectories", H5::PredType::NATIVE_INT64, trajectories) || trajectories.size() != 1)
+      return;  // reported by the layout check
+    for (const std::string& name : morris_quantities()) {
+      const std::string g = "/summary/morris/" + name;
+      std::vector<int64_t> count;
+      std::vector<double> mu_star, sigma, ci;
+      if (read_all(g + "/count", H5::PredType::NATIVE_INT64, count))
+        for (std::size_t j = 0; j < count.size(); ++j)
+          if (count[j] < 0 || count[j] > trajectories[0])
+            problem(g + "/count[" + std::to_string(j) + "]", "is " + std::to_string(count[j]) + ", outside 0 .. " +
+                                                                 std::to_string(trajectories[0]) + " trajectories");
+      for (const char* d : {"mu_star", "sigma"}) {
+        std::vector<double>& v = std::string(d) == "mu_star" ? mu_star : sigma;
+        if (read_all(g + "/" + d, H5::PredType::NATIVE_DOUBLE, v))
+          for (std::size_t j = 0; j < v.size(); ++j)
+            if (v[j] < 0) problem(g + "/" + d + "[" + std::to_string(j) + "]", "is negative: " + std::to_string(v[j]));
+      }
+      if (read_all(g + "/mu_star_ci", H5::PredType::NATIVE_DOUBLE, ci))
+        for (std::size_t k = 0; k + 1 < ci.size(); k += 2)
+          if (ci[k] > ci[k + 1])
+            problem(g + "/mu_star_ci[" + std::to_string(k / 2) + "]", "low " + std::to_string(ci[k]) +
+                                                                          " is above high " + std::to_string(ci[k + 1]));
+    }
+  }
 
   // The schema's finite_if_ok: completed rows with status ok hold finite values of these
   // datasets under the root's evaluate.

@@ -15,10 +15,19 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace buckle::io {
 
 enum class DesignKind { independent, saltelli, morris, nested };
+
+// Morris: the step s -> s + 1 of a trajectory changes `factor` (a column), its level v by
+// direction * Delta (+1 or -1; sampling/morris_design.h).
+struct MorrisStep {
+  std::size_t factor = 0;
+  int direction = 1;
+};
 
 struct DesignLayout {
   DesignKind kind = DesignKind::independent;
@@ -29,6 +38,10 @@ struct DesignLayout {
   int morris_levels = 0;               // morris: grid levels p in the unit cube
   long long bootstrap = 0;             // saltelli, morris: resamples of the bootstrap intervals
   uint64_t seed = 0;                   // the study seed: the bootstrap's streams
+  int64_t plan_samples = 0;            // morris: rows of the plan (r (P + 1), or a --samples limit)
+  // morris: the P steps of trajectory t (from the plan, not from the rows' values)
+  std::function<std::vector<MorrisStep>(long long trajectory)> morris_steps;
+  uint64_t morris_bootstrap_key = 0;   // morris: seeds the bootstrap (io/morris_effects.h)
 };
 
 }  // namespace buckle::io

@@ -339,6 +339,10 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
   for (const SchemaObject& o : schema.objects) {
     if (std::any_of(skipped_groups.begin(), skipped_groups.end(), [&](const std::string& g) { return under(o.path, g); }))
       continue;
+    if (o.optional && o.path == "/summary/morris" && !layout.morris_summary) {
+      skipped_groups.push_back(o.path);
+      continue;
+    }
     if (o.optional && o.path == "/optimization" && layout.optimization_capacity == 0) {
       skipped_groups.push_back(o.path);
       continue;
@@ -728,6 +732,7 @@ void ResultsFile::Impl::load() {
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
   layout.quantile_levels = read_doubles(dataset("/summary/" + summarised_outputs().front() + "/quantile_levels"));
+  layout.morris_summary = h5::exists(file, "/summary/morris");
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -928,6 +933,31 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     m.io_error("reading rows " + std::to_string(first) + " + " + std::to_string(count) + " of /samples", e);
   }
 }
+void ResultsFile::read_design_block(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                                    DesignBlock& b) const {
+  Impl& m = *impl_;
+  const std::vector<uint8_t> committed = completed(first, count);
+  const auto n = static_cast<std::size_t>(count);
+  b.state.assign(n, RowState::not_completed);
+  b.index.assign(n, -1);
+  b.values.assign(outputs.size(), std::vector<double>(n, kNotEvaluated));
+  if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;
+  try {
+    const H5::DataSet& status = m.dataset("/samples/status");
+    const H5::DataType type = status.getDataType();
+    const std::size_t length = type.getSize();
+    std::vector<char> buffer(n * length);
+    h5::read_rows(status, first, count, type, buffer.data());
+    for (std::size_t k = 0; k < n; ++k)
+      if (committed[k]) b.state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
+    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
+    for (std::size_t q = 0; q < outputs.size(); ++q)
+      h5::read_rows(m.dataset("/samples/" + outputs[q]), first, count, H5::PredType::NATIVE_DOUBLE, b.values[q].data());
+  } catch (const H5::Exception& e) {
+    m.io_error("reading rows " + std::to_string(first) + " + " + std::to_string(count) + " of /samples", e);
+  }
+}
+
 std::vector<int64_t> ResultsFile::sample_indices() const {
   Impl& m = *impl_;
   std::vector<int64_t> v(static_cast<std::size_t>(m.layout.n_samples_in_file), -1);
@@ -1111,6 +1141,22 @@ void ResultsFile::write_summary(const SummaryData& s) {
     if (sq.stats.quantiles.size() != q || sq.stats.quantile_levels != m.layout.quantile_levels)
       m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
   }
+  if (s.morris.has_value() != m.layout.morris_summary)
+    m.refuse(std::string("summary: ") + (m.layout.morris_summary ? "the file's /summary/morris needs Morris measures"
+                                                                  : "Morris measures, but the file has no /summary/morris"));
+  if (s.morris) {
+    if (s.morris->quantities.size() != morris_quantities().size())
+      m.refuse("summary: /summary/morris needs " + std::to_string(morris_quantities().size()) + " quantities");
+    for (std::size_t k = 0; k < s.morris->quantities.size(); ++k) {
+      const MorrisQuantity& mq = s.morris->quantities[k];
+      if (mq.name != morris_quantities()[k])
+        m.refuse("summary: Morris quantity " + std::to_string(k) + " is '" + mq.name + "', not '" +
+                 morris_quantities()[k] + "'");
+      if (mq.mu.size() != p || mq.mu_star.size() != p || mq.sigma.size() != p || mq.count.size() != p ||
+          mq.mu_star_ci.size() != p)
+        m.refuse("summary: /summary/morris/" + mq.name + " needs " + std::to_string(p) + " entries (one per parameter)");
+    }
+  }
   try {
     auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
     auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
@@ -1131,6 +1177,21 @@ void ResultsFile::write_summary(const SummaryData& s) {
         std::vector<double> ci;
         for (const SpearmanInterval& i : sq.spearman_ci) ci.insert(ci.end(), {i.low, i.high});
         write_doubles(m.dataset(spearman_ci_path(sq.name)), ci);
+      }
+    }
+    if (s.morris) {
+      put_int("/summary/morris/levels", s.morris->levels);
+      put_int("/summary/morris/trajectories", s.morris->trajectories);
+      put_int("/summary/morris/bootstrap", s.morris->bootstrap);
+      for (const MorrisQuantity& mq : s.morris->quantities) {
+        const std::string g = "/summary/morris/" + mq.name;
+        write_doubles(m.dataset(g + "/mu"), mq.mu);
+        write_doubles(m.dataset(g + "/mu_star"), mq.mu_star);
+        write_doubles(m.dataset(g + "/sigma"), mq.sigma);
+        if (!mq.count.empty()) m.dataset(g + "/count").write(mq.count.data(), H5::PredType::NATIVE_INT64);
+        std::vector<double> ci;
+        for (const std::array<double, 2>& i : mq.mu_star_ci) ci.insert(ci.end(), {i[0], i[1]});
+        write_doubles(m.dataset(g + "/mu_star_ci"), ci);
       }
     }
     put_int("/summary/n_completed", s.n_completed);
@@ -1166,6 +1227,24 @@ SummaryData ResultsFile::read_summary() const {
         if (!sq.spearman_n.empty()) n.read(sq.spearman_n.data(), H5::PredType::NATIVE_INT64);
         const std::vector<double> ci = read_doubles(m.dataset(spearman_ci_path(sq.name)));
         for (std::size_t k = 0; k + 1 < ci.size(); k += 2) sq.spearman_ci.push_back({ci[k], ci[k + 1]});
+      }
+    }
+    if (m.layout.morris_summary) {
+      MorrisSummary& ms = s.morris.emplace();
+      ms.levels = read_scalar_int(m.dataset("/summary/morris/levels"));
+      ms.trajectories = read_scalar_int(m.dataset("/summary/morris/trajectories"));
+      ms.bootstrap = read_scalar_int(m.dataset("/summary/morris/bootstrap"));
+      for (const std::string& name : morris_quantities()) {
+        const std::string g = "/summary/morris/" + name;
+        MorrisQuantity& mq = ms.quantities.emplace_back();
+        mq.name = name;
+        mq.mu = read_doubles(m.dataset(g + "/mu"));
+        mq.mu_star = read_doubles(m.dataset(g + "/mu_star"));
+        mq.sigma = read_doubles(m.dataset(g + "/sigma"));
+        mq.count.assign(mq.mu.size(), 0);
+        if (!mq.count.empty()) m.dataset(g + "/count").read(mq.count.data(), H5::PredType::NATIVE_INT64);
+        const std::vector<double> ci = read_doubles(m.dataset(g + "/mu_star_ci"));
+        for (std::size_t k = 0; k + 1 < ci.size(); k += 2) mq.mu_star_ci.push_back({ci[k], ci[k + 1]});
       }
     }
   } catch (const H5::Exception& e) {

@@ -123,6 +123,10 @@ class ResultsFile {
   // What /summary reads (row_source.h) of rows [first, first + count): committed rows by their
   // status, the others RowState::not_completed (also rows written since the last flush).
   void read_block(int64_t first, int64_t count, int parameter, RowBlock& block) const;
+  // The same for a design's statistics (row_source.h, DesignBlock): state, /samples/index and the
+  // number outputs `outputs` of rows [first, first + count); rows not completed: not_completed.
+  void read_design_block(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                         DesignBlock& block) const;
 
   // Writes row `position` (0-based row of this file); status must be "ok" or "error", the
   // index that of the row's sample (if /samples/index already has one for the row, the same).
@@ -174,6 +178,10 @@ class CommittedRows : public RowSource {
   std::size_t n_parameters() const override { return file_.layout().parameter_names.size(); }
   void read(int64_t first, int64_t count, int parameter, RowBlock& block) const override {
     file_.read_block(first, count, parameter, block);
+  }
+  void read_design(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                   DesignBlock& block) const override {
+    file_.read_design_block(first, count, outputs, block);
   }
 
  private:

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -109,12 +110,38 @@ struct SummarisedQuantity {
   std::vector<SpearmanInterval> spearman_ci;  // [n_parameters] (low, high), Fisher z
 };
 
+// /summary/morris/<quantity>: the Morris screening measures of one output per parameter
+// (morris_effects.h says how they are computed).
+struct MorrisQuantity {
+  std::string name;                    // F_max_N | F_max_eigen_N | F_adm_passive_N
+  std::vector<double> mu;              // [n_parameters] mean elementary effect
+  std::vector<double> mu_star;         // [n_parameters] mean |elementary effect|
+  std::vector<double> sigma;           // [n_parameters] sample std of the effects (divisor count - 1)
+  std::vector<int64_t> count;          // [n_parameters] effects they are over
+  std::vector<std::array<double, 2>> mu_star_ci;  // [n_parameters] (low, high): bootstrap 95 % percentile interval of mu_star
+};
+
+// /summary/morris (method morris only).
+struct MorrisSummary {
+  int64_t levels = 0;                  // p
+  int64_t trajectories = 0;            // trajectories of the plan, whole or partial (ceil(rows / (P + 1)))
+  int64_t bootstrap = 0;               // resamples of the intervals (0: none, the intervals NaN)
+  std::vector<MorrisQuantity> quantities;  // morris_quantities() order
+};
+
+// The outputs /summary/morris describes.
+inline const std::vector<std::string>& morris_quantities() {
+  static const std::vector<std::string> names = {"F_max_N", "F_max_eigen_N", "F_adm_passive_N"};
+  return names;
+}
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
   int64_t n_ok = 0;
   int64_t n_error = 0;
   std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
+  std::optional<MorrisSummary> morris;  // /summary/morris: a morris study's screening measures
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -176,6 +203,7 @@ struct FileLayout {
   int64_t trace_capacity = 0;                    // rows per slot
   std::vector<double> quantile_levels = {0.05, 0.25, 0.5, 0.75, 0.95};
   int optimization_capacity = 0;                 // 0: no /optimization group
+  bool morris_summary = false;                   // /summary/morris (a morris study)
   std::vector<std::string> optimization_variable_names;
   // Optional: the global sample index of each row, written at creation (resume then knows
   // which sample a pending row is). Not given: /samples/index stays -1 until write_row sets it.

@@ -18,7 +18,45 @@ struct SummarisedValues {
   void choice(const OutputInfo&, const std::string&, ChoiceValues) {}
 };
 
+// The number output `name` of a row.
+struct NumberByName {
+  const std::string& name;
+  double value = kNotEvaluated;
+  bool found = false;
+  void number(const OutputInfo& o, double v) {
+    if (o.name == name) value = v, found = true;
+  }
+  void integer(const OutputInfo&, int) {}
+  void choice(const OutputInfo&, const std::string&, ChoiceValues) {}
+};
+
 }  // namespace
+
+void RowSource::read_design(int64_t, int64_t, const std::vector<std::string>&, DesignBlock&) const {
+  throw std::logic_error("this row source has no plan indices for a design's statistics");
+}
+
+void SampleRowsSource::read_design(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                                   DesignBlock& b) const {
+  if (first < 0 || count < 0 || first + count > rows())
+    throw std::out_of_range("SampleRowsSource: rows " + std::to_string(first) + " + " + std::to_string(count) +
+                            " outside 0 .. " + std::to_string(rows()));
+  const auto n = static_cast<std::size_t>(count);
+  b.state.resize(n);
+  b.index.resize(n);
+  b.values.assign(outputs.size(), std::vector<double>(n, kNotEvaluated));
+  for (std::size_t k = 0; k < n; ++k) {
+    const SampleRow& r = rows_[static_cast<std::size_t>(first) + k];
+    b.state[k] = state_of_status(r.status);
+    b.index[k] = r.index;
+    for (std::size_t q = 0; q < outputs.size(); ++q) {
+      NumberByName v{outputs[q]};
+      visit_sample_outputs(r, v);
+      if (!v.found) throw std::invalid_argument("no number output " + outputs[q]);
+      b.values[q][k] = v.value;
+    }
+  }
+}
 
 RowState state_of_status(std::string_view status) {
   status = status.substr(0, status.find('\0'));

@@ -26,6 +26,14 @@ struct RowBlock {
   const std::vector<double>& column(std::string_view name) const { return values.at(summarised_position(name)); }
 };
 
+// Rows [first, first + count) as a design's statistics read them (morris_effects.h): the state,
+// the plan index (/samples/index) and the number outputs asked for by name, [output][row].
+struct DesignBlock {
+  std::vector<RowState> state;
+  std::vector<int64_t> index;
+  std::vector<std::vector<double>> values;
+};
+
 class RowSource {
  public:
   virtual ~RowSource() = default;
@@ -36,6 +44,11 @@ class RowSource {
   // parameter = kNoParameter not.
   static constexpr int kNoParameter = -1;
   virtual void read(int64_t first, int64_t count, int parameter, RowBlock& block) const = 0;
+  // Fills `block` for rows [first, first + count) with the number outputs `outputs`
+  // (sample_outputs.h dataset names). The default throws std::logic_error: a source without
+  // plan indices cannot serve a design's statistics.
+  virtual void read_design(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                           DesignBlock& block) const;
 };
 
 // Calls f(first, block) for consecutive blocks of at most kBlockRows rows, in row order.
@@ -58,6 +71,8 @@ class SampleRowsSource : public RowSource {
   int64_t rows() const override { return static_cast<int64_t>(rows_.size()); }
   std::size_t n_parameters() const override { return n_parameters_; }
   void read(int64_t first, int64_t count, int parameter, RowBlock& block) const override;
+  void read_design(int64_t first, int64_t count, const std::vector<std::string>& outputs,
+                   DesignBlock& block) const override;
 
  private:
   const std::vector<SampleRow>& rows_;

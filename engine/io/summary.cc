@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/io/morris_effects.h"
+
 namespace buckle::io {
 namespace {
 
@@ -139,7 +141,7 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
 }
 
 SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
-                      [[maybe_unused]] const DesignLayout& design) {
+                      const DesignLayout& design) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;  // one quantity per summarised output (sample_outputs.h)
@@ -203,6 +205,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
       sq.spearman_ci[j] = spearman_interval(sq.spearman[j], sq.spearman_n[j]);
     }
   }
+  if (design.kind == DesignKind::morris) s.morris = morris_summary(rows, design);
   return s;
 }
 

@@ -160,6 +160,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
   layout.sample_index = shard.index;
+  layout.morris_summary = plan.method == SweepMethod::morris;
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -438,6 +439,15 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
   s << "study      " << study.study.name << " (" << study.file << ")\n";
   s << "method     " << to_string(study.sweep.method) << ", " << plan.samples << " samples";
   if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << shard.rows;
+  if (study.sweep.method == SweepMethod::morris) {
+    const long long per = static_cast<long long>(study.sweep.parameters.size()) + 1;
+    s << "\nmorris     " << study.sweep.samples << " trajectories r x (P + 1 = " << per
+      << ") = " << study.sweep.samples * per << " evaluations, P = " << per - 1 << " parameters, "
+      << study.sweep.morris_levels << " levels (step Delta = " << study.sweep.morris_levels << "/"
+      << 2 * (study.sweep.morris_levels - 1) << "), " << study.sweep.bootstrap << " bootstrap resamples";
+    if (plan.samples < study.sweep.samples * per)
+      s << "; --samples " << plan.samples << ": " << plan.samples / per << " whole trajectories";
+  }
   s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
     << ", traces of " << study.evaluate.traces << " sample(s)\n";
   s << "output     " << (o.output.empty() ? default_output_path(study) : o.output) << "\n";

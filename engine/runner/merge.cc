@@ -243,6 +243,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.n_trace_slots = traced_samples * per_sample;
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;
+  layout.morris_summary = ref_layout.morris_summary;
   layout.sample_index = {0, 1};
 
   const fs::path target(output);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/sampling/morris_design.h"
 #include "engine/sampling/random_stream.h"
 
 namespace buckle::study {
@@ -54,6 +55,9 @@ io::DesignLayout SamplePlan::design_layout() const {
       d.n_parameters = names.size();
       d.groups = samples / static_cast<long long>(names.size() + 1);
       d.morris_levels = morris_levels_;
+      d.plan_samples = samples;
+      if (morris_) d.morris_steps = [design = morris_](long long t) { return design->steps(t); };
+      d.morris_bootstrap_key = RandomStream(study_seed_, kMorrisBootstrapStream).key();
       break;
     case SweepMethod::nested: {
       d.kind = io::DesignKind::nested;
@@ -92,8 +96,8 @@ double SamplePlan::value(long long i, size_t j) const {
       e.discard(j);  // coordinate j of the point
       return quantile(parameters_[j].distribution, sobol_unit(e()));
     }
+    case SweepMethod::morris: return quantile(parameters_[j].distribution, morris_->unit_point(i)[j]);
     case SweepMethod::sobol:
-    case SweepMethod::morris:
     case SweepMethod::nested: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
   }
   return 0.0;
@@ -111,6 +115,11 @@ std::vector<double> SamplePlan::row(long long i) const {
     for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, sobol_unit(e()));
     return r;
   }
+  if (method == SweepMethod::morris && i >= 0 && i < samples) {  // one trajectory
+    const std::vector<double> u = morris_->unit_point(i);
+    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, u[j]);
+    return r;
+  }
   for (size_t j = 0; j < r.size(); ++j) r[j] = value(i, j);
   return r;
 }
@@ -118,7 +127,9 @@ std::vector<double> SamplePlan::row(long long i) const {
 long long plan_size(const SweepDefinition& sweep, long long limit) {
   long long n = sweep.sample_count();
   if (limit > 0) n = std::min(n, limit);
-  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single) n = limit;
+  if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single &&
+      sweep.method != SweepMethod::morris)  // morris: the first N rows, as a grid
+    n = limit;
   return n;
 }
 
@@ -140,6 +151,11 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
                                   std::to_string(SweepDefinition::kMaxSobolDimensions) + " parameters, not " +
                                   std::to_string(P));
     plan.sobol_ = std::make_shared<const SobolSequence>(SobolSequence{boost::random::sobol(P)});
+  }
+  if (sweep.method == SweepMethod::morris) {
+    plan.morris_ = std::make_shared<const MorrisDesign>(MorrisDesign{P, sweep.morris_levels, seed});
+    plan.morris_levels_ = sweep.morris_levels;
+    plan.bootstrap_ = sweep.bootstrap;
   }
   if (sweep.method != SweepMethod::latin_hypercube) return plan;
 

@@ -20,9 +20,13 @@
 //                    for monte_carlo. The values depend on i only (no seed); at most
 //                    kMaxSobolDimensions parameters. The sample's own stream (seed(i)) still
 //                    comes from the study seed, as for the other methods.
+//   morris           Morris elementary-effects trajectories (morris_design.h): sample i is point
+//                    i % (P + 1) of trajectory i / (P + 1), each trajectory drawn from its own
+//                    stream RandomStream(seed, kMorrisTrajectoryStream + t); u_ij =
+//                    (level + 1/2) / p through the parameter's inverse CDF
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
-// N points).
+// N points; Morris: the first N rows, at most r (P + 1), as a grid).
 //
 // Memory: single, grid, Monte Carlo and Sobol plans store nothing per sample (Sobol: 64 direction
 // numbers per parameter); a sample's values and

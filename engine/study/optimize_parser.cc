@@ -90,6 +90,11 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
     check("robust", false,
           "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
           "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
+  // A Morris plan is a screening design on a level grid, not samples of the input distributions.
+  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::morris)
+    check("robust", false,
+          "needs samples of the tolerances' distributions, which a morris sweep (one-at-a-time steps on a level "
+          "grid) does not give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
 
   const toml::node* vars = r.take("variable");
   if (!vars) throw StudyFileError(study.file, position_of(*t), "optimize.variable", "", "needs [[optimize.variable]] entries");

@@ -181,6 +181,11 @@ std::string show_study(const StudyDefinition& study) {
   if (sw.method == SweepMethod::monte_carlo || sw.method == SweepMethod::latin_hypercube ||
       sw.method == SweepMethod::sobol_sequence)
     out += "samples = " + std::to_string(sw.samples) + "\n";
+  if (sw.method == SweepMethod::morris)
+    out += "samples = " + std::to_string(sw.samples) + "  # trajectories r\nlevels = " +
+           std::to_string(sw.morris_levels) + "  # grid levels p, step Delta = p / (2 (p - 1))\nbootstrap = " +
+           std::to_string(sw.bootstrap) + "  # resamples of the mu* intervals\n# r (P + 1) = " +
+           std::to_string(sw.samples) + " x " + std::to_string(sw.parameters.size() + 1) + " evaluations\n";
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
   for (const SweepParameter& p : sw.parameters) {
     out += "\n[[sweep.parameter]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";

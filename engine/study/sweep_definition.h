@@ -7,6 +7,8 @@
 //   samples = 1000             # monte_carlo, latin_hypercube, sobol_sequence: samples;
 //                              # sobol: base size N (plan: N (P + 2) rows); morris: trajectories r
 //                              # (plan: r (P + 1) rows); nested: inner samples per outer point
+//   levels = 4                 # morris: levels p of the grid (even, >= 2)
+//   bootstrap = 1000           # sobol, morris: resamples of the indices' intervals (0: none)
 //
 //   [[sweep.parameter]]        # one entry per varied study key
 //   path = "model.support_A.k_r_y"      # any numeric key of the file
@@ -86,6 +88,9 @@ struct SweepDefinition {
   static constexpr long long kMaxSamples = 10'000'000;
   // Parameters of a sobol_sequence sweep: the dimensions of Boost's Joe-Kuo table.
   static constexpr long long kMaxSobolDimensions = 3667;
+  // levels of a morris sweep: even, 2 .. kMaxMorrisLevels; bootstrap: 0 .. kMaxBootstrap.
+  static constexpr long long kMaxMorrisLevels = 1000;
+  static constexpr long long kMaxBootstrap = 100'000;
 
   // Number of samples of the plan (grid: product of the value counts).
   long long sample_count() const;

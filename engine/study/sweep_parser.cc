@@ -298,10 +298,11 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   else if (method == "monte_carlo") sweep.method = SweepMethod::monte_carlo;
   else if (method == "latin_hypercube") sweep.method = SweepMethod::latin_hypercube;
   else if (method == "sobol_sequence") sweep.method = SweepMethod::sobol_sequence;
+  else if (method == "morris") sweep.method = SweepMethod::morris;
   else
     reader.fail(*t->get("method"), "method",
-                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence" +
-                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence"}));
+                "must be one of: single, grid, monte_carlo, latin_hypercube, sobol_sequence, morris" +
+                    did_you_mean(method, {"single", "grid", "monte_carlo", "latin_hypercube", "sobol_sequence", "morris"}));
   int samples = 0;
   const toml::node* samples_node = t->get("samples");
   if (samples_node) {
@@ -316,12 +317,36 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   }
   reader.integer("samples", samples, "", "");  // marks the key as known
   const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube ||
-                      sweep.method == SweepMethod::sobol_sequence;
+                      sweep.method == SweepMethod::sobol_sequence || sweep.method == SweepMethod::morris;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
-                         "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>");
+                         "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>" +
+                             std::string(sweep.method == SweepMethod::morris ? " (morris: trajectories)" : ""));
   if (!random && samples_node)
     reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only");
+  // morris: samples = r trajectories (r >= 2: sigma needs two effects); levels = p of the grid.
+  if (sweep.method == SweepMethod::morris && sweep.samples < 2)
+    reader.fail(*samples_node, "samples", "is the number of Morris trajectories r, which must be >= 2");
+  if (const toml::node* levels = reader.take("levels")) {
+    const auto v = levels->value<int64_t>();
+    if (sweep.method != SweepMethod::morris) reader.fail(*levels, "levels", "applies to morris sweeps only");
+    if (!v || !levels->is_integer() || *v < 2 || *v % 2 != 0 || *v > SweepDefinition::kMaxMorrisLevels)
+      reader.fail(*levels, "levels",
+                  "must be an even integer in 2 .. " + std::to_string(SweepDefinition::kMaxMorrisLevels) +
+                      " (the Morris grid's levels p)");
+    sweep.morris_levels = static_cast<int>(*v);
+  }
+  // bootstrap = resamples of the intervals of a sobol or morris sweep's indices (0: none).
+  if (const toml::node* bootstrap = reader.take("bootstrap")) {
+    const auto v = bootstrap->value<int64_t>();
+    if (sweep.method != SweepMethod::sobol && sweep.method != SweepMethod::morris)
+      reader.fail(*bootstrap, "bootstrap", "applies to sobol and morris sweeps only");
+    if (!v || !bootstrap->is_integer() || *v < 0 || *v > SweepDefinition::kMaxBootstrap)
+      reader.fail(*bootstrap, "bootstrap",
+                  "must be an integer in 0 .. " + std::to_string(SweepDefinition::kMaxBootstrap) +
+                      " (resamples; 0: no intervals)");
+    sweep.bootstrap = *v;
+  }
   if (const toml::node* params = reader.take("parameter")) {
     const toml::array* a = params->as_array();
     if (!a) reader.fail(*params, "parameter", "must be an array of tables: [[sweep.parameter]]");
@@ -354,6 +379,10 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                              "is varied twice (directly or through tie)");
       else
         seen.push_back(path);
+  if (sweep.method == SweepMethod::morris && sweep.sample_count() > SweepDefinition::kMaxSamples)
+    reader.fail(*samples_node, "samples",
+                "gives " + std::to_string(sweep.samples) + " x " + std::to_string(sweep.parameters.size() + 1) +
+                    " = r (P + 1) samples, above the limit of " + std::to_string(SweepDefinition::kMaxSamples));
   if (sweep.method == SweepMethod::grid && sweep.sample_count() > SweepDefinition::kMaxSamples) {
     std::string counts;
     for (const auto& p : sweep.parameters)

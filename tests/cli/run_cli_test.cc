@@ -34,6 +34,7 @@
 #include "engine/io/check_results.h"
 #include "engine/io/results_file.h"
 #include "engine/io/results_schema.h"
+#include "engine/io/summary.h"
 #include "engine/sampling/sampling.h"
 #include "engine/study/study_parser.h"
 #include "tests/support/results_compare.h"
@@ -549,7 +550,7 @@ TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
 
 // ---- the example studies ----------------------------------------------------------------------
 
-const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "optimize_q",
+const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "morris_screening", "optimize_q",
                                        "optimize_q_robust", "paper_baseline",   "qr_weights_grid",
                                        "stiffness_tolerance_mc"};
 
@@ -582,6 +583,102 @@ TEST(RunCli, SobolSequenceStudyIsTheSameOnOneAndTwoThreads) {
   const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
   ASSERT_EQ(f.layout().n_samples_in_file, 12);
   for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+}
+
+// A morris study (samples = r trajectories of P + 1 = 3 rows): the file passes check-results,
+// records study_kind morris, the plan's values and /summary/morris; it is the same on one and
+// two threads and after a resume; --json carries the measures; --samples keeps the first rows.
+TEST(RunCli, MorrisStudyIsTheSameOnThreadsAndResume) {
+  const TempDir dir;
+  std::string text = small_study(5);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"morris\"");
+  text.replace(text.find("samples = 5"), 11, "samples = 5\nbootstrap = 100");
+  const std::string study = dir.write("morris.toml", text);
+  const std::string one = dir.file("one.h5"), two = dir.file("two.h5"), cut = dir.file("cut.h5");
+  const RunResult a = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(one) + " --threads 1 --quiet --json", dir);
+  const RunResult b = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --threads 2 --quiet", dir);
+  ASSERT_LE(a.exit_code, 1) << a.err;  // relative_std = 0.8: the lowest level is a negative stiffness
+  EXPECT_EQ(b.exit_code, a.exit_code) << b.err;
+  EXPECT_EQ(check_results(one), 0);
+  EXPECT_EQ(test::differences_text(one, two), "");
+  const io::ResultsFile f = io::ResultsFile::open_existing(one, false);
+  EXPECT_EQ(f.root().study_kind, "morris");
+  const study::StudyDefinition s = study::parse_study_text(text, "morris.toml");
+  const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  ASSERT_EQ(f.layout().n_samples_in_file, 15);
+  for (long long i = 0; i < 15; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+  const io::SummaryData sum = f.read_summary();
+  ASSERT_TRUE(sum.morris);
+  EXPECT_EQ(sum.morris->trajectories, 5);
+  EXPECT_EQ(sum.morris->levels, 4);
+  EXPECT_EQ(sum.morris->bootstrap, 100);
+  // The file's measures are those of its rows.
+  std::vector<io::SampleRow> rows;
+  for (long long i = 0; i < 15; ++i) rows.push_back(f.read_row(i));
+  const io::SummaryData again = io::summarize(rows, 2, f.layout().quantile_levels, plan.design_layout());
+  for (std::size_t q = 0; q < 3; ++q) {
+    EXPECT_EQ(sum.morris->quantities[q].count, again.morris->quantities[q].count) << q;
+    for (std::size_t j = 0; j < 2; ++j) {
+      const double x = sum.morris->quantities[q].mu_star[j], y = again.morris->quantities[q].mu_star[j];
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << q << " " << j;
+    }
+    EXPECT_GT(sum.morris->quantities[q].count[1], 0) << q;  // mode both + passive: all three evaluated
+  }
+  const nlohmann::json j = nlohmann::json::parse(a.out);
+  const nlohmann::json& m = j.at("statistics").at("morris");
+  EXPECT_EQ(m.at("trajectories"), 5);
+  ASSERT_EQ(m.at("F_max_eigen_N").size(), 2u);
+  EXPECT_EQ(m.at("F_max_eigen_N")[1].at("parameter"), "imperfection.force_N");
+  EXPECT_EQ(m.at("F_max_eigen_N")[1].at("count"), sum.morris->quantities[1].count[1]);
+  EXPECT_EQ(m.at("F_max_eigen_N")[1].at("mu_star").get<double>(), sum.morris->quantities[1].mu_star[1]);
+  EXPECT_EQ(m.at("F_adm_passive_N")[0].at("mu_star_ci").size(), 2u);
+  // Resume from 4 committed rows gives the same bytes.
+  fs::copy_file(one, cut);
+  uncommit_rows(cut, 4);
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(cut) + " --resume --quiet", dir);
+  EXPECT_EQ(r.exit_code, a.exit_code) << r.err;
+  EXPECT_EQ(test::differences_text(one, cut), "");
+  // --samples 7: the first 7 rows, 3 trajectories (the last one partial).
+  const std::string part = dir.file("part.h5");
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(part) + " --samples 7 --quiet", dir).exit_code, 1);
+  const io::ResultsFile pf = io::ResultsFile::open_existing(part, false);
+  ASSERT_EQ(pf.layout().n_samples_in_file, 7);
+  for (long long i = 0; i < 7; ++i) EXPECT_EQ(pf.read_row(i).parameters, plan.row(i)) << i;
+  EXPECT_EQ(pf.read_summary().morris->trajectories, 3);
+  EXPECT_EQ(check_results(part), 0);
+  // --dry-run explains the plan.
+  const RunResult dry = buckle_run(test::shell_quoted(study) + " --dry-run", dir);
+  EXPECT_NE(dry.out.find("morris     5 trajectories r x (P + 1 = 3) = 15 evaluations, P = 2 parameters, 4 levels "
+                         "(step Delta = 4/6), 100 bootstrap resamples"),
+            std::string::npos)
+      << dry.out;
+}
+
+// check-results refuses a morris file without /summary/morris and a /summary/morris with counts
+// above the trajectories.
+TEST(RunCli, CheckResultsValidatesTheMorrisGroup) {
+  const TempDir dir;
+  std::string text = small_study(2);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"morris\"");
+  const std::string study = dir.write("morris.toml", text), out = dir.file("m.h5");
+  ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --quiet", dir).exit_code, 1);
+  ASSERT_EQ(check_results(out), 0);
+  {
+    H5::H5File h(out, H5F_ACC_RDWR);
+    const std::vector<int64_t> count = {3, 0};
+    h.openDataSet("/summary/morris/F_max_N/count").write(count.data(), H5::PredType::NATIVE_INT64);
+  }
+  const io::CheckReport bad = io::check_results_file(out);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(io::first_problem_line(bad).find("/summary/morris/F_max_N/count[0]: is 3, outside 0 .. 2 trajectories"),
+            std::string::npos)
+      << io::first_problem_line(bad);
+  {
+    H5::H5File h(out, H5F_ACC_RDWR);
+    h.unlink("/summary/morris");
+  }
+  EXPECT_NE(io::first_problem_line(io::check_results_file(out)).find("/summary/morris: is missing in a morris study"),
+            std::string::npos);
 }
 
 class ExampleStudy : public ::testing::TestWithParam<const char*> {};

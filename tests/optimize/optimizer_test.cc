@@ -473,6 +473,24 @@ TEST(OptimizerInput, ARobustObjectiveRefusesASobolSequenceSweep) {
   }
 }
 
+// A morris sweep is a screening design on a level grid, not samples of the tolerances: a robust
+// objective refuses it.
+TEST(OptimizerInput, ARobustObjectiveRefusesAMorrisSweep) {
+  std::string text = kNominal;
+  text.replace(text.find("max_evaluations = 9"), 19, "max_evaluations = 9\nrobust = \"mean\"");
+  text += "\n[sweep]\nmethod = \"morris\"\nsamples = 4\n[[sweep.parameter]]\n"
+          "path = \"model.support_A.k_r_y\"\ndistribution = \"uniform\"\ntolerance = \"± 5 %\"\n";
+  try {
+    parse_study_text(text, "morris.toml");
+    ADD_FAILURE() << "a robust objective over a morris sweep was accepted";
+  } catch (const StudyFileError& e) {
+    EXPECT_EQ(e.key(), "optimize.robust");
+    EXPECT_NE(e.reason().find("which a morris sweep (one-at-a-time steps on a level grid) does not give"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Bad [optimize] input: StudyFileError naming the file, the key and the value.
 struct BadCase {
   const char* name;

@@ -60,6 +60,27 @@ void expect_merge_equals_single(const Sharded& s, const std::string& merged, con
   EXPECT_TRUE(io::check_results_file(merged).ok());
 }
 
+// A morris study's shards hold scattered plan indices (i mod 3); the merged file's
+// /summary/morris, bucketed by plan index, is the single run's, and so is every other byte.
+TEST(Merge, MorrisShardsEqualTheSingleRun) {
+  std::string text = cheap_study(5, kEvaluateFirst);
+  text.replace(text.find("\"monte_carlo\""), 13, "\"morris\"");
+  Sharded s(text, 15);
+  expect_merge_equals_single(s, s.dir.file("merged.h5"), "231");
+  const io::ResultsFile f = io::ResultsFile::open_existing(s.dir.file("merged.h5"), false);
+  ASSERT_TRUE(f.read_summary().morris);
+  EXPECT_EQ(f.read_summary().morris->trajectories, 5);
+  // A shard's own summary covers its rows only: fewer effects than the whole study's.
+  const io::ResultsFile part = io::ResultsFile::open_existing(s.part(1), false);
+  int64_t shard_effects = 0, all_effects = 0;
+  for (std::size_t j = 0; j < 2; ++j) {
+    shard_effects += part.read_summary().morris->quantities[1].count[j];
+    all_effects += f.read_summary().morris->quantities[1].count[j];
+  }
+  EXPECT_LT(shard_effects, all_effects);
+  EXPECT_GT(all_effects, 0);
+}
+
 TEST(Merge, ThreeShardsEqualTheSingleRunFirstTraces) {
   Sharded s(cheap_study(13, kEvaluateFirst), 13);
   {

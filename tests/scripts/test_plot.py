@@ -322,6 +322,12 @@ def files(tmp_path_factory):
     out["sobol"] = d / "sobol.h5"
     _engine("run", d / "sobol.toml", "-o", out["sobol"], "--quiet", "--threads", 2, ok_codes=(0, 1))
     _engine("run", d / "eigen.toml", "-o", out["eigen"], "--quiet", "--threads", 2)
+    # Morris screening of the same two parameters: 6 trajectories of 3 rows, all three outputs
+    (d / "morris.toml").write_text(MC_STUDY.replace('method = "monte_carlo"', 'method = "morris"')
+                                   .replace("samples = 12", "samples = 6\nbootstrap = 200")
+                                   .replace('mode = "ramp"\npassive = false', 'mode = "both"\npassive = true'))
+    out["morris"] = d / "morris.h5"
+    _engine("run", d / "morris.toml", "-o", out["morris"], "--quiet", "--threads", 2, ok_codes=(0, 1))
     for key, text in (("kr_grid", KR_GRID_STUDY), ("kr_mc", KR_MC_STUDY), ("held", HELD_STUDY),
                       *((f"applies_{a}", APPLIES_STUDY.replace("{applies_to}", a))
                         for a in ("truth", "design", "both"))):
@@ -686,6 +692,45 @@ def test_sensitivity(files, tmp_path, cli):
     assert png_size(tmp_path / "mc_sensitivity.png") == expected_px(plot.SIZE_SINGLE)
 
 
+def test_morris(files, tmp_path, cli):
+    """plot.py morris: per output with counted effects an axes of sigma against mu* of every
+    parameter (the points, labels and mu* intervals of /summary/morris)."""
+    with h5py.File(files["morris"], "r") as f:
+        assert f.attrs["study_kind"] == b"morris"
+        names = [n.decode() for n in f["samples/parameter_names"][:]]
+        stored = {q: {k: f[f"summary/morris/{q}/{k}"][:] for k in ("mu_star", "sigma", "count", "mu_star_ci")}
+                  for q in ("F_max_N", "F_max_eigen_N", "F_adm_passive_N")}
+        trajectories = int(f["summary/morris/trajectories"][()])
+    assert trajectories == 6
+    evaluated = [q for q, v in stored.items() if (v["count"] > 0).any()]
+    assert evaluated == ["F_max_N", "F_max_eigen_N", "F_adm_passive_N"]  # mode both + passive
+    with results(files["morris"]) as res:
+        fig = plot.plot_morris(res)
+    assert len(fig.axes) == 3
+    for ax, q in zip(fig.axes, evaluated):
+        v = stored[q]
+        have = np.isfinite(v["mu_star"])
+        (points,) = by_gid(ax, f"points_{q}")
+        assert list(points.get_xdata()) == pytest.approx(list(v["mu_star"][have]))
+        assert list(points.get_ydata()) == pytest.approx(list(np.nan_to_num(v["sigma"][have])))
+        assert [t.get_text() for t in by_gid(ax, "label")] == [names[j] for j in np.flatnonzero(have)]
+        ci = have & np.isfinite(v["mu_star_ci"][:, 0])
+        (bars,) = by_gid(ax, f"interval_{q}")
+        ends = sorted(x for seg in bars.get_segments() for x in (seg[0][0], seg[1][0]))
+        assert ends == pytest.approx(sorted([*v["mu_star_ci"][ci, 0], *v["mu_star_ci"][ci, 1]]))
+        assert ax.get_xlabel().startswith("mu* of ")
+        assert "95 % interval of mu* (bootstrap, 200 resamples)" in legend_texts(ax)
+    r = cli("morris", files["morris"], "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert [Path(p).name for p in r.stdout.split()] == ["morris_morris.png"]
+    with results(files["morris"]) as res:
+        assert ("morris", {}) in plot.plan_all(res)
+    # a study that is not morris has no /summary/morris: one line, exit 2
+    r = cli("morris", files["mc"], "--out", tmp_path)
+    assert r.returncode == 2
+    assert "group /summary/morris is missing (only morris studies have it; study_kind monte_carlo)" in r.stderr
+
+
 def test_stored_spearman_and_interval_agree_with_scipy(files):
     """buckle's /summary against scipy.stats.spearmanr of the file's own rows and the interval
     formula."""
@@ -953,7 +998,7 @@ def _figure(files, kind, key, *args, **kw):
     """The figure of one plot kind, drawn (positions, tick labels). Not cached: use `shared`."""
     builders = {"trajectory": plot.plot_trajectory, "fmax-vs": plot.plot_fmax_vs,
                 "fmax-map": plot.plot_fmax_map, "fmax-hist": plot.plot_fmax_hist,
-                "sensitivity": plot.plot_sensitivity, "history": plot.plot_history}
+                "sensitivity": plot.plot_sensitivity, "history": plot.plot_history, "morris": plot.plot_morris}
     with results(files[key]) as res:
         fig = builders[kind](res, *args, **kw)
     fig.draw_without_rendering()
@@ -972,6 +1017,7 @@ FIGURES = [   # (plot kind, results file, arguments): every kind, with and witho
     ("fmax-hist", "mc", ()), ("fmax-hist", "kr_mc", ()),
     ("sensitivity", "mc", ()), ("sensitivity", "kr_mc", ()),
     ("history", "opt", ()),
+    ("morris", "morris", ()),
 ]
 FIGURE_IDS = [f"{k}-{f}" for k, f, _ in FIGURES]
 _SHARED = {}

@@ -335,5 +335,72 @@ INSTANTIATE_TEST_SUITE_P(
                  1, 1, "sweep", "", "above the limit of 10000000"}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// ---- method = "morris" ------------------------------------------------------------------------
+
+// samples = r trajectories, levels = p (default 4), bootstrap (default 1000); the parameters
+// take distributions as for monte_carlo; the plan has r (P + 1) samples.
+TEST(SweepParser, MorrisTakesTrajectoriesLevelsBootstrapAndDistributions) {
+  const StudyDefinition s = parse(
+      "[sweep]\nmethod = \"morris\"\nsamples = 7\nlevels = 6\nbootstrap = 250\n"
+      "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ndistribution = \"uniform\"\nlow = 1.0\nhigh = 3.0\n"
+      "[[sweep.parameter]]\npath = \"model.support_A.k_p_y\"\ndistribution = \"normal\"\nstd = 1e5\n");
+  EXPECT_EQ(s.sweep.method, SweepMethod::morris);
+  EXPECT_STREQ(to_string(s.sweep.method), "morris");
+  EXPECT_EQ(s.sweep.samples, 7);
+  EXPECT_EQ(s.sweep.morris_levels, 6);
+  EXPECT_EQ(s.sweep.bootstrap, 250);
+  EXPECT_EQ(s.sweep.sample_count(), 7 * 3);
+  ASSERT_EQ(s.sweep.parameters.size(), 2u);
+  EXPECT_EQ(s.sweep.parameters[0].distribution.kind, Distribution::uniform);
+  EXPECT_EQ(s.sweep.parameters[1].distribution.kind, Distribution::normal);
+  const StudyDefinition d = parse(
+      "[sweep]\nmethod = \"morris\"\nsamples = 2\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+      "tolerance = \"± 5 %\"\n");
+  EXPECT_EQ(d.sweep.morris_levels, 4);
+  EXPECT_EQ(d.sweep.bootstrap, 1000);
+  const StudyDefinition none = parse(
+      "[sweep]\nmethod = \"morris\"\nsamples = 2\nbootstrap = 0\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+      "tolerance = \"± 5 %\"\n");
+  EXPECT_EQ(none.sweep.bootstrap, 0);
+}
+
+const std::string kMorrisEntry = "[[sweep.parameter]]\npath = \"imperfection.force_N\"\ntolerance = \"± 5 %\"\n";
+
+// 5e6 trajectories of 2 parameters: 1.5e7 samples.
+std::string morris_above_limit() {
+  return "[sweep]\nmethod = \"morris\"\nsamples = 5000000\n" + kMorrisEntry +
+         "[[sweep.parameter]]\npath = \"imperfection.angle_deg\"\ntolerance = \"± 1\"\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Morris, BadSweepText,
+    ::testing::Values(
+        BadSweep{"morris_odd_levels", "[sweep]\nmethod = \"morris\"\nsamples = 4\nlevels = 5\n" + kMorrisEntry, 4, 10,
+                 "sweep.levels", "5", "must be an even integer in 2 .. 1000"},
+        BadSweep{"morris_one_level", "[sweep]\nmethod = \"morris\"\nsamples = 4\nlevels = 0\n" + kMorrisEntry, 4, 10,
+                 "sweep.levels", "0", "must be an even integer"},
+        BadSweep{"morris_levels_not_integer", "[sweep]\nmethod = \"morris\"\nsamples = 4\nlevels = 4.5\n" + kMorrisEntry,
+                 4, 10, "sweep.levels", "4.5", "must be an even integer"},
+        BadSweep{"levels_on_monte_carlo", "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\nlevels = 4\n" + kMorrisEntry,
+                 4, 10, "sweep.levels", "4", "applies to morris sweeps only"},
+        BadSweep{"bootstrap_on_monte_carlo",
+                 "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\nbootstrap = 10\n" + kMorrisEntry, 4, 13,
+                 "sweep.bootstrap", "10", "applies to sobol and morris sweeps only"},
+        BadSweep{"morris_negative_bootstrap", "[sweep]\nmethod = \"morris\"\nsamples = 4\nbootstrap = -1\n" + kMorrisEntry,
+                 4, 13, "sweep.bootstrap", "-1", "must be an integer in 0 .. 100000"},
+        BadSweep{"morris_one_trajectory", "[sweep]\nmethod = \"morris\"\nsamples = 1\n" + kMorrisEntry, 3, 11,
+                 "sweep.samples", "1", "Morris trajectories r, which must be >= 2"},
+        BadSweep{"morris_without_samples", "[sweep]\nmethod = \"morris\"\n" + kMorrisEntry, 1, 1, "sweep.samples", "",
+                 "(morris: trajectories)"},
+        BadSweep{"morris_above_limit", morris_above_limit(), 3, 11, "sweep.samples", "5000000",
+                 "gives 5000000 x 3 = r (P + 1) samples, above the limit of 10000000"},
+        BadSweep{"morris_with_grid_values",
+                 "[sweep]\nmethod = \"morris\"\nsamples = 4\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+                 "values = [1.0]\n",
+                 6, 10, "sweep.parameter[0].values", "[1]", "belongs to grid sweeps"},
+        BadSweep{"morris_typo", "[sweep]\nmethod = \"moris\"\n", 2, 10, "sweep.method", "\"moris\"",
+                 "did you mean 'morris'"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 }  // namespace
 }  // namespace buckle::study
