@@ -10,7 +10,7 @@ buckle_test_folder(NAME model DEPS buckle_model)
 buckle_test_folder(NAME control DEPS buckle_control)
 buckle_test_folder(NAME simulate DEPS buckle_simulate)
 buckle_test_folder(NAME study DEPS buckle_study)
-buckle_test_folder(NAME sampling DEPS buckle_sampling)
+buckle_test_folder(NAME sampling DEPS buckle_sampling buckle_io)  # io: /summary/morris of a plan's rows
 buckle_test_folder(NAME evaluation DEPS buckle_evaluation)
 # tests/parallel: the MPI wire format, the heap policy and (MPI builds) mpirun runs of buckle.
 buckle_test_folder(NAME parallel DEPS buckle_parallel)

@@ -165,9 +165,11 @@ TEST(MorrisEffects, SummaryBucketsRowsByPlanIndex) {
     const MorrisQuantity &x = a.morris->quantities[q], &y = b.morris->quantities[q];
     EXPECT_EQ(x.name, morris_quantities()[q]);
     EXPECT_EQ(x.count, y.count);
+    auto same = [](double u, double v) { return u == v || (std::isnan(u) && std::isnan(v)); };
     for (std::size_t j = 0; j < 2; ++j) {
-      EXPECT_EQ(x.mu_star[j], y.mu_star[j]);
-      EXPECT_EQ(x.mu_star_ci[j], y.mu_star_ci[j]);
+      EXPECT_TRUE(same(x.mu_star[j], y.mu_star[j])) << q << " " << j;
+      EXPECT_TRUE(same(x.mu_star_ci[j][0], y.mu_star_ci[j][0]) && same(x.mu_star_ci[j][1], y.mu_star_ci[j][1]))
+          << q << " " << j;
     }
   }
   const MorrisQuantity& fmax = a.morris->quantities[0];

@@ -150,8 +150,10 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   for (const auto& [path, o] : schema) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
+    // /summary/morris is a design's group (morris_effects.h), not a per-output summary.
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
-                                path != "/summary/n_ok" && path != "/summary/n_error";
+                                path != "/summary/n_ok" && path != "/summary/n_error" &&
+                                path.rfind("/summary/morris", 0) != 0;
     if (row_output || summary_object) {
       EXPECT_TRUE(declared.count(path)) << path << " is in results.v1.json but not in visit_sample_outputs";
     }
