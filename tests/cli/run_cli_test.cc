@@ -663,6 +663,13 @@ TEST(RunCli, CheckResultsValidatesTheMorrisGroup) {
   const std::string study = dir.write("morris.toml", text), out = dir.file("m.h5");
   ASSERT_LE(buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(out) + " --quiet", dir).exit_code, 1);
   ASSERT_EQ(check_results(out), 0);
+  // `buckle simulate -o` of the study writes its one nominal sample as a valid morris file.
+  const std::string one = dir.file("one.h5");
+  ASSERT_EQ(test::run_command(test::shell_quoted(test::buckle_binary()) + " simulate " + test::shell_quoted(study) +
+                              " -o " + test::shell_quoted(one))
+                .exit_code,
+            0);
+  EXPECT_EQ(check_results(one), 0);
   {
     H5::H5File h(out, H5F_ACC_RDWR);
     const std::vector<int64_t> count = {3, 0};

@@ -75,6 +75,22 @@ def test_show_marks_overrides_reads_stdin_and_resolves_the_sweep(tmp_path):
     assert bad.stderr.startswith("buckle: error: --set model.nodes=-3: model.nodes = -3: ")
 
 
+def test_show_states_the_morris_plan(tmp_path):
+    """A morris sweep: trajectories, levels, bootstrap (as TOML) and r (P + 1) evaluations."""
+    study = tmp_path / "morris.toml"
+    study.write_text('[sweep]\nmethod = "morris"\nsamples = 8\nlevels = 6\n[[sweep.parameter]]\n'
+                     'path = "model.support_A.k_r_y"\ntolerance = "± 5 %"\n[[sweep.parameter]]\n'
+                     'path = "imperfection.force_N"\ntolerance = "± 10 %"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["sweep"]["method"] == "morris"
+    assert t["sweep"]["samples"] == 8
+    assert t["sweep"]["levels"] == 6
+    assert t["sweep"]["bootstrap"] == 1000
+    assert "# r (P + 1) = 8 x 3 evaluations" in text
+    assert "# 24 samples in the plan" in text
+
+
 @pytest.mark.parametrize("method", ["monte_carlo", "sobol_sequence"])
 def test_show_states_the_monte_carlo_draws(tmp_path, method):
     study = tmp_path / "mc.toml"
