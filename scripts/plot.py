@@ -1298,13 +1298,16 @@ def plot_morris(res):
                                    label=f"95 % interval of mu* (bootstrap, {bootstrap} resamples)")
                 bars.lines[2][0].set_gid(f"interval_{group}")
             right = np.where(ci, high, mu_star)  # the interval's end where there is one
-            top = max(float(right[have].max()), float(y[have].max()), 1e-12)
-            ax.plot([0, top], [0, top], color="0.6", linestyle=":", linewidth=1.0, label="sigma = mu*", gid="diagonal")
-            for j in np.flatnonzero(have):
-                ax.annotate(_short_name(res, names[j]), (mu_star[j], y[j]), xytext=(3, 3), textcoords="offset points",
-                            fontsize=6.5, gid="label")
-            ax.set_xlim(left=0, right=1.08 * top)
-            ax.set_ylim(bottom=0, top=1.08 * top)
+            x_top = max(float(right[have].max()), 1e-12)
+            y_top = max(float(y[have].max()), 1e-3 * x_top, 1e-12)
+            d = min(x_top, y_top) * 1.08
+            ax.plot([0, d], [0, d], color="0.6", linestyle=":", linewidth=1.0, label="sigma = mu*", gid="diagonal")
+            # labels in order of mu*, staggered upwards so that neighbours do not print over each other
+            for k, j in enumerate(sorted(np.flatnonzero(have), key=lambda j: (mu_star[j], j))):
+                ax.annotate(_short_name(res, names[j]), (mu_star[j], y[j]), xytext=(3, 3 + 7 * (k % 4)),
+                            textcoords="offset points", fontsize=6.5, gid="label")
+            ax.set_xlim(left=0, right=1.25 * x_top)
+            ax.set_ylim(bottom=0, top=1.3 * y_top)
             ax.set_xlabel(f"mu* of {labels[group]} [N per unit level]")
             ax.set_ylabel("sigma [N per unit level]")
         _title(fig, res, f"Morris screening: {trajectories} trajectories, {levels} levels (/summary/morris)")

@@ -320,10 +320,12 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                       sweep.method == SweepMethod::sobol_sequence || sweep.method == SweepMethod::morris;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
-                         "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>" +
-                             std::string(sweep.method == SweepMethod::morris ? " (morris: trajectories)" : ""));
+                         sweep.method == SweepMethod::morris
+                             ? "morris sweeps need samples = <trajectories r>, r >= 2"
+                             : "monte_carlo, latin_hypercube and sobol_sequence sweeps need samples = <count>");
   if (!random && samples_node)
-    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube and sobol_sequence only");
+    reader.fail(*samples_node, "samples",
+                "applies to monte_carlo, latin_hypercube and sobol_sequence only, and to morris (trajectories)");
   // morris: samples = r trajectories (r >= 2: sigma needs two effects); levels = p of the grid.
   if (sweep.method == SweepMethod::morris && sweep.samples < 2)
     reader.fail(*samples_node, "samples", "is the number of Morris trajectories r, which must be >= 2");

@@ -713,7 +713,9 @@ def test_morris(files, tmp_path, cli):
         (points,) = by_gid(ax, f"points_{q}")
         assert list(points.get_xdata()) == pytest.approx(list(v["mu_star"][have]))
         assert list(points.get_ydata()) == pytest.approx(list(np.nan_to_num(v["sigma"][have])))
-        assert [t.get_text() for t in by_gid(ax, "label")] == [names[j] for j in np.flatnonzero(have)]
+        by_mu_star = sorted(np.flatnonzero(have), key=lambda j: (v["mu_star"][j], j))
+        assert [t.get_text() for t in by_gid(ax, "label")] == [names[j] for j in by_mu_star]
+        assert [t.xy for t in by_gid(ax, "label")] == [(v["mu_star"][j], np.nan_to_num(v["sigma"][j])) for j in by_mu_star]
         ci = have & np.isfinite(v["mu_star_ci"][:, 0])
         (bars,) = by_gid(ax, f"interval_{q}")
         ends = sorted(x for seg in bars.get_segments() for x in (seg[0][0], seg[1][0]))

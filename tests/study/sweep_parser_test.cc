@@ -391,7 +391,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"morris_one_trajectory", "[sweep]\nmethod = \"morris\"\nsamples = 1\n" + kMorrisEntry, 3, 11,
                  "sweep.samples", "1", "Morris trajectories r, which must be >= 2"},
         BadSweep{"morris_without_samples", "[sweep]\nmethod = \"morris\"\n" + kMorrisEntry, 1, 1, "sweep.samples", "",
-                 "(morris: trajectories)"},
+                 "morris sweeps need samples = <trajectories r>, r >= 2"},
         BadSweep{"morris_above_limit", morris_above_limit(), 3, 11, "sweep.samples", "5000000",
                  "gives 5000000 x 3 = r (P + 1) samples, above the limit of 10000000"},
         BadSweep{"morris_with_grid_values",
