@@ -12,6 +12,7 @@
                                                    first-order and total per parameter, one figure
                                                    per output
     scripts/plot.py history FILE                   optimisation objective versus evaluation
+    scripts/plot.py morris FILE                    Morris screening: mu* (95 % interval) vs sigma
     scripts/plot.py all FILE                       every plot that fits the file
 
 Common options: --out DIR (default: the results file's directory), --format png|pdf|svg,
@@ -1312,6 +1313,82 @@ def plot_sensitivity(res, quantity="auto"):
     return fig
 
 
+MORRIS_QUANTITIES = (
+    # /summary/morris/<group>, label
+    ("F_max_N", r"$F_\mathrm{max}$ (ramp)"),
+    ("F_max_eigen_N", r"$F_\mathrm{max,eigen}$ (frozen-load boundary)"),
+    ("F_adm_passive_N", r"$F_\mathrm{adm}$ (passive ramp)"),
+)
+
+
+def morris_data(res):
+    """{group: (mu_star, sigma, low, high, count)} of /summary/morris, for the outputs with at
+    least one counted effect; PlotError if the file has no /summary/morris."""
+    if not res.has("/summary/morris"):
+        raise PlotError(f"{res.path}: group /summary/morris is missing (only morris studies have it; "
+                        f"study_kind {res.study_kind})")
+    n = len(res.parameter_names())
+    out = {}
+    for group, _ in MORRIS_QUANTITIES:
+        g = f"/summary/morris/{group}"
+        mu_star = np.asarray(res.read(g + "/mu_star"), dtype=float)
+        sigma = np.asarray(res.read(g + "/sigma"), dtype=float)
+        count = np.asarray(res.read(g + "/count"), dtype=np.int64)
+        ci = np.asarray(res.read(g + "/mu_star_ci"), dtype=float)
+        if mu_star.shape != (n,) or sigma.shape != (n,) or count.shape != (n,) or ci.shape != (n, 2):
+            raise PlotError(f"{res.path}: {g} does not hold one entry per parameter ({n})")
+        if (count > 0).any():
+            out[group] = (mu_star, sigma, ci[:, 0], ci[:, 1], count)
+    if not out:
+        raise PlotError(f"{res.path}: /summary/morris has no counted elementary effects yet")
+    return out
+
+
+def plot_morris(res):
+    """Morris screening (/summary/morris): per output with effects, sigma against mu* of every
+    parameter, labelled, with mu*'s 95 % bootstrap interval as a horizontal error bar. Far right:
+    influential; high: nonlinear or interacting (the line sigma = mu* for reference)."""
+    data = morris_data(res)
+    names = res.parameter_names()
+    levels = int(res.read("/summary/morris/levels"))
+    trajectories = int(res.read("/summary/morris/trajectories"))
+    bootstrap = int(res.read("/summary/morris/bootstrap"))
+    groups = [g for g, _ in MORRIS_QUANTITIES if g in data]
+    labels = dict(MORRIS_QUANTITIES)
+    with style():
+        fig, axes = _new_figure((SIZE_SINGLE[0], SIZE_SINGLE[1] * (0.55 + 0.45 * len(groups))), len(groups), 1)
+        for k, group in enumerate(groups):
+            ax = axes[k][0]
+            mu_star, sigma, low, high, count = data[group]
+            have = np.isfinite(mu_star)
+            y = np.nan_to_num(sigma, nan=0.0)
+            ax.plot(mu_star[have], y[have], linestyle="none", marker="o", markersize=4, color=COLORS["eigen"]
+                    if group == "F_max_eigen_N" else COLORS["ramp"], zorder=3,
+                    label=f"parameter (effects per parameter: {_n_text(count[have])})", gid=f"points_{group}")
+            ci = have & np.isfinite(low) & np.isfinite(high)
+            if ci.any():
+                bars = ax.errorbar(mu_star[ci], y[ci], xerr=[mu_star[ci] - low[ci], high[ci] - mu_star[ci]], fmt="none",
+                                   ecolor="black", elinewidth=0.9, capsize=2.0, zorder=2,
+                                   label=f"95 % interval of mu* (bootstrap, {bootstrap} resamples)")
+                bars.lines[2][0].set_gid(f"interval_{group}")
+            right = np.where(ci, high, mu_star)  # the interval's end where there is one
+            x_top = max(float(right[have].max()), 1e-12)
+            y_top = max(float(y[have].max()), 1e-3 * x_top, 1e-12)
+            d = min(x_top, y_top) * 1.08
+            ax.plot([0, d], [0, d], color="0.6", linestyle=":", linewidth=1.0, label="sigma = mu*", gid="diagonal")
+            # labels in order of mu*, staggered upwards so that neighbours do not print over each other
+            for k, j in enumerate(sorted(np.flatnonzero(have), key=lambda j: (mu_star[j], j))):
+                ax.annotate(_short_name(res, names[j]), (mu_star[j], y[j]), xytext=(3, 3 + 7 * (k % 4)),
+                            textcoords="offset points", fontsize=6.5, gid="label")
+            ax.set_xlim(left=0, right=1.25 * x_top)
+            ax.set_ylim(bottom=0, top=1.3 * y_top)
+            ax.set_xlabel(f"mu* of {labels[group]} [N per unit level]")
+            ax.set_ylabel("sigma [N per unit level]")
+        _title(fig, res, f"Morris screening: {trajectories} trajectories, {levels} levels (/summary/morris)")
+        _legends_below(fig, [(axes[k][0], []) for k in range(len(groups))], ncol=1)
+    return fig
+
+
 def _objective_label(res):
     """The optimisation objective in words and units, from the study text the file stores
     ([optimize] objective, robust, quantile, inner_samples; defaults as
@@ -1475,6 +1552,8 @@ def plot_sobol(res, name):
         _legends_below(fig, [(ax, [])], ncol=1)
     return fig
 
+    elif command == "morris":
+        emit(plot_morris(res), "morris")
 
 def save(fig, path, fmt):
     with style():
@@ -1507,6 +1586,8 @@ def _trajectory_name(res, sample):
         raise PlotError(f"{res.path}: missing root attribute n_samples")
     return "" if int(n_samples) == 1 else f"sample{sample}"
 
+    if kind == "morris" and res.has("/summary/morris") and done.any():
+        plan.append(("morris", {}))
 
 def make_plots(res, command, args):
     """Make the plots of one command; returns the list of (path, figure)."""
@@ -1547,6 +1628,8 @@ def make_plots(res, command, args):
         fig = plot_robust_vs(res, args.param, args.quantity)
         emit(fig, "robust-vs", res.parameter_names()[res.column(args.param)], _qsuffix(res, args.quantity))
     elif command == "all":
+    s = sub.add_parser("morris", parents=[common], help="Morris screening: mu* against sigma")
+    s.add_argument("file")
         for cmd, extra in plan_all(res):
             sub = argparse.Namespace(**vars(args))
             for k, v in extra.items():

@@ -2,6 +2,7 @@
 //            [--force] [--quiet] [--json]: every sample of the study into one results file, then
 //            its headline statistics (count, mean, quantiles of F_max and F_max_eigen).
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <regex>
@@ -110,6 +111,26 @@ nlohmann::json nested_json(const io::NestedSummary& n, const std::vector<std::st
   return j;
 }
 
+// /summary/morris as JSON: levels, trajectories, bootstrap, and per output that was evaluated
+// (some effect counted) one object per parameter: `parameter`, `mu`, `mu_star`, `sigma`, `count`,
+// `mu_star_ci` [low, high] (null where NaN).
+nlohmann::json morris_json(const io::MorrisSummary& m, const std::vector<std::string>& names) {
+  nlohmann::json j = {{"levels", m.levels}, {"trajectories", m.trajectories}, {"bootstrap", m.bootstrap}};
+  for (const io::MorrisQuantity& q : m.quantities) {
+    if (std::none_of(q.count.begin(), q.count.end(), [](int64_t c) { return c > 0; })) continue;
+    nlohmann::json list = nlohmann::json::array();
+    for (size_t k = 0; k < q.mu.size(); ++k)
+      list.push_back({{"parameter", k < names.size() ? names[k] : ""},
+                      {"mu", number_or_null(q.mu[k])},
+                      {"mu_star", number_or_null(q.mu_star[k])},
+                      {"sigma", number_or_null(q.sigma[k])},
+                      {"count", q.count[k]},
+                      {"mu_star_ci", {number_or_null(q.mu_star_ci[k][0]), number_or_null(q.mu_star_ci[k][1])}}});
+    j[q.name] = list;
+  }
+  return j;
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
 // summarised output (null where there is no value); a nested design's per outer point too.
 nlohmann::json run_json(const study::RunReport& r) {
@@ -120,6 +141,7 @@ nlohmann::json run_json(const study::RunReport& r) {
   }
   if (r.summary.sobol) stats["sobol"] = sobol_json(*r.summary.sobol, r.parameter_names);
   if (r.summary.nested) stats["nested"] = nested_json(*r.summary.nested, r.parameter_names);
+  if (r.summary.morris) stats["morris"] = morris_json(*r.summary.morris, r.parameter_names);
   return {{"output", r.output},
           {"rows", r.samples_in_file},
           {"completed", r.summary.n_completed},

@@ -7,6 +7,7 @@
 
 #include "engine/io/sobol_summary.h"
 #include "engine/io/nested_summary.h"
+#include "engine/io/morris_effects.h"
 
 namespace buckle::io {
 namespace {
@@ -207,6 +208,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
   }
   if (design.kind == DesignKind::saltelli) s.sobol = sobol_summary(rows, design);
   if (design.kind == DesignKind::nested) s.nested = summarize_nested(rows, levels, design, &describe_values);
+  if (design.kind == DesignKind::morris) s.morris = morris_summary(rows, design);
   return s;
 }
 

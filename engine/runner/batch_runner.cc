@@ -166,6 +166,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
     layout.nested_outer_points = design.outer_points;
     layout.nested_outer_parameters = static_cast<int64_t>(design.n_outer_parameters);
   }
+  layout.morris_summary = plan.method == SweepMethod::morris;
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -444,7 +445,7 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
   file.write_row(0, row);
   for (size_t k = 0; k < outcome.traces.size(); ++k)
     file.write_trace(static_cast<int>(k), to_trace(outcome.traces[k], outcome.index));
-  file.write_summary(io::summarize({row}, plan.names.size(), file.layout().quantile_levels));
+  file.write_summary(io::summarize({row}, plan.names.size(), file.layout().quantile_levels, plan.design_layout()));
   file.close();
 }
 
@@ -459,6 +460,15 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
       << (plan.samples % design.outer_points ? " or " + std::to_string(design.groups + 1) : std::string())
       << " inner samples)";
   if (o.shard_count > 1) s << ", shard " << o.shard_index << "/" << o.shard_count << ": " << shard.rows;
+  if (study.sweep.method == SweepMethod::morris) {
+    const long long per = static_cast<long long>(study.sweep.parameters.size()) + 1;
+    s << "\nmorris     " << study.sweep.samples << " trajectories r x (P + 1 = " << per
+      << ") = " << study.sweep.samples * per << " evaluations, P = " << per - 1 << " parameters, "
+      << study.sweep.morris_levels << " levels (step Delta = " << study.sweep.morris_levels << "/"
+      << 2 * (study.sweep.morris_levels - 1) << "), " << study.sweep.bootstrap << " bootstrap resamples";
+    if (plan.samples < study.sweep.samples * per)
+      s << "; --samples " << plan.samples << ": " << plan.samples / per << " whole trajectories";
+  }
   s << "\nevaluate   " << evaluate_name(study.evaluate.mode) << (study.evaluate.passive ? " + passive ramp" : "")
     << ", traces of " << study.evaluate.traces << " sample(s)\n";
   s << "output     " << (o.output.empty() ? default_output_path(study) : o.output) << "\n";

@@ -245,6 +245,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.quantile_levels = ref_layout.quantile_levels;
   layout.nested_outer_points = ref_layout.nested_outer_points;
   layout.nested_outer_parameters = ref_layout.nested_outer_parameters;
+  layout.morris_summary = ref_layout.morris_summary;
   layout.sample_index = {0, 1};
   layout.sobol_quantities = ref_layout.sobol_quantities;
 

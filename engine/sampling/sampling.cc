@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/sampling/morris_design.h"
 #include "engine/sampling/nested_design.h"
 #include "engine/sampling/random_stream.h"
 #include "engine/sampling/saltelli_design.h"
@@ -58,6 +59,9 @@ io::DesignLayout SamplePlan::design_layout() const {
       d.n_parameters = names.size();
       d.groups = samples / static_cast<long long>(names.size() + 1);
       d.morris_levels = morris_levels_;
+      d.plan_samples = samples;
+      if (morris_) d.morris_steps = [design = morris_](long long t) { return design->steps(t); };
+      d.morris_bootstrap_key = RandomStream(study_seed_, kMorrisBootstrapStream).key();
       break;
     case SweepMethod::nested: {
       d.kind = io::DesignKind::nested;
@@ -102,12 +106,12 @@ double SamplePlan::value(long long i, size_t j) const {
       return quantile(parameters_[j].distribution, sobol_unit(e()));
     }
     case SweepMethod::sobol: return quantile(parameters_[j].distribution, saltelli_->unit(i, j));
+    case SweepMethod::morris: return quantile(parameters_[j].distribution, morris_->unit_point(i)[j]);
     case SweepMethod::nested: {
       const NestedIndex at = nested_index(i, outer_point_count(outer_));
       if (j < outer_.size()) return outer_value(outer_, at.outer, j);
       return monte_carlo_row(at.inner)[j - outer_.size()];
     }
-    case SweepMethod::morris: throw std::logic_error(std::string("sample plan: ") + to_string(method) + " has no plan yet");
   }
   return 0.0;
 }
@@ -127,8 +131,9 @@ std::vector<double> SamplePlan::row(long long i) const {
     for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, sobol_unit(e()));
     return r;
   }
-  if (method == SweepMethod::sobol && i >= 0 && i < samples) {  // one point
-    const std::vector<double> u = saltelli_->unit_row(i);
+  if ((method == SweepMethod::sobol || method == SweepMethod::morris) && i >= 0 && i < samples) {
+    // one Saltelli point, one trajectory point
+    const std::vector<double> u = method == SweepMethod::sobol ? saltelli_->unit_row(i) : morris_->unit_point(i);
     for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, u[j]);
     return r;
   }
@@ -140,7 +145,8 @@ long long plan_size(const SweepDefinition& sweep, long long limit) {
   long long n = sweep.sample_count();
   if (limit > 0) n = std::min(n, limit);
   if (limit > 0 && sweep.method != SweepMethod::grid && sweep.method != SweepMethod::single &&
-      sweep.method != SweepMethod::sobol)  // sobol: the first N plan rows, like a grid
+      sweep.method != SweepMethod::sobol &&  // sobol, morris: the first N plan rows, like a grid
+      sweep.method != SweepMethod::morris)
     n = limit;
   return n;
 }
@@ -171,6 +177,11 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
                                   std::to_string(SweepDefinition::kMaxSobolDimensions / 2) + " parameters, not " +
                                   std::to_string(P));
     plan.saltelli_ = std::make_shared<const SaltelliDesign>(P, seed);
+    plan.bootstrap_ = sweep.bootstrap;
+  }
+  if (sweep.method == SweepMethod::morris) {
+    plan.morris_ = std::make_shared<const MorrisDesign>(MorrisDesign{P, sweep.morris_levels, seed});
+    plan.morris_levels_ = sweep.morris_levels;
     plan.bootstrap_ = sweep.bootstrap;
   }
   if (sweep.method != SweepMethod::latin_hypercube) return plan;

@@ -28,10 +28,14 @@
 //                    inner (monte_carlo row k of the same seed: common random numbers across the
 //                    outer points); seed(i) = RandomStream(seed, k).key(), the inner sample's
 //                    key, so that what the evaluation draws is common to the outer points too
+//   morris           Morris elementary-effects trajectories (morris_design.h): sample i is point
+//                    i % (P + 1) of trajectory i / (P + 1), each trajectory drawn from its own
+//                    stream RandomStream(seed, kMorrisTrajectoryStream + t); u_ij =
+//                    (level + 1/2) / p through the parameter's inverse CDF
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
-// N points; sobol: the first N plan rows, capped at N (P + 2) like a grid; nested: the first N
-// plan rows, every outer point with about N / n_outer inner samples).
+// N points; sobol and morris: the first N plan rows, at most N (P + 2) resp. r (P + 1), like a
+// grid; nested: the first N plan rows, every outer point with about N / n_outer inner samples).
 //
 // Memory: single, grid, Monte Carlo, Sobol and nested plans store nothing per sample (Sobol: 64 direction
 // numbers per parameter); a sample's values and

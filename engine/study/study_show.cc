@@ -192,6 +192,11 @@ std::string show_study(const StudyDefinition& study) {
     out += "# Saltelli design: N (P + 2) = " + std::to_string(sw.samples) + " x " +
            std::to_string(sw.parameters.size() + 2) + " evaluations (A, B and one AB^(j) per parameter)\n";
   }
+  if (sw.method == SweepMethod::morris)
+    out += "samples = " + std::to_string(sw.samples) + "  # trajectories r\nlevels = " +
+           std::to_string(sw.morris_levels) + "  # grid levels p, step Delta = p / (2 (p - 1))\nbootstrap = " +
+           std::to_string(sw.bootstrap) + "  # resamples of the mu* intervals\n# r (P + 1) = " +
+           std::to_string(sw.samples) + " x " + std::to_string(sw.parameters.size() + 1) + " evaluations\n";
   out += "# " + std::to_string(sw.sample_count()) + " samples in the plan\n";
   for (const SweepParameter& p : sw.outer) {
     out += "\n[[sweep.outer]]\npath = " + toml_string(p.path) + "  # [" + p.unit + "] " + p.description + "\n";

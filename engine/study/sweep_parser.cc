@@ -346,6 +346,7 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
       {"latin_hypercube", SweepMethod::latin_hypercube},
       {"sobol_sequence", SweepMethod::sobol_sequence},
       {"sobol", SweepMethod::sobol},
+      {"morris", SweepMethod::morris},
       {"nested", SweepMethod::nested}};
   const auto known = std::find_if(methods.begin(), methods.end(), [&](const auto& m) { return m.first == method; });
   if (known == methods.end()) {
@@ -370,23 +371,39 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
   }
   reader.integer("samples", samples, "", "");  // marks the key as known
   const bool random = sweep.method == SweepMethod::monte_carlo || sweep.method == SweepMethod::latin_hypercube ||
-                      sweep.method == SweepMethod::sobol_sequence || sweep.method == SweepMethod::sobol;
+                      sweep.method == SweepMethod::sobol_sequence || sweep.method == SweepMethod::sobol ||
+                      sweep.method == SweepMethod::morris;
   const bool nested = sweep.method == SweepMethod::nested;
   if (random && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
-                         "monte_carlo, latin_hypercube, sobol_sequence and sobol sweeps need samples = <count>");
+                         sweep.method == SweepMethod::morris
+                             ? "morris sweeps need samples = <trajectories r>, r >= 2"
+                             : "monte_carlo, latin_hypercube, sobol_sequence and sobol sweeps need samples = <count>");
   if (nested && !samples_node)
     throw StudyFileError(study.file, position_of(*t), "sweep.samples", "",
                          "nested sweeps need samples = <inner Monte Carlo samples per outer point>");
   if (!random && !nested && samples_node)
-    reader.fail(*samples_node, "samples", "applies to monte_carlo, latin_hypercube, sobol_sequence and sobol only (and "
-                                          "nested: inner samples)");
+    reader.fail(*samples_node, "samples",
+                "applies to monte_carlo, latin_hypercube, sobol_sequence and sobol only, and to morris (trajectories) "
+                "and nested (inner samples)");
   if (sweep.method == SweepMethod::sobol && samples_node) {
     const long long n = sweep.samples;
     if (n < 2 || (n & (n - 1)) != 0)
       reader.fail(*samples_node, "samples",
                   "is the base size N of a sobol sweep and must be a power of two >= 2 (the Sobol points 0 .. N-1 "
                   "of a power-of-two N form a net: every elementary interval holds its share of the points)");
+  }
+  // morris: samples = r trajectories (r >= 2: sigma needs two effects); levels = p of the grid.
+  if (sweep.method == SweepMethod::morris && sweep.samples < 2)
+    reader.fail(*samples_node, "samples", "is the number of Morris trajectories r, which must be >= 2");
+  if (const toml::node* levels = reader.take("levels")) {
+    const auto v = levels->value<int64_t>();
+    if (sweep.method != SweepMethod::morris) reader.fail(*levels, "levels", "applies to morris sweeps only");
+    if (!v || !levels->is_integer() || *v < 2 || *v % 2 != 0 || *v > SweepDefinition::kMaxMorrisLevels)
+      reader.fail(*levels, "levels",
+                  "must be an even integer in 2 .. " + std::to_string(SweepDefinition::kMaxMorrisLevels) +
+                      " (the Morris grid's levels p)");
+    sweep.morris_levels = static_cast<int>(*v);
   }
   read_bootstrap(*t, reader, sweep);
   if (const toml::node* params = reader.take("parameter")) {
@@ -441,6 +458,10 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                              "is varied twice (directly or through tie)");
       outer_seen.push_back(path);
     }
+  if (sweep.method == SweepMethod::morris && sweep.sample_count() > SweepDefinition::kMaxSamples)
+    reader.fail(*samples_node, "samples",
+                "gives " + std::to_string(sweep.samples) + " x " + std::to_string(sweep.parameters.size() + 1) +
+                    " = r (P + 1) samples, above the limit of " + std::to_string(SweepDefinition::kMaxSamples));
   if ((sweep.method == SweepMethod::grid || sweep.method == SweepMethod::nested) &&
       sweep.sample_count() > SweepDefinition::kMaxSamples) {
     std::string counts;

@@ -150,9 +150,10 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   for (const auto& [path, o] : schema) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
-    // A design's own group (/summary/nested, /summary/sobol) is per design, not per output:
+    // A design's own group (/summary/nested, /summary/sobol, /summary/morris) is per design, not per output:
     // /summary/nested is checked below.
-    const bool design_group = path.rfind("/summary/nested", 0) == 0 || path.rfind("/summary/sobol", 0) == 0;
+    const bool design_group = path.rfind("/summary/nested", 0) == 0 || path.rfind("/summary/sobol", 0) == 0 ||
+                              path.rfind("/summary/morris", 0) == 0;
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
                                 path != "/summary/n_ok" && path != "/summary/n_error" && !design_group;
     if (row_output || summary_object) {
