@@ -85,3 +85,17 @@ def test_show_states_the_monte_carlo_draws(tmp_path, method):
     assert t["sweep"]["method"] == method
     assert t["sweep"]["samples"] == 40
     assert "uniform 182.78 .. 202.02 (192.4 ± 5 %)" in text
+
+
+def test_show_states_the_saltelli_design(tmp_path):
+    study = tmp_path / "sobol.toml"
+    study.write_text('[sweep]\nmethod = "sobol"\nsamples = 32\nbootstrap = 7\n[[sweep.parameter]]\n'
+                     'path = "model.support_A.k_r_y"\ntolerance = "± 5 %"\n[[sweep.parameter]]\n'
+                     'path = "imperfection.force_N"\ntolerance = "± 5 %"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["sweep"]["method"] == "sobol"
+    assert t["sweep"]["samples"] == 32
+    assert t["sweep"]["bootstrap"] == 7
+    assert "# Saltelli design: N (P + 2) = 32 x 4 evaluations" in text
+    assert "# 128 samples in the plan" in text
