@@ -1399,8 +1399,8 @@ def plot_sobol(res, name):
         ax.axvline(0.0, color="black", linewidth=0.8)
         ax.set_xlabel(f"Sobol index of {SOBOL_LABELS[name]} [-]")
         ax.set_ylabel("varied parameter")
-        _title(fig, res, f"Sobol indices of {SOBOL_LABELS[name]} (N = {n_base}, {d['used']} groups used, "
-                         f"{d['dropped']} dropped)")
+        short = SOBOL_LABELS[name].split(" ")[0]
+        _title(fig, res, f"Sobol indices of {short} (N = {n_base}; groups {d['used']} used, {d['dropped']} dropped)")
         _legends_below(fig, [(ax, [])], ncol=1)
     return fig
 
