@@ -1481,3 +1481,11 @@ def test_sobol_needs_a_sobol_study(files, cli):
     r = cli("sobol", files["mc"])
     assert r.returncode == 2
     assert "no /summary/sobol" in r.stderr
+
+
+def test_all_of_a_sobol_study_ends_with_its_indices(sobol_file, tmp_path, cli):
+    r = cli("all", sobol_file, "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    names = [Path(p).name for p in r.stdout.split()]
+    assert names[-1] == "small_sobol_sobol_F_max_eigen_N.png"
+    assert names[:2] == ["small_sobol_fmax-hist.png", "small_sobol_sensitivity.png"]
