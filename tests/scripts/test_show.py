@@ -124,3 +124,17 @@ def test_show_lists_a_nested_design(tmp_path):
     assert dry.returncode == 0, dry.stderr
     assert "method     nested, 120 samples (3 outer points x 40 inner samples)\n" in dry.stdout
     assert "outer      controller.highpass_cutoff_Hz [Hz]: 3 values 100 .. 300\n" in dry.stdout
+
+
+def test_show_states_the_saltelli_design(tmp_path):
+    study = tmp_path / "sobol.toml"
+    study.write_text('[sweep]\nmethod = "sobol"\nsamples = 32\nbootstrap = 7\n[[sweep.parameter]]\n'
+                     'path = "model.support_A.k_r_y"\ntolerance = "± 5 %"\n[[sweep.parameter]]\n'
+                     'path = "imperfection.force_N"\ntolerance = "± 5 %"\n')
+    text = show(study)
+    t = tomllib.loads(text)
+    assert t["sweep"]["method"] == "sobol"
+    assert t["sweep"]["samples"] == 32
+    assert t["sweep"]["bootstrap"] == 7
+    assert "# Saltelli design: N (P + 2) = 32 x 4 evaluations" in text
+    assert "# 128 samples in the plan" in text
