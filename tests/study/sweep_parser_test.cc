@@ -494,7 +494,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\nbootstrap = 10\n" + kMorrisEntry, 4, 13,
                  "sweep.bootstrap", "10", "applies to sobol and morris sweeps only"},
         BadSweep{"morris_negative_bootstrap", "[sweep]\nmethod = \"morris\"\nsamples = 4\nbootstrap = -1\n" + kMorrisEntry,
-                 4, 13, "sweep.bootstrap", "-1", "must be an integer in 0 .. 100000"},
+                 4, 13, "sweep.bootstrap", "-1", "must be 0 (no intervals) .. 100000 resamples"},
         BadSweep{"morris_one_trajectory", "[sweep]\nmethod = \"morris\"\nsamples = 1\n" + kMorrisEntry, 3, 11,
                  "sweep.samples", "1", "Morris trajectories r, which must be >= 2"},
         BadSweep{"morris_without_samples", "[sweep]\nmethod = \"morris\"\n" + kMorrisEntry, 1, 1, "sweep.samples", "",
