@@ -59,6 +59,29 @@ nlohmann::json spearman_json(const io::SummarisedQuantity& q, const std::vector<
   return list;
 }
 
+// /summary/copula as JSON: the copula's parameters (names), its requested and normal matrices
+// and the realised rank correlation over `realised_n` rows, each matrix a list of rows (null
+// where NaN).
+nlohmann::json copula_json(const io::CopulaSummary& c, const std::vector<std::string>& names) {
+  const size_t k = c.layout.columns.size();
+  auto matrix = [k](const std::vector<double>& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (size_t a = 0; a < k; ++a) {
+      nlohmann::json row = nlohmann::json::array();
+      for (size_t b = 0; b < k; ++b) row.push_back(number_or_null(m.at(a * k + b)));
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  nlohmann::json parameters = nlohmann::json::array();
+  for (size_t j : c.layout.columns) parameters.push_back(j < names.size() ? names[j] : "");
+  return {{"parameters", parameters},
+          {"rank_correlation", matrix(c.layout.rank_correlation)},
+          {"normal_correlation", matrix(c.layout.normal_correlation)},
+          {"realised_rank_correlation", matrix(c.realised_rank_correlation)},
+          {"realised_n", c.n}};
+}
+
 // The run as one JSON object (--json): the file, its row counts and the statistics of every
 // summarised output (null where there is no value).
 nlohmann::json run_json(const study::RunReport& r) {
@@ -72,6 +95,7 @@ nlohmann::json run_json(const study::RunReport& r) {
                      {"max", number_or_null(q.stats.max)}, {"quantiles", quantiles},
                      {"spearman", spearman_json(q, r.parameter_names)}};
   }
+  if (r.summary.copula) stats["copula"] = copula_json(*r.summary.copula, r.parameter_names);
   return {{"output", r.output},
           {"rows", r.samples_in_file},
           {"completed", r.summary.n_completed},

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <set>
 
 #include "engine/io/chunked_storage.h"
@@ -459,6 +460,77 @@ class Checker {
         history_length_ > dims_["n_optimization_capacity"])
       problem("/optimization/history", "length " + std::to_string(history_length_) + " exceeds the capacity " +
                                            std::to_string(dims_["n_optimization_capacity"]));
+    check_copula();
+  }
+
+  // A one-dimensional fixed-length string dataset's values (empty if absent or not one).
+  std::vector<std::string> strings_of(const std::string& path) {
+    try {
+      if (!h5::exists(file_, path)) return {};
+      const H5::DataSet d = file_.openDataSet(path);
+      const H5::DataType type = d.getDataType();
+      if (!h5::matches(type, Dtype{DtypeKind::string, 0}) || h5::extents(d).size() != 1) return {};
+      std::vector<char> buffer(h5::extents(d)[0] * type.getSize());
+      if (!buffer.empty()) d.read(buffer.data(), type);
+      return h5::unpack(buffer, type.getSize());
+    } catch (const H5::Exception&) {
+      return {};
+    }
+  }
+
+  // /summary/copula where present: its columns name the parameters it says, its matrices are
+  // k x k correlation matrices, the normal one R = 2 sin(pi rho_S / 6) of the requested one.
+  void check_copula() {
+    const std::string g = "/summary/copula";
+    if (!h5::exists(file_, g) || !dims_.count("n_copula_parameters")) return;
+    const auto k = static_cast<std::size_t>(dims_["n_copula_parameters"]);
+    std::vector<int64_t> columns, n;
+    std::vector<double> rank, normal, realised;
+    if (!read_all(g + "/columns", H5::PredType::NATIVE_INT64, columns) || columns.size() != k ||
+        !read_all(g + "/rank_correlation", H5::PredType::NATIVE_DOUBLE, rank) || rank.size() != k * k ||
+        !read_all(g + "/normal_correlation", H5::PredType::NATIVE_DOUBLE, normal) || normal.size() != k * k ||
+        !read_all(g + "/realised_rank_correlation", H5::PredType::NATIVE_DOUBLE, realised) || realised.size() != k * k ||
+        !read_all(g + "/realised_n", H5::PredType::NATIVE_INT64, n) || n.size() != 1)
+      return;  // missing or misshapen: reported by the schema checks
+    if (k < 2) problem(g, "couples " + std::to_string(k) + " parameters; a copula has at least 2");
+    const std::vector<std::string> names = strings_of(g + "/parameter_names"), all = strings_of("/samples/parameter_names");
+    std::set<int64_t> seen;
+    for (std::size_t a = 0; a < k; ++a) {
+      const std::string where = g + "/columns[" + std::to_string(a) + "]";
+      if (columns[a] < 0 || columns[a] >= static_cast<int64_t>(all.size()))
+        problem(where, "is " + std::to_string(columns[a]) + ", not a column of /samples/parameter_names (0 .. " +
+                           std::to_string(static_cast<int64_t>(all.size()) - 1) + ")");
+      else if (!seen.insert(columns[a]).second)
+        problem(where, "column " + std::to_string(columns[a]) + " appears twice");
+      else if (a < names.size() && names[a] != all[static_cast<std::size_t>(columns[a])])
+        problem(g + "/parameter_names[" + std::to_string(a) + "]",
+                "is " + in_quotes(names[a]) + ", but column " + std::to_string(columns[a]) + " of /samples is " +
+                    in_quotes(all[static_cast<std::size_t>(columns[a])]));
+    }
+    auto entry = [&](const std::string& name, std::size_t a, std::size_t b) {
+      return g + "/" + name + "[" + std::to_string(a) + "][" + std::to_string(b) + "]";
+    };
+    for (std::size_t a = 0; a < k; ++a)
+      for (std::size_t b = 0; b < k; ++b) {
+        const double r = rank[a * k + b], R = normal[a * k + b], x = realised[a * k + b];
+        if (!(r >= -1 && r <= 1) || (a == b && r != 1) || r != rank[b * k + a])
+          problem(entry("rank_correlation", a, b), "is " + std::to_string(r) +
+                                                       ": a rank correlation matrix is symmetric, with unit diagonal "
+                                                       "and entries in [-1, 1]");
+        // R from rho_S as the reader computes it; 1e-15 allows another libm's last bit.
+        const double expected = a == b ? 1.0 : 2 * std::sin(std::numbers::pi * r / 6);
+        if (!(std::abs(R - expected) <= 1e-15))
+          problem(entry("normal_correlation", a, b), "is " + std::to_string(R) + ", not 2 sin(pi rho_S / 6) = " +
+                                                         std::to_string(expected) + " of rank_correlation");
+        if (!std::isnan(x) && (!(x >= -1 && x <= 1) || x != realised[b * k + a]))
+          problem(entry("realised_rank_correlation", a, b),
+                  "is " + std::to_string(x) + ": not a symmetric matrix with entries in [-1, 1]");
+      }
+    int64_t completed = 0;
+    for (uint8_t c : completed_) completed += c == 1;
+    if (n[0] < 0 || (have_completed_ && n[0] > completed))
+      problem(g + "/realised_n", "is " + std::to_string(n[0]) + ", outside 0 .. " + std::to_string(completed) +
+                                     " (the completed rows)");
   }
 
   int64_t traces_used_ = 0;

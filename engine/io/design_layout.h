@@ -12,13 +12,30 @@
 //                (sampling/morris_design.h)
 //   nested       method nested: plan index i is inner sample i / n_outer of outer point
 //                i % n_outer (sampling/nested_design.h)
+// Independently of the kind, a [sweep.copula] (sampling/gaussian_copula.h) makes some columns
+// dependent: /summary/copula records it and their realised rank correlation (copula_summary.h).
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace buckle::io {
 
 enum class DesignKind { independent, saltelli, morris, nested };
+
+// The Gaussian copula of a plan, as /summary/copula stores it: the results file's columns of
+// its k parameters (positions in /samples/parameter_names, in the copula's order) and its two
+// k x k matrices, row-major. No columns: the plan has no copula.
+struct CopulaLayout {
+  std::vector<std::size_t> columns;
+  std::vector<double> rank_correlation;    // requested Spearman rank correlation rho_S
+  std::vector<double> normal_correlation;  // the copula's R_ab = 2 sin(pi rho_S,ab / 6)
+  bool present() const { return !columns.empty(); }
+  bool operator==(const CopulaLayout& o) const {
+    return columns == o.columns && rank_correlation == o.rank_correlation && normal_correlation == o.normal_correlation;
+  }
+  bool operator!=(const CopulaLayout& o) const { return !(*this == o); }
+};
 
 struct DesignLayout {
   DesignKind kind = DesignKind::independent;
@@ -29,6 +46,7 @@ struct DesignLayout {
   int morris_levels = 0;               // morris: grid levels p in the unit cube
   long long bootstrap = 0;             // saltelli, morris: resamples of the bootstrap intervals
   uint64_t seed = 0;                   // the study seed: the bootstrap's streams
+  CopulaLayout copula;                 // [sweep.copula], any kind
 };
 
 }  // namespace buckle::io

@@ -75,6 +75,7 @@ Dims dims_of(const FileLayout& layout, const NominalInfo& nominal) {
       {"n_quantiles", static_cast<int64_t>(layout.quantile_levels.size())},
       {"n_optimization_capacity", layout.optimization_capacity},
       {"n_optimization_variables", static_cast<int64_t>(layout.optimization_variable_names.size())},
+      {"n_copula_parameters", static_cast<int64_t>(layout.copula.columns.size())},
   };
 }
 
@@ -241,6 +242,17 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
       refuse("sample index " + std::to_string(r.at(layout.n_samples_in_file - 1)) +
              " of the last row is outside 0 .. n_samples-1 = " + std::to_string(root.n_samples - 1));
   }
+  if (layout.copula.present()) {  // /summary/copula
+    const CopulaLayout& c = layout.copula;
+    const std::size_t k = c.columns.size();
+    std::set<std::size_t> columns(c.columns.begin(), c.columns.end());
+    if (k < 2 || columns.size() != k || *columns.rbegin() >= p)
+      refuse("layout.copula.columns must be at least 2 distinct positions in 0 .. " + std::to_string(p) +
+             " - 1 (parameter_names)");
+    if (c.rank_correlation.size() != k * k || c.normal_correlation.size() != k * k)
+      refuse("layout.copula: rank_correlation and normal_correlation need " + std::to_string(k * k) + " entries (" +
+             std::to_string(k) + " x " + std::to_string(k) + ")");
+  }
   if (nominal.damping_ratios.size() != nominal.natural_frequencies_Hz.size())
     refuse("nominal.damping_ratios has " + std::to_string(nominal.damping_ratios.size()) + " entries for " +
            std::to_string(nominal.natural_frequencies_Hz.size()) + " natural frequencies");
@@ -343,6 +355,10 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
       skipped_groups.push_back(o.path);
       continue;
     }
+    if (o.optional && o.path == "/summary/copula" && !layout.copula.present()) {
+      skipped_groups.push_back(o.path);
+      continue;
+    }
     const int64_t repeats = o.repeat.empty() ? 1 : dims.at(o.repeat);
     for (int64_t k = 0; k < repeats; ++k) {
       const std::string path = o.repeat.empty() ? o.path : expand_slot(o.path, slot_name(k, repeats));
@@ -411,6 +427,18 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
     write_doubles(file.openDataSet("/summary/" + name + "/quantile_levels"), layout.quantile_levels);
   if (layout.optimization_capacity > 0)
     write_strings(file.openDataSet("/optimization/history/variable_names"), layout.optimization_variable_names);
+  if (layout.copula.present()) {
+    std::vector<std::string> names;
+    std::vector<int64_t> columns;
+    for (std::size_t j : layout.copula.columns) {
+      names.push_back(layout.parameter_names[j]);
+      columns.push_back(static_cast<int64_t>(j));
+    }
+    write_strings(file.openDataSet("/summary/copula/parameter_names"), names);
+    file.openDataSet("/summary/copula/columns").write(columns.data(), H5::PredType::NATIVE_INT64);
+    write_doubles(file.openDataSet("/summary/copula/rank_correlation"), layout.copula.rank_correlation);
+    write_doubles(file.openDataSet("/summary/copula/normal_correlation"), layout.copula.normal_correlation);
+  }
   if (layout.sample_index.given()) {  // in blocks, so that nothing per row is held
     const H5::DataSet ds = file.openDataSet("/samples/index");
     std::vector<int64_t> block;
@@ -728,6 +756,19 @@ void ResultsFile::Impl::load() {
   layout.n_trace_slots = static_cast<int>(h5::read_int64_attribute(traces, "n_slots"));
   layout.trace_capacity = h5::read_int64_attribute(traces, "capacity");
   layout.quantile_levels = read_doubles(dataset("/summary/" + summarised_outputs().front() + "/quantile_levels"));
+  if (h5::exists(file, "/summary/copula")) {
+    const H5::DataSet& columns = dataset("/summary/copula/columns");
+    std::vector<int64_t> c(static_cast<std::size_t>(h5::extents(columns).at(0)));
+    if (!c.empty()) columns.read(c.data(), H5::PredType::NATIVE_INT64);
+    for (int64_t j : c) {
+      if (j < 0 || j >= static_cast<int64_t>(layout.parameter_names.size()))
+        fail(Reason::damaged, path, "'" + path + "': /summary/copula/columns holds " + std::to_string(j) +
+                                        ", not a column of /samples/parameter_names");
+      layout.copula.columns.push_back(static_cast<std::size_t>(j));
+    }
+    layout.copula.rank_correlation = read_doubles(dataset("/summary/copula/rank_correlation"));
+    layout.copula.normal_correlation = read_doubles(dataset("/summary/copula/normal_correlation"));
+  }
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -1111,6 +1152,11 @@ void ResultsFile::write_summary(const SummaryData& s) {
     if (sq.stats.quantiles.size() != q || sq.stats.quantile_levels != m.layout.quantile_levels)
       m.refuse("summary: quantile levels differ from the file's (layout.quantile_levels)");
   }
+  if (s.copula && s.copula->layout != m.layout.copula)
+    m.refuse(m.layout.copula.present() ? "summary: the copula differs from the file's /summary/copula"
+                                       : "summary: has a copula, the file no /summary/copula");
+  if (s.copula && s.copula->realised_rank_correlation.size() != m.layout.copula.columns.size() * m.layout.copula.columns.size())
+    m.refuse("summary: copula realised_rank_correlation needs k x k entries");
   try {
     auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
     auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
@@ -1136,6 +1182,10 @@ void ResultsFile::write_summary(const SummaryData& s) {
     put_int("/summary/n_completed", s.n_completed);
     put_int("/summary/n_ok", s.n_ok);
     put_int("/summary/n_error", s.n_error);
+    if (s.copula) {
+      write_doubles(m.dataset("/summary/copula/realised_rank_correlation"), s.copula->realised_rank_correlation);
+      put_int("/summary/copula/realised_n", s.copula->n);
+    }
   } catch (const H5::Exception& e) {
     m.io_error("cannot write /summary", e);
   }
@@ -1167,6 +1217,13 @@ SummaryData ResultsFile::read_summary() const {
         const std::vector<double> ci = read_doubles(m.dataset(spearman_ci_path(sq.name)));
         for (std::size_t k = 0; k + 1 < ci.size(); k += 2) sq.spearman_ci.push_back({ci[k], ci[k + 1]});
       }
+    }
+    if (m.layout.copula.present()) {
+      CopulaSummary c;
+      c.layout = m.layout.copula;
+      c.realised_rank_correlation = read_doubles(m.dataset("/summary/copula/realised_rank_correlation"));
+      c.n = read_scalar_int(m.dataset("/summary/copula/realised_n"));
+      s.copula = c;
     }
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);

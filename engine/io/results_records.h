@@ -7,10 +7,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "engine/io/design_layout.h"
 #include "engine/io/sample_outputs.h"
 #include "engine/io/spearman_interval.h"
 
@@ -109,12 +111,20 @@ struct SummarisedQuantity {
   std::vector<SpearmanInterval> spearman_ci;  // [n_parameters] (low, high), Fisher z
 };
 
+// /summary/copula of a plan with a Gaussian copula (summary.h says how it is computed).
+struct CopulaSummary {
+  CopulaLayout layout;                            // the columns and the requested and normal matrices
+  std::vector<double> realised_rank_correlation;  // [k x k] row-major, Spearman of the columns' values
+  int64_t n = 0;                                  // the completed rows it is over
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
   int64_t n_ok = 0;
   int64_t n_error = 0;
   std::vector<SummarisedQuantity> quantities = empty_quantities();  // summarised_outputs() order
+  std::optional<CopulaSummary> copula;  // /summary/copula (plans with [sweep.copula] only)
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -181,6 +191,8 @@ struct FileLayout {
   // which sample a pending row is). Not given: /samples/index stays -1 until write_row sets it.
   // When given, write_row refuses a row whose index differs.
   SampleIndexRule sample_index;
+  // /summary/copula, written at creation (columns index parameter_names); none: no such group.
+  CopulaLayout copula;
 };
 
 }  // namespace buckle::io

@@ -119,6 +119,34 @@ void for_blocks(const RowSource& rows, const std::vector<int64_t>& firsts, int p
   }
 }
 
+// /summary/copula: the copula columns' values over the completed rows, one read per column.
+CopulaSummary copula_summary(const RowSource& rows, const CopulaLayout& copula) {
+  CopulaSummary c;
+  c.layout = copula;
+  const std::size_t k = copula.columns.size();
+  std::vector<std::vector<double>> ranks(k);
+  for (std::size_t a = 0; a < k; ++a) {
+    if (copula.columns[a] >= rows.n_parameters())
+      throw std::invalid_argument("summarize: copula column " + std::to_string(copula.columns[a]) + " of " +
+                                  std::to_string(rows.n_parameters()) + " parameters");
+    std::vector<double> x;
+    for_each_block(rows, static_cast<int>(copula.columns[a]), [&](int64_t, const RowBlock& b) {
+      for (std::size_t r = 0; r < b.state.size(); ++r)
+        if (b.state[r] != RowState::not_completed) x.push_back(b.parameter[r]);
+    });
+    c.n = static_cast<int64_t>(x.size());
+    ranks[a] = ranks_of(x);
+  }
+  c.realised_rank_correlation.assign(k * k, kNotEvaluated);
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = 0; b <= a; ++b) {
+      double rho = pearson_of_ranks(ranks[a], ranks[b]);
+      if (a == b && !std::isnan(rho)) rho = 1;  // not sxx / sqrt(sxx^2), which may round
+      c.realised_rank_correlation[a * k + b] = c.realised_rank_correlation[b * k + a] = rho;
+    }
+  return c;
+}
+
 }  // namespace
 
 double quantile_linear(const std::vector<double>& sorted, double level) {
@@ -138,8 +166,7 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return pearson_of_ranks(ranks_of(x), ranks_of(y));
 }
 
-SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
-                      [[maybe_unused]] const DesignLayout& design) {
+SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, const DesignLayout& design) {
   check_levels(levels);
   const std::size_t n_parameters = rows.n_parameters();
   SummaryData s;  // one quantity per summarised output (sample_outputs.h)
@@ -203,6 +230,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels,
       sq.spearman_ci[j] = spearman_interval(sq.spearman[j], sq.spearman_n[j]);
     }
   }
+  if (design.copula.present()) s.copula = copula_summary(rows, design.copula);
   return s;
 }
 

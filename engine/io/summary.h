@@ -15,6 +15,10 @@
 // interval over them (spearman_ci: Fisher z, se = sqrt(1.06 / (n - 3)), spearman_interval.h;
 // NaN if n < 4 or the coefficient is NaN).
 // n_completed = the completed rows, n_ok / n_error count status.
+// A design with a copula (design.copula, design_layout.h) adds /summary/copula: the realised
+// Spearman rank correlation matrix of its k columns over every completed row (ok and error: the
+// inputs were drawn either way), ties by average ranks as above, the diagonal 1 (NaN for a
+// constant column, as off the diagonal), all NaN if fewer than 2 rows; and the rows' count.
 //
 // The rows are read a block at a time (row_source.h): once for the quantities, then once per
 // parameter the blocks that hold a row that counts. Each column that counts is sorted in memory

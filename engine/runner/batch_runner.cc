@@ -160,6 +160,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
   layout.n_trace_slots = traces.samples * traces.per_sample;
   layout.trace_capacity = traces.capacity;
   layout.sample_index = shard.index;
+  layout.copula = plan.design_layout().copula;  // /summary/copula
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -427,7 +428,7 @@ void write_single_result(const StudyDefinition& study, const SampleOutcome& outc
   file.write_row(0, row);
   for (size_t k = 0; k < outcome.traces.size(); ++k)
     file.write_trace(static_cast<int>(k), to_trace(outcome.traces[k], outcome.index));
-  file.write_summary(io::summarize({row}, plan.names.size(), file.layout().quantile_levels));
+  file.write_summary(io::summarize({row}, plan.names.size(), file.layout().quantile_levels, plan.design_layout()));
   file.close();
 }
 

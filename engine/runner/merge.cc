@@ -244,6 +244,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.trace_capacity = ref_layout.trace_capacity;
   layout.quantile_levels = ref_layout.quantile_levels;
   layout.sample_index = {0, 1};
+  layout.copula = ref_layout.copula;
 
   const fs::path target(output);
   std::string temp_name = ".";

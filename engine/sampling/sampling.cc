@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/sampling/gaussian_copula.h"
 #include "engine/sampling/random_stream.h"
 
 namespace buckle::study {
@@ -37,12 +38,35 @@ size_t grid_position(const std::vector<SweepParameter>& parameters, long long i,
   return static_cast<size_t>(rest % static_cast<long long>(parameters[j].values.size()));
 }
 
+// A sample's values from its independent uniforms u (one per parameter): through the copula
+// (if any), then each parameter's inverse CDF (gaussian_copula.h).
+std::vector<double> values_from_uniforms(const std::vector<SweepParameter>& parameters, const GaussianCopula* copula,
+                                         std::vector<double> u) {
+  if (copula) copula->apply(u);
+  for (size_t j = 0; j < u.size(); ++j) u[j] = quantile(parameters[j].distribution, u[j]);
+  return u;
+}
+
+// The values of a Monte Carlo sample whose stream key is `key`: u_j = draw j of the stream.
+std::vector<double> monte_carlo_row(const std::vector<SweepParameter>& parameters, const GaussianCopula* copula,
+                                    uint64_t key) {
+  RandomStream s(key);
+  std::vector<double> u(parameters.size());
+  for (double& x : u) x = s.open_uniform();
+  return values_from_uniforms(parameters, copula, std::move(u));
+}
+
 }  // namespace
 
 io::DesignLayout SamplePlan::design_layout() const {
   io::DesignLayout d;
   d.seed = study_seed_;
   d.bootstrap = bootstrap_;
+  if (copula_) {  // file columns: the outer ones (nested) come first
+    for (size_t j : copula_->parameters) d.copula.columns.push_back(outer_.size() + j);
+    d.copula.rank_correlation = copula_->rank_correlation;
+    d.copula.normal_correlation = copula_->normal_correlation;
+  }
   switch (method) {
     case SweepMethod::sobol:
       d.kind = io::DesignKind::saltelli;
@@ -81,6 +105,7 @@ double SamplePlan::value(long long i, size_t j) const {
     case SweepMethod::single: return parameters_[j].nominal;
     case SweepMethod::grid: return parameters_[j].values[grid_position(parameters_, i, j)];
     case SweepMethod::monte_carlo: {
+      if (copula_ && copula_->has_parameter(j)) return monte_carlo_row(parameters_, copula_.get(), seed(i))[j];
       RandomStream s(seed(i));
       double u = 0;
       for (size_t k = 0; k <= j; ++k) u = s.open_uniform();  // draw j of the sample's stream
@@ -88,6 +113,7 @@ double SamplePlan::value(long long i, size_t j) const {
     }
     case SweepMethod::latin_hypercube: return stored_[static_cast<size_t>(i) * names.size() + j];
     case SweepMethod::sobol_sequence: {
+      if (copula_ && copula_->has_parameter(j)) return row(i)[j];  // the copula needs the whole point
       boost::random::sobol e = sobol_at(*sobol_, i);
       e.discard(j);  // coordinate j of the point
       return quantile(parameters_[j].distribution, sobol_unit(e()));
@@ -101,15 +127,12 @@ double SamplePlan::value(long long i, size_t j) const {
 
 std::vector<double> SamplePlan::row(long long i) const {
   std::vector<double> r(names.size());
-  if (method == SweepMethod::monte_carlo && i >= 0 && i < samples) {  // one pass over the stream
-    RandomStream s(seed(i));
-    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, s.open_uniform());
-    return r;
-  }
+  if (method == SweepMethod::monte_carlo && i >= 0 && i < samples)  // one pass over the stream
+    return monte_carlo_row(parameters_, copula_.get(), seed(i));
   if (method == SweepMethod::sobol_sequence && i >= 0 && i < samples) {  // one point
     boost::random::sobol e = sobol_at(*sobol_, i);
-    for (size_t j = 0; j < r.size(); ++j) r[j] = quantile(parameters_[j].distribution, sobol_unit(e()));
-    return r;
+    for (size_t j = 0; j < r.size(); ++j) r[j] = sobol_unit(e());
+    return values_from_uniforms(parameters_, copula_.get(), std::move(r));
   }
   for (size_t j = 0; j < r.size(); ++j) r[j] = value(i, j);
   return r;
@@ -134,6 +157,7 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
   const size_t P = plan.names.size();
   const long long n = plan_size(sweep, limit);
   plan.samples = n;
+  if (sweep.copula) plan.copula_ = std::make_shared<const GaussianCopula>(*sweep.copula);
   if (sweep.method == SweepMethod::sobol_sequence) {
     if (P < 1 || P > static_cast<size_t>(SweepDefinition::kMaxSobolDimensions))
       throw std::invalid_argument("sample plan: a Sobol sequence takes 1.." +
@@ -155,9 +179,14 @@ SamplePlan build_plan(const SweepDefinition& sweep, uint64_t seed, long long lim
     for (long long i = 0; i < n; ++i) {
       RandomStream s(plan.seed(i));
       for (size_t skip = 0; skip < j; ++skip) s.next_u64();  // draw j of the sample's stream
-      const double u = (static_cast<double>(perm[i]) + s.open_uniform()) / static_cast<double>(n);
-      plan.stored_[static_cast<size_t>(i) * P + j] = quantile(sweep.parameters[j].distribution, u);
+      plan.stored_[static_cast<size_t>(i) * P + j] = (static_cast<double>(perm[i]) + s.open_uniform()) / static_cast<double>(n);
     }
+  }
+  for (long long i = 0; i < n; ++i) {  // the stored u of each sample become its values
+    const auto first = plan.stored_.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(i) * P);
+    const std::vector<double> values =
+        values_from_uniforms(sweep.parameters, plan.copula_.get(), std::vector<double>(first, first + static_cast<std::ptrdiff_t>(P)));
+    std::copy(values.begin(), values.end(), first);
   }
   return plan;
 }

@@ -194,6 +194,23 @@ std::string show_study(const StudyDefinition& study) {
     if (p.path.rfind("model.", 0) == 0)
       out += "applies_to = " + toml_string(to_string(p.applies_to)) + "  # " + applies_to_words(p.applies_to) + "\n";
   }
+  if (sw.copula) {  // [sweep.copula]: the requested matrix as a key, the copula's own as a comment
+    const CopulaSpec& c = *sw.copula;
+    const size_t k = c.columns.size();
+    auto matrix = [k](const std::vector<double>& m) {
+      std::string text = "[";
+      for (size_t a = 0; a < k; ++a)
+        text += (a ? ", " : "") + toml_list(std::vector<double>(m.begin() + static_cast<std::ptrdiff_t>(a * k),
+                                                                 m.begin() + static_cast<std::ptrdiff_t>((a + 1) * k)));
+      return text + "]";
+    };
+    std::string names;
+    for (size_t j : c.columns) names += (names.empty() ? "" : ", ") + toml_string(sw.parameters.at(j).path);
+    out += "\n[sweep.copula]  # Gaussian copula: these parameters are dependent, their marginals as above\n";
+    out += "parameters = [" + names + "]\n";
+    out += "rank_correlation = " + matrix(c.rank_correlation) + "  # requested Spearman rank correlation rho_S\n";
+    out += "# normal_correlation = " + matrix(c.normal_correlation) + "  # the copula's R_ab = 2 sin(pi rho_S,ab / 6)\n";
+  }
   if (!study.optimize.variables.empty()) {
     const OptimizeDefinition& o = study.optimize;
     out += "\n# [optimize], as resolved: " + o.algorithm + ", at most " + std::to_string(o.max_evaluations) +

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/model/invalid_parameter.h"
+#include "engine/study/copula_parser.h"
 #include "engine/study/parameter_paths.h"
 #include "engine/study/suggestion.h"
 
@@ -362,6 +363,7 @@ SweepDefinition parse_sweep(const toml::node* node, StudyDefinition& study) {
                          "the grid has " + counts + " points, above the limit of " +
                              std::to_string(SweepDefinition::kMaxSamples) + " samples");
   }
+  sweep.copula = parse_copula(reader.take("copula"), sweep, study.file, study.positions);
   reader.finish();
   return sweep;
 }

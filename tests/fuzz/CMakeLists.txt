@@ -15,7 +15,8 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 set(_parser_sources
     engine/study/study_definition.cc engine/study/study_parser.cc
-    engine/study/toml_reader.cc engine/study/sweep_parser.cc engine/study/study_overrides.cc
+    engine/study/toml_reader.cc engine/study/sweep_parser.cc engine/study/copula_parser.cc
+    engine/study/study_overrides.cc
     engine/study/optimize_parser.cc engine/study/parameter_paths.cc engine/study/suggestion.cc
     engine/study/sweep_definition.cc engine/study/optimize_definition.cc
     engine/study/distributions.cc engine/model/beam_column_parameters.cc
