@@ -486,12 +486,13 @@ class Checker {
     const auto k = static_cast<std::size_t>(dims_["n_copula_parameters"]);
     std::vector<int64_t> columns, n;
     std::vector<double> rank, normal, realised;
-    if (!read_all(g + "/columns", H5::PredType::NATIVE_INT64, columns) || columns.size() != k ||
-        !read_all(g + "/rank_correlation", H5::PredType::NATIVE_DOUBLE, rank) || rank.size() != k * k ||
-        !read_all(g + "/normal_correlation", H5::PredType::NATIVE_DOUBLE, normal) || normal.size() != k * k ||
-        !read_all(g + "/realised_rank_correlation", H5::PredType::NATIVE_DOUBLE, realised) || realised.size() != k * k ||
-        !read_all(g + "/realised_n", H5::PredType::NATIVE_INT64, n) || n.size() != 1)
-      return;  // missing or misshapen: reported by the schema checks
+    // A dataset missing or misshapen is reported by the schema checks and skipped here.
+    auto matrix = [&](const char* name, std::vector<double>& m) {
+      return read_all(g + "/" + name, H5::PredType::NATIVE_DOUBLE, m) && m.size() == k * k;
+    };
+    if (!read_all(g + "/columns", H5::PredType::NATIVE_INT64, columns) || columns.size() != k) return;
+    const bool have_rank = matrix("rank_correlation", rank), have_normal = matrix("normal_correlation", normal),
+               have_realised = matrix("realised_rank_correlation", realised);
     if (k < 2) problem(g, "couples " + std::to_string(k) + " parameters; a copula has at least 2");
     const std::vector<std::string> names = strings_of(g + "/parameter_names"), all = strings_of("/samples/parameter_names");
     std::set<int64_t> seen;
@@ -512,22 +513,25 @@ class Checker {
     };
     for (std::size_t a = 0; a < k; ++a)
       for (std::size_t b = 0; b < k; ++b) {
-        const double r = rank[a * k + b], R = normal[a * k + b], x = realised[a * k + b];
-        if (!(r >= -1 && r <= 1) || (a == b && r != 1) || r != rank[b * k + a])
+        const double r = have_rank ? rank[a * k + b] : 0.0;
+        if (have_rank && (!(r >= -1 && r <= 1) || (a == b && r != 1) || r != rank[b * k + a]))
           problem(entry("rank_correlation", a, b), "is " + std::to_string(r) +
                                                        ": a rank correlation matrix is symmetric, with unit diagonal "
                                                        "and entries in [-1, 1]");
         // R from rho_S as the reader computes it; 1e-15 allows another libm's last bit.
         const double expected = a == b ? 1.0 : 2 * std::sin(std::numbers::pi * r / 6);
-        if (!(std::abs(R - expected) <= 1e-15))
-          problem(entry("normal_correlation", a, b), "is " + std::to_string(R) + ", not 2 sin(pi rho_S / 6) = " +
-                                                         std::to_string(expected) + " of rank_correlation");
+        if (have_rank && have_normal && !(std::abs(normal[a * k + b] - expected) <= 1e-15))
+          problem(entry("normal_correlation", a, b), "is " + std::to_string(normal[a * k + b]) +
+                                                         ", not 2 sin(pi rho_S / 6) = " + std::to_string(expected) +
+                                                         " of rank_correlation");
+        const double x = have_realised ? realised[a * k + b] : kNotEvaluated;
         if (!std::isnan(x) && (!(x >= -1 && x <= 1) || x != realised[b * k + a]))
           problem(entry("realised_rank_correlation", a, b),
                   "is " + std::to_string(x) + ": not a symmetric matrix with entries in [-1, 1]");
       }
     int64_t completed = 0;
     for (uint8_t c : completed_) completed += c == 1;
+    if (!read_all(g + "/realised_n", H5::PredType::NATIVE_INT64, n) || n.size() != 1) return;
     if (n[0] < 0 || (have_completed_ && n[0] > completed))
       problem(g + "/realised_n", "is " + std::to_string(n[0]) + ", outside 0 .. " + std::to_string(completed) +
                                      " (the completed rows)");

@@ -10,6 +10,8 @@
 #include <H5Cpp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/hdf5_access.h"
@@ -292,6 +294,71 @@ TEST(CheckResults, EmbeddedSchemasAreTheSourceTreeSchemas) {
     }
   }
   }
+}
+
+// /summary/copula, where present: its structure by the schema, its meaning by the checker
+// (the names its columns say, correlation matrices, R = 2 sin(pi rho_S / 6), n within the
+// completed rows).
+std::string copula_file(const TempDir& dir) {
+  const std::string path = dir.file("copula.h5");
+  FileLayout layout = test_layout(4);
+  layout.copula.columns = {2, 0};
+  const double R = 2 * std::sin(std::numbers::pi * -0.4 / 6);
+  layout.copula.rank_correlation = {1, -0.4, -0.4, 1};
+  layout.copula.normal_correlation = {1, R, R, 1};
+  ResultsFile f = ResultsFile::create(path, layout, shard_root(4), test_nominal(), false);
+  f.write_row(0, row_from(0, 0));
+  f.write_row(1, row_from(1, 4));
+  f.flush();
+  SummaryData s = f.read_summary();
+  s.copula->realised_rank_correlation = {1, -1, -1, 1};
+  s.copula->n = 2;
+  f.write_summary(s);
+  f.close();
+  return path;
+}
+
+template <class T>
+void overwrite(const std::string& file, const std::string& path, const std::vector<T>& values, const H5::PredType& type) {
+  H5::H5File h(file, H5F_ACC_RDWR);
+  h.openDataSet(path).write(values.data(), type);
+}
+
+TEST(CheckResults, ValidatesTheCopula) {
+  TempDir dir;
+  const std::string path = copula_file(dir);
+  CheckReport r = check_results_file(path);
+  EXPECT_TRUE(r.ok()) << problems_text(r);
+  EXPECT_EQ(r.facts["dimensions"]["n_copula_parameters"], 2);
+  // The normal matrix no longer that of the requested one, realised_n above the completed rows,
+  // a column that names another parameter.
+  overwrite<double>(path, "/summary/copula/normal_correlation", {1, -0.4, -0.4, 1}, H5::PredType::NATIVE_DOUBLE);
+  overwrite<int64_t>(path, "/summary/copula/realised_n", {3}, H5::PredType::NATIVE_INT64);
+  overwrite<int64_t>(path, "/summary/copula/columns", {1, 0}, H5::PredType::NATIVE_INT64);
+  r = check_results_file(path);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/normal_correlation[0][1]: is -0.400000, not 2 sin(pi rho_S / 6) = "
+                             "-0.415823 of rank_correlation"))
+      << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/realised_n: is 3, outside 0 .. 2 (the completed rows)")) << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/parameter_names[0]: is 'simulation.ramp_rate_N_per_s', but column 1 of "
+                             "/samples is 'controller.q.q1'"))
+      << problems_text(r);
+  EXPECT_EQ(r.problems.size(), 4u) << problems_text(r);  // [0][1] and [1][0]
+}
+
+TEST(CheckResults, ValidatesTheCopulasMatrices) {
+  TempDir dir;
+  const std::string path = copula_file(dir);
+  // A requested matrix that is not symmetric; a realised one with the wrong shape.
+  overwrite<double>(path, "/summary/copula/rank_correlation", {1, -0.4, 0.4, 1}, H5::PredType::NATIVE_DOUBLE);
+  replace_dataset(path, "/summary/copula/realised_rank_correlation", H5::PredType::IEEE_F64LE, {2, 3});
+  const CheckReport r = check_results_file(path);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/rank_correlation[0][1]: is -0.400000: a rank correlation matrix is "
+                             "symmetric, with unit diagonal and entries in [-1, 1]"))
+      << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/realised_rank_correlation: extent 3 of dimension 'n_copula_parameters' "
+                             "differs from 2 (set by /summary/copula/parameter_names)"))
+      << problems_text(r);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 #include <regex>
 
 #include "engine/io/check_results.h"
@@ -698,6 +699,89 @@ TEST(ResultsFile, TruncatesMessagesAtACharacterBoundary) {
   const std::string accents = "\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9";  // 10 bytes
   EXPECT_EQ(truncate_message(accents, 8), "\xC3\xA9\xC3\xA9...");
   EXPECT_EQ(truncate_message(accents, 9), "\xC3\xA9\xC3\xA9\xC3\xA9...");
+}
+
+// /summary/copula: written at creation from layout.copula (names from the columns), the
+// realised matrix and n by write_summary, read back by open_existing and read_summary; a file
+// without a copula has no such group. check-results accepts the file.
+CopulaLayout test_copula() {
+  CopulaLayout c;
+  c.columns = {2, 0};
+  c.rank_correlation = {1, 0.8, 0.8, 1};
+  c.normal_correlation = {1, 2 * std::sin(std::numbers::pi * 0.8 / 6), 2 * std::sin(std::numbers::pi * 0.8 / 6), 1};
+  return c;
+}
+
+TEST(ResultsFile, RoundTripsTheCopula) {
+  TempDir dir;
+  const std::string path = dir.file("c.h5");
+  FileLayout layout = test_layout(4);
+  layout.copula = test_copula();
+  {
+    ResultsFile f = ResultsFile::create(path, layout, shard_root(4), test_nominal(), false);
+    EXPECT_EQ(f.layout().copula, layout.copula);
+    const SummaryData fresh = f.read_summary();  // before the first summary: fill values
+    ASSERT_TRUE(fresh.copula.has_value());
+    EXPECT_EQ(fresh.copula->n, 0);
+    for (double v : fresh.copula->realised_rank_correlation) EXPECT_TRUE(std::isnan(v));
+    f.write_row(0, row_from(0, 0));
+    f.write_row(1, row_from(1, 1));
+    f.flush();
+    SummaryData s = summarize(CommittedRows(f), layout.quantile_levels, DesignLayout{.copula = layout.copula});
+    ASSERT_TRUE(s.copula.has_value());
+    EXPECT_EQ(s.copula->realised_rank_correlation, (std::vector<double>{1, 1, 1, 1}));  // x 1e-3 and x + 0.5 grow together
+    s.copula->realised_rank_correlation = {1, 0.25, 0.25, 1};
+    f.write_summary(s);
+    f.close();
+  }
+  const ResultsFile f = ResultsFile::open_existing(path, false);
+  EXPECT_EQ(f.layout().copula, layout.copula);
+  const SummaryData s = f.read_summary();
+  ASSERT_TRUE(s.copula.has_value());
+  EXPECT_EQ(s.copula->layout, layout.copula);
+  EXPECT_EQ(s.copula->realised_rank_correlation, (std::vector<double>{1, 0.25, 0.25, 1}));
+  EXPECT_EQ(s.copula->n, 2);
+  H5::H5File h(path, H5F_ACC_RDONLY);
+  std::vector<char> names(2 * 128);
+  const H5::DataSet d = h.openDataSet("/summary/copula/parameter_names");
+  d.read(names.data(), d.getDataType());
+  EXPECT_EQ(h5::unpack(names, 128), (std::vector<std::string>{"simulation.ramp_rate_N_per_s", "model.support_A.k_r_y"}));
+  EXPECT_TRUE(check_results_file(path).ok()) << ::testing::PrintToString(check_results_file(path).problems);
+}
+
+TEST(ResultsFile, ACopulaMustFitTheFile) {
+  TempDir dir;
+  const std::string plain = dir.file("plain.h5");
+  {
+    ResultsFile f = ResultsFile::create(plain, test_layout(4), shard_root(4), test_nominal(), false);
+    EXPECT_FALSE(f.layout().copula.present());
+    EXPECT_FALSE(f.read_summary().copula.has_value());
+    SummaryData s = f.read_summary();
+    s.copula = CopulaSummary{test_copula(), {1, 0, 0, 1}, 0};
+    expect_error([&] { f.write_summary(s); }, Reason::invalid_record, {"has a copula, the file no /summary/copula"});
+  }
+  {
+    H5::H5File h(plain, H5F_ACC_RDONLY);
+    EXPECT_FALSE(h5::exists(h, "/summary/copula"));
+  }
+  FileLayout layout = test_layout(4);
+  layout.copula = test_copula();
+  ResultsFile f = ResultsFile::create(dir.file("c.h5"), layout, shard_root(4), test_nominal(), false);
+  SummaryData s = f.read_summary();
+  s.copula->layout.rank_correlation[1] = s.copula->layout.rank_correlation[2] = 0.7;
+  expect_error([&] { f.write_summary(s); }, Reason::invalid_record, {"the copula differs from the file's"});
+  s.copula->layout = layout.copula;
+  s.copula->realised_rank_correlation.pop_back();
+  expect_error([&] { f.write_summary(s); }, Reason::invalid_record, {"needs k x k entries"});
+  for (const std::vector<std::size_t>& columns : {std::vector<std::size_t>{0}, {0, 0}, {1, 3}}) {
+    layout.copula.columns = columns;
+    expect_error([&] { ResultsFile::create(dir.file("bad.h5"), layout, shard_root(4), test_nominal(), false); },
+                 Reason::invalid_record, {"layout.copula.columns must be at least 2 distinct positions in 0 .. 3 - 1"});
+  }
+  layout.copula = test_copula();
+  layout.copula.normal_correlation.pop_back();
+  expect_error([&] { ResultsFile::create(dir.file("bad.h5"), layout, shard_root(4), test_nominal(), false); },
+               Reason::invalid_record, {"need 4 entries (2 x 2)"});
 }
 
 }  // namespace

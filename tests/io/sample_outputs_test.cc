@@ -12,6 +12,7 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -150,8 +151,13 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   for (const auto& [path, o] : schema) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
+    // An optional group of /summary and what it holds are a design's own part (/summary/copula),
+    // not a summarised output's.
+    const bool design_part = std::any_of(schema.begin(), schema.end(), [&](const auto& g) {
+      return g.second.value("optional", false) && (path == g.first || path.rfind(g.first + "/", 0) == 0);
+    });
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
-                                path != "/summary/n_ok" && path != "/summary/n_error";
+                                path != "/summary/n_ok" && path != "/summary/n_error" && !design_part;
     if (row_output || summary_object) {
       EXPECT_TRUE(declared.count(path)) << path << " is in results.v1.json but not in visit_sample_outputs";
     }

@@ -346,5 +346,90 @@ TEST(Summary, RefusesInconsistentRows) {
   EXPECT_TRUE(std::isnan(empty.at("F_max_N").stats.quantiles[0]));
 }
 
+// Spearman's rho by its definition, independently of summary.cc: each value's average rank
+// (1 + the values below it + half the other values equal to it), then Pearson's r of the ranks
+// with their own means.
+double spearman_by_definition(const std::vector<double>& x, const std::vector<double>& y) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      double below = 0, equal = 0;
+      for (double w : v) {
+        below += w < v[i];
+        equal += w == v[i];
+      }
+      r[i] = 1 + below + (equal - 1) / 2;
+    }
+    return r;
+  };
+  const std::vector<double> rx = ranks(x), ry = ranks(y);
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    mx += rx[i] / static_cast<double>(rx.size());
+    my += ry[i] / static_cast<double>(ry.size());
+  }
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    sxy += (rx[i] - mx) * (ry[i] - my);
+    sxx += (rx[i] - mx) * (rx[i] - mx);
+    syy += (ry[i] - my) * (ry[i] - my);
+  }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+// /summary/copula: the realised rank correlation of the copula's columns (here 3 of 4, in the
+// copula's order) over every completed row, ok and error alike (their inputs were drawn), with
+// ties, equals the definition's; the layout is carried along and n counts those rows.
+TEST(Summary, CopulaRealisedRankCorrelationIsSpearmansOverTheCompletedRows) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal;
+  std::vector<SampleRow> rows;
+  std::vector<bool> completed;
+  for (int i = 0; i < 1200; ++i) {
+    const double a = normal(random), b = 0.7 * a + 0.7 * normal(random), c = -0.5 * b + normal(random);
+    // rounded to give ties; parameter 1 is not in the copula
+    rows.push_back(row(i % 7 == 3 ? "error" : "ok", i % 5 == 0 ? kNotEvaluated : 3000 + a, 3100, {std::round(4 * a) / 4, normal(random), c, std::round(8 * b) / 8}));
+    completed.push_back(i % 11 != 5);
+  }
+  DesignLayout design;
+  design.copula.columns = {3, 0, 2};
+  design.copula.rank_correlation = {1, 0.6, -0.3, 0.6, 1, -0.2, -0.3, -0.2, 1};
+  design.copula.normal_correlation = {1, 0.61, -0.31, 0.61, 1, -0.21, -0.31, -0.21, 1};
+  const SummaryData s = summarize(FakeSource(rows, completed, 4), {0.5}, design);
+  ASSERT_TRUE(s.copula.has_value());
+  EXPECT_EQ(s.copula->layout, design.copula);
+  std::vector<std::vector<double>> x(4);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (completed[i])
+      for (std::size_t j = 0; j < 4; ++j) x[j].push_back(rows[i].parameters[j]);
+  EXPECT_EQ(s.copula->n, static_cast<int64_t>(x[0].size()));
+  EXPECT_EQ(s.copula->n, s.n_completed);
+  ASSERT_EQ(s.copula->realised_rank_correlation.size(), 9u);
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t b = 0; b < 3; ++b) {
+      const double expected = a == b ? 1.0 : spearman_by_definition(x[design.copula.columns[a]], x[design.copula.columns[b]]);
+      EXPECT_NEAR(s.copula->realised_rank_correlation[a * 3 + b], expected, 1e-12) << a << ", " << b;
+    }
+  EXPECT_GT(s.copula->realised_rank_correlation[1], 0.5);  // the data are correlated: not a trivial match
+  // Without a copula in the design there is none in the summary.
+  EXPECT_FALSE(summarize(FakeSource(rows, completed, 4), {0.5}).copula.has_value());
+}
+
+TEST(Summary, CopulaOfAConstantColumnOrTooFewRowsIsNaN) {
+  DesignLayout design;
+  design.copula.columns = {0, 1};
+  design.copula.rank_correlation = design.copula.normal_correlation = {1, 0.5, 0.5, 1};
+  const SummaryData constant = summarize({row("ok", 1, 1, {1, 5}), row("ok", 2, 2, {2, 5}), row("error", 3, 3, {3, 5})}, 2, {0.5}, design);
+  ASSERT_TRUE(constant.copula.has_value());
+  EXPECT_EQ(constant.copula->n, 3);
+  EXPECT_EQ(constant.copula->realised_rank_correlation[0], 1.0);
+  for (std::size_t k : {1, 2, 3}) EXPECT_TRUE(std::isnan(constant.copula->realised_rank_correlation[k])) << k;
+  const SummaryData one = summarize({row("ok", 1, 1, {1, 5})}, 2, {0.5}, design);
+  EXPECT_EQ(one.copula->n, 1);
+  for (double v : one.copula->realised_rank_correlation) EXPECT_TRUE(std::isnan(v));
+  design.copula.columns = {0, 2};  // a column the rows do not have
+  EXPECT_THROW(summarize({row("ok", 1, 1, {1, 5})}, 2, {0.5}, design), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace buckle::io
