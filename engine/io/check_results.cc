@@ -479,7 +479,8 @@ class Checker {
   }
 
   // /summary/copula where present: its columns name the parameters it says, its matrices are
-  // k x k correlation matrices, the normal one R = 2 sin(pi rho_S / 6) of the requested one.
+  // k x k correlation matrices, the normal one R = 2 sin(pi rho_S / 6) of the requested one, a
+  // row count that is not negative.
   void check_copula() {
     const std::string g = "/summary/copula";
     if (!h5::exists(file_, g) || !dims_.count("n_copula_parameters")) return;
@@ -529,12 +530,9 @@ class Checker {
           problem(entry("realised_rank_correlation", a, b),
                   "is " + std::to_string(x) + ": not a symmetric matrix with entries in [-1, 1]");
       }
-    int64_t completed = 0;
-    for (uint8_t c : completed_) completed += c == 1;
-    if (!read_all(g + "/realised_n", H5::PredType::NATIVE_INT64, n) || n.size() != 1) return;
-    if (n[0] < 0 || (have_completed_ && n[0] > completed))
-      problem(g + "/realised_n", "is " + std::to_string(n[0]) + ", outside 0 .. " + std::to_string(completed) +
-                                     " (the completed rows)");
+    // realised_n is not held to the completed rows: /summary may lag them (conventions.summary).
+    if (read_all(g + "/realised_n", H5::PredType::NATIVE_INT64, n) && n.size() == 1 && n[0] < 0)
+      problem(g + "/realised_n", "is " + std::to_string(n[0]) + ", a negative row count");
   }
 
   int64_t traces_used_ = 0;

@@ -248,6 +248,15 @@ void PrintTo(const BadRun& b, std::ostream* os) { *os << b.name; }
 class BadRunInput : public ::testing::TestWithParam<BadRun> {};
 
 const std::string kMc = "[sweep]\nmethod = \"monte_carlo\"\nsamples = 4\n[[sweep.parameter]]\n";  // entry at line 4
+// Two parameters and [sweep.copula] with its parameters (line 11); rank_correlation at line 12.
+std::string copula_sweep(const std::string& method, const std::string& rest) {
+  return "[sweep]\nmethod = \"" + method + "\"\n" + (method == "grid" ? "" : "samples = 4\n") +
+         "[[sweep.parameter]]\npath = \"model.support_A.k_r_y\"\n" +
+         (method == "grid" ? "values = [100.0, 200.0]\n" : "tolerance = \"± 5 %\"\n") +
+         "[[sweep.parameter]]\npath = \"model.support_B.k_r_y\"\n" +
+         (method == "grid" ? "values = [100.0, 200.0]\n" : "tolerance = \"± 5 %\"\n") +
+         "[sweep.copula]\nparameters = [\"model.support_A.k_r_y\", \"model.support_B.k_r_y\"]\n" + rest;
+}
 
 // Exit 2, one message naming what is wrong, and no output file (nor a temporary one) created.
 TEST_P(BadRunInput, ExitsTwoAndCreatesNoFile) {
@@ -306,6 +315,33 @@ INSTANTIATE_TEST_SUITE_P(
                }(),
                "",
                {"{FILE}:4:1: ", "sweep.parameter", "has 3668 entries; a sobol_sequence sweep takes at most 3667"}},
+        BadRun{"copula_not_symmetric", copula_sweep("monte_carlo", "rank_correlation = [[1.0, 0.5], [0.4, 1.0]]\n"), "",
+               {"{FILE}:12:34: ", "sweep.copula.rank_correlation = 0.4",
+                "is not symmetric: entry [1][0] = 0.4, entry [0][1] = 0.5"}},
+        BadRun{"copula_wrong_size", copula_sweep("monte_carlo", "rank_correlation = [[1.0]]\n"), "",
+               {"{FILE}:12:20: ", "sweep.copula.rank_correlation = [[1]]", "must be a 2 x 2 matrix"}},
+        BadRun{"copula_not_positive_definite",
+               [] {
+                 std::string t = copula_sweep("monte_carlo", "");
+                 t.replace(t.find("parameters = ["), 14, "parameters = [\"imperfection.force_N\", ");
+                 t.insert(t.find("[sweep.copula]"), "[[sweep.parameter]]\npath = \"imperfection.force_N\"\n"
+                                                    "tolerance = \"± 5 %\"\n");
+                 return t + "rank_correlation = [[1, 0.9, 0.9], [0.9, 1, -0.9], [0.9, -0.9, 1]]\n";
+               }(),
+               "",
+               {"{FILE}:15:20: ", "sweep.copula.rank_correlation = [[1, 0.9, 0.9], [0.9, 1, -0.9], [0.9, -0.9, 1]]",
+                "not positive definite", "smallest eigenvalue -0.815962"}},
+        BadRun{"copula_unknown_parameter",
+               [] {
+                 std::string t = copula_sweep("monte_carlo", "rank_correlation = [[1.0, 0.5], [0.5, 1.0]]\n");
+                 t.replace(t.find("\"model.support_B.k_r_y\"]"), 23, "\"model.support_B.k_r_z\"");
+                 return t;
+               }(),
+               "",
+               {"{FILE}:11:40: ", "sweep.copula.parameters = \"model.support_B.k_r_z\"",
+                "is not a distribution parameter of this sweep"}},
+        BadRun{"copula_on_a_grid", copula_sweep("grid", "rank_correlation = [[1.0, 0.5], [0.5, 1.0]]\n"), "",
+               {"{FILE}:9:1: ", "sweep.copula: a Gaussian copula makes inputs dependent, but method = \"grid\""}},
         BadRun{"grid_without_values",
                "[sweep]\nmethod = \"grid\"\n[[sweep.parameter]]\npath = \"imperfection.force_N\"\n", "",
                {"{FILE}:3:1: ", "sweep.parameter[0]", "exactly one of values, linspace, logspace"}},
@@ -582,6 +618,54 @@ TEST(RunCli, SobolSequenceStudyIsTheSameOnOneAndTwoThreads) {
   const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
   ASSERT_EQ(f.layout().n_samples_in_file, 12);
   for (long long i = 0; i < 12; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+}
+
+// A study with a Gaussian copula: the file passes check-results, holds the plan's values and
+// /summary/copula (the requested and normal matrices, the realised one over the rows, which
+// `buckle run --json` repeats), and is the same on one and two threads and after a resume.
+std::string copula_study(int samples) {
+  std::string text = small_study(samples);
+  text.replace(text.find("[evaluate]"), std::string::npos,
+               "[[sweep.parameter]]\npath = \"model.support_B.k_r_y\"\ndistribution = \"uniform\"\n"
+               "tolerance = \"± 10 %\"\n"
+               "[sweep.copula]\nparameters = [\"model.support_B.k_r_y\", \"model.support_A.k_r_y\"]\n"
+               "rank_correlation = [[1.0, 0.8], [0.8, 1.0]]\n"
+               "[evaluate]\nmode = \"eigen\"\npassive = false\ntraces = 0\n");
+  return text;
+}
+
+TEST(RunCli, CopulaStudyIsTheSameOnOneAndTwoThreadsAndResumed) {
+  const TempDir dir;
+  const std::string text = copula_study(16);
+  const std::string study = dir.write("copula.toml", text);
+  const std::string one = dir.file("one.h5"), two = dir.file("two.h5");
+  const RunResult a = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(one) + " --threads 1 --json --no-timing", dir);
+  const RunResult b = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --threads 2 --quiet", dir);
+  ASSERT_LE(a.exit_code, 1) << a.err;  // relative_std = 0.8 may give error rows (exit 1)
+  EXPECT_EQ(b.exit_code, a.exit_code) << b.err;
+  EXPECT_EQ(check_results(one), 0);
+  EXPECT_EQ(test::differences_text(one, two), "");
+  const study::StudyDefinition s = study::parse_study_text(text, "copula.toml");
+  const study::SamplePlan plan = study::build_plan(s.sweep, static_cast<uint64_t>(s.study.seed));
+  const io::ResultsFile f = io::ResultsFile::open_existing(one, false);
+  for (long long i = 0; i < 16; ++i) EXPECT_EQ(f.read_row(i).parameters, plan.row(i)) << i;
+  const io::SummaryData summary = f.read_summary();
+  ASSERT_TRUE(summary.copula.has_value());
+  EXPECT_EQ(summary.copula->layout.columns, (std::vector<size_t>{2, 0}));
+  EXPECT_EQ(summary.copula->layout, plan.design_layout().copula);
+  EXPECT_EQ(summary.copula->n, 16);
+  // --json: the file's /summary/copula, under statistics.copula.
+  const nlohmann::json j = nlohmann::json::parse(a.out).at("statistics").at("copula");
+  EXPECT_EQ(j.at("parameters"), (nlohmann::json{"model.support_B.k_r_y", "model.support_A.k_r_y"}));
+  EXPECT_EQ(j.at("rank_correlation"), (nlohmann::json{{1.0, 0.8}, {0.8, 1.0}}));
+  EXPECT_EQ(j.at("normal_correlation")[0][1].get<double>(), summary.copula->layout.normal_correlation[1]);
+  EXPECT_EQ(j.at("realised_rank_correlation")[1][0].get<double>(), summary.copula->realised_rank_correlation[2]);
+  EXPECT_EQ(j.at("realised_n"), 16);
+  // Resume: rows 5.. count as not computed; the resumed file is the uninterrupted one.
+  uncommit_rows(two, 5);
+  const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --resume --quiet", dir);
+  EXPECT_EQ(r.exit_code, a.exit_code) << r.err;
+  EXPECT_EQ(test::differences_text(one, two), "");
 }
 
 class ExampleStudy : public ::testing::TestWithParam<const char*> {};

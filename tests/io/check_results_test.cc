@@ -297,8 +297,8 @@ TEST(CheckResults, EmbeddedSchemasAreTheSourceTreeSchemas) {
 }
 
 // /summary/copula, where present: its structure by the schema, its meaning by the checker
-// (the names its columns say, correlation matrices, R = 2 sin(pi rho_S / 6), n within the
-// completed rows).
+// (the names its columns say, correlation matrices, R = 2 sin(pi rho_S / 6), a row count that
+// is not negative; like the rest of /summary it may lag the completed rows).
 std::string copula_file(const TempDir& dir) {
   const std::string path = dir.file("copula.h5");
   FileLayout layout = test_layout(4);
@@ -330,16 +330,16 @@ TEST(CheckResults, ValidatesTheCopula) {
   CheckReport r = check_results_file(path);
   EXPECT_TRUE(r.ok()) << problems_text(r);
   EXPECT_EQ(r.facts["dimensions"]["n_copula_parameters"], 2);
-  // The normal matrix no longer that of the requested one, realised_n above the completed rows,
+  // The normal matrix no longer that of the requested one, a negative realised_n,
   // a column that names another parameter.
   overwrite<double>(path, "/summary/copula/normal_correlation", {1, -0.4, -0.4, 1}, H5::PredType::NATIVE_DOUBLE);
-  overwrite<int64_t>(path, "/summary/copula/realised_n", {3}, H5::PredType::NATIVE_INT64);
+  overwrite<int64_t>(path, "/summary/copula/realised_n", {-3}, H5::PredType::NATIVE_INT64);
   overwrite<int64_t>(path, "/summary/copula/columns", {1, 0}, H5::PredType::NATIVE_INT64);
   r = check_results_file(path);
   EXPECT_TRUE(has_problem(r, "/summary/copula/normal_correlation[0][1]: is -0.400000, not 2 sin(pi rho_S / 6) = "
                              "-0.415823 of rank_correlation"))
       << problems_text(r);
-  EXPECT_TRUE(has_problem(r, "/summary/copula/realised_n: is 3, outside 0 .. 2 (the completed rows)")) << problems_text(r);
+  EXPECT_TRUE(has_problem(r, "/summary/copula/realised_n: is -3, a negative row count")) << problems_text(r);
   EXPECT_TRUE(has_problem(r, "/summary/copula/parameter_names[0]: is 'simulation.ramp_rate_N_per_s', but column 1 of "
                              "/samples is 'controller.q.q1'"))
       << problems_text(r);

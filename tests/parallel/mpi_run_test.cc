@@ -218,6 +218,32 @@ TEST(MpiRun, SobolSequenceGivesTheSingleProcessFile) {
   EXPECT_SAME_RESULTS(single, mpi);
 }
 
+// A study with a Gaussian copula gives the single-process file under mpirun (its values and
+// /summary/copula), and resumes to it after rows were lost.
+TEST(MpiRun, CopulaStudyGivesTheSingleProcessFile) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string study = dir.write("copula.toml", cheap_copula_study(12, kEvaluateFirst));
+  const std::string single = dir.file("single.h5"), mpi = dir.file("mpi.h5");
+  const CommandResult s = buckle("run " + shell_quoted(study) + " -o " + shell_quoted(single) + " --threads 1 --quiet");
+  ASSERT_LE(s.exit_code, 1) << s.output;
+  const CommandResult m = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --threads 1 --quiet");
+  ASSERT_EQ(m.exit_code, s.exit_code) << m.output;
+  EXPECT_SAME_RESULTS(single, mpi);
+  ASSERT_TRUE(io::ResultsFile::open_existing(mpi, false).read_summary().copula.has_value());
+  {  // rows 3.. count as not computed
+    H5::H5File h(mpi, H5F_ACC_RDWR);
+    H5::DataSet d = h.openDataSet("/samples/completed");
+    std::vector<uint8_t> flags(12, 0);
+    flags[0] = flags[1] = flags[2] = 1;
+    d.write(flags.data(), H5::PredType::NATIVE_UINT8);
+  }
+  const CommandResult r = mpi_buckle(2, "run " + shell_quoted(study) + " -o " + shell_quoted(mpi) + " --resume --threads 1");
+  EXPECT_EQ(r.exit_code, s.exit_code) << r.output;
+  EXPECT_NE(r.output.find("3 from the file"), std::string::npos) << r.output;
+  EXPECT_SAME_RESULTS(single, mpi);
+}
+
 TEST(MpiRun, KilledRankLeavesAFileThatResumeCompletes) {
   SKIP_WITHOUT_MPI();
   TempDir dir;

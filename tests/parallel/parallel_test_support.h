@@ -50,6 +50,19 @@ relative_std = 0.5
 )" + evaluate;
 }
 
+// cheap_study with a third parameter (k_r_y of support B) coupled to support A's by a Gaussian
+// copula (rank correlation 0.8).
+inline std::string cheap_copula_study(int samples, const std::string& evaluate) {
+  return cheap_study(samples, R"([[sweep.parameter]]
+path = "model.support_B.k_r_y"
+distribution = "uniform"
+tolerance = "± 10 %"
+[sweep.copula]
+parameters = ["model.support_A.k_r_y", "model.support_B.k_r_y"]
+rank_correlation = [[1.0, 0.8], [0.8, 1.0]]
+)" + evaluate);
+}
+
 inline const char* kEvaluateFirst = R"([evaluate]
 mode = "both"
 passive = true

@@ -91,6 +91,21 @@ TEST(Merge, ThreeShardsEqualTheSingleRunWorstTraces) {
   expect_merge_equals_single(s, s.dir.file("merged.h5"), "213");
 }
 
+// A study with a Gaussian copula: the shards' rows are the single run's, and the merged file's
+// /summary/copula (recomputed over all rows) is the single run's too.
+TEST(Merge, CopulaShardsEqualTheSingleRun) {
+  Sharded s(cheap_copula_study(13, kEvaluateFirst), 13);
+  {
+    const io::ResultsFile f = io::ResultsFile::open_existing(s.part(2), false);
+    ASSERT_TRUE(f.read_summary().copula.has_value());
+    EXPECT_EQ(f.read_summary().copula->n, 4);  // shard 2/3 of 13: samples 1 4 7 10
+  }
+  expect_merge_equals_single(s, s.dir.file("merged.h5"), "231");
+  const io::ResultsFile merged = io::ResultsFile::open_existing(s.dir.file("merged.h5"), false);
+  ASSERT_TRUE(merged.read_summary().copula.has_value());
+  EXPECT_EQ(merged.read_summary().copula->n, 13);
+}
+
 // Every per-sample output of the list (io/sample_outputs.h) goes through merge, each with a
 // value of its own in every row: two shards written with the io API, merged in process.
 TEST(Merge, EveryOutputOfTheListIsMerged) {
