@@ -450,6 +450,14 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
     for (const auto& t : p.tied) s << ", tied: " << t;
     s << "\n";
   }
+  if (const auto& c = study.sweep.copula) {  // one line per coupled pair
+    const size_t k = c->columns.size();
+    for (size_t a = 0; a < k; ++a)
+      for (size_t b = a + 1; b < k; ++b)
+        s << "copula     " << study.sweep.parameters[c->columns[a]].path << " with "
+          << study.sweep.parameters[c->columns[b]].path << ": rank correlation " << c->rank_correlation[a * k + b]
+          << " (normal " << c->normal_correlation[a * k + b] << ")\n";
+  }
   if (time_one_sample && shard.rows > 0) {
     const auto t0 = std::chrono::steady_clock::now();
     const SampleOutcome one = evaluate_sample(study, plan, shard.index.first, false);

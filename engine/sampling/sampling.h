@@ -20,6 +20,9 @@
 //                    for monte_carlo. The values depend on i only (no seed); at most
 //                    kMaxSobolDimensions parameters. The sample's own stream (seed(i)) still
 //                    comes from the study seed, as for the other methods.
+// With [sweep.copula] the u of the copula's parameters pass through the Gaussian copula before
+// their inverse CDFs (gaussian_copula.h); value(i, j) of such a parameter computes the sample's
+// whole row.
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
 // N points).

@@ -585,9 +585,9 @@ TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
 
 // ---- the example studies ----------------------------------------------------------------------
 
-const char* const kExampleStudies[] = {"imperfection_grid", "imperfection_mc",  "optimize_q",
-                                       "optimize_q_robust", "paper_baseline",   "qr_weights_grid",
-                                       "stiffness_tolerance_mc"};
+const char* const kExampleStudies[] = {"correlated_supports_mc", "imperfection_grid", "imperfection_mc",
+                                       "optimize_q",             "optimize_q_robust", "paper_baseline",
+                                       "qr_weights_grid",        "stiffness_tolerance_mc"};
 
 TEST(ExampleStudies, ListCoversEveryStudyFile) {
   std::set<std::string> files, listed(std::begin(kExampleStudies), std::end(kExampleStudies));
@@ -661,6 +661,12 @@ TEST(RunCli, CopulaStudyIsTheSameOnOneAndTwoThreadsAndResumed) {
   EXPECT_EQ(j.at("normal_correlation")[0][1].get<double>(), summary.copula->layout.normal_correlation[1]);
   EXPECT_EQ(j.at("realised_rank_correlation")[1][0].get<double>(), summary.copula->realised_rank_correlation[2]);
   EXPECT_EQ(j.at("realised_n"), 16);
+  // --dry-run names the coupled pair.
+  const RunResult dry = buckle_run(test::shell_quoted(study) + " --dry-run", dir);
+  EXPECT_NE(dry.out.find("copula     model.support_B.k_r_y with model.support_A.k_r_y: rank correlation 0.8 (normal "
+                         "0.813473)\n"),
+            std::string::npos)
+      << dry.out;
   // Resume: rows 5.. count as not computed; the resumed file is the uninterrupted one.
   uncommit_rows(two, 5);
   const RunResult r = buckle_run(test::shell_quoted(study) + " -o " + test::shell_quoted(two) + " --resume --quiet", dir);
