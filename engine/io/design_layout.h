@@ -12,6 +12,8 @@
 //                (sampling/morris_design.h)
 //   nested       method nested: plan index i is inner sample i / n_outer of outer point
 //                i % n_outer (sampling/nested_design.h)
+// Independently of the kind, a [sweep.copula] (sampling/gaussian_copula.h) makes some columns
+// dependent: /summary/copula records it and their realised rank correlation (copula_summary.h).
 
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +32,20 @@ struct MorrisStep {
   int direction = 1;
 };
 
+// The Gaussian copula of a plan, as /summary/copula stores it: the results file's columns of
+// its k parameters (positions in /samples/parameter_names, in the copula's order) and its two
+// k x k matrices, row-major. No columns: the plan has no copula.
+struct CopulaLayout {
+  std::vector<std::size_t> columns;
+  std::vector<double> rank_correlation;    // requested Spearman rank correlation rho_S
+  std::vector<double> normal_correlation;  // the copula's R_ab = 2 sin(pi rho_S,ab / 6)
+  bool present() const { return !columns.empty(); }
+  bool operator==(const CopulaLayout& o) const {
+    return columns == o.columns && rank_correlation == o.rank_correlation && normal_correlation == o.normal_correlation;
+  }
+  bool operator!=(const CopulaLayout& o) const { return !(*this == o); }
+};
+
 struct DesignLayout {
   DesignKind kind = DesignKind::independent;
   std::size_t n_parameters = 0;        // the design's varied columns (nested: the inner ones, after the outer)
@@ -46,6 +62,7 @@ struct DesignLayout {
   // morris: the P steps of trajectory t (from the plan, not from the rows' values)
   std::function<std::vector<MorrisStep>(long long trajectory)> morris_steps;
   uint64_t morris_bootstrap_key = 0;   // morris: seeds the bootstrap (io/morris_effects.h)
+  CopulaLayout copula;                 // [sweep.copula], any kind
 };
 
 }  // namespace buckle::io

@@ -77,6 +77,7 @@ Dims dims_of(const FileLayout& layout, const NominalInfo& nominal) {
       {"n_optimization_variables", static_cast<int64_t>(layout.optimization_variable_names.size())},
       {"n_outer_points", layout.nested_outer_points},
       {"n_outer_parameters", layout.nested_outer_parameters},
+      {"n_copula_parameters", static_cast<int64_t>(layout.copula.columns.size())},
   };
 }
 
@@ -243,6 +244,17 @@ void validate_create_inputs(const std::string& path, const FileLayout& layout, c
       refuse("sample index " + std::to_string(r.at(layout.n_samples_in_file - 1)) +
              " of the last row is outside 0 .. n_samples-1 = " + std::to_string(root.n_samples - 1));
   }
+  if (layout.copula.present()) {  // /summary/copula
+    const CopulaLayout& c = layout.copula;
+    const std::size_t k = c.columns.size();
+    std::set<std::size_t> columns(c.columns.begin(), c.columns.end());
+    if (k < 2 || columns.size() != k || *columns.rbegin() >= p)
+      refuse("layout.copula.columns must be at least 2 distinct positions in 0 .. " + std::to_string(p) +
+             " - 1 (parameter_names)");
+    if (c.rank_correlation.size() != k * k || c.normal_correlation.size() != k * k)
+      refuse("layout.copula: rank_correlation and normal_correlation need " + std::to_string(k * k) + " entries (" +
+             std::to_string(k) + " x " + std::to_string(k) + ")");
+  }
   if (nominal.damping_ratios.size() != nominal.natural_frequencies_Hz.size())
     refuse("nominal.damping_ratios has " + std::to_string(nominal.damping_ratios.size()) + " entries for " +
            std::to_string(nominal.natural_frequencies_Hz.size()) + " natural frequencies");
@@ -340,11 +352,13 @@ bool is_unused_sobol_group(const std::string& path, const std::vector<std::strin
 }
 
 // An optional /summary group of a design this file does not have (/summary/sobol or one of its
-// quantities, /summary/nested without an outer grid, /summary/morris outside a morris study).
+// quantities, /summary/nested without an outer grid, /summary/morris outside a morris study,
+// /summary/copula without a copula).
 bool unused_design_group(const std::string& path, const FileLayout& layout) {
   if (is_unused_sobol_group(path, layout.sobol_quantities)) return true;
   if (path == "/summary/nested") return layout.nested_outer_points == 0;
   if (path == "/summary/morris") return !layout.morris_summary;
+  if (path == "/summary/copula") return !layout.copula.present();
   return false;
 }
 
@@ -434,6 +448,18 @@ void build_layout(H5::H5File& file, const FileLayout& layout, const RootInfo& ro
     write_doubles(file.openDataSet("/summary/" + name + "/quantile_levels"), layout.quantile_levels);
   if (layout.optimization_capacity > 0)
     write_strings(file.openDataSet("/optimization/history/variable_names"), layout.optimization_variable_names);
+  if (layout.copula.present()) {
+    std::vector<std::string> names;
+    std::vector<int64_t> columns;
+    for (std::size_t j : layout.copula.columns) {
+      names.push_back(layout.parameter_names[j]);
+      columns.push_back(static_cast<int64_t>(j));
+    }
+    write_strings(file.openDataSet("/summary/copula/parameter_names"), names);
+    file.openDataSet("/summary/copula/columns").write(columns.data(), H5::PredType::NATIVE_INT64);
+    write_doubles(file.openDataSet("/summary/copula/rank_correlation"), layout.copula.rank_correlation);
+    write_doubles(file.openDataSet("/summary/copula/normal_correlation"), layout.copula.normal_correlation);
+  }
   if (layout.sample_index.given()) {  // in blocks, so that nothing per row is held
     const H5::DataSet ds = file.openDataSet("/samples/index");
     std::vector<int64_t> block;
@@ -759,6 +785,19 @@ void ResultsFile::Impl::load() {
     layout.nested_outer_parameters = static_cast<int64_t>(outer.at(1));
   }
   layout.morris_summary = h5::exists(file, "/summary/morris");
+  if (h5::exists(file, "/summary/copula")) {
+    const H5::DataSet& columns = dataset("/summary/copula/columns");
+    std::vector<int64_t> c(static_cast<std::size_t>(h5::extents(columns).at(0)));
+    if (!c.empty()) columns.read(c.data(), H5::PredType::NATIVE_INT64);
+    for (int64_t j : c) {
+      if (j < 0 || j >= static_cast<int64_t>(layout.parameter_names.size()))
+        fail(Reason::damaged, path, "'" + path + "': /summary/copula/columns holds " + std::to_string(j) +
+                                        ", not a column of /samples/parameter_names");
+      layout.copula.columns.push_back(static_cast<std::size_t>(j));
+    }
+    layout.copula.rank_correlation = read_doubles(dataset("/summary/copula/rank_correlation"));
+    layout.copula.normal_correlation = read_doubles(dataset("/summary/copula/normal_correlation"));
+  }
   if (h5::exists(file, "/optimization")) {
     const H5::DataSet& objective = dataset("/optimization/history/objective");
     layout.optimization_capacity = static_cast<int>(h5::extents(objective).at(0));
@@ -1271,6 +1310,11 @@ void ResultsFile::write_summary(const SummaryData& s) {
         m.refuse("summary: /summary/morris/" + mq.name + " needs " + std::to_string(p) + " entries (one per parameter)");
     }
   }
+  if (s.copula && s.copula->layout != m.layout.copula)
+    m.refuse(m.layout.copula.present() ? "summary: the copula differs from the file's /summary/copula"
+                                       : "summary: has a copula, the file no /summary/copula");
+  if (s.copula && s.copula->realised_rank_correlation.size() != m.layout.copula.columns.size() * m.layout.copula.columns.size())
+    m.refuse("summary: copula realised_rank_correlation needs k x k entries");
   try {
     auto put_int = [&](const std::string& p_, int64_t v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_INT64); };
     auto put = [&](const std::string& p_, double v) { m.dataset(p_).write(&v, H5::PredType::NATIVE_DOUBLE); };
@@ -1331,6 +1375,10 @@ void ResultsFile::write_summary(const SummaryData& s) {
       }
     }
     if (s.nested && m.layout.nested_outer_points > 0) write_nested_summary(m, *s.nested);
+    if (s.copula) {
+      write_doubles(m.dataset("/summary/copula/realised_rank_correlation"), s.copula->realised_rank_correlation);
+      put_int("/summary/copula/realised_n", s.copula->n);
+    }
   } catch (const H5::Exception& e) {
     m.io_error("cannot write /summary", e);
   }
@@ -1404,6 +1452,13 @@ SummaryData ResultsFile::read_summary() const {
         const std::vector<double> ci = read_doubles(m.dataset(g + "/mu_star_ci"));
         for (std::size_t k = 0; k + 1 < ci.size(); k += 2) mq.mu_star_ci.push_back({ci[k], ci[k + 1]});
       }
+    }
+    if (m.layout.copula.present()) {
+      CopulaSummary c;
+      c.layout = m.layout.copula;
+      c.realised_rank_correlation = read_doubles(m.dataset("/summary/copula/realised_rank_correlation"));
+      c.n = read_scalar_int(m.dataset("/summary/copula/realised_n"));
+      s.copula = c;
     }
   } catch (const H5::Exception& e) {
     m.io_error("cannot read /summary", e);

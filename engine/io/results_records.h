@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/io/design_layout.h"
 #include "engine/io/sample_outputs.h"
 #include "engine/io/spearman_interval.h"
 
@@ -170,6 +171,13 @@ inline const std::vector<std::string>& morris_quantities() {
   return names;
 }
 
+// /summary/copula of a plan with a Gaussian copula (summary.h says how it is computed).
+struct CopulaSummary {
+  CopulaLayout layout;                            // the columns and the requested and normal matrices
+  std::vector<double> realised_rank_correlation;  // [k x k] row-major, Spearman of the columns' values
+  int64_t n = 0;                                  // the completed rows it is over
+};
+
 // /summary.
 struct SummaryData {
   int64_t n_completed = 0;
@@ -179,6 +187,7 @@ struct SummaryData {
   std::optional<SobolData> sobol;  // a sobol sweep's indices (summary.h)
   std::optional<NestedSummary> nested;  // /summary/nested: a nested design's files only
   std::optional<MorrisSummary> morris;  // /summary/morris: a morris study's screening measures
+  std::optional<CopulaSummary> copula;  // /summary/copula (plans with [sweep.copula] only)
   // The quantity of output `name`; throws std::out_of_range if it is not summarised.
   SummarisedQuantity& at(std::string_view name) { return quantities.at(summarised_position(name)); }
   const SummarisedQuantity& at(std::string_view name) const { return quantities.at(summarised_position(name)); }
@@ -253,6 +262,8 @@ struct FileLayout {
   // n_outer_parameters); 0 points: no /summary/nested group.
   int64_t nested_outer_points = 0;
   int64_t nested_outer_parameters = 0;
+  // /summary/copula, written at creation (columns index parameter_names); none: no such group.
+  CopulaLayout copula;
 };
 
 }  // namespace buckle::io

@@ -123,6 +123,34 @@ void for_blocks(const RowSource& rows, const std::vector<int64_t>& firsts, int p
   }
 }
 
+// /summary/copula: the copula columns' values over the completed rows, one read per column.
+CopulaSummary copula_summary(const RowSource& rows, const CopulaLayout& copula) {
+  CopulaSummary c;
+  c.layout = copula;
+  const std::size_t k = copula.columns.size();
+  std::vector<std::vector<double>> ranks(k);
+  for (std::size_t a = 0; a < k; ++a) {
+    if (copula.columns[a] >= rows.n_parameters())
+      throw std::invalid_argument("summarize: copula column " + std::to_string(copula.columns[a]) + " of " +
+                                  std::to_string(rows.n_parameters()) + " parameters");
+    std::vector<double> x;
+    for_each_block(rows, static_cast<int>(copula.columns[a]), [&](int64_t, const RowBlock& b) {
+      for (std::size_t r = 0; r < b.state.size(); ++r)
+        if (b.state[r] != RowState::not_completed) x.push_back(b.parameter[r]);
+    });
+    c.n = static_cast<int64_t>(x.size());
+    ranks[a] = ranks_of(x);
+  }
+  c.realised_rank_correlation.assign(k * k, kNotEvaluated);
+  for (std::size_t a = 0; a < k; ++a)
+    for (std::size_t b = 0; b <= a; ++b) {
+      double rho = pearson_of_ranks(ranks[a], ranks[b]);
+      if (a == b && !std::isnan(rho)) rho = 1;  // not sxx / sqrt(sxx^2), which may round
+      c.realised_rank_correlation[a * k + b] = c.realised_rank_correlation[b * k + a] = rho;
+    }
+  return c;
+}
+
 }  // namespace
 
 double quantile_linear(const std::vector<double>& sorted, double level) {
@@ -209,6 +237,7 @@ SummaryData summarize(const RowSource& rows, const std::vector<double>& levels, 
   if (design.kind == DesignKind::saltelli) s.sobol = sobol_summary(rows, design);
   if (design.kind == DesignKind::nested) s.nested = summarize_nested(rows, levels, design, &describe_values);
   if (design.kind == DesignKind::morris) s.morris = morris_summary(rows, design);
+  if (design.copula.present()) s.copula = copula_summary(rows, design.copula);
   return s;
 }
 

@@ -17,6 +17,10 @@
 // n_completed = the completed rows, n_ok / n_error count status.
 // A Saltelli design (design.kind == saltelli, method sobol) adds the Sobol indices of its
 // quantities (SummaryData::sobol, io/sobol_summary.h).
+// A design with a copula (design.copula, design_layout.h) adds /summary/copula: the realised
+// Spearman rank correlation matrix of its k columns over every completed row (ok and error: the
+// inputs were drawn either way), ties by average ranks as above, the diagonal 1 (NaN for a
+// constant column, as off the diagonal), all NaN if fewer than 2 rows; and the rows' count.
 //
 // The rows are read a block at a time (row_source.h): once for the quantities, then once per
 // parameter the blocks that hold a row that counts. Each column that counts is sorted in memory

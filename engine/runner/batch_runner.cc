@@ -167,6 +167,7 @@ io::ResultsFile create_results_file(const StudyDefinition& study, const SamplePl
     layout.nested_outer_parameters = static_cast<int64_t>(design.n_outer_parameters);
   }
   layout.morris_summary = plan.method == SweepMethod::morris;
+  layout.copula = plan.design_layout().copula;  // /summary/copula
   io::RootInfo root;
   root.buckle_version = o.buckle_version;
   root.git_commit = o.git_commit;
@@ -492,6 +493,14 @@ std::string describe_plan(const StudyDefinition& study, const RunOptions& o, boo
       << "Sobol indices of";
     for (const std::string& q : sobol_quantities(study)) s << " " << q;
     s << ", " << study.sweep.bootstrap << " bootstrap resamples\n";
+  }
+  if (const auto& c = study.sweep.copula) {  // one line per coupled pair
+    const size_t k = c->columns.size();
+    for (size_t a = 0; a < k; ++a)
+      for (size_t b = a + 1; b < k; ++b)
+        s << "copula     " << study.sweep.parameters[c->columns[a]].path << " with "
+          << study.sweep.parameters[c->columns[b]].path << ": rank correlation " << c->rank_correlation[a * k + b]
+          << " (normal " << c->normal_correlation[a * k + b] << ")\n";
   }
   if (time_one_sample && shard.rows > 0) {
     const auto t0 = std::chrono::steady_clock::now();

@@ -248,6 +248,7 @@ MergeReport merge_results(const std::string& output, const std::vector<std::stri
   layout.morris_summary = ref_layout.morris_summary;
   layout.sample_index = {0, 1};
   layout.sobol_quantities = ref_layout.sobol_quantities;
+  layout.copula = ref_layout.copula;
 
   const fs::path target(output);
   std::string temp_name = ".";

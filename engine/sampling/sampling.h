@@ -32,6 +32,9 @@
 //                    i % (P + 1) of trajectory i / (P + 1), each trajectory drawn from its own
 //                    stream RandomStream(seed, kMorrisTrajectoryStream + t); u_ij =
 //                    (level + 1/2) / p through the parameter's inverse CDF
+// With [sweep.copula] the u of the copula's parameters pass through the Gaussian copula before
+// their inverse CDFs (gaussian_copula.h); value(i, j) of such a parameter computes the sample's
+// whole row.
 // A --samples N override keeps the first N samples (grid: in plan order; Monte Carlo: the first
 // N streams, identical to a full run's first N; LHS: a fresh N-sample hypercube; Sobol: the first
 // N points; sobol and morris: the first N plan rows, at most N (P + 2) resp. r (P + 1), like a
@@ -88,8 +91,9 @@ class SamplePlan {
   long long bootstrap_ = 0;
   int morris_levels_ = 0;
   // The inner parameters' (parameters_) values of monte_carlo sample k: draw j of the stream
-  // RandomStream(study seed, k) through parameter j's inverse CDF. Method monte_carlo's rows
-  // and a nested design's inner values (common random numbers) both come from here.
+  // RandomStream(study seed, k) through parameter j's inverse CDF (after the Gaussian copula, if
+  // the study has one). Method monte_carlo's rows and a nested design's inner values (common
+  // random numbers) both come from here.
   std::vector<double> monte_carlo_row(long long k) const;
 
  public:

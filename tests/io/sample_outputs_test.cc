@@ -12,6 +12,7 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -150,10 +151,12 @@ TEST(SampleOutputs, ListAndSchemaAgree) {
   for (const auto& [path, o] : schema) {
     const bool row_output =
         path.rfind("/samples/", 0) == 0 && o.value("written", "") == "row" && !kBookkeeping.count(path);
-    // A design's own group (/summary/nested, /summary/sobol, /summary/morris) is per design, not per output:
-    // /summary/nested is checked below.
-    const bool design_group = path.rfind("/summary/nested", 0) == 0 || path.rfind("/summary/sobol", 0) == 0 ||
-                              path.rfind("/summary/morris", 0) == 0;
+    // An optional group of /summary and what it holds are a design's own part (/summary/sobol,
+    // /summary/morris, /summary/nested, /summary/copula), not a summarised output's; /summary/nested
+    // is checked below.
+    const bool design_group = std::any_of(schema.begin(), schema.end(), [&](const auto& g) {
+      return g.second.value("optional", false) && (path == g.first || path.rfind(g.first + "/", 0) == 0);
+    });
     const bool summary_object = path.rfind("/summary/", 0) == 0 && path != "/summary/n_completed" &&
                                 path != "/summary/n_ok" && path != "/summary/n_error" && !design_group;
     if (row_output || summary_object) {
