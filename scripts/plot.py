@@ -7,10 +7,10 @@
     scripts/plot.py fmax-map FILE P1 P2            heat map of F_max over a 2-D grid
     scripts/plot.py fmax-hist FILE                 histogram and empirical CDF of F_max
     scripts/plot.py sensitivity FILE               Spearman rank correlations of /summary
-    scripts/plot.py robust-vs FILE PARAM           nested design: mean and quantile band of F_max per outer point
     scripts/plot.py sobol FILE                     Sobol indices of a sobol study (/summary/sobol):
                                                    first-order and total per parameter, one figure
                                                    per output
+    scripts/plot.py robust-vs FILE PARAM           nested design: mean and quantile band of F_max per outer point
     scripts/plot.py history FILE                   optimisation objective versus evaluation
     scripts/plot.py morris FILE                    Morris screening: mu* (95 % interval) vs sigma
     scripts/plot.py all FILE                       every plot that fits the file
@@ -1552,8 +1552,6 @@ def plot_sobol(res, name):
         _legends_below(fig, [(ax, [])], ncol=1)
     return fig
 
-    elif command == "morris":
-        emit(plot_morris(res), "morris")
 
 def save(fig, path, fmt):
     with style():
@@ -1586,8 +1584,6 @@ def _trajectory_name(res, sample):
         raise PlotError(f"{res.path}: missing root attribute n_samples")
     return "" if int(n_samples) == 1 else f"sample{sample}"
 
-    if kind == "morris" and res.has("/summary/morris") and done.any():
-        plan.append(("morris", {}))
 
 def make_plots(res, command, args):
     """Make the plots of one command; returns the list of (path, figure)."""
@@ -1627,9 +1623,9 @@ def make_plots(res, command, args):
     elif command == "robust-vs":
         fig = plot_robust_vs(res, args.param, args.quantity)
         emit(fig, "robust-vs", res.parameter_names()[res.column(args.param)], _qsuffix(res, args.quantity))
+    elif command == "morris":
+        emit(plot_morris(res), "morris")
     elif command == "all":
-    s = sub.add_parser("morris", parents=[common], help="Morris screening: mu* against sigma")
-    s.add_argument("file")
         for cmd, extra in plan_all(res):
             sub = argparse.Namespace(**vars(args))
             for k, v in extra.items():
@@ -1661,13 +1657,15 @@ def plan_all(res):
             for i in range(len(names)):
                 for j in range(i + 1, len(names)):
                     plan.append(("fmax-map", {"p1": names[i], "p2": names[j]}))
+    if res.has("/summary/sobol") and done.any():
+        plan.append(("sobol", {}))
     if kind == "nested" and res.has("/summary/nested") and done.any():
         n_outer = res.dataset("/summary/nested/outer_values").shape[1]
         if n_outer <= 2:  # (no fmax-hist: it would pool the outer points' designs)
             for name in names[:n_outer]:
                 plan.append(("robust-vs", {"param": name}))
-    if res.has("/summary/sobol") and done.any():
-        plan.append(("sobol", {}))
+    if kind == "morris" and res.has("/summary/morris") and done.any():
+        plan.append(("morris", {}))
     if res.has("/traces"):
         for s in sorted({t["sample_index"] for t in res.traces()}):
             plan.append(("trajectory", {"sample": s}))
@@ -1714,6 +1712,8 @@ def build_parser():
                        help="nested design: mean and quantile band of F_max per outer point")
     s.add_argument("file")
     s.add_argument("param", help="an outer key ([[sweep.outer]]) of the nested study")
+    s = sub.add_parser("morris", parents=[common], help="Morris screening: mu* against sigma")
+    s.add_argument("file")
     s = sub.add_parser("all", parents=[common], help="every plot that fits the file")
     s.add_argument("file")
     return p

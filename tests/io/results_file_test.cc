@@ -727,7 +727,9 @@ TEST(ResultsFile, RoundTripsTheCopula) {
     f.write_row(0, row_from(0, 0));
     f.write_row(1, row_from(1, 1));
     f.flush();
-    SummaryData s = summarize(CommittedRows(f), layout.quantile_levels, DesignLayout{.copula = layout.copula});
+    DesignLayout design;
+    design.copula = layout.copula;
+    SummaryData s = summarize(CommittedRows(f), layout.quantile_levels, design);
     ASSERT_TRUE(s.copula.has_value());
     EXPECT_EQ(s.copula->realised_rank_correlation, (std::vector<double>{1, 1, 1, 1}));  // x 1e-3 and x + 0.5 grow together
     s.copula->realised_rank_correlation = {1, 0.25, 0.25, 1};
