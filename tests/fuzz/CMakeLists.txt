@@ -5,6 +5,8 @@
 #
 # It is built from the parser's own sources (no OpenMP, HDF5 or solvers needed), so the list
 # below is what parse_study_text links against; a new dependency shows up as a link error.
+# BLAS: the copula reader's positive-definiteness check (an Eigen Cholesky factorisation) goes
+# to BLAS under EIGEN_USE_BLAS (cmake/Blas.cmake), as everywhere else.
 #
 # Two UBSan checks are off because they fire inside toml++ 3.3.0 (Debian 12) on malformed input,
 # before buckle sees anything: `unreachable` (is_non_ascii_whitespace reaches
@@ -29,4 +31,4 @@ set(_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize=unreachable,vp
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 target_compile_options(study_parser_fuzz PRIVATE ${_fuzz_flags} -g)
 target_link_options(study_parser_fuzz PRIVATE ${_fuzz_flags})
-target_link_libraries(study_parser_fuzz PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus NLopt::nlopt)
+target_link_libraries(study_parser_fuzz PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus NLopt::nlopt buckle_blas)
