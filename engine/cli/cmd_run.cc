@@ -1,6 +1,7 @@
 // buckle run STUDY [-o FILE.h5] [--threads N] [--resume] [--shard K/N] [--dry-run] [--samples N]
 //            [--force] [--quiet] [--json]: every sample of the study into one results file, then
-//            its headline statistics (count, mean, quantiles of F_max and F_max_eigen).
+//            its headline (count, mean, quantiles of F_max and F_max_eigen, and what a sobol,
+//            morris, nested or copula design adds: run_headline.h).
 
 #include <algorithm>
 #include <array>
@@ -12,6 +13,7 @@
 #include "buckle_version.h"
 #include "engine/cli/cli_common.h"
 #include "engine/cli/commands.h"
+#include "engine/cli/run_headline.h"
 #include "engine/cli/study_arguments.h"
 #include "engine/parallel/mpi_session.h"
 #include "engine/runner/batch_runner.h"
@@ -28,24 +30,6 @@ struct RunCommandOptions {
   bool no_timing = false;
   study::RunOptions run;
 };
-
-// The headline of a finished run on stderr: per evaluated output of the two F_max, the count
-// of ok rows with a value, the mean and the file's quantiles.
-void print_headline(const io::SummaryData& s) {
-  for (const char* name : {"F_max_N", "F_max_eigen_N"}) {
-    const io::QuantityStats& q = s.at(name).stats;
-    if (q.count == 0) continue;
-    std::string line = std::string(name) + ": " + std::to_string(q.count) + " values";
-    char b[64];
-    std::snprintf(b, sizeof b, ", mean %.1f N", q.mean);
-    line += b;
-    for (size_t k = 0; k < q.quantiles.size(); ++k) {
-      std::snprintf(b, sizeof b, ", %g %% %.1f N", 100 * q.quantile_levels[k], q.quantiles[k]);
-      line += b;
-    }
-    std::fprintf(stderr, "%s\n", line.c_str());
-  }
-}
 
 // The Spearman correlations of a summarised output, one object per parameter: `parameter`,
 // `rho`, and where the summary has them `n` and `interval_95` [low, high] (null where NaN).
@@ -209,7 +193,7 @@ int run(RunCommandOptions& o) {
       else
         std::fprintf(stderr, "results: %s (%lld samples, %lld failed)\n", r.output.c_str(), r.samples_in_file,
                      r.failed);
-      print_headline(r.summary);
+      std::fprintf(stderr, "%s", run_headline(r.summary, r.parameter_names).c_str());
     }
     if (o.json) print_json(run_json(r), !o.no_timing);
     if (r.interrupted) return int{kInterrupted};
