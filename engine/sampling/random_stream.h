@@ -10,6 +10,15 @@
 // the stream key is s = splitmix64(splitmix64(seed) ^ index). Uniform doubles take the top 53 bits: [0, 1) on the 2^-53 grid.
 // Hand-written on purpose: std::*_distribution are implementation-defined, and results files
 // must reproduce across compilers and standard libraries.
+//
+// Stream indices of one study (sample indices stay below SweepDefinition::kMaxSamples = 10^7):
+//   i                        sample i's own stream (every method)
+//   2^62 + j                 latin_hypercube: the strata permutation of parameter j
+//   2^62 + 2^61              sobol: the Saltelli design's scrambling (saltelli_design.h)
+//   2^62 + 2^61 + t          morris: trajectory t (morris_design.h)
+//   2^62 + 2^61 + 2^60       morris: seeds the bootstrap of mu* (morris_design.h)
+//   2^62 + 2^60 + b          sobol: bootstrap replicate b (io/sobol_indices.h)
+// A study has one method, so the sobol and morris indices that coincide never meet.
 
 #include <cstdint>
 
