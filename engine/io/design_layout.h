@@ -1,7 +1,7 @@
 #pragma once
 // What /summary needs to know about a sample plan beyond its rows (io/summary.h): which plan
 // indices form a Saltelli group or a Morris trajectory, and how a nested design's plan indices
-// split into outer points and inner samples. Built from the plan by study::design_layout
+// split into outer points and inner samples. Built by study::SamplePlan::design_layout()
 // (sampling/sampling.h); io knows no study types.
 //
 //   independent  every row stands alone (single, grid, monte_carlo, latin_hypercube,
