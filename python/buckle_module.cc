@@ -35,6 +35,7 @@
 #include "engine/study/study_definition.h"
 #include "engine/study/study_file_error.h"
 #include "engine/study/study_parser.h"
+#include "python/summary_dict.h"
 
 namespace py = pybind11;
 using namespace buckle;
@@ -497,26 +498,10 @@ py::dict py_read_results(const std::string& path) {
   samples["index"] = index;
   samples["seed"] = seed;
 
-  py::dict sum;
-  sum["n_completed"] = summary.n_completed;
-  sum["n_ok"] = summary.n_ok;
-  sum["n_error"] = summary.n_error;
-  for (const io::SummarisedQuantity& q : summary.quantities) {
-    py::dict s;
-    s["count"] = q.stats.count;
-    s["mean"] = q.stats.mean;
-    s["std"] = q.stats.std;
-    s["min"] = q.stats.min;
-    s["max"] = q.stats.max;
-    s["quantile_levels"] = vector_array(q.stats.quantile_levels);
-    s["quantiles"] = vector_array(q.stats.quantiles);
-    s["spearman"] = vector_array(q.spearman);
-    sum[py::str(q.name)] = s;
-  }
   py::dict out;
   out["root"] = r;
   out["samples"] = samples;
-  out["summary"] = sum;
+  out["summary"] = python::summary_dict(summary);
   return out;
 }
 

@@ -130,7 +130,8 @@ for path in scanned:
                 violations.append(f"{where}: tests/support includes test folder file {inc}")
                 continue
             if jtree == "python":
-                violations.append(f"{where}: {inc}: nothing includes the Python module's sources")
+                if tree != "python":
+                    violations.append(f"{where}: {inc}: nothing outside python/ includes the Python module's sources")
                 continue
             if target == stage or (tree == "bench"):
                 continue

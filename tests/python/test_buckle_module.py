@@ -334,3 +334,63 @@ def test_nested_columns_are_outer_then_inner_and_evaluate_equals_run(buckle_bin,
     r = buckle.evaluate(study, params, threads=2)
     assert r["F_max_eigen_N"].tobytes() == stored.tobytes()
     assert r["F_max_eigen_N"][0] != r["F_max_eigen_N"][1]  # the cutoff reaches the controller design
+
+
+DESIGN_HEAD = """[study]
+name = "python_designs"
+seed = 3
+[model]
+nodes = 7
+[evaluate]
+mode = "eigen"
+passive = false
+"""
+
+DESIGN_PARAMETERS = """[[sweep.parameter]]
+path = "model.support_A.k_r_y"
+tolerance = "± 20 %"
+[[sweep.parameter]]
+path = "model.beam_radius_m"
+tolerance = "± 2 %"
+"""
+
+DESIGNS = {
+    "sobol": '[sweep]\nmethod = "sobol"\nsamples = 8\nbootstrap = 20\n' + DESIGN_PARAMETERS,
+    "morris": '[sweep]\nmethod = "morris"\nsamples = 3\nbootstrap = 20\n' + DESIGN_PARAMETERS,
+    "nested": '[sweep]\nmethod = "nested"\nsamples = 3\n[[sweep.outer]]\npath = "controller.highpass_cutoff_Hz"\n'
+              'values = [100.0, 300.0]\n' + DESIGN_PARAMETERS,
+    "copula": '[sweep]\nmethod = "monte_carlo"\nsamples = 8\n' + DESIGN_PARAMETERS +
+              '[sweep.copula]\nparameters = ["model.support_A.k_r_y", "model.beam_radius_m"]\n'
+              'rank_correlation = [[1.0, 0.6], [0.6, 1.0]]\n',
+}
+
+
+def _same_group(got, group, path):
+    """Every dataset under `group` equals the dict's entry of the same name (recursively)."""
+    for name, item in group.items():
+        if isinstance(item, h5py.Dataset) and item.dtype.kind in "SO":
+            continue  # names (copula's parameter_names): the samples' parameter_names say them
+        assert name in got, f"{path}/{name} missing from read_results"
+        if isinstance(item, h5py.Group):
+            _same_group(got[name], item, f"{path}/{name}")
+        else:
+            assert np.array_equal(np.asarray(got[name]), item[()], equal_nan=True), f"{path}/{name}"
+
+
+@pytest.mark.parametrize("design", sorted(DESIGNS))
+def test_read_results_holds_the_designs_summary(design, tmp_path, buckle_bin):
+    study = tmp_path / f"{design}.toml"
+    study.write_text(DESIGN_HEAD + DESIGNS[design])
+    out = tmp_path / f"{design}.h5"
+    r = subprocess.run([buckle_bin, "run", str(study), "-o", str(out), "--quiet", "--threads", "2"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    got = buckle.read_results(str(out))["summary"]
+    with h5py.File(out, "r") as f:
+        assert design in f["summary"]
+        _same_group(got[design], f["summary"][design], f"/summary/{design}")
+        for q, spearman in (("F_max_N", "spearman_F_max"), ("F_max_eigen_N", "spearman_F_max_eigen")):
+            assert np.array_equal(got[q]["spearman_n"], f["summary"][spearman + "_n"][()])
+            assert np.array_equal(got[q]["spearman_ci"], f["summary"][spearman + "_ci"][()], equal_nan=True)
+    for other in set(DESIGNS) - {design}:
+        assert other not in got
