@@ -344,10 +344,10 @@ class Results:
         for k in range(n_slots):
             slot = f"/traces/{k:03d}"
             sample_index = int(self.attr(slot, "sample_index"))
-            if sample_index < 0:
-                continue
             n = int(self.attr(slot, "length"))
             kind = _text(self.attr(slot, "kind"))
+            if sample_index < 0 or n <= 0 or not kind:
+                continue  # unused, or a header a kill left half written (results_schema/README.md)
             out.append({
                 "slot": slot, "sample_index": sample_index, "kind": kind,
                 "F": np.asarray(self.dataset(slot + "/F_x_N")[:n], dtype=float),

@@ -449,9 +449,11 @@ class Checker {
           const int64_t length = h5::read_int64_attribute(g, "length");
           if (length < 0 || length > capacity)
             problem(path, "length " + std::to_string(length) + " is outside 0 .. capacity = " + std::to_string(capacity));
-          if (length > 0 && (h5::read_int64_attribute(g, "sample_index") < 0 || h5::read_string_attribute(g, "kind").empty()))
-            problem(path, "holds " + std::to_string(length) + " rows but no sample_index or kind");
-          if (length > 0) ++traces_used_;
+          // Used when sample_index, kind and length are all set; a kill while a flush writes the
+          // three can leave some of them set (an uncommitted slot, not damage).
+          if (length > 0 && h5::read_int64_attribute(g, "sample_index") >= 0 &&
+              !h5::read_string_attribute(g, "kind").empty())
+            ++traces_used_;
         } catch (...) {  // missing / mistyped attributes are already reported
         }
       }

@@ -112,9 +112,7 @@ MorrisSummary morris_summary(const RowSource& rows, const DesignLayout& design) 
   const auto n = static_cast<std::size_t>(design.plan_samples);
   const std::vector<std::string>& names = morris_quantities();
   std::vector<std::vector<double>> values(names.size(), std::vector<double>(n, kNotEvaluated));
-  DesignBlock block;
-  for (int64_t first = 0; first < rows.rows(); first += kBlockRows) {
-    rows.read_design(first, std::min<int64_t>(kBlockRows, rows.rows() - first), names, block);
+  for_each_design_block(rows, names, [&](int64_t, const DesignBlock& block) {
     for (std::size_t k = 0; k < block.state.size(); ++k) {
       if (block.state[k] != RowState::ok) continue;
       const int64_t i = block.index[k];
@@ -124,7 +122,7 @@ MorrisSummary morris_summary(const RowSource& rows, const DesignLayout& design) 
       for (std::size_t q = 0; q < names.size(); ++q)
         if (std::isfinite(block.values[q][k])) values[q][static_cast<std::size_t>(i)] = block.values[q][k];
     }
-  }
+  });
   MorrisSummary s;
   s.levels = design.morris_levels;
   s.trajectories = static_cast<int64_t>((n + design.n_parameters) / (design.n_parameters + 1));

@@ -21,7 +21,7 @@ NestedSummary summarize_nested(const RowSource& rows, const std::vector<double>&
   s.outer_values = design.outer_values;
   s.n_error.assign(n_points, 0);
   std::vector<std::vector<std::vector<double>>> values(n_quantities, std::vector<std::vector<double>>(n_points));
-  for_each_block(rows, RowSource::kNoParameter, [&](int64_t, const RowBlock& b) {
+  for_each_design_block(rows, summarised_outputs(), [&](int64_t, const DesignBlock& b) {
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       if (b.state[k] == RowState::not_completed || b.index[k] < 0) continue;
       const auto o = static_cast<std::size_t>(b.index[k] % points);

@@ -3,7 +3,7 @@
 // summarised output (F_max_N, F_max_eigen_N) per outer point, over that point's inner samples.
 //
 // Plan index i belongs to outer point o = i % outer_points (design_layout.h); a row's plan
-// index is its /samples/index (RowBlock::index), so the rows of a shard, whose indices are
+// index is its /samples/index (DesignBlock::index), so the rows of a shard, whose indices are
 // scattered, and of a partial run fall into their points too. Per point o:
 //   outer_values   the point's values of the outer keys (design.outer_values, grid order)
 //   n_error        completed rows of o with status error

@@ -979,11 +979,8 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
   b.values.resize(summarised_outputs().size());
   for (std::vector<double>& column : b.values) column.assign(n, kNotEvaluated);
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
-  b.index.assign(n, -1);
-  b.F_adm_passive_N.assign(n, kNotEvaluated);
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
-    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
     const H5::DataSet& status = m.dataset("/samples/status");
     const H5::DataType type = status.getDataType();
     const std::size_t length = type.getSize();
@@ -997,9 +994,6 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
     if (parameter != RowSource::kNoParameter)
       h5::read_column(m.dataset("/samples/parameters"), first, count, static_cast<hsize_t>(parameter),
                       H5::PredType::NATIVE_DOUBLE, b.parameter.data());
-    h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
-    h5::read_rows(m.dataset("/samples/F_adm_passive_N"), first, count, H5::PredType::NATIVE_DOUBLE,
-                  b.F_adm_passive_N.data());
   } catch (const H5::Exception& e) {
     m.io_error("reading rows " + std::to_string(first) + " + " + std::to_string(count) + " of /samples", e);
   }
@@ -1181,6 +1175,7 @@ TraceData ResultsFile::read_trace(int slot) const {
     t.sample_index = h5::read_int64_attribute(group, "sample_index");
     t.kind = h5::read_string_attribute(group, "kind");
     const int64_t length = std::clamp<int64_t>(h5::read_int64_attribute(group, "length"), 0, m.layout.trace_capacity);
+    if (t.sample_index < 0 || t.kind.empty() || length == 0) return TraceData{};  // unused, or a torn header
     for_each_trace_column(t, [&](const char* name, auto& column) {
       column.resize(static_cast<std::size_t>(length));
       h5::read_rows(m.file.openDataSet(base + "/" + name), 0, length, H5::PredType::NATIVE_DOUBLE, column.data());

@@ -78,7 +78,9 @@ struct SampleRow : SampleOutputs {
 };
 
 // One trace slot. All columns have the same length (rows); write_trace keeps the first
-// `trace_capacity` rows.
+// `trace_capacity` rows. read_trace gives an unused slot (sample_index -1, no rows) unless all
+// three header attributes are set (sample_index >= 0, kind, length > 0): a kill during the
+// flush that writes them can commit some and not the others (results_schema/README.md).
 struct TraceData {
   int64_t sample_index = -1;           // -1: unused slot
   std::string kind;                    // controlled | passive ("" if unused)

@@ -81,14 +81,10 @@ void SampleRowsSource::read(int64_t first, int64_t count, int parameter, RowBloc
   b.values.resize(summarised_outputs().size());
   for (std::vector<double>& column : b.values) column.resize(n);
   b.parameter.resize(parameter == kNoParameter ? 0 : n);
-  b.index.resize(n);
-  b.F_adm_passive_N.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const SampleRow& r = rows_[static_cast<std::size_t>(first) + k];
     b.state[k] = state_of_status(r.status);
-    b.index[k] = r.index;
     visit_sample_outputs(r, SummarisedValues{b, k});
-    b.F_adm_passive_N[k] = r.F_adm_passive_N;
     if (parameter != kNoParameter) b.parameter[k] = r.parameters.at(static_cast<std::size_t>(parameter));
   }
 }

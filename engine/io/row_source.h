@@ -22,14 +22,14 @@ struct RowBlock {
   std::vector<RowState> state;
   std::vector<std::vector<double>> values;  // [q][row]: the summarised outputs, summarised_outputs() order
   std::vector<double> parameter;  // the column asked for; empty when none was
-  std::vector<int64_t> index;     // each row's plan index (/samples/index; -1 where not set)
-  std::vector<double> F_adm_passive_N;  // /samples/F_adm_passive_N (Sobol indices of it)
   // The column of summarised output `name` (throws std::out_of_range for another name).
   const std::vector<double>& column(std::string_view name) const { return values.at(summarised_position(name)); }
 };
 
-// Rows [first, first + count) as a design's statistics read them (morris_effects.h): the state,
-// the plan index (/samples/index) and the number outputs asked for by name, [output][row].
+// Rows [first, first + count) as a design's statistics read them (sobol_summary.h,
+// morris_effects.h, nested_summary.h): the state, the plan index (/samples/index; -1 where not
+// set) and the number outputs asked for by name, [output][row]. The plain /summary reads
+// RowBlocks, without the index.
 struct DesignBlock {
   std::vector<RowState> state;
   std::vector<int64_t> index;
@@ -62,6 +62,17 @@ void for_each_block(const RowSource& source, int parameter, F&& f) {
     const int64_t count = std::min<int64_t>(kBlockRows, source.rows() - first);
     source.read(first, count, parameter, block);
     f(first, static_cast<const RowBlock&>(block));
+  }
+}
+
+// The same for DesignBlocks of the number outputs `outputs`.
+template <class F>
+void for_each_design_block(const RowSource& source, const std::vector<std::string>& outputs, F&& f) {
+  DesignBlock block;
+  for (int64_t first = 0; first < source.rows(); first += kBlockRows) {
+    const int64_t count = std::min<int64_t>(kBlockRows, source.rows() - first);
+    source.read_design(first, count, outputs, block);
+    f(first, static_cast<const DesignBlock&>(block));
   }
 }
 

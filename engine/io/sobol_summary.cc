@@ -7,15 +7,6 @@
 #include "engine/io/sobol_indices.h"
 
 namespace buckle::io {
-namespace {
-
-// The column of quantity `name` in a block.
-const std::vector<double>& column_of(const RowBlock& b, const std::string& name) {
-  if (name == "F_adm_passive_N") return b.F_adm_passive_N;
-  return b.column(name);
-}
-
-}  // namespace
 
 SobolData sobol_summary(const RowSource& rows, const DesignLayout& design) {
   if (design.kind != DesignKind::saltelli) throw std::invalid_argument("sobol_summary: not a Saltelli design");
@@ -29,13 +20,13 @@ SobolData sobol_summary(const RowSource& rows, const DesignLayout& design) {
   const auto size = static_cast<std::size_t>(plan_rows);
   std::vector<std::vector<double>> f(nq, std::vector<double>(size, kNotEvaluated));
   std::vector<uint8_t> completed(size, 0);
-  for_each_block(rows, RowSource::kNoParameter, [&](int64_t, const RowBlock& b) {
+  for_each_design_block(rows, design.quantities, [&](int64_t, const DesignBlock& b) {
     for (std::size_t k = 0; k < b.state.size(); ++k) {
       const int64_t i = b.index[k];
       if (b.state[k] == RowState::not_completed || i < 0 || i >= plan_rows) continue;
       completed[static_cast<std::size_t>(i)] = 1;
       if (b.state[k] != RowState::ok) continue;
-      for (std::size_t q = 0; q < nq; ++q) f[q][static_cast<std::size_t>(i)] = column_of(b, design.quantities[q])[k];
+      for (std::size_t q = 0; q < nq; ++q) f[q][static_cast<std::size_t>(i)] = b.values[q][k];
     }
   });
   std::vector<uint8_t> complete(static_cast<std::size_t>(groups), 1);

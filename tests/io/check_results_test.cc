@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <regex>
 #include <nlohmann/json.hpp>
 
 #include "engine/io/hdf5_access.h"
@@ -244,7 +245,41 @@ TEST(CheckResults, ReportsSemanticProblems) {
       << problems_text(r);
   EXPECT_TRUE(has_problem(r, "/samples/status[0]: completed row has status 'pending'")) << problems_text(r);
   EXPECT_TRUE(has_problem(r, "/traces/000: length 9 is outside 0 .. capacity = 8")) << problems_text(r);
-  EXPECT_TRUE(has_problem(r, "/traces/000: holds 9 rows but no sample_index or kind")) << problems_text(r);
+}
+
+// A kill while a flush writes a slot's three header attributes (length, kind, sample_index) can
+// commit any of them without the others: such a slot is unused, for check-results and for
+// read_trace, never damage and never a trace without rows.
+TEST(CheckResults, ATraceHeaderAKillLeftHalfWrittenIsAnUnusedSlot) {
+  TempDir dir;
+  struct Torn {
+    const char* what;
+    int64_t sample_index;
+    const char* kind;
+    int64_t length;
+  };
+  for (const Torn& torn : {Torn{"length only", -1, "", 3}, Torn{"sample_index only", 2, "", 0},
+                           Torn{"kind only", -1, "controlled", 0}, Torn{"all but length", 2, "passive", 0},
+                           Torn{"all but kind", 2, "", 3}, Torn{"all but sample_index", -1, "controlled", 3}}) {
+    SCOPED_TRACE(torn.what);
+    const std::string path = good_file(dir, std::string("torn_") + torn.what + ".h5");
+    {
+      H5::H5File h(path, H5F_ACC_RDWR);
+      const H5::Group slot = h.openGroup("/traces/000");
+      h5::write_int64_attribute(slot, "sample_index", torn.sample_index);
+      h5::write_string_attribute(slot, "kind", torn.kind);
+      h5::write_int64_attribute(slot, "length", torn.length);
+    }
+    const CheckReport r = check_results_file(path);
+    EXPECT_TRUE(r.ok()) << problems_text(r);
+    EXPECT_TRUE(std::regex_search(r.summary, std::regex(", 1 of [0-9]+ trace slots used$"))) << r.summary;  // 001
+    const ResultsFile f = ResultsFile::open_existing(path, false);
+    const TraceData t = f.read_trace(0);
+    EXPECT_EQ(t.sample_index, -1);
+    EXPECT_TRUE(t.kind.empty());
+    EXPECT_TRUE(t.t_s.empty());
+    EXPECT_EQ(f.read_trace(1).sample_index, 1);  // the committed slot stays
+  }
 }
 
 TEST(CheckResults, RejectsFilesThatAreNotResultsFiles) {
