@@ -460,6 +460,7 @@ class Checker {
     }
     check_sobol(n_samples);
     check_morris_summary();
+    check_nested_summary();
     if (history_length_ >= 0 && dims_.count("n_optimization_capacity") &&
         history_length_ > dims_["n_optimization_capacity"])
       problem("/optimization/history", "length " + std::to_string(history_length_) + " exceeds the capacity " +
@@ -566,6 +567,33 @@ class Checker {
       if (used[0] < 0 || dropped[0] < 0 || used[0] + dropped[0] > base[0])
         problem(g, "groups_used = " + std::to_string(used[0]) + " and groups_dropped = " + std::to_string(dropped[0]) +
                        " do not fit in base_size = " + std::to_string(base[0]));
+    }
+  }
+
+  // /summary/nested: its outer points split /summary's rows, so the points' error rows add up
+  // to /summary/n_error and their counts of each output to /summary/<output>/count (both are
+  // written by the same summary, so they agree however far /summary lags the rows).
+  void check_nested_summary() {
+    if (!h5::exists(file_, "/summary/nested")) return;
+    std::vector<int64_t> point_errors, total_errors;
+    if (read_all("/summary/nested/n_error", H5::PredType::NATIVE_INT64, point_errors) &&
+        read_all("/summary/n_error", H5::PredType::NATIVE_INT64, total_errors) && total_errors.size() == 1) {
+      int64_t sum = 0;
+      for (int64_t e : point_errors) sum += e;
+      if (sum != total_errors[0])
+        problem("/summary/nested/n_error", "adds up to " + std::to_string(sum) + ", /summary/n_error is " +
+                                               std::to_string(total_errors[0]));
+    }
+    for (const char* name : {"F_max_N", "F_max_eigen_N"}) {
+      std::vector<int64_t> point_counts, total;
+      const std::string g = std::string("/summary/nested/") + name + "/count";
+      if (!read_all(g, H5::PredType::NATIVE_INT64, point_counts) ||
+          !read_all(std::string("/summary/") + name + "/count", H5::PredType::NATIVE_INT64, total) || total.size() != 1)
+        continue;
+      int64_t sum = 0;
+      for (int64_t c : point_counts) sum += c;
+      if (sum != total[0])
+        problem(g, "adds up to " + std::to_string(sum) + ", /summary/" + name + "/count is " + std::to_string(total[0]));
     }
   }
 

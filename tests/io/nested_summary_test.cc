@@ -7,9 +7,13 @@
 
 #include <gtest/gtest.h>
 
+#include <H5Cpp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/io/check_results.h"
@@ -187,6 +191,36 @@ TEST(NestedSummary, RoundTripsThroughAResultsFile) {
   EXPECT_TRUE(r.ok()) << ::testing::PrintToString(r.problems);
   EXPECT_EQ(r.facts["dimensions"]["n_outer_points"], points);
   EXPECT_GT(back.nested->quantities[0].points[1].count, 0);  // F_max at point 1: ok rows 1, 7, 10
+
+  // The outer points split /summary's rows: check-results reports points that do not add up
+  // (on a copy: the file is open above).
+  const std::string tampered = dir.file("nested_tampered.h5");
+  std::filesystem::copy_file(path, tampered);
+  {
+    H5::H5File h(tampered, H5F_ACC_RDWR);
+    const H5::DataSet errors = h.openDataSet("/summary/nested/n_error");
+    std::vector<int64_t> e(static_cast<std::size_t>(points));
+    errors.read(e.data(), H5::PredType::NATIVE_INT64);
+    ++e[0];
+    errors.write(e.data(), H5::PredType::NATIVE_INT64);
+    const H5::DataSet counts = h.openDataSet("/summary/nested/F_max_N/count");
+    std::vector<int64_t> c(static_cast<std::size_t>(points));
+    counts.read(c.data(), H5::PredType::NATIVE_INT64);
+    c[2] += 2;
+    counts.write(c.data(), H5::PredType::NATIVE_INT64);
+  }
+  const std::vector<std::string> problems = check_results_file(tampered).problems;
+  const int64_t n_error = written.n_error, n_fmax = written.at("F_max_N").stats.count;
+  EXPECT_NE(std::find(problems.begin(), problems.end(),
+                      "/summary/nested/n_error: adds up to " + std::to_string(n_error + 1) +
+                          ", /summary/n_error is " + std::to_string(n_error)),
+            problems.end())
+      << ::testing::PrintToString(problems);
+  EXPECT_NE(std::find(problems.begin(), problems.end(),
+                      "/summary/nested/F_max_N/count: adds up to " + std::to_string(n_fmax + 2) +
+                          ", /summary/F_max_N/count is " + std::to_string(n_fmax)),
+            problems.end())
+      << ::testing::PrintToString(problems);
 }
 
 }  // namespace
