@@ -21,15 +21,16 @@ import sys
 root = os.path.abspath(sys.argv[1])
 
 # The pipeline, top (may include everything below) to bottom. io and numerics sit below every
-# stage and include no other folder of buckle.
+# stage; numerics includes no other folder of buckle, io only numerics (the random streams of
+# its bootstrap intervals).
 PIPELINE = ["cli", "optimize", "runner", "parallel", "evaluation", "sampling", "study",
             "simulate", "control", "model"]
 BOTTOM = ["io", "numerics"]
 ALLOWED = {}
 for i, f in enumerate(PIPELINE):
     ALLOWED[f] = set(PIPELINE[i + 1:]) | set(BOTTOM)
-for f in BOTTOM:
-    ALLOWED[f] = set()
+ALLOWED["io"] = {"numerics"}
+ALLOWED["numerics"] = set()
 # Test-only folders: what they stand for in the table.
 TEST_ALIAS = {"fuzz": "study"}
 SUPPORT_MAY_INCLUDE = set(BOTTOM)  # tests/support is linked into every test executable

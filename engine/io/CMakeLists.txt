@@ -1,4 +1,4 @@
-buckle_library(NAME io DEPS hdf5::hdf5_cpp hdf5::hdf5 nlohmann_json::nlohmann_json)
+buckle_library(NAME io DEPS hdf5::hdf5_cpp hdf5::hdf5 nlohmann_json::nlohmann_json buckle_numerics)
 
 # SHA-256 of the study text (study_hash.cc) through OpenSSL's EVP interface (Debian: libssl-dev).
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

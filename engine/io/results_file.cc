@@ -676,6 +676,18 @@ struct ResultsFile::Impl {
     }
   }
 
+  // state[k] of rows [first, first + count): from /samples/status where committed[k], else
+  // left as it is (not_completed).
+  void read_states(int64_t first, int64_t count, const std::vector<uint8_t>& committed, std::vector<RowState>& state) {
+    const H5::DataSet& status = dataset("/samples/status");
+    const H5::DataType type = status.getDataType();
+    const std::size_t length = type.getSize();
+    std::vector<char> buffer(static_cast<std::size_t>(count) * length);
+    h5::read_rows(status, first, count, type, buffer.data());
+    for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k)
+      if (committed[k]) state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
+  }
+
   void write_completed(int64_t first, int64_t count, uint8_t value) {
     const std::vector<uint8_t> flags(static_cast<std::size_t>(count), value);
     h5::write_rows(dataset("/samples/completed"), first, count, H5::PredType::NATIVE_UINT8, flags.data());
@@ -981,13 +993,7 @@ void ResultsFile::read_block(int64_t first, int64_t count, int parameter, RowBlo
   b.parameter.assign(parameter == RowSource::kNoParameter ? 0 : n, kNotEvaluated);
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;  // nothing to read
   try {
-    const H5::DataSet& status = m.dataset("/samples/status");
-    const H5::DataType type = status.getDataType();
-    const std::size_t length = type.getSize();
-    std::vector<char> buffer(n * length);
-    h5::read_rows(status, first, count, type, buffer.data());
-    for (std::size_t k = 0; k < n; ++k)
-      if (committed[k]) b.state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
+    m.read_states(first, count, committed, b.state);
     for (std::size_t q = 0; q < b.values.size(); ++q)
       h5::read_rows(m.dataset("/samples/" + summarised_outputs()[q]), first, count, H5::PredType::NATIVE_DOUBLE,
                     b.values[q].data());
@@ -1008,13 +1014,7 @@ void ResultsFile::read_design_block(int64_t first, int64_t count, const std::vec
   b.values.assign(outputs.size(), std::vector<double>(n, kNotEvaluated));
   if (std::none_of(committed.begin(), committed.end(), [](uint8_t c) { return c != 0; })) return;
   try {
-    const H5::DataSet& status = m.dataset("/samples/status");
-    const H5::DataType type = status.getDataType();
-    const std::size_t length = type.getSize();
-    std::vector<char> buffer(n * length);
-    h5::read_rows(status, first, count, type, buffer.data());
-    for (std::size_t k = 0; k < n; ++k)
-      if (committed[k]) b.state[k] = state_of_status(std::string_view(buffer.data() + k * length, length));
+    m.read_states(first, count, committed, b.state);
     h5::read_rows(m.dataset("/samples/index"), first, count, H5::PredType::NATIVE_INT64, b.index.data());
     for (std::size_t q = 0; q < outputs.size(); ++q)
       h5::read_rows(m.dataset("/samples/" + outputs[q]), first, count, H5::PredType::NATIVE_DOUBLE, b.values[q].data());

@@ -5,31 +5,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/numerics/random_stream.h"
+
 namespace buckle::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// The counter-based SplitMix64 stream of sampling/random_stream.h (RandomStream(seed, index):
-// key splitmix64(splitmix64(seed) ^ index), draw t = 1, 2, ... splitmix64(key + t golden)),
-// restated here because io sits below sampling; tests/io/sobol_indices_test.cc checks that both
-// give the same draws.
-constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-uint64_t splitmix(uint64_t z) {
-  z += kGolden;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-class BootstrapStream {
- public:
-  BootstrapStream(uint64_t seed, uint64_t index) : key_(splitmix(splitmix(seed) ^ index)) {}
-  uint64_t next() { return splitmix(key_ + (++counter_) * kGolden); }
-
- private:
-  uint64_t key_;
-  uint64_t counter_ = 0;
-};
 
 void check_lengths(const std::vector<double>& f_A, const std::vector<double>& f_B,
                    const std::vector<std::vector<double>>& f_AB) {
@@ -101,13 +82,6 @@ std::array<double, 2> percentile_interval(std::vector<double> values) {
 
 }  // namespace
 
-uint64_t bootstrap_draw(uint64_t seed, uint64_t index, int t) {
-  BootstrapStream s(seed, index);
-  uint64_t v = 0;
-  for (int k = 0; k < t; ++k) v = s.next();
-  return v;
-}
-
 SobolEstimate sobol_indices(const std::vector<double>& f_A, const std::vector<double>& f_B,
                             const std::vector<std::vector<double>>& f_AB) {
   check_lengths(f_A, f_B, f_AB);
@@ -127,8 +101,8 @@ SobolIntervals sobol_indices_with_intervals(const std::vector<double>& f_A, cons
   std::vector<std::vector<double>> first(P), total(P);
   std::vector<std::size_t> pos(n);
   for (int64_t b = 0; b < bootstrap; ++b) {
-    BootstrapStream s(seed, kSobolBootstrapStream + static_cast<uint64_t>(b));
-    for (std::size_t& p : pos) p = static_cast<std::size_t>(s.next() % n);
+    study::RandomStream s(seed, kSobolBootstrapStream + static_cast<uint64_t>(b));
+    for (std::size_t& p : pos) p = static_cast<std::size_t>(s.next_u64() % n);
     const SobolEstimate e = estimate(f_A, f_B, f_AB, pos);
     for (std::size_t j = 0; j < P; ++j) {
       first[j].push_back(e.first_order[j]);

@@ -13,7 +13,7 @@
 // (OpenTURNS divides Jansen's sum by 2n - 1, not 2n.) NaN where n < 2 or V = 0.
 //
 // Intervals: percentile bootstrap over the groups. Replicate b = 0 .. B-1 draws n group
-// positions with replacement from RandomStream(seed, kBootstrapStream + b) (draw t: the
+// positions with replacement from RandomStream(seed, kSobolBootstrapStream + b) (numerics/random_stream.h) (draw t: the
 // position next_u64() mod n), recomputes both estimators on the resampled groups, and the 95 %
 // interval is the 2.5 % and 97.5 % quantiles (linear interpolation between order statistics,
 // numpy 'linear') of the finite replicates; NaN if B = 0 or no replicate is finite.
@@ -48,9 +48,5 @@ SobolEstimate sobol_indices(const std::vector<double>& f_A, const std::vector<do
 SobolIntervals sobol_indices_with_intervals(const std::vector<double>& f_A, const std::vector<double>& f_B,
                                             const std::vector<std::vector<double>>& f_AB, int64_t bootstrap,
                                             uint64_t seed);
-
-// Draw t >= 1 of the bootstrap's stream (seed, index): the same as sampling's RandomStream, for
-// the test that says so.
-uint64_t bootstrap_draw(uint64_t seed, uint64_t index, int t);
 
 }  // namespace buckle::io

@@ -5,7 +5,7 @@
 #include <string>
 #include <utility>
 
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 
 namespace buckle::study {
 

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 
 namespace buckle::study {
 namespace {

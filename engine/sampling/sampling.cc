@@ -12,7 +12,7 @@
 #include "engine/sampling/gaussian_copula.h"
 #include "engine/sampling/morris_design.h"
 #include "engine/sampling/nested_design.h"
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 #include "engine/sampling/saltelli_design.h"
 
 namespace buckle::study {

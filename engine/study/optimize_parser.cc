@@ -28,6 +28,34 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
+// Why a robust objective cannot take its inner samples from a sweep of this method; nullptr if
+// it can (monte_carlo, latin_hypercube).
+const char* robust_refusal(SweepMethod method) {
+  switch (method) {
+    // The confirmation draws fresh samples with another seed; a Sobol' sequence ignores the
+    // seed, so its fresh samples would be the inner ones again.
+    case SweepMethod::sobol_sequence:
+      return "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
+             "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"";
+    // A Saltelli design is not a sample of the inputs' distribution (its AB rows repeat the A
+    // rows but for one column): a robust measure over it would weight those rows P + 2 times.
+    case SweepMethod::sobol:
+      return "needs a sample of the tolerances' distribution; a sobol sweep is a Saltelli design for sensitivity "
+             "indices (groups of rows that differ in one column): use [sweep] method = \"monte_carlo\" or "
+             "\"latin_hypercube\"";
+    // A nested sweep's outer keys are design keys of their own: the robust objective takes its
+    // inner samples from a plain tolerance Monte Carlo over the [[sweep.parameter]] entries.
+    case SweepMethod::nested:
+      return "takes its inner samples from a tolerance sweep; a nested sweep has outer design keys ([[sweep.outer]]) "
+             "as well: use [sweep] method = \"monte_carlo\" with the [[sweep.parameter]] entries alone";
+    // A Morris plan is a screening design on a level grid, not samples of the input distributions.
+    case SweepMethod::morris:
+      return "needs samples of the tolerances' distributions, which a morris sweep (one-at-a-time steps on a level "
+             "grid) does not give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"";
+    default: return nullptr;
+  }
+}
+
 }  // namespace
 
 OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study) {
@@ -84,30 +112,8 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
   if (d.robust != RobustMeasure::none && study.sweep.parameters.empty())
     check("robust", false,
           "needs tolerances to be robust against: add [sweep] method = \"monte_carlo\" with [[sweep.parameter]] entries");
-  // The confirmation draws fresh samples with another seed; a Sobol' sequence ignores the seed,
-  // so its fresh samples would be the inner ones again.
-  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::sobol_sequence)
-    check("robust", false,
-          "needs independent fresh samples for its confirmation, which a sobol_sequence sweep (the same points "
-          "for every seed) cannot give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
-  // A Saltelli design is not a sample of the inputs' distribution (its AB rows repeat the A rows
-  // but for one column): a robust measure over it would weight those rows P + 2 times.
-  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::sobol)
-    check("robust", false,
-          "needs a sample of the tolerances' distribution; a sobol sweep is a Saltelli design for sensitivity "
-          "indices (groups of rows that differ in one column): use [sweep] method = \"monte_carlo\" or "
-          "\"latin_hypercube\"");
-  // A nested sweep's outer keys are design keys of their own: the robust objective takes its
-  // inner samples from a plain tolerance Monte Carlo over the [[sweep.parameter]] entries.
-  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::nested)
-    check("robust", false,
-          "takes its inner samples from a tolerance sweep; a nested sweep has outer design keys ([[sweep.outer]]) "
-          "as well: use [sweep] method = \"monte_carlo\" with the [[sweep.parameter]] entries alone");
-  // A Morris plan is a screening design on a level grid, not samples of the input distributions.
-  if (d.robust != RobustMeasure::none && study.sweep.method == SweepMethod::morris)
-    check("robust", false,
-          "needs samples of the tolerances' distributions, which a morris sweep (one-at-a-time steps on a level "
-          "grid) does not give: use [sweep] method = \"monte_carlo\" or \"latin_hypercube\"");
+  if (d.robust != RobustMeasure::none)
+    if (const char* reason = robust_refusal(study.sweep.method)) check("robust", false, reason);
 
   const toml::node* vars = r.take("variable");
   if (!vars) throw StudyFileError(study.file, position_of(*t), "optimize.variable", "", "needs [[optimize.variable]] entries");

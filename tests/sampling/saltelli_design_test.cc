@@ -18,7 +18,7 @@
 
 #include "engine/io/sobol_indices.h"
 #include "engine/io/summary.h"
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 #include "engine/sampling/sampling.h"
 #include "engine/study/sweep_definition.h"
 
@@ -125,13 +125,6 @@ TEST(SaltelliDesign, SamplesLimitKeepsTheFirstPlanRows) {
   ASSERT_EQ(part.samples, 10);
   for (long long i = 0; i < part.samples; ++i) EXPECT_EQ(part.row(i), full.row(i));
   EXPECT_EQ(part.design_layout().groups, 2);  // complete groups only
-}
-
-TEST(SaltelliDesign, BootstrapStreamIsRandomStream) {
-  for (uint64_t index : {uint64_t{0}, io::kSobolBootstrapStream, io::kSobolBootstrapStream + 17}) {
-    RandomStream s(12345, index);
-    for (int t = 1; t <= 5; ++t) EXPECT_EQ(io::bootstrap_draw(12345, index, t), s.next_u64());
-  }
 }
 
 // Ishigami's function f = sin x1 + a sin^2 x2 + b x3^4 sin x1 (a = 7, b = 0.1, x_i uniform on

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "engine/study/distributions.h"
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 #include "engine/study/study_definition.h"
 #include "engine/study/study_parser.h"
 

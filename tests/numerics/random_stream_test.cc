@@ -9,7 +9,7 @@
 // Python implementation of splitmix64.c (arbitrary-precision integers masked to 64 bits), which
 // agrees with the published numbers.
 
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 
 #include <gtest/gtest.h>
 

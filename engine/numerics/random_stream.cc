@@ -1,4 +1,4 @@
-#include "engine/sampling/random_stream.h"
+#include "engine/numerics/random_stream.h"
 
 namespace buckle::study {
 
