@@ -13,6 +13,7 @@ packages=(
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
   python3-dev pybind11-dev python3-pybind11 python3-scipy python3-openturns   # the Python module (python/) and its examples
   clang libclang-rt-14-dev libomp-dev   # the fuzz build (tests/fuzz): libFuzzer, sanitizers, OpenMP for clang
+  octave octave-control   # oracles of the controller designs (dlqe, dare: tests/scripts)
 )
 if [[ "${BUCKLE_WITH_MPI:-0}" == "1" ]]; then
   packages+=(libopenmpi-dev openmpi-bin)

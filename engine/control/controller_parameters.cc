@@ -70,6 +70,22 @@ void ControllerParameters::validate() const {
   non_negative("controller.actuator.stack_force_limit_N", actuator.stack_force_limit_N);
   non_negative("controller.actuator.bandwidth_Hz", actuator.bandwidth_Hz);
   finite("controller.actuator.first_stack_angle_deg", actuator.first_stack_angle_deg);
+  non_negative("controller.actuator.stroke_limit_m", actuator.stroke_limit_m);
+  non_negative("controller.computation_delay_samples", computation_delay_samples);
+  if (computation_delay_samples > 64)
+    throw InvalidParameter("controller.computation_delay_samples", format_value(computation_delay_samples),
+                           "must be at most 64 samples");
+  if (sensor.anti_aliasing_order < 0 || sensor.anti_aliasing_order > 8)
+    throw InvalidParameter("controller.sensor.anti_aliasing_order", std::to_string(sensor.anti_aliasing_order),
+                           "must be 0 (none) to 8");
+  non_negative("controller.sensor.anti_aliasing_cutoff_Hz", sensor.anti_aliasing_cutoff_Hz);
+  if (sensor.has_anti_aliasing() && !(sensor.anti_aliasing_cutoff_Hz > 0))
+    throw InvalidParameter("controller.sensor.anti_aliasing_cutoff_Hz", format_value(sensor.anti_aliasing_cutoff_Hz),
+                           "must be > 0 when anti_aliasing_order > 0");
+  non_negative("controller.sensor.strain_noise_std", sensor.strain_noise_std);
+  if (sensor.adc_bits < 0 || sensor.adc_bits > 32)
+    throw InvalidParameter("controller.sensor.adc_bits", std::to_string(sensor.adc_bits), "must be 0 (ideal) to 32");
+  positive("controller.sensor.adc_range_strain", sensor.adc_range_strain);
 }
 
 }  // namespace buckle::control

@@ -119,6 +119,9 @@ struct ActuatorParameters {
   double stack_force_limit_N = 0.0;  // 0 = unlimited (the paper: ideal actuators)
   double bandwidth_Hz = 0.0;         // first-order lag of the stacks; 0 = ideal
   double first_stack_angle_deg = 0.0;  // direction of stack 1 from +y towards +z
+  // Stroke limit of a stack [m]: the ramp counts the beam as lost (status stroke_limit_reached)
+  // when a stack's elongation e_i . (v, w) at its support's extension end exceeds it; 0 = none.
+  double stroke_limit_m = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -126,6 +129,33 @@ struct ActuatorParameters {
     v.number("bandwidth_Hz", bandwidth_Hz, "Hz", "first-order stack bandwidth, 0 = ideal");
     v.number("first_stack_angle_deg", first_stack_angle_deg, "degree",
              "direction of stack 1 from +y towards +z");
+    v.number("stroke_limit_m", stroke_limit_m, "m", "per-stack stroke limit, 0 = none");
+  }
+};
+
+// The measurement hardware between the beam and the controller's input (Fig. 3 with what a
+// rig adds): an analog anti-aliasing low-pass on each gauge signal before sampling (Butterworth
+// of `anti_aliasing_order`, cutoff `anti_aliasing_cutoff_Hz`; order 0 = none, the paper), then
+// the ADC: white gauge noise of standard deviation `strain_noise_std` per sample (strain, -)
+// and quantisation to `adc_bits` over +-`adc_range_strain` (0 bits = ideal). The filter is
+// linear and part of the plant in both the ramp and the frozen-load analysis; noise and
+// quantisation act in the ramp only (the frozen-load analysis is linear and says so).
+struct SensorParameters {
+  int anti_aliasing_order = 0;
+  double anti_aliasing_cutoff_Hz = 0.0;
+  double strain_noise_std = 0.0;
+  int adc_bits = 0;
+  double adc_range_strain = 1e-3;
+
+  bool has_anti_aliasing() const { return anti_aliasing_order > 0; }
+
+  template <class V>
+  void visit(V& v) {
+    v.integer("anti_aliasing_order", anti_aliasing_order, "1", "Butterworth anti-aliasing filter order, 0 = none");
+    v.number("anti_aliasing_cutoff_Hz", anti_aliasing_cutoff_Hz, "Hz", "anti-aliasing filter cutoff");
+    v.number("strain_noise_std", strain_noise_std, "1", "gauge noise standard deviation per sample (strain)");
+    v.integer("adc_bits", adc_bits, "1", "ADC resolution, 0 = ideal");
+    v.number("adc_range_strain", adc_range_strain, "1", "ADC full scale +- (strain)");
   }
 };
 
@@ -134,11 +164,16 @@ struct ControllerParameters {
   double sample_rate_Hz = 10000.0;
   double highpass_cutoff_Hz = 200.0;   // f_c of the first-order Butterworth differentiator
   double command_lowpass_Hz = 300.0;   // f_u of a first-order low-pass on the commands, 0 = off
+  // The command computed from the measurement of sample k reaches the actuators at
+  // (k + computation_delay_samples) T and is held from there (zero-order hold); 0 = the
+  // paper's ideal loop. Fractional values are exact (simulate/planar_plant.h, sampled_plant).
+  double computation_delay_samples = 0.0;
   StateWeights q;
   InputWeights r;
   ScheduleParameters schedule;
   ModalBasisParameters modal_basis;
   ActuatorParameters actuator;
+  SensorParameters sensor;
 
   // InvalidParameter naming the controller.* key for any inconsistent value.
   void validate() const;
@@ -152,11 +187,14 @@ struct ControllerParameters {
     v.number("sample_rate_Hz", sample_rate_Hz, "Hz", "controller sample rate");
     v.number("highpass_cutoff_Hz", highpass_cutoff_Hz, "Hz", "Butterworth high-pass cutoff f_c");
     v.number("command_lowpass_Hz", command_lowpass_Hz, "Hz", "command low-pass cutoff f_u, 0 = off");
+    v.number("computation_delay_samples", computation_delay_samples, "1",
+             "delay from sampling to the command reaching the actuators, in samples");
     v.table("q", [&](auto& s) { q.visit(s); });
     v.table("r", [&](auto& s) { r.visit(s); });
     v.table("schedule", [&](auto& s) { schedule.visit(s); });
     v.table("modal_basis", [&](auto& s) { modal_basis.visit(s); });
     v.table("actuator", [&](auto& s) { actuator.visit(s); });
+    v.table("sensor", [&](auto& s) { sensor.visit(s); });
   }
 };
 

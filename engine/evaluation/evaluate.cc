@@ -14,7 +14,7 @@ int truth_lift(const EvaluationInput& in, TruthUse use) {
 simulate::TruthPlant build_truth(const EvaluationInput& in, TruthUse use) {
   auto model = std::make_shared<const model::StructuralModel>(model::build_structural_model(in.truth));
   const double step = 1.0 / in.controller.sample_rate_Hz;
-  return simulate::build_truth_plant(model, step, truth_lift(in, use), in.controller.actuator.bandwidth_Hz, in.load.start_N,
+  return simulate::build_truth_plant(model, step, truth_lift(in, use), simulate::loop_hardware(in.controller), in.load.start_N,
                                      in.load.end_N, in.simulation.family_tolerance,
                                      in.simulation.integrator == simulate::Integrator::exact);
 }

@@ -76,10 +76,11 @@ simulate::TraceSink recorder(Trace& t) {
 std::string truth_key(const EvaluationInput& in, TruthUse use) {
   std::string k;
   append_key(k, "truth", in.truth);
-  char b[200];
-  std::snprintf(b, sizeof b, "fs=%.17g;lift=%d;fa=%.17g;lo=%.17g;hi=%.17g;tol=%.17g;int=%d;",
-                in.controller.sample_rate_Hz, truth_lift(in, use),
-                in.controller.actuator.bandwidth_Hz,
+  char b[300];
+  const simulate::LoopHardware h = simulate::loop_hardware(in.controller);
+  std::snprintf(b, sizeof b, "fs=%.17g;lift=%d;fa=%.17g;aa=%d,%.17g;delay=%.17g;lo=%.17g;hi=%.17g;tol=%.17g;int=%d;",
+                in.controller.sample_rate_Hz, truth_lift(in, use), h.actuator_bandwidth_Hz, h.filter_order,
+                h.filter_order > 0 ? h.filter_cutoff_Hz : 0.0, h.delay_samples,
                 in.load.start_N, in.load.end_N, in.simulation.family_tolerance,
                 static_cast<int>(in.simulation.integrator));
   return k + b;

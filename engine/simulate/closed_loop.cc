@@ -42,7 +42,7 @@ class SegmentPlant {
       for (int p = 0; p < 2; ++p) {
         if (p == 1 && shared_) continue;  // block(1) is block(0)
         const DiscretePlant d = discretize_exact(truth_.planes[p], F, truth_.step_s);
-        blocks_[p][0] = lift_plant(d.E, d.G, truth_.planes[p].C_out, truth_.lift);
+        blocks_[p][0] = lift_plant(d.E, d.G, truth_.planes[p].discrete_outputs(), truth_.lift);
       }
       slot_ = 0;
       return;
@@ -109,9 +109,9 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   Eigen::VectorXd x0[2];
   Eigen::Vector3d o0[2];
   for (int p = 0; p < 2; ++p) {
-    x0[p] = truth.planes[p].static_state(ramp.start_N, f_imp[p]);
+    x0[p] = truth.planes[p].discrete_static_state(ramp.start_N, f_imp[p]);
     n[p] = static_cast<int>(x0[p].size());
-    o0[p] = truth.planes[p].C_out * x0[p];
+    o0[p] = truth.planes[p].discrete_outputs() * x0[p];
   }
   std::vector<VariantState> runs(variants.size());
   for (size_t v = 0; v < variants.size(); ++v) {

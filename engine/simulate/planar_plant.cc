@@ -1,10 +1,13 @@
 #include "engine/simulate/planar_plant.h"
 
 #include <Eigen/CholmodSupport>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include "engine/control/anti_aliasing_filter.h"
+#include "engine/numerics/input_delay.h"
 #include "engine/numerics/sparse_eigen.h"
 #include "engine/numerics/numerical_failure.h"
 
@@ -14,7 +17,7 @@ extern "C" void dgebal_(const char* job, const int* n, double* A, const int* lda
 namespace buckle::simulate {
 
 PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane plane_id,
-                               double f_a) {
+                               double f_a, int filter_order, double filter_cutoff_Hz) {
   const int p = static_cast<int>(plane_id);
   const model::PlaneModel& plane = truth.planes[p];
   PlanarPlant s;
@@ -22,7 +25,10 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
   s.dofs = n;
   s.actuator_bandwidth_Hz = f_a;
   const bool lag = f_a > 0;
-  s.states = 2 * n + (lag ? 2 : 0);
+  s.filter_order = std::max(0, filter_order);
+  s.filter_cutoff_Hz = s.filter_order > 0 ? filter_cutoff_Hz : 0.0;
+  s.filter_offset = 2 * n + (lag ? 2 : 0);
+  s.states = s.filter_offset + 2 * s.filter_order;
   s.central_lateral = plane.central_lateral;
   s.K_e = plane.K_e;
   s.K_g = plane.K_g;
@@ -58,7 +64,20 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
   s.B.block(n, 2, n, 1) = s.M_inv * plane.b_imp / w;
 
   s.C_out = Eigen::MatrixXd::Zero(3, s.states);
-  s.C_out.block(0, 0, 2, n) = plane.C;
+  if (s.filter_order > 0) {
+    // Each gauge's filter: dx_f/dt = A_f x_f + B_f (C_0 r)_g, the strain output C_f x_f.
+    const control::StateSpace f = control::butterworth_lowpass(s.filter_order, s.filter_cutoff_Hz);
+    const int q = s.filter_order;
+    const Eigen::MatrixXd Cr(plane.C);
+    for (int g = 0; g < 2; ++g) {
+      const int at = s.filter_offset + g * q;
+      s.A0.block(at, at, q, q) = f.A;
+      s.A0.block(at, 0, q, n) = f.B * Cr.row(g);
+      s.C_out.block(g, at, 1, q) = f.C;
+    }
+  } else {
+    s.C_out.block(0, 0, 2, n) = plane.C;
+  }
   s.C_out(2, plane.central_lateral) = 1.0;
 
   // Balance A(0) (dgebal, job 'S': diagonal powers of two, no permutation): x = D^-1 x_w.
@@ -88,11 +107,40 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
   if (ldlt.info() != Eigen::Success)
     throw numerics::NumericalFailure("no static equilibrium at the start load");
   x.head(dofs) = ldlt.solve(Eigen::VectorXd(b_imp * f_imp));
+  if (filter_order > 0) {
+    // The filters at rest under the constant strain: A_f x_f + B_f y = 0, by the filter rows
+    // of A(0) (in physical units: undo the balancing on those rows and columns).
+    const int q = filter_order;
+    for (int g = 0; g < 2; ++g) {
+      const int at = filter_offset + g * q;
+      const Eigen::MatrixXd Af = Eigen::MatrixXd(
+          scale.segment(at, q).asDiagonal() * A0.block(at, at, q, q) * scale.segment(at, q).cwiseInverse().asDiagonal());
+      const Eigen::VectorXd drive =
+          scale.segment(at, q).asDiagonal() * (A0.block(at, 0, q, dofs) * scale.head(dofs).cwiseInverse().asDiagonal() * x.head(dofs));
+      x.segment(at, q) = Af.partialPivLu().solve(-drive);
+    }
+  }
   return x.cwiseQuotient(scale);
 }
 
+int PlanarPlant::discrete_states() const { return states + 2 * numerics::delay_buffers(delay_samples); }
+
+Eigen::MatrixXd PlanarPlant::discrete_outputs() const { return numerics::delayed_outputs(C_out, 2, delay_samples); }
+
+Eigen::VectorXd PlanarPlant::discrete_static_state(double F, double f_imp) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(discrete_states());
+  x.head(states) = static_state(F, f_imp);
+  return x;
+}
+
 DiscretePlant discretize_exact(const PlanarPlant& plant, double F, double T) {
-  return zero_order_hold(plant.system_matrix(F), plant.B, T);
+  const Eigen::MatrixXd A = plant.system_matrix(F);
+  DiscretePlant d = zero_order_hold(A, plant.B, T);
+  if (numerics::delay_buffers(plant.delay_samples) == 0) return d;
+  const double f = numerics::delay_fraction(plant.delay_samples);
+  const Eigen::MatrixXd late = f > 0 ? zero_order_hold(A, plant.B, (1.0 - f) * T).G : Eigen::MatrixXd();
+  numerics::DelayedHold h = numerics::delay_inputs(d.E, d.G, late, 2, plant.delay_samples);
+  return {std::move(h.E), std::move(h.G)};
 }
 
 }  // namespace buckle::simulate

@@ -56,7 +56,7 @@ LiftedPlant lift_plant(const Eigen::MatrixXd& E, const Eigen::MatrixXd& G, const
 
 DiscretePlantFamily::DiscretePlantFamily(const PlanarPlant& plant, double T, int lift, double F_lo,
                                          double F_hi, double tolerance)
-    : states_(plant.states), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)) {
+    : states_(plant.discrete_states()), lift_(std::max(1, lift)), F_lo_(F_lo), F_hi_(std::max(F_hi, F_lo)) {
   for (int m : {5, 9, 17, 33}) {
     build(plant, T, m);
     if (nodes() < 2) return;
@@ -108,7 +108,7 @@ void DiscretePlantFamily::build(const PlanarPlant& plant, double T, int m) {
     Node& node = nodes_[j];
     node.single.resize(n, n + 3);
     node.single << d.E, d.G;
-    LiftedPlant b = lift_plant(d.E, d.G, plant.C_out, lift_);
+    LiftedPlant b = lift_plant(d.E, d.G, plant.discrete_outputs(), lift_);
     node.top = std::move(b.top);
     node.out = std::move(b.out);
   }

@@ -38,9 +38,9 @@ double measure(const Eigen::VectorXcd& ev, TimeDomain domain, int* index = nullp
 
 FrozenPlant frozen_plant(const TruthPlant& truth, int p, double F, TimeDomain domain) {
   const PlanarPlant& plant = truth.planes[p];
-  const int n = plant.states;
   FrozenPlant f;
   if (domain == TimeDomain::discrete) {
+    const int n = plant.discrete_states();
     Eigen::MatrixXd EG(n, n + 3);
     if (truth.families[p] && F >= truth.families[p]->lo() && F <= truth.families[p]->hi()) {
       truth.families[p]->evaluate(F, EG);
@@ -51,6 +51,10 @@ FrozenPlant frozen_plant(const TruthPlant& truth, int p, double F, TimeDomain do
     f.A = EG.leftCols(n);
     f.B = EG.middleCols(n, 2);
   } else {
+    if (plant.delay_samples > 0)
+      throw std::invalid_argument(
+          "the continuous-time analysis has no computation delay (controller.computation_delay_samples > 0): "
+          "use the discrete analysis");
     f.A = plant.system_matrix(F);
     f.B = plant.B.leftCols(2);
   }
@@ -60,15 +64,16 @@ FrozenPlant frozen_plant(const TruthPlant& truth, int p, double F, TimeDomain do
 Eigen::MatrixXd closed_loop_matrix(const TruthPlant& truth, control::GainSchedule* schedule, double F, int p,
                                    TimeDomain domain, int& plant_states) {
   const PlanarPlant& plant = truth.planes[p];
-  const int n = plant.states;
-  plant_states = n;
   const FrozenPlant f = frozen_plant(truth, p, F, domain);
+  const int n = static_cast<int>(f.A.rows());
+  plant_states = n;
   if (!schedule) return f.A;  // no controller: the passive structure
 
   // The controller's law of this plane as one system (linear_controller.h, composed):
   // x_c+ = A_c x_c + B_c y, u = C_c x_c + D_c y, with y = C x the plane's two gauge strains.
   const control::StateSpace law = control::composed(schedule->controller(F, domain).planes[p]);
-  const Eigen::MatrixXd C = plant.C_out.topRows(2);  // strains at the two gauges [2 x n]
+  // Strains at the two gauges [2 x n] (the sampled plant's outputs in the discrete domain).
+  const Eigen::MatrixXd C = (domain == TimeDomain::discrete ? plant.discrete_outputs() : plant.C_out).topRows(2);
   const int m = law.states();
   Eigen::MatrixXd L(n + m, n + m);
   L.topLeftCorner(n, n) = f.A;

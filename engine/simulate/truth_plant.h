@@ -3,16 +3,30 @@
 // planar plants (planar_plant.h) with their exact-ZOH families over the ramp's load interval
 // (plant_family.h). For a symmetric truth model (planes bit-identical) the z plane shares the
 // y plane's family. Built once per (truth model, sample period, actuator bandwidth, load
-// interval) and read-only afterwards, so samples that share the truth model can share it.
+// interval; LoopHardware) and read-only afterwards, so samples that share the truth model can share it.
 
 #include <array>
 #include <memory>
 
+#include "engine/control/controller_parameters.h"
 #include "engine/model/structural_model.h"
 #include "engine/simulate/plant_family.h"
 #include "engine/simulate/planar_plant.h"
 
 namespace buckle::simulate {
+
+// What a rig puts between the controller and the beam, as the truth plant carries it
+// (controller.actuator.bandwidth_Hz, controller.sensor's anti-aliasing filter,
+// controller.computation_delay_samples; planar_plant.h).
+struct LoopHardware {
+  double actuator_bandwidth_Hz = 0.0;
+  int filter_order = 0;
+  double filter_cutoff_Hz = 0.0;
+  double delay_samples = 0.0;
+};
+
+// The hardware of the controller's parameters.
+LoopHardware loop_hardware(const control::ControllerParameters& controller);
 
 struct TruthPlant {
   std::shared_ptr<const model::StructuralModel> model;
@@ -22,12 +36,13 @@ struct TruthPlant {
   int lift = 1;           // samples per lifted block (plant_family.h)
   double F_lo_N = 0, F_hi_N = 0;
 
-  int states(int plane) const { return planes[plane].states; }
+  // The sampled plant's state count (continuous states + delayed commands).
+  int states(int plane) const { return planes[plane].discrete_states(); }
 };
 
 // `with_family` = false builds only the continuous plants (for exact_direct or analysis).
 TruthPlant build_truth_plant(std::shared_ptr<const model::StructuralModel> model, double step_s,
-                             int lift, double actuator_bandwidth_Hz, double F_lo_N, double F_hi_N,
+                             int lift, const LoopHardware& hardware, double F_lo_N, double F_hi_N,
                              double family_tolerance, bool with_family = true);
 
 // Samples per lifted block for a ramp: at most 10, and no more than one load segment holds.

@@ -487,7 +487,7 @@ TEST(ClosedLoop, SameStudyTwiceGivesBitIdenticalTraces) {
     c.model = test_support::small_model(35);  // a fresh model, not the shared one
     c.load = {0, 4500, 1000};
     c.simulation.decimation = 1;
-    const TruthPlant truth = build_truth_plant(c.model, c.T(), c.lift(), 0.0, c.load.start_N,
+    const TruthPlant truth = build_truth_plant(c.model, c.T(), c.lift(), {}, c.load.start_N,
                                                              c.load.end_N, c.simulation.family_tolerance, true);
     return run_ramp(c, truth, true);
   };

@@ -70,15 +70,16 @@ struct RampCase {
 // share them: building a family of the paper model costs about as much as a controlled ramp
 // (README, Performance), and many tests run several ramps on one plant.
 inline std::shared_ptr<const TruthPlant> shared_truth_plant(const RampCase& c) {
-  using Key = std::tuple<const void*, double, int, double, double, double, double, bool>;
+  using Key = std::tuple<const void*, double, int, double, int, double, double, double, double, double, bool>;
   static std::map<Key, std::shared_ptr<const TruthPlant>> cache;
   const bool family = c.simulation.integrator == Integrator::exact;
-  const Key key{c.model_ptr().get(), c.T(), c.lift(), c.controller.actuator.bandwidth_Hz, c.load.start_N,
-                c.load.end_N, c.simulation.family_tolerance, family};
+  const LoopHardware h = loop_hardware(c.controller);
+  const Key key{c.model_ptr().get(), c.T(), c.lift(), h.actuator_bandwidth_Hz, h.filter_order, h.filter_cutoff_Hz,
+                h.delay_samples, c.load.start_N, c.load.end_N, c.simulation.family_tolerance, family};
   auto& slot = cache[key];
   if (!slot)
     slot = std::make_shared<const TruthPlant>(build_truth_plant(c.model_ptr(), c.T(), c.lift(),
-                                                                c.controller.actuator.bandwidth_Hz, c.load.start_N,
+                                                                h, c.load.start_N,
                                                                 c.load.end_N, c.simulation.family_tolerance, family));
   return slot;
 }
