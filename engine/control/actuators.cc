@@ -27,6 +27,8 @@ Eigen::Vector3d stack_forces(const Eigen::Vector2d& F, double a1_deg) {
 
 Eigen::Vector2d support_force(const Eigen::Vector3d& f, double a1_deg) { return directions(a1_deg) * f; }
 
+Eigen::Vector3d stack_strokes(const Eigen::Vector2d& r, double a1_deg) { return directions(a1_deg).transpose() * r; }
+
 Eigen::Vector2d saturate_support_force(const Eigen::Vector2d& demand, double limit, double a1_deg) {
   if (limit <= 0.0) return demand;
   const double peak = stack_forces(demand, a1_deg).cwiseAbs().maxCoeff();

@@ -22,6 +22,10 @@ namespace buckle::control {
 Eigen::Vector3d stack_forces(const Eigen::Vector2d& support_force, double first_stack_angle_deg);
 Eigen::Vector2d support_force(const Eigen::Vector3d& stack_forces, double first_stack_angle_deg);
 
+// The stacks' elongations e_i . r for a displacement r = (v, w) of the extension end they push [m]
+// (a stack between the fixed support frame and the extension end; positive = extended).
+Eigen::Vector3d stack_strokes(const Eigen::Vector2d& displacement_m, double first_stack_angle_deg);
+
 // The demanded support force limited to what stacks of limit L can deliver, same direction.
 // limit <= 0 means unlimited.
 Eigen::Vector2d saturate_support_force(const Eigen::Vector2d& demand, double stack_limit_N,

@@ -31,6 +31,8 @@ simulate::RampSetup ramp_setup(const EvaluationInput& in) {
   s.admissible_deflection_m = in.truth.admissible_deflection_m;
   s.sample_period_s = 1.0 / in.controller.sample_rate_Hz;
   s.simulation = in.simulation;
+  s.actuator = in.controller.actuator;
+  s.sensor = in.controller.sensor;
   return s;
 }
 

@@ -8,6 +8,7 @@
 
 #include "engine/control/controller_kinds.h"
 #include "engine/model/invalid_parameter.h"
+#include "engine/numerics/random_stream.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/parameter_paths.h"
 
@@ -160,14 +161,16 @@ EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<d
 
 SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& plan, long long i,
                               bool keep_traces, PlantCache* cache) {
-  SampleOutcome out = evaluate_values(nominal, plan.row(i), keep_traces, cache);
+  SampleOutcome out = evaluate_values(nominal, plan.row(i), keep_traces, cache, plan.seed(i));
   out.index = i;
   out.seed = plan.seed(i);
   return out;
 }
 
+uint64_t noise_stream_key(uint64_t sample_key) { return RandomStream(sample_key, kGaugeNoiseStream).key(); }
+
 SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<double>& values,
-                              bool keep_traces, PlantCache* cache) {
+                              bool keep_traces, PlantCache* cache, uint64_t sample_key) {
   const auto t0 = std::chrono::steady_clock::now();
   SampleOutcome out;
   out.parameters = values;
@@ -185,7 +188,8 @@ SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<
       schedule = cache ? cache->schedule(in) : build_schedule(in);
       out.F_cr_reduced_N = schedule->points().back().reduced.F_cr_reduced_N;
     }
-    const simulate::RampSetup setup = ramp_setup(in);
+    simulate::RampSetup setup = ramp_setup(in);
+    setup.noise_key = noise_stream_key(sample_key);
     // Passive and controlled ramps in one pass over the load (closed_loop.h: the segment maps
     // are interpolated once for both; each result is what it would be alone).
     const bool passive = ramp && (ev.passive || !schedule);
@@ -209,6 +213,8 @@ SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<
         out.F_max_N = r.F_max_N;
         out.ramp_outcome = simulate::to_string(r.status);
         out.ramp_steps = r.steps;
+        out.peak_stack_force_N = r.peak_stack_force_N;
+        out.peak_stroke_m = r.peak_stroke_m;
       }
       if (keep_traces) out.traces.push_back(std::move(passive_trace));
     }
@@ -217,6 +223,8 @@ SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<
       out.F_max_N = r.F_max_N;
       out.ramp_outcome = simulate::to_string(r.status);
       out.ramp_steps = r.steps;
+      out.peak_stack_force_N = r.peak_stack_force_N;
+      out.peak_stroke_m = r.peak_stroke_m;
       if (keep_traces) out.traces.push_back(std::move(controlled_trace));
     }
     if (eigen) {

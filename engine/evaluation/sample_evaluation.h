@@ -55,9 +55,15 @@ EvaluationInput sample_input(const StudyDefinition& nominal, const std::vector<d
 SampleOutcome evaluate_sample(const StudyDefinition& nominal, const SamplePlan& plan, long long i,
                               bool keep_traces, PlantCache* cache = nullptr);
 // One sample with given parameter values (index and seed of the outcome are left 0): exactly
-// what evaluate_sample gives for a plan row holding the same values.
+// what evaluate_sample gives for a plan row holding the same values and stream key
+// `sample_key` (SamplePlan::seed; it seeds the gauge noise, controller.sensor).
 SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<double>& values,
-                              bool keep_traces, PlantCache* cache = nullptr);
+                              bool keep_traces, PlantCache* cache = nullptr, uint64_t sample_key = 0);
+
+// The gauge noise of a sample draws from RandomStream(sample_key, kGaugeNoiseStream)
+// (numerics/random_stream.h), a stream of its own beside the sample's parameter draws.
+inline constexpr uint64_t kGaugeNoiseStream = 1;
+uint64_t noise_stream_key(uint64_t sample_key);
 
 // Shares truth plants (exact-ZOH families) and gain schedules between samples whose truth
 // model, respectively design model and controller, are identical (a grid over imperfection or

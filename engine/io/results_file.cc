@@ -134,16 +134,22 @@ struct ChoiceCheck {
   }
 };
 
+// An output `added_later` (sample_outputs.h) that the open file has no dataset for is skipped
+// on writing and reads as its fill.
 template <class M>
 struct OutputWriter {
   M& m;
   int64_t row;
-  void number(const OutputInfo& o, double v) { m.write_double_row(sample_path(o), row, v); }
+  void number(const OutputInfo& o, double v) {
+    if (m.has_output(o)) m.write_double_row(sample_path(o), row, v);
+  }
   void integer(const OutputInfo& o, int v) {
     const int32_t x = v;
-    h5::write_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
+    if (m.has_output(o)) h5::write_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
   }
-  void choice(const OutputInfo& o, const std::string& v, ChoiceValues) { m.write_string_row(sample_path(o), row, v); }
+  void choice(const OutputInfo& o, const std::string& v, ChoiceValues) {
+    if (m.has_output(o)) m.write_string_row(sample_path(o), row, v);
+  }
 };
 
 // The per-sample outputs of a block of rows, read one dataset at a time (ColumnsReader, in
@@ -161,14 +167,19 @@ struct ColumnsReader {
   OutputColumns& c;
   void number(const OutputInfo& o, const double&) {
     c.numbers.emplace_back(static_cast<std::size_t>(count), std::nan(""));
-    h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_DOUBLE, c.numbers.back().data());
+    if (m.has_output(o))
+      h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_DOUBLE, c.numbers.back().data());
   }
   void integer(const OutputInfo& o, const int&) {
     c.integers.emplace_back(static_cast<std::size_t>(count), 0);
-    h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_INT32, c.integers.back().data());
+    if (m.has_output(o))
+      h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_INT32, c.integers.back().data());
   }
   void choice(const OutputInfo& o, const std::string&, ChoiceValues) {
-    c.choices.push_back(m.read_string_rows(sample_path(o), first, count));
+    if (m.has_output(o))
+      c.choices.push_back(m.read_string_rows(sample_path(o), first, count));
+    else
+      c.choices.emplace_back(static_cast<std::size_t>(count));
   }
 };
 
@@ -646,6 +657,15 @@ struct ResultsFile::Impl {
   void require_writable() const {
     require_open();
     if (!writable) fail(Reason::io, path, "results file '" + path + "' is open read-only");
+  }
+  // Whether the file has the output's dataset (always, unless the output was added later).
+  std::map<std::string, bool> added_outputs;
+  bool has_output(const OutputInfo& o) {
+    if (!o.added_later) return true;
+    const std::string p = sample_path(o);
+    auto it = added_outputs.find(p);
+    if (it == added_outputs.end()) it = added_outputs.emplace(p, h5::exists(file, p)).first;
+    return it->second;
   }
   const H5::DataSet& dataset(const std::string& p) {
     auto it = datasets.find(p);

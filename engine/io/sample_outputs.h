@@ -14,6 +14,8 @@
 //  2. its objects in results_schema/results.v2.json (the test SampleOutputs.ListAndSchemaAgree
 //     prints the missing ones as JSON lines to paste);
 //  3. its value in study::evaluate_sample (engine/evaluation/sample_evaluation.cc).
+// An output added to the current layout version is `added_later` (files written before it
+// lack its dataset) and "optional" in the schema.
 //
 // Visitors implement, for each kind (the value is T& or const T& as the outputs are):
 //   v.number(info, double&)                        float64 dataset with units info.unit
@@ -53,6 +55,10 @@ struct OutputInfo {
   std::string_view spearman = {};  // Summary::statistics: the dataset /summary/<spearman>, beside
                                    // it /summary/<spearman>_n and /summary/<spearman>_ci
   FiniteIfOk finite_if_ok = FiniteIfOk::no;
+  // An output added after the layout version was fixed (the schema's "optional": true): a file
+  // written before it existed lacks its dataset; such a file reads it as its fill and, resumed,
+  // goes on without it (results_file.cc).
+  bool added_later = false;
 };
 
 using ChoiceValues = std::initializer_list<std::string_view>;
@@ -66,7 +72,9 @@ struct SampleOutputs {
   double F_adm_passive_N = kNotEvaluated;
   double F_cr_N = kNotEvaluated;
   double F_cr_reduced_N = kNotEvaluated;
-  std::string ramp_outcome;     // held | deflection_limit_reached | failed_nonfinite | ""
+  double peak_stack_force_N = kNotEvaluated;
+  double peak_stroke_m = kNotEvaluated;
+  std::string ramp_outcome;     // held | deflection_limit_reached | stroke_limit_reached | failed_nonfinite | ""
   std::string eigen_outcome;    // found | stable_to_end | unstable_at_start | ""
   double unstable_frequency_Hz = kNotEvaluated;
   double unstable_growth_rate_per_s = kNotEvaluated;
@@ -92,11 +100,21 @@ void visit_sample_outputs(Outputs& o, V&& v) {
   v.number({"F_cr_N", "N", "ideal buckling load of the sample's truth model", Summary::none, {}, FiniteIfOk::always},
            o.F_cr_N);
   v.number({"F_cr_reduced_N", "N", "critical load of the sample's reduced design model"}, o.F_cr_reduced_N);
+  v.number({"peak_stack_force_N", "N",
+            "largest piezo stack force the controller commanded on the ramp (after the stack force limit), "
+            "over both supports and every sample up to F_max_N (0 without a controller)",
+            Summary::none, {}, FiniteIfOk::no, true},
+           o.peak_stack_force_N);
+  v.number({"peak_stroke_m", "m",
+            "largest piezo stack stroke (elongation along the stack) on the ramp, over both supports and "
+            "every sample up to F_max_N",
+            Summary::none, {}, FiniteIfOk::no, true},
+           o.peak_stroke_m);
   v.choice({"ramp_outcome", "",
             "how the controlled ramp ended: held to the end of the load range, reached the admissible "
-            "deflection (the normal end: F_max_N is the load at that moment), non-finite state; '' if not "
-            "simulated"},
-           o.ramp_outcome, {"held", "deflection_limit_reached", "failed_nonfinite", ""});
+            "deflection (the normal end: F_max_N is the load at that moment), a stack reached its stroke "
+            "limit (controller.actuator.stroke_limit_m), non-finite state; '' if not simulated"},
+           o.ramp_outcome, {"held", "deflection_limit_reached", "stroke_limit_reached", "failed_nonfinite", ""});
   v.choice({"eigen_outcome", "",
             "stability boundary search: boundary found, stable over the whole load range, unstable already "
             "at the start; '' if not evaluated"},

@@ -18,6 +18,8 @@
 //   2^62 + 2^61 + t          morris: trajectory t (morris_design.h)
 //   2^62 + 2^61 + 2^60       morris: seeds the bootstrap of mu* (morris_design.h)
 //   2^62 + 2^60 + b          sobol: bootstrap replicate b (io/sobol_indices.h)
+// and, keyed by a sample's own stream key K = RandomStream(seed, i).key():
+//   RandomStream(K, 1)       the sample's gauge noise (evaluation/sample_evaluation.h)
 // A study has one method, so the sobol and morris indices that coincide never meet.
 
 #include <cstdint>

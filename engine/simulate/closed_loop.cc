@@ -4,6 +4,10 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
+
+#include "engine/control/actuators.h"
+#include "engine/control/gauge_readout.h"
 
 namespace buckle::simulate {
 
@@ -11,6 +15,7 @@ const char* to_string(RampStatus s) {
   switch (s) {
     case RampStatus::held: return "held";
     case RampStatus::deflection_limit_reached: return "deflection_limit_reached";
+    case RampStatus::stroke_limit_reached: return "stroke_limit_reached";
     case RampStatus::failed_nonfinite: return "failed_nonfinite";
   }
   return "?";
@@ -79,7 +84,8 @@ struct VariantState {
   const RampVariant* variant = nullptr;
   Eigen::VectorXd z[2], base[2], next[2];
   Eigen::Vector4d u = Eigen::Vector4d::Zero();
-  double previous_d = 0, previous_F = 0;
+  std::optional<control::GaugeReadout> readout;  // a controller's ADC, unless ideal
+  double previous_d = 0, previous_F = 0, previous_stroke = 0;
   TraceSample sample;
   RampResult result;
   bool done = false;
@@ -104,10 +110,13 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       std::max<long long>(1, std::llround(sim.load_segment_N / block_load));
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit = sim.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
+  const double stroke_limit = setup.actuator.stroke_limit_m;
 
   int n[2];
   Eigen::VectorXd x0[2];
-  Eigen::Vector3d o0[2];
+  constexpr int q = PlanarPlant::kOutputs;
+  using Outputs = Eigen::Matrix<double, q, 1>;
+  Outputs o0[2];
   for (int p = 0; p < 2; ++p) {
     x0[p] = truth.planes[p].discrete_static_state(ramp.start_N, f_imp[p]);
     n[p] = static_cast<int>(x0[p].size());
@@ -126,6 +135,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
     // The beam has been at rest under F_imp for all time: the controller starts from that
     // constant measurement (its start state, linear_controller.h), not from a zero state,
     // which would read the initial strain as a step and kick the beam.
+    control::GaugeReadout readout(setup.sensor, setup.noise_key);
+    if (s.variant->controller && !readout.ideal()) s.readout.emplace(readout);
     if (s.variant->controller)
       s.variant->controller->reset(Eigen::Vector4d(o0[0](0), o0[1](0), o0[0](1), o0[1](1)), ramp.start_N);
   }
@@ -142,15 +153,18 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       const long long k = b * S + i;
       const double t = static_cast<double>(k) * T;
       const double F = std::min(ramp.load_at(t), ramp.end_N);
-      Eigen::Vector3d o[2];
+      Outputs o[2];
       for (int p = 0; p < 2; ++p) {
-        o[p] = s.base[p].segment<3>(3 * i);
-        // 3 x 3i: Eigen's own coefficient loop (a BLAS call per sample costs more than it).
-        if (i > 0) o[p].noalias() += plant.block(p).out.block(3 * i, n[p], 3, 3 * i).lazyProduct(s.z[p].segment(n[p], 3 * i));
+        o[p] = s.base[p].segment<q>(q * i);
+        // q x 3i: Eigen's own coefficient loop (a BLAS call per sample costs more than it).
+        if (i > 0) o[p].noalias() += plant.block(p).out.block(q * i, n[p], q, 3 * i).lazyProduct(s.z[p].segment(n[p], 3 * i));
       }
       const Eigen::Vector4d y(o[0](0), o[1](0), o[0](1), o[1](1));
       const double v = o[0](2), wc = o[1](2);
       const double d = std::hypot(v, wc);
+      const double stroke = std::max(
+          control::stack_strokes(Eigen::Vector2d(o[0](3), o[1](3)), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff(),
+          control::stack_strokes(Eigen::Vector2d(o[0](4), o[1](4)), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff());
       r.steps = k;
       r.t_end_s = t;
       auto emit = [&] {
@@ -173,22 +187,40 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       } else if (d > limit) {
         r.status = RampStatus::deflection_limit_reached;
         r.F_max_N = k == 0 ? F : s.previous_F + (limit - s.previous_d) / (d - s.previous_d) * (F - s.previous_F);
+        r.peak_stroke_m = std::max(r.peak_stroke_m, stroke);
+        emit();
+        s.done = true;
+      } else if (stroke_limit > 0 && stroke > stroke_limit) {
+        r.status = RampStatus::stroke_limit_reached;
+        r.F_max_N = k == 0 ? F
+                           : s.previous_F + (stroke_limit - s.previous_stroke) / (stroke - s.previous_stroke) *
+                                                (F - s.previous_F);
+        r.max_deflection_m = std::max(r.max_deflection_m, d);
+        r.peak_stroke_m = stroke;
         emit();
         s.done = true;
       } else if (k >= samples) {
         r.max_deflection_m = std::max(r.max_deflection_m, d);
+        r.peak_stroke_m = std::max(r.peak_stroke_m, stroke);
         r.status = RampStatus::held;
         r.F_max_N = F;
         emit();
         s.done = true;
       } else {
         r.max_deflection_m = std::max(r.max_deflection_m, d);
+        r.peak_stroke_m = std::max(r.peak_stroke_m, stroke);
         control::SampledController* controller = s.variant->controller;
-        s.u = controller ? controller->step(y, F) : Eigen::Vector4d::Zero();
+        s.u = controller ? controller->step(s.readout ? s.readout->read(y) : y, F) : Eigen::Vector4d::Zero();
+        if (controller)
+          r.peak_stack_force_N = std::max(
+              {r.peak_stack_force_N,
+               control::stack_forces(s.u.head<2>(), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff(),
+               control::stack_forces(s.u.tail<2>(), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff()});
         if (k % sim.decimation == 0) emit();
         for (int p = 0; p < 2; ++p) s.z[p].segment<3>(n[p] + 3 * i) << s.u(p), s.u(p + 2), f_imp[p];
         s.previous_d = d;
         s.previous_F = F;
+        s.previous_stroke = stroke;
       }
     }
     if (s.done) {

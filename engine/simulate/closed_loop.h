@@ -17,15 +17,22 @@
 //
 // F_max is the load at the first exceedance, interpolated linearly in |r_c| between the last
 // sample below and the first above; status `held` if the ramp end is reached (F_max is then
-// the end load, a lower bound).
+// the end load, a lower bound). With a stroke limit (controller.actuator.stroke_limit_m) a stack
+// stroke above it ends the ramp as well (status stroke_limit_reached, F_max interpolated in
+// the stroke likewise).
+//
+// The controller reads y_k through the ADC (control/gauge_readout.h: noise, quantisation;
+// the identity by default); the failure test and the trace use the strains themselves.
 //
 // Memory: O(1) in the ramp length; traces are streamed to an optional sink, decimated.
 
 #include <Eigen/Dense>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "engine/control/controller_parameters.h"
 #include "engine/control/sampled_controller.h"
 #include "engine/model/beam_column_parameters.h"
 #include "engine/simulate/load_ramp.h"
@@ -34,7 +41,7 @@
 
 namespace buckle::simulate {
 
-enum class RampStatus { held, deflection_limit_reached, failed_nonfinite };
+enum class RampStatus { held, deflection_limit_reached, stroke_limit_reached, failed_nonfinite };
 const char* to_string(RampStatus s);
 
 struct TraceSample {
@@ -51,6 +58,11 @@ struct RampResult {
   double t_end_s = 0;
   long long steps = 0;          // controller samples simulated
   double max_deflection_m = 0;  // largest |r_c| seen before failure
+  // Largest stack force |f_i| commanded (after the output stage's limit; actuators.h) and
+  // largest stack stroke |e_i . r_ext| over both supports and every sample up to the end or the
+  // failure sample [N], [m].
+  double peak_stack_force_N = 0;
+  double peak_stroke_m = 0;
   double wall_time_s = 0;
   std::string message;
 };
@@ -61,6 +73,12 @@ struct RampSetup {
   double admissible_deflection_m = 0.5e-3;
   double sample_period_s = 1e-4;
   SimulationParameters simulation;
+  // The stack geometry and stroke limit (controller.actuator) and the ADC (controller.sensor:
+  // noise and quantisation of the controller's input, control/gauge_readout.h) with the key of
+  // the sample's noise stream.
+  control::ActuatorParameters actuator;
+  control::SensorParameters sensor;
+  uint64_t noise_key = 0;
 };
 
 // Runs the ramp. `controller` null = passive. `trace` may be empty; it receives every

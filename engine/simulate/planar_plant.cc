@@ -63,7 +63,7 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
   }
   s.B.block(n, 2, n, 1) = s.M_inv * plane.b_imp / w;
 
-  s.C_out = Eigen::MatrixXd::Zero(3, s.states);
+  s.C_out = Eigen::MatrixXd::Zero(PlanarPlant::kOutputs, s.states);
   if (s.filter_order > 0) {
     // Each gauge's filter: dx_f/dt = A_f x_f + B_f (C_0 r)_g, the strain output C_f x_f.
     const control::StateSpace f = control::butterworth_lowpass(s.filter_order, s.filter_cutoff_Hz);
@@ -79,6 +79,8 @@ PlanarPlant build_planar_plant(const model::StructuralModel& truth, model::Plane
     s.C_out.block(0, 0, 2, n) = plane.C;
   }
   s.C_out(2, plane.central_lateral) = 1.0;
+  // The extension ends' displacements conjugate to the support forces (B^T r): the stacks' stroke.
+  s.C_out.block(3, 0, 2, n) = plane.B.transpose();
 
   // Balance A(0) (dgebal, job 'S': diagonal powers of two, no permutation): x = D^-1 x_w.
   Eigen::MatrixXd work = s.A0;

@@ -23,8 +23,10 @@
 //
 // Inputs: columns (u_A, u_B, f_imp) [N]: support forces at the extension ends (or their
 // commands, with lag) and the imperfection force at the central node in this plane's direction.
-// Outputs (rows of C_out): strain at gauge 1, strain at gauge 2 (filtered, if a filter is
-// configured), lateral midspan displacement [m].
+// Outputs (rows of C_out, kOutputs): strain at gauge 1, strain at gauge 2 (filtered, if a
+// filter is configured), lateral midspan displacement [m], and the lateral displacements of the
+// extension ends A and B where the support forces act (B^T r) [m], from which the ramp takes
+// the stacks' strokes.
 
 #include <Eigen/Dense>
 
@@ -34,6 +36,7 @@
 namespace buckle::simulate {
 
 struct PlanarPlant {
+  static constexpr int kOutputs = 5;
   int dofs = 0;          // 2N
   int states = 0;        // 4N (+2 with actuator lag, + 2 n_aa with the anti-aliasing filter)
   double omega_scale = 1.0;

@@ -569,17 +569,23 @@ TEST(RunCli, AVersion1FileResumesInVersion1) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(check_results(copy), 0);
   EXPECT_EQ(stored_ramp_outcomes(copy), v1_names);
-  // The same numbers as buckle 7749719 computed; the frozen-load boundary search rounds
-  // differently since (a few 1e-13 relative), so its outputs are compared to 1e-11 relative.
-  const io::ResultsFile a = io::ResultsFile::open_existing(original, false), b = io::ResultsFile::open_existing(copy, false);
+  // Rows 0 and 1 are the file's own (buckle 7749719); rows 2 and 3 are recomputed, the same
+  // numbers as a fresh run of the current buckle (the ramp's arithmetic has changed since
+  // 7749719: the lifted maps carry the extension ends' displacements too, which rounds the maps
+  // differently and moves these ramps by a few 1e-9 relative).
+  const std::string fresh = dir.file("fresh.h5");
+  const RunResult run = buckle_run(test::shell_quoted(v1_data("grid.toml")) + " -o " + test::shell_quoted(fresh) + " --quiet", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const io::ResultsFile a0 = io::ResultsFile::open_existing(original, false), a1 = io::ResultsFile::open_existing(fresh, false);
+  const io::ResultsFile b = io::ResultsFile::open_existing(copy, false);
   for (int64_t k = 0; k < 4; ++k) {
-    const io::SampleRow ra = a.read_row(k), rb = b.read_row(k);
+    const io::SampleRow ra = (k < 2 ? a0 : a1).read_row(k), rb = b.read_row(k);
     EXPECT_EQ(ra.status, "ok");
     EXPECT_EQ(rb.status, "ok");
     EXPECT_EQ(ra.F_max_N, rb.F_max_N) << k;
     EXPECT_EQ(ra.ramp_outcome, rb.ramp_outcome) << k;
     EXPECT_EQ(ra.eigen_outcome, rb.eigen_outcome) << k;
-    EXPECT_NEAR(ra.F_max_eigen_N, rb.F_max_eigen_N, 1e-11 * ra.F_max_eigen_N) << k;
+    EXPECT_EQ(ra.F_max_eigen_N, rb.F_max_eigen_N) << k;
     EXPECT_EQ(ra.unstable_mode, rb.unstable_mode) << k;
   }
 }

@@ -55,11 +55,15 @@ TEST(SampleEvaluation, FragileMonteCarloRampsAreConvergedInThePlantAccuracy) {
 // became a value; the 200 rows of that run and of the current code are bit-identical). Stepping
 // the law differently rounds differently, and these ramps end in a divergence that amplifies
 // rounding (a dense state-space step moved them by up to 3e-6 relative): 1e-12 relative, so
-// that only a change of the arithmetic fails it.
+// that only a change of the arithmetic fails it. Re-pinned once for a change of the plant's
+// arithmetic, not of the law: since the lifted maps carry five outputs (the extension ends'
+// displacements for the stacks' strokes), their products round differently and these ramps
+// moved by 4e-10, 4e-12 and 1e-7 relative (4037.384419461204, 3886.581541482299,
+// 4092.957258995205 at 7749719).
 TEST(SampleEvaluation, MonteCarloRampsAsTheFilterChainGaveThem) {
   const StudyDefinition s = parse_study_file(test::source_dir() + "/studies/stiffness_tolerance_mc.toml");
   const SamplePlan plan = build_plan(s.sweep, static_cast<uint64_t>(s.study.seed), 200);
-  const double pinned[3] = {4037.384419461204, 3886.581541482299, 4092.957258995205};
+  const double pinned[3] = {4037.3844180113447, 3886.5815414670351, 4092.9576486311698};
   for (long long i = 0; i < 3; ++i) {
     const SampleOutcome a = evaluate_sample(s, plan, i, false);
     ASSERT_EQ(a.ramp_outcome, "deflection_limit_reached") << a.message;

@@ -193,7 +193,7 @@ TEST(CheckResults, ChecksEnumsOfCompletedRowsOnly) {
   const CheckReport r = check_results_file(path);
   EXPECT_EQ(r.problems, std::vector<std::string>{
                             "/samples/ramp_outcome[0]: 'okay' is not one of 'held' | 'deflection_limit_reached' | "
-                            "'failed_nonfinite' | ''"});
+                            "'stroke_limit_reached' | 'failed_nonfinite' | ''"});
 }
 
 // The study hash covers the overrides: another /study_overrides is reported.

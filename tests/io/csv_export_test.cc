@@ -90,7 +90,7 @@ TEST(CsvExport, ColumnsNameParametersAndOutputsWithTheirUnits) {
       "index", "seed", "completed", "status", "message",
       "model.support_A.k_r_y [N m]", "controller.q.q1 [1]", "simulation.ramp_rate_N_per_s [N/s]",
       "F_max_N [N]", "F_max_over_F_cr [1]", "F_max_eigen_N [N]", "F_adm_passive_N [N]", "F_cr_N [N]",
-      "F_cr_reduced_N [N]", "ramp_outcome", "eigen_outcome", "unstable_frequency_Hz [Hz]",
+      "F_cr_reduced_N [N]", "peak_stack_force_N [N]", "peak_stroke_m [m]", "ramp_outcome", "eigen_outcome", "unstable_frequency_Hz [Hz]",
       "unstable_growth_rate_per_s [1/s]", "unstable_mode", "wall_time_s [s]"};
   EXPECT_EQ(headers, expected);
   // Every per-sample output is a column, in list order, after the parameters.
@@ -159,7 +159,8 @@ std::vector<std::string> expected_fields(const SampleRow& r) {
   std::vector<std::string> f = {std::to_string(r.index), std::to_string(r.seed), csv_field(r.status),
                                 csv_field(r.message)};
   for (double p : r.parameters) f.push_back(csv_number(p));
-  for (double v : {r.F_max_N, r.F_max_over_F_cr, r.F_max_eigen_N, r.F_adm_passive_N, r.F_cr_N, r.F_cr_reduced_N})
+  for (double v : {r.F_max_N, r.F_max_over_F_cr, r.F_max_eigen_N, r.F_adm_passive_N, r.F_cr_N, r.F_cr_reduced_N,
+                   r.peak_stack_force_N, r.peak_stroke_m})
     f.push_back(csv_number(v));
   f.push_back(r.ramp_outcome);
   f.push_back(r.eigen_outcome);
@@ -208,7 +209,7 @@ TEST_F(CsvExportFile, AllRowsAddTheNeverCompletedOnesWithTheirFlag) {
   // Rows 4 and 5: index -1, seed 0, not completed, pending, every number NaN.
   std::vector<std::string> pending = {"-1", "0", "0", "pending", ""};
   for (int j = 0; j < 3; ++j) pending.push_back("");
-  for (int j = 0; j < 6; ++j) pending.push_back("");
+  for (int j = 0; j < 8; ++j) pending.push_back("");  // the number outputs before ramp_outcome
   for (const char* x : {"", "", "", "", "0", ""}) pending.push_back(x);
   EXPECT_EQ(split_commas(lines[5]), pending);
   EXPECT_EQ(split_commas(lines[6]), pending);

@@ -42,6 +42,7 @@ const std::set<std::string> kBookkeeping = {"/samples/seed", "/samples/parameter
 // The schema object an output needs, as results.v1.json spells it.
 ordered sample_object(const OutputDeclaration& d) {
   ordered o = {{"path", "/samples/" + std::string(d.info.name)}, {"kind", "dataset"}};
+  if (d.info.added_later) o["optional"] = true;
   switch (d.kind) {
     case OutputKind::number:
       o.update({{"dtype", "float64"}, {"shape", {"n_rows"}}, {"fill", "NaN"}, {"units", d.info.unit}});
@@ -311,7 +312,9 @@ TEST(SampleOutputs, CheckResultsMissesNoOutput) {
   };
   for (const OutputDeclaration& d : sample_output_list()) {
     const std::string where = "/samples/" + std::string(d.info.name);
-    EXPECT_EQ(problems_without(where), std::vector<std::string>{where + ": dataset is missing"});
+    // An output added later may be absent (a file written before it existed).
+    EXPECT_EQ(problems_without(where),
+              d.info.added_later ? std::vector<std::string>{} : std::vector<std::string>{where + ": dataset is missing"});
     if (d.info.summary != Summary::statistics) continue;
     const std::string rho = "/summary/" + std::string(d.info.spearman);
     for (const std::string& s : {"/summary/" + std::string(d.info.name), rho, rho + "_ci", rho + "_n"}) {

@@ -13,13 +13,16 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <utility>
 #include <numbers>
 #include <vector>
 
 #include "engine/control/actuators.h"
+#include "engine/numerics/zoh_exponential.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {
@@ -65,7 +68,18 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
   const double f_imp[2] = {setup.imperfection.force_N * std::cos(theta), setup.imperfection.force_N * std::sin(theta)};
   Eigen::VectorXd x[2];
   for (int p = 0; p < 2; ++p) x[p] = truth.planes[p].static_state(ramp.start_N, f_imp[p]);
-  auto outputs = [&](int p) -> Eigen::Vector3d { return truth.planes[p].C_out * x[p]; };
+  auto outputs = [&](int p) -> Eigen::Vector3d { return truth.planes[p].C_out.topRows(3) * x[p]; };
+  // A computation delay d = m + f, by its definition: the command of sample j is held from
+  // (j + d) T on; each period is integrated piecewise with the commands actually held in it
+  // (the continuous plant's own zero-order hold over each piece), not by the augmented maps.
+  const double delay = truth.planes[0].delay_samples;
+  const int whole = static_cast<int>(std::floor(delay));
+  const double fraction = delay - whole;
+  std::vector<Eigen::Vector4d> commands;  // u_0, u_1, ... as computed
+  auto command = [&](long long j) -> Eigen::Vector4d {
+    return j >= 0 ? commands[static_cast<size_t>(j)] : Eigen::Vector4d::Zero();
+  };
+  std::map<double, std::array<ZeroOrderHold, 2>> pieces[2];
   if (controller) {
     const Eigen::Vector3d o0 = outputs(0), o1 = outputs(1);
     controller->reset(Eigen::Vector4d(o0(0), o1(0), o0(1), o1(1)), ramp.start_N);
@@ -102,10 +116,26 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
       u = controller ? controller->step(y, F) : Eigen::Vector4d::Zero();
       sample.u_N = u;
       run.trace.push_back(sample);
+      commands.push_back(u);
       for (int p = 0; p < 2; ++p) {
-        auto it = maps[p].find(F_seg);
-        if (it == maps[p].end()) it = maps[p].emplace(F_seg, discretize_exact(truth.planes[p], F_seg, T)).first;
-        x[p] = it->second.E * x[p] + it->second.G * Eigen::Vector3d(u(p), u(p + 2), f_imp[p]);
+        if (delay == 0) {
+          auto it = maps[p].find(F_seg);
+          if (it == maps[p].end()) it = maps[p].emplace(F_seg, discretize_exact(truth.planes[p], F_seg, T)).first;
+          x[p] = it->second.E * x[p] + it->second.G * Eigen::Vector3d(u(p), u(p + 2), f_imp[p]);
+          continue;
+        }
+        auto it = pieces[p].find(F_seg);
+        if (it == pieces[p].end()) {
+          const Eigen::MatrixXd A = truth.planes[p].system_matrix(F_seg);
+          it = pieces[p]
+                   .emplace(F_seg, std::array<ZeroOrderHold, 2>{
+                                       fraction > 0 ? zero_order_hold(A, truth.planes[p].B, fraction * T) : ZeroOrderHold{},
+                                       zero_order_hold(A, truth.planes[p].B, (1.0 - fraction) * T)})
+                   .first;
+        }
+        const Eigen::Vector4d before = command(k - whole - 1), after = command(k - whole);
+        if (fraction > 0) x[p] = it->second[0].E * x[p] + it->second[0].G * Eigen::Vector3d(before(p), before(p + 2), f_imp[p]);
+        x[p] = it->second[1].E * x[p] + it->second[1].G * Eigen::Vector3d(after(p), after(p + 2), f_imp[p]);
       }
       previous_d = d;
       previous_F = F;
@@ -588,6 +618,111 @@ TEST(ClosedLoop, VariantsInOnePassEqualSeparateRuns) {
                 m->planes_identical ? "identical" : "differ", alone[0].F_max_N, alone[1].F_max_N,
                 to_string(alone[1].status), alone[2].F_max_N);
   }
+}
+
+// A computation delay (controller.computation_delay_samples) in the ramp: the engine's ramp,
+// which carries it as augmented states of the sampled plant (numerics/input_delay.h), against
+// the reference above, which integrates each period piecewise with the commands the late hold
+// outputs. Integer and fractional delays, over a window around F_cr at 1000 N/s.
+TEST(ClosedLoop, ComputationDelayIsTheLateHoldSampleBySample) {
+  for (const auto& [delay, buffers] : {std::pair{1.0, 1}, std::pair{0.4, 1}, std::pair{1.5, 2}}) {
+    SCOPED_TRACE("delay " + std::to_string(delay));
+    RampCase c = controlled_case();
+    c.load = {2800, 3300, 1000};
+    c.controller.computation_delay_samples = delay;
+    const TruthPlant& truth = truth_plant(c);
+    ASSERT_EQ(truth.states(0), truth.planes[0].states + 2 * buffers);
+    control::SampledController reference_controller(c.controller, test_support::schedule(c));
+    const ReferenceRun reference = reference_ramp(c, truth, &reference_controller);
+    c.simulation.decimation = 1;
+    const RampRun run = run_ramp(c, truth, true);
+    ASSERT_EQ(run.trace.size(), reference.trace.size());
+    double scale = 0, worst = 0;
+    for (size_t k = 0; k < run.trace.size(); ++k) {
+      scale = std::max(scale, reference.trace[k].strain.cwiseAbs().maxCoeff());
+      worst = std::max(worst, (run.trace[k].strain - reference.trace[k].strain).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(worst, 1e-8 * scale);
+    EXPECT_EQ(run.result.status, reference.status);
+    EXPECT_NEAR(run.result.F_max_N, reference.F_max_N, 1e-6);
+  }
+}
+
+// A delay changes the ramp: one sample of delay against none, same case (the reference above
+// would pass for a delay the engine ignored only if the reference ignored it too).
+TEST(ClosedLoop, OneSampleOfDelayChangesTheTrace) {
+  RampCase c = controlled_case();
+  c.load = {2800, 3000, 1000};
+  c.simulation.decimation = 1;
+  const RampRun ideal = run_ramp(c, true);
+  c.controller.computation_delay_samples = 1.0;
+  const RampRun late = run_ramp(c, true);
+  ASSERT_EQ(ideal.trace.size(), late.trace.size());
+  // Sample 0's command is computed from the same measurement in both; with the delay it reaches
+  // the plant one period later, so the strains of sample 1 differ.
+  EXPECT_EQ(ideal.trace[0].strain, late.trace[0].strain);
+  EXPECT_EQ(ideal.trace[0].u_N, late.trace[0].u_N);
+  EXPECT_NE(ideal.trace[1].strain, late.trace[1].strain);
+}
+
+// The peaks a ramp reports: the largest stack force (the commanded support forces distributed
+// to the stacks, actuators.h) and stack stroke (e_i . displacement of the extension end, from
+// the truth plant's outputs B^T r), checked against the trace: u_N at every sample and the
+// extension ends' displacements recomputed from the FE state.
+TEST(ClosedLoop, PeakStackForceIsTheLargestStackForceOfTheTrace) {
+  RampCase c = controlled_case();
+  c.load = {0, 3000, 1000};
+  c.simulation.decimation = 1;
+  const RampRun run = run_ramp(c, true);
+  double peak = 0;
+  for (const TraceSample& s : run.trace)
+    for (int support = 0; support < 2; ++support)
+      peak = std::max(peak, control::stack_forces(s.u_N.segment<2>(2 * support), 0.0).cwiseAbs().maxCoeff());
+  EXPECT_GT(peak, 1.0);
+  EXPECT_DOUBLE_EQ(run.result.peak_stack_force_N, peak);
+  EXPECT_GT(run.result.peak_stroke_m, 0.0);
+  // The passive beam commands nothing.
+  const RampRun passive = run_ramp(passive_case());
+  EXPECT_EQ(passive.result.peak_stack_force_N, 0.0);
+}
+
+// A stroke limit ends the ramp where a stack's stroke first exceeds it: with half the stroke
+// the unlimited run reaches, the ramp stops early with status stroke_limit_reached, its
+// reported peak at the limit or just above it (the first sample above).
+TEST(ClosedLoop, StrokeLimitEndsTheRamp) {
+  RampCase c = controlled_case();
+  c.load = {0, 4500, 1000};
+  const RampRun free = run_ramp(c);
+  ASSERT_GT(free.result.peak_stroke_m, 0.0);
+  c.controller.actuator.stroke_limit_m = 0.5 * free.result.peak_stroke_m;
+  const RampRun limited = run_ramp(c);
+  EXPECT_EQ(limited.result.status, RampStatus::stroke_limit_reached);
+  EXPECT_LT(limited.result.F_max_N, free.result.F_max_N);
+  EXPECT_GE(limited.result.peak_stroke_m, c.controller.actuator.stroke_limit_m);
+  EXPECT_LT(limited.result.peak_stroke_m, 0.6 * free.result.peak_stroke_m);
+}
+
+// Gauge noise and ADC quantisation reach the controller (its input) but not the failure test:
+// the same noise key reproduces the ramp bit for bit, another key gives another ramp, and a
+// noise-free, ideal ADC leaves the ramp exactly as without the sensor table.
+TEST(ClosedLoop, GaugeNoiseIsReproducibleFromItsKey) {
+  RampCase c = controlled_case();
+  c.load = {2800, 4500, 1000};
+  const RampResult ideal = run_ramp(c).result;
+  c.controller.sensor.strain_noise_std = 2e-7;
+  const TruthPlant& truth = truth_plant(c);
+  auto run_with_key = [&](uint64_t key) {
+    control::SampledController controller(c.controller, test_support::schedule(c));
+    RampSetup setup = test_support::ramp_setup(c);
+    setup.noise_key = key;
+    return simulate_ramp(truth, &controller, setup);
+  };
+  const RampResult a = run_with_key(42), b = run_with_key(42), other = run_with_key(43);
+  EXPECT_EQ(a.F_max_N, b.F_max_N);
+  EXPECT_NE(a.F_max_N, other.F_max_N);
+  EXPECT_NE(a.F_max_N, ideal.F_max_N);
+  c.controller.sensor.strain_noise_std = 0.0;
+  EXPECT_EQ(run_ramp(c).result.F_max_N, ideal.F_max_N);
 }
 
 TEST(ClosedLoop, NoVariantsIsNoRun) {

@@ -20,6 +20,7 @@
 #include <numbers>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engine/control/anti_aliasing_filter.h"
 #include "engine/model/modal_analysis.h"
 #include "tests/simulate/simulate_test_support.h"
 #include "tests/numerics/zoh_reference.h"
@@ -129,9 +130,10 @@ TEST(PlanarPlant, CoordinatesAreAnExactDiagonalScalingOfThePhysicalOnes) {
   const Eigen::VectorXd& S = plant.scale;
   const double F = 2500.0;
   const Eigen::VectorXd Si = S.cwiseInverse();
-  MatrixXd C_phys = MatrixXd::Zero(3, 2 * n);
+  MatrixXd C_phys = MatrixXd::Zero(5, 2 * n);
   C_phys.leftCols(n).topRows(2) = m.planes[0].C;
   C_phys(2, m.planes[0].central_lateral) = 1.0;
+  C_phys.leftCols(n).bottomRows(2) = m.planes[0].B.transpose();
   const double e_A0 = relative_error(plant.A0, Si.asDiagonal() * u.A0 * S.asDiagonal());
   const double e_A1 = relative_error(plant.A1, Si.asDiagonal() * u.A1 * S.asDiagonal());
   const double e_B = relative_error(plant.B, Si.asDiagonal() * u.B);
@@ -389,6 +391,51 @@ TEST(PlanarPlant, ZeroOrderHoldWithActuatorLagMatchesTheLongDoubleExponential) {
   const PlanarPlant plant = build_planar_plant(*paper_model(), model::Plane::z, 2000.0);
   const MatrixXd A = plant.system_matrix(3000.0);
   expect_close(zero_order_hold(A, plant.B, kT), reference_EG(A, plant.B, kT), 2e-11, "paper plant with lag");
+}
+
+}  // namespace
+}  // namespace buckle::simulate
+
+namespace buckle::simulate {
+namespace {
+
+// The anti-aliasing filter (unit DC gain) holds the strain at rest: the static state of the
+// filtered plant reads the same gauge strains as the unfiltered one, its filter states are a
+// true equilibrium (A x0 + B w = 0 with w = (0, 0, f_imp)), and the filtered plant's strain
+// response to a support force at 4 kHz is the unfiltered one times the Butterworth H(j omega).
+TEST(PlanarPlant, AntiAliasingFilterHoldsTheStrainAtRestAndFiltersAbove) {
+  const model::StructuralModel& m = *test_support::paper_model();
+  const PlanarPlant plain = build_planar_plant(m, model::Plane::y, 0.0);
+  const PlanarPlant filtered = build_planar_plant(m, model::Plane::y, 0.0, 3, 2500.0);
+  ASSERT_EQ(filtered.states, plain.states + 6);
+  const double F = 2000.0;
+  const Eigen::VectorXd x_plain = plain.static_state(F, 1.5), x_filtered = filtered.static_state(F, 1.5);
+  const Eigen::Vector3d y_plain = plain.C_out.topRows(3) * x_plain, y_filtered = filtered.C_out.topRows(3) * x_filtered;
+  EXPECT_LE((y_plain - y_filtered).cwiseAbs().maxCoeff(), 1e-12 * y_plain.cwiseAbs().maxCoeff());
+  const Eigen::VectorXd rate = filtered.system_matrix(F) * x_filtered + filtered.B.col(2) * 1.5;
+  EXPECT_LE(rate.cwiseAbs().maxCoeff(), 1e-9 * (filtered.system_matrix(F).cwiseAbs() * x_filtered.cwiseAbs()).maxCoeff());
+  auto response = [&](const PlanarPlant& p, double f) {
+    const std::complex<double> s(0.0, 2 * std::numbers::pi * f);
+    const Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(p.states, p.states) - p.system_matrix(F).cast<std::complex<double>>();
+    return (p.C_out.row(0).cast<std::complex<double>>() * M.partialPivLu().solve(p.B.col(0).cast<std::complex<double>>()))(0, 0);
+  };
+  const std::complex<double> H = control::continuous_frequency_response(control::butterworth_lowpass(3, 2500.0), 4000.0);
+  const std::complex<double> ratio = response(filtered, 4000.0) / response(plain, 4000.0);
+  EXPECT_LE(std::abs(ratio - H), 1e-9 * std::abs(H));
+}
+
+// With a computation delay the sampled plant appends two delayed commands per buffer, zero at
+// rest, with outputs zero on them.
+TEST(PlanarPlant, DelayedSampledPlantAppendsTheCommands) {
+  PlanarPlant p = build_planar_plant(*test_support::paper_model(), model::Plane::y, 0.0);
+  p.delay_samples = 1.5;
+  EXPECT_EQ(p.discrete_states(), p.states + 4);
+  const DiscretePlant d = discretize_exact(p, 1000.0, 1e-4);
+  EXPECT_EQ(d.E.rows(), p.states + 4);
+  EXPECT_EQ(d.G.cols(), 3);
+  const Eigen::VectorXd x0 = p.discrete_static_state(1000.0, 2.0);
+  EXPECT_TRUE(x0.tail(4).isZero(0.0));
+  EXPECT_TRUE(p.discrete_outputs().rightCols(4).isZero(0.0));
 }
 
 }  // namespace

@@ -213,7 +213,7 @@ TEST(LiftPlant, ReproducesSingleStepsUpToRounding) {
   test_support::Uniform random(20160504);
   for (double F : {1000.0, 3500.0}) {
     const DiscretePlant d = discretize_exact(plant, F, kT);
-    const MatrixXd& C = plant.C_out;
+    const MatrixXd C = plant.C_out.topRows(3);  // the gauges and the midspan
     for (int S : {1, 2, 3, 4, 7, 10}) {
       const LiftedPlant b = lift_plant(d.E, d.G, C, S);
       ASSERT_EQ(b.top.rows(), n);

@@ -98,6 +98,8 @@ inline RampSetup ramp_setup(const RampCase& c) {
   s.admissible_deflection_m = c.truth_model().fe.parameters.admissible_deflection_m;
   s.sample_period_s = c.T();
   s.simulation = c.simulation;
+  s.actuator = c.controller.actuator;
+  s.sensor = c.controller.sensor;
   return s;
 }
 

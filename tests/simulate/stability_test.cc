@@ -13,10 +13,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
+#include <utility>
 
 #include "engine/model/modal_analysis.h"
 #include "engine/numerics/dense_eigenvalues.h"
@@ -626,6 +629,84 @@ TEST(Stability, TimeDomainGrowthAtTheBoundaryIsTheReportedEigenvalue) {
   const double turn = std::arg(aK / a0), expected_turn = std::arg(std::pow(z, steps));
   EXPECT_NEAR(std::remainder(turn - expected_turn, 2 * std::numbers::pi), 0.0, 1e-6);
   EXPECT_NEAR(b.mode.frequency_Hz, std::abs(std::arg(z)) / (2 * std::numbers::pi * T), 1e-6 * b.mode.frequency_Hz);
+}
+
+
+// One sample of computation delay in the frozen-load loop as the truth plant carries it (the
+// delayed commands as states of the sampled plant) is the same loop as the ideal plant with
+// the delay written into the controller instead: a register p+ = u, u_plant = p after the law.
+// Same system, other state order: the same spectrum.
+TEST(Stability, OneSampleDelayInThePlantIsADelayRegisterAfterTheLaw) {
+  RampCase ideal = on_ramp(controlled_case());
+  RampCase late = ideal;
+  late.controller.computation_delay_samples = 1.0;
+  auto gains = test_support::schedule(ideal);
+  for (const double F : {2000.0, 3064.0, 3066.0}) {
+    SCOPED_TRACE("F = " + std::to_string(F));
+    int n = 0;
+    const Eigen::MatrixXd L_late = closed_loop_matrix(truth_plant(late), gains.get(), F, 0, TimeDomain::discrete, n);
+    const FrozenPlant f = frozen_plant(truth_plant(ideal), 0, F, TimeDomain::discrete);
+    const control::StateSpace law = control::composed(gains->controller(F).planes[0]);
+    const Eigen::MatrixXd C = truth_plant(ideal).planes[0].C_out.topRows(2);
+    const int np = static_cast<int>(f.A.rows()), m = law.states();
+    ASSERT_EQ(n, np + 2);
+    // [x; x_c; p]: x+ = E x + G p, x_c+ = A_c x_c + B_c C x, p+ = C_c x_c + D_c C x.
+    Eigen::MatrixXd L = Eigen::MatrixXd::Zero(np + m + 2, np + m + 2);
+    L.topLeftCorner(np, np) = f.A;
+    L.block(0, np + m, np, 2) = f.B;
+    L.block(np, 0, m, np) = law.B * C;
+    L.block(np, np, m, m) = law.A;
+    L.block(np + m, 0, 2, np) = law.D * C;
+    L.block(np + m, np, 2, m) = law.C;
+    ASSERT_EQ(L.rows(), L_late.rows());
+    Eigen::VectorXd a = dense_eigenvalues(L).cwiseAbs(), b = dense_eigenvalues(L_late).cwiseAbs();
+    std::sort(a.data(), a.data() + a.size());
+    std::sort(b.data(), b.data() + b.size());
+    EXPECT_LE((a - b).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+// The paper's default design with one sample of computation delay loses the beam below F_cr
+// through the spillover of higher mode 5 (aliased near 2.6 kHz); the independent
+// re-implementation that found it reports 3065 N at 1 sample and 3265 N at 0.9 samples.
+TEST(Stability, OneSampleOfDelayLosesTheDefaultDesignBelowTheCriticalLoad) {
+  for (const auto& [delay, expected] : {std::pair{1.0, 3065.0}, std::pair{0.9, 3265.0}}) {
+    RampCase c = on_ramp(controlled_case());
+    c.controller.computation_delay_samples = delay;
+    const StabilityBoundary b = boundary(c, truth_plant(c));
+    std::printf("delay %.1f samples: F_max_eigen %.2f N, %s at %.1f Hz\n", delay, b.F_max_eigen_N,
+                b.mode.kind().c_str(), b.mode.frequency_Hz);
+    ASSERT_EQ(b.status, BoundaryStatus::found);
+    EXPECT_NEAR(b.F_max_eigen_N, expected, 1.0);
+    EXPECT_EQ(b.mode.structural_mode, 5);
+  }
+}
+
+// The anti-aliasing filter is part of the sampled plant: a filter far above every structural
+// mode that matters (order 2 at 200 kHz) leaves the boundary where it is; a low one (order 4 at
+// 1 kHz, phase lag at the controlled modes) moves it.
+TEST(Stability, AntiAliasingFilterEntersTheLoop) {
+  const RampCase ideal = on_ramp(controlled_case());
+  const double F_ideal = boundary(ideal, truth_plant(ideal)).F_max_eigen_N;
+  RampCase wide = ideal;
+  wide.controller.sensor.anti_aliasing_order = 2;
+  wide.controller.sensor.anti_aliasing_cutoff_Hz = 2e5;
+  EXPECT_EQ(truth_plant(wide).states(0), truth_plant(ideal).states(0) + 4);
+  EXPECT_NEAR(boundary(wide, truth_plant(wide)).F_max_eigen_N, F_ideal, 2.0);
+  RampCase narrow = ideal;
+  narrow.controller.sensor.anti_aliasing_order = 4;
+  narrow.controller.sensor.anti_aliasing_cutoff_Hz = 1000.0;
+  const StabilityBoundary b = boundary(narrow, truth_plant(narrow));
+  std::printf("ideal %.2f N, 200 kHz filter ok, 4th-order 1 kHz filter: %.2f N (%s)\n", F_ideal, b.F_max_eigen_N,
+              b.mode.kind().c_str());
+  EXPECT_GT(std::abs(b.F_max_eigen_N - F_ideal), 10.0);
+}
+
+// The continuous analysis has no finite-dimensional computation delay: refused.
+TEST(Stability, ContinuousAnalysisRefusesADelay) {
+  RampCase c = on_ramp(controlled_case());
+  c.controller.computation_delay_samples = 1.0;
+  EXPECT_THROW(frozen_plant(truth_plant(c), 0, 1000.0, TimeDomain::continuous), std::invalid_argument);
 }
 
 }  // namespace
