@@ -148,6 +148,10 @@ nlohmann::json design_json(const EvaluationInput& in, const control::GainSchedul
 StabilityReport stability_report(const StudyDefinition& s, const StabilityRequest& request) {
   return with_study_positions(s, [&] {
     const EvaluationInput in = evaluation_input(s);
+    if (request.continuous && in.controller.computation_delay_samples > 0)
+      throw InvalidParameter("controller.computation_delay_samples", format_value(in.controller.computation_delay_samples),
+                             "the continuous-time analysis (--continuous) has no computation delay: analyse the "
+                             "sampled loop, or set the delay to 0");
     const simulate::TruthPlant truth = build_truth(in, TruthUse::frozen_load);
     std::shared_ptr<control::GainSchedule> schedule;
     if (control::has_controller(in.controller)) schedule = build_schedule(in);

@@ -70,5 +70,34 @@ TEST(StabilityCli, ZeroThreadsIsBadInput) {
   EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
 }
 
+// The realistic-loop keys refuse impossible values with the key named and exit code 2; the
+// continuous-time analysis refuses a computation delay (it has no finite-dimensional form).
+TEST(StabilityCli, ImpossibleLoopHardwareIsBadInputNamingTheKey) {
+  const std::string study = test::shell_quoted(test::source_dir() + "/studies/paper_baseline.toml");
+  const struct {
+    const char* set;
+    const char* key;
+  } cases[] = {
+      {"controller.computation_delay_samples=-1", "controller.computation_delay_samples"},
+      // 5 N at 1000 N/s is 5 ms = 50 samples: a delay of 60 samples outlasts a switch step.
+      {"controller.computation_delay_samples=60", "switching interval"},
+      {"controller.sensor.anti_aliasing_order=9", "controller.sensor.anti_aliasing_order"},
+      {"controller.sensor.anti_aliasing_order=2", "controller.sensor.anti_aliasing_cutoff_Hz"},
+      {"controller.sensor.strain_noise_std=-1e-6", "controller.sensor.strain_noise_std"},
+      {"controller.sensor.adc_bits=40", "controller.sensor.adc_bits"},
+      {"controller.actuator.stroke_limit_m=-1", "controller.actuator.stroke_limit_m"},
+  };
+  for (const auto& c : cases) {
+    const test::CommandResult r = test::run_command(
+        test::shell_quoted(test::buckle_binary()) + " stability " + study + " --set " + c.set);
+    EXPECT_EQ(r.exit_code, 2) << c.set << ": " << r.output;
+    EXPECT_NE(r.output.find(c.key), std::string::npos) << c.set << ": " << r.output;
+  }
+  const test::CommandResult r = test::run_command(test::shell_quoted(test::buckle_binary()) + " stability " + study +
+                                                      " --continuous --set controller.computation_delay_samples=1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("computation_delay_samples"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace buckle
