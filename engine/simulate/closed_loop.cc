@@ -5,6 +5,8 @@
 #include <functional>
 #include <numbers>
 
+#include "engine/simulate/load_segment.h"
+
 namespace buckle::simulate {
 
 const char* to_string(RampStatus s) {
@@ -100,8 +102,10 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
                            setup.imperfection.force_N * std::sin(theta)};
   const long long samples = static_cast<long long>(std::ceil(ramp.duration_s() / T - 1e-9));
   const double block_load = ramp.ramp_rate_N_per_s * T * S;
-  const long long blocks_per_segment =
-      std::max<long long>(1, std::llround(sim.load_segment_N / block_load));
+  // load_segment.h: at most one period of the first mode and 5 N, unless set explicitly.
+  const double segment_N = segment_load_N(
+      sim, ramp.ramp_rate_N_per_s, sim.load_segment_N > 0 ? 0.0 : first_mode_frequency_Hz(*truth.model));
+  const long long blocks_per_segment = simulate::blocks_per_segment(segment_N, block_load);
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit = sim.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
 

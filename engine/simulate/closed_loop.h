@@ -11,7 +11,8 @@
 // evaluated block-wise: the state is advanced S samples at a time and the outputs in between
 // come from the lifted maps (plant_family.h), which is the same recursion re-associated.
 // F_seg is the midpoint load of the load segment holding the block; a segment is a whole
-// number of blocks, round(load_segment_N / (rate T S)) >= 1. The beam starts in static
+// number of blocks, round(dF / (rate T S)) >= 1, dF = min(5 N, rate / f_1) (at most one period
+// of the first mode) or the explicit load_segment_N (load_segment.h). The beam starts in static
 // equilibrium at F_start under F_imp with u = 0; the controller starts in the state its law
 // gives for that constant measurement (linear_controller.h).
 //

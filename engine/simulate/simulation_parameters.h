@@ -2,10 +2,13 @@
 // [simulation] table: how the ramp is integrated and when the beam counts as lost. The load
 // ramp itself is [load] (load_ramp.h) and the sample rate is the controller's
 // (controller.sample_rate_Hz): the plant is advanced by its exact zero-order-hold map over one
-// controller sample, so there is no integration step to choose and no step-size error; what
-// remains are the load frozen per segment (load_segment_N, halve it to check convergence) and
-// the interpolation of the exact maps in F (family_tolerance; integrator = "exact_direct"
-// computes every segment's map by its own matrix exponential instead).
+// controller sample, so there is no integration step to choose. What the ramp approximates
+// is the load frozen per segment (load_segment.h: the plant sees a staircase instead of the
+// ramp; the automatic segment, load_segment_N = 0, lasts at most one period of the first mode
+// and spans at most 5 N, which keeps the passive F at 0.5 mm within 0.05 N of the 1 ms
+// segments' at any rate up to 1000 N/s; a positive load_segment_N fixes the segment, halve it to
+// check convergence) and the interpolation of the exact maps in F (family_tolerance; integrator =
+// "exact_direct" computes every segment's map by its own matrix exponential instead).
 
 #include "engine/model/field_visitor.h"
 
@@ -23,7 +26,8 @@ enum class FailureCriterion {
 
 struct SimulationParameters {
   Integrator integrator = Integrator::exact;
-  double load_segment_N = 5.0;   // the plant's load is frozen per segment, at its midpoint
+  double load_segment_N = 0.0;   // the plant's load is frozen per segment, at its midpoint;
+                                 // 0 = automatic: min(5 N, rate / f_1) (load_segment.h)
   int decimation = 10;           // keep every k-th sample in the trace
   FailureCriterion criterion = FailureCriterion::deflection;
   double family_tolerance = 1e-7;   // relative accuracy of the interpolated [E G]
@@ -35,7 +39,9 @@ struct SimulationParameters {
     v.choice("integrator", integrator,
              {{"exact", Integrator::exact}, {"exact_direct", Integrator::exact_direct}},
              "plant time integration");
-    v.number("load_segment_N", load_segment_N, "N", "load step over which the plant load is frozen");
+    v.number("load_segment_N", load_segment_N, "N",
+             "load step over which the plant load is frozen; 0 = automatic: at most one period of the "
+             "first mode (ramp rate / f_1) and 5 N");
     v.integer("decimation", decimation, "1", "trace keeps every k-th sample");
     v.choice("criterion", criterion,
              {{"deflection", FailureCriterion::deflection}, {"none", FailureCriterion::none}},

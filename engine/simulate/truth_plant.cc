@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/simulate/load_segment.h"
+
 namespace buckle::simulate {
 
 LoopHardware loop_hardware(const control::ControllerParameters& c) {
@@ -15,7 +17,10 @@ LoopHardware loop_hardware(const control::ControllerParameters& c) {
 }
 
 int lift_for(double load_segment_N, double rate, double T) {
-  const double samples_per_segment = load_segment_N / (rate * T);
+  // An automatic segment spans at most kLargestAutomaticSegment_N (load_segment.h); shorter
+  // ones (slow ramps) are still whole blocks.
+  const double segment_N = load_segment_N > 0 ? load_segment_N : kLargestAutomaticSegment_N;
+  const double samples_per_segment = segment_N / (rate * T);
   return std::clamp(static_cast<int>(std::floor(samples_per_segment + 1e-9)), 1, 10);
 }
 

@@ -45,7 +45,8 @@ TruthPlant build_truth_plant(std::shared_ptr<const model::StructuralModel> model
                              int lift, const LoopHardware& hardware, double F_lo_N, double F_hi_N,
                              double family_tolerance, bool with_family = true);
 
-// Samples per lifted block for a ramp: at most 10, and no more than one load segment holds.
+// Samples per lifted block for a ramp: at most 10, and no more than one load segment of
+// load_segment_N holds (0, automatic: of its largest load, 5 N; load_segment.h).
 int lift_for(double load_segment_N, double ramp_rate_N_per_s, double sample_period_s);
 
 }  // namespace buckle::simulate

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "engine/control/actuators.h"
+#include "engine/simulate/load_segment.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {
@@ -57,7 +58,9 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
   const int S = truth.lift;
   const long long samples = static_cast<long long>(std::ceil(ramp.duration_s() / T - 1e-9));
   const double block_load = ramp.ramp_rate_N_per_s * T * S;
-  const long long blocks_per_segment = std::max<long long>(1, std::llround(setup.simulation.load_segment_N / block_load));
+  const double segment_N =
+      segment_load_N(setup.simulation, ramp.ramp_rate_N_per_s, first_mode_frequency_Hz(*truth.model));
+  const long long blocks_per_segment = std::max<long long>(1, std::llround(segment_N / block_load));
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit =
       setup.simulation.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
