@@ -18,26 +18,32 @@
 //     2859.797 N against 2859.798 N with 1 ms segments; 100 N/s 2859.807 against 2859.819 N;
 //     1000 N/s 2860.097 against 2860.049 N (the rest of the 0.3 N above the static value is the
 //     beam's real dynamic lag behind a ramp of 1000 N/s).
+// (buckle simulate studies/paper_baseline.toml --set controller.kind=none
+//  --set load.ramp_rate_N_per_s=R --set simulation.load_segment_N=dF; at 1000 N/s 1 N blocks,
+//  at 10 N/s 0.01 N blocks.)
 // Hence the automatic segment (simulation.load_segment_N = 0, the default):
 //   dF = min(5 N, rate / f_1)
 // with f_1 the structure's first natural frequency at zero load, the higher of the two planes'
 // (the first mode's shortest period over every compressive load): a segment lasts at most one
 // period of the first mode, and never spans more than 5 N (at ramps faster than 5 N * f_1,
-// ~1000 N/s for the paper model, the 5 N bound decides; halving it moves the paper case's
+// ~1000 N/s for the paper model, the 5 N bound decides; 1 N instead moves the paper case's
 // passive F by 0.05 N at 1000 N/s). For the paper model f_1 = 200.4 Hz, so the 1000 N/s default
 // ramp keeps its 5 N segments (4.99 N, five 1 N blocks), and a 10 N/s ramp gets 0.05 N ones.
 // The cost: each segment interpolates the lifted maps once (plant_family.h), so a slow ramp now
-// costs per sample what the 1000 N/s ramp does (a passive 10 N/s ramp to 0.5 mm, 2.86e6
-// samples: 3.9 s against 1.9 s with 5 N segments).
+// costs per sample what the 1000 N/s ramp does (`buckle simulate` of the passive 10 N/s ramp
+// to 0.5 mm, 2.86e6 samples: 5.3 s against 3.3-3.5 s with 5 N segments, side by side on a
+// loaded machine).
 // A positive load_segment_N fixes dF (rounded to whole blocks) whatever the rate: an explicit
 // override, e.g. for a convergence check (halve it).
 //
 // Why not the load varying within a segment instead (the maps linearised in F between the
 // segment's ends, blended per block): every block would then form its own maps (a pass over two
-// maps of 29,000 entries) or apply two maps to the state; either costs more per block than the
-// interpolation shared by five blocks does now (at 1000 N/s 1 N segments, one interpolation
-// per block, already cost the ramp loop ~15 % more than 5 N ones), while blocks of the same
-// 5 ms segment already give 0.002 % at 10 N/s.
+// maps of 29,000 entries, 2/9 of the family's interpolation, which at the default 1000 N/s is
+// shared by five blocks) or apply two maps to the state (the lifted products, ~37 % of the
+// loop, twice); either makes the 1000 N/s ramp dearer, while blocks of a 5 ms segment already
+// give 0.0001 % at 10 N/s. Measured for scale: 1 N segments at 1000 N/s (one interpolation per
+// block) made `buckle simulate` of the paper case (both ramps) 0.07-0.12 s slower than 5 N ones
+// (0.16-0.25 s, three runs each, on a loaded machine).
 
 #include "engine/model/structural_model.h"
 #include "engine/simulate/simulation_parameters.h"

@@ -236,9 +236,11 @@ TEST(ClosedLoop, InterpolatedFamilyAgreesWithDirectExpm) {
 TEST(ClosedLoop, SegmentAndInterpolationConvergence) {
   // With exact ZOH there is no time-step error: the step is the controller's sample period, a
   // property of the design, not of the integration. What the simulation approximates is (a) the
-  // load frozen per segment (load_segment_N, default 5 N) and (b) the interpolation of the
-  // exact maps in F (family_tolerance, default 1e-7). The usual convergence check of a time
-  // integrator, "F_max changes by less than 0.5 % when the step is halved", therefore becomes: halve the segment (5 -> 2.5 N; at
+  // load frozen per segment (load_segment_N; automatic by default, 5 N at 1000 N/s for this
+  // model, load_segment.h; the slow ramps it is made for: load_segment_test.cc) and (b) the
+  // interpolation of the exact maps in F (family_tolerance, default 1e-7). The usual
+  // convergence check of a time integrator, "F_max changes by less than 0.5 % when the step is
+  // halved", therefore becomes: halve the segment (5 -> 2.5 N; at
   // 1000 N/s a segment is a whole number of 1 N blocks, so 2.5 N is realised as 3 N, and a
   // 2 N run is added) and tighten the tolerance (1e-7 -> 1e-10), for the passive beam (F at
   // 0.5 mm) and the default controlled design (ramp F_max), 0 -> 4500 N at 1000 N/s.
