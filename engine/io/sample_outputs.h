@@ -107,7 +107,7 @@ void visit_sample_outputs(Outputs& o, V&& v) {
            o.peak_stack_force_N);
   v.number({"peak_stroke_m", "m",
             "largest piezo stack stroke (elongation along the stack) on the ramp, over both supports and "
-            "every sample up to F_max_N",
+            "every sample up to F_max_N (NaN unless simulation.track_stroke or a stroke limit)",
             Summary::none, {}, FiniteIfOk::no, true},
            o.peak_stroke_m);
   v.choice({"ramp_outcome", "",

@@ -9,6 +9,8 @@
 #include "engine/control/actuators.h"
 #include "engine/control/gauge_readout.h"
 
+#include "engine/simulate/load_segment.h"
+
 namespace buckle::simulate {
 
 const char* to_string(RampStatus s) {
@@ -106,16 +108,20 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
                            setup.imperfection.force_N * std::sin(theta)};
   const long long samples = static_cast<long long>(std::ceil(ramp.duration_s() / T - 1e-9));
   const double block_load = ramp.ramp_rate_N_per_s * T * S;
-  const long long blocks_per_segment =
-      std::max<long long>(1, std::llround(sim.load_segment_N / block_load));
+  // load_segment.h: at most one period of the first mode and 5 N, unless set explicitly.
+  const double segment_N = segment_load_N(
+      sim, ramp.ramp_rate_N_per_s, sim.load_segment_N > 0 ? 0.0 : truth.first_mode_Hz);
+  const long long blocks_per_segment = simulate::blocks_per_segment(segment_N, block_load);
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit = sim.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
   const double stroke_limit = setup.actuator.stroke_limit_m;
 
   int n[2];
   Eigen::VectorXd x0[2];
-  constexpr int q = PlanarPlant::kOutputs;
-  using Outputs = Eigen::Matrix<double, q, 1>;
+  // Outputs per sample and plane: gauges, midspan, and where strokes are tracked the extension ends.
+  const int q = truth.planes[0].outputs;
+  const bool strokes = q == PlanarPlant::kOutputs;
+  using Outputs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, PlanarPlant::kOutputs, 1>;
   Outputs o0[2];
   for (int p = 0; p < 2; ++p) {
     x0[p] = truth.planes[p].discrete_static_state(ramp.start_N, f_imp[p]);
@@ -155,16 +161,21 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       const double F = std::min(ramp.load_at(t), ramp.end_N);
       Outputs o[2];
       for (int p = 0; p < 2; ++p) {
-        o[p] = s.base[p].segment<q>(q * i);
+        o[p] = s.base[p].segment(q * i, q);
         // q x 3i: Eigen's own coefficient loop (a BLAS call per sample costs more than it).
         if (i > 0) o[p].noalias() += plant.block(p).out.block(q * i, n[p], q, 3 * i).lazyProduct(s.z[p].segment(n[p], 3 * i));
       }
       const Eigen::Vector4d y(o[0](0), o[1](0), o[0](1), o[1](1));
       const double v = o[0](2), wc = o[1](2);
       const double d = std::hypot(v, wc);
-      const double stroke = std::max(
-          control::stack_strokes(Eigen::Vector2d(o[0](3), o[1](3)), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff(),
-          control::stack_strokes(Eigen::Vector2d(o[0](4), o[1](4)), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff());
+      const double stroke =
+          strokes ? std::max(control::stack_strokes(Eigen::Vector2d(o[0](3), o[1](3)), setup.actuator.first_stack_angle_deg)
+                                 .cwiseAbs()
+                                 .maxCoeff(),
+                             control::stack_strokes(Eigen::Vector2d(o[0](4), o[1](4)), setup.actuator.first_stack_angle_deg)
+                                 .cwiseAbs()
+                                 .maxCoeff())
+                  : 0.0;
       r.steps = k;
       r.t_end_s = t;
       auto emit = [&] {
@@ -243,7 +254,10 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   }
   std::vector<RampResult> results;
   results.reserve(runs.size());
-  for (VariantState& s : runs) results.push_back(std::move(s.result));
+  for (VariantState& s : runs) {
+    if (!strokes) s.result.peak_stroke_m = std::nan("");
+    results.push_back(std::move(s.result));
+  }
   return results;
 }
 

@@ -127,7 +127,9 @@ Eigen::VectorXd PlanarPlant::static_state(double F, double f_imp) const {
 
 int PlanarPlant::discrete_states() const { return states + 2 * numerics::delay_buffers(delay_samples); }
 
-Eigen::MatrixXd PlanarPlant::discrete_outputs() const { return numerics::delayed_outputs(C_out, 2, delay_samples); }
+Eigen::MatrixXd PlanarPlant::discrete_outputs() const {
+  return numerics::delayed_outputs(C_out.topRows(outputs), 2, delay_samples);
+}
 
 Eigen::VectorXd PlanarPlant::discrete_static_state(double F, double f_imp) const {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(discrete_states());

@@ -49,6 +49,9 @@ struct PlanarPlant {
   // numerics/input_delay.h): it acts on the sampled plant only, whose state appends the
   // delayed commands of both supports (2 per buffer) to the continuous state.
   double delay_samples = 0.0;
+  // The sampled plant's outputs: the first 3 rows of C_out, or all kOutputs where the ramp
+  // tracks the stacks' strokes (truth_plant.h, LoopHardware::strokes).
+  int outputs = kOutputs - 2;
   Eigen::MatrixXd A0;    // [states x states] A(F) = A0 + F A1
   Eigen::MatrixXd A1;
   Eigen::MatrixXd B;     // [states x 3] inputs (u_A, u_B, f_imp)
@@ -64,7 +67,7 @@ struct PlanarPlant {
 
   // The sampled plant's state: the continuous state, then the delayed commands.
   int discrete_states() const;
-  // Its outputs [3 x discrete_states()]: C_out, zero on the delayed commands.
+  // Its outputs [outputs x discrete_states()]: those rows of C_out, zero on the delayed commands.
   Eigen::MatrixXd discrete_outputs() const;
   // Its state of static equilibrium (static_state, no command before the start: zeros).
   Eigen::VectorXd discrete_static_state(double axial_load_N, double imperfection_force_N) const;

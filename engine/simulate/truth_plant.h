@@ -12,6 +12,7 @@
 #include "engine/model/structural_model.h"
 #include "engine/simulate/plant_family.h"
 #include "engine/simulate/planar_plant.h"
+#include "engine/simulate/simulation_parameters.h"
 
 namespace buckle::simulate {
 
@@ -23,10 +24,12 @@ struct LoopHardware {
   int filter_order = 0;
   double filter_cutoff_Hz = 0.0;
   double delay_samples = 0.0;
+  bool strokes = false;  // the sampled outputs include the extension ends (the stacks' strokes)
 };
 
-// The hardware of the controller's parameters.
-LoopHardware loop_hardware(const control::ControllerParameters& controller);
+// The hardware of the controller's parameters; strokes are tracked where the simulation asks
+// for them or the actuators have a stroke limit.
+LoopHardware loop_hardware(const control::ControllerParameters& controller, const SimulationParameters& simulation);
 
 struct TruthPlant {
   std::shared_ptr<const model::StructuralModel> model;
@@ -35,6 +38,7 @@ struct TruthPlant {
   double step_s = 0;      // sample period T
   int lift = 1;           // samples per lifted block (plant_family.h)
   double F_lo_N = 0, F_hi_N = 0;
+  double first_mode_Hz = 0;  // load_segment.h: the higher of the planes' lowest natural frequencies at F = 0
 
   // The sampled plant's state count (continuous states + delayed commands).
   int states(int plane) const { return planes[plane].discrete_states(); }
@@ -45,7 +49,8 @@ TruthPlant build_truth_plant(std::shared_ptr<const model::StructuralModel> model
                              int lift, const LoopHardware& hardware, double F_lo_N, double F_hi_N,
                              double family_tolerance, bool with_family = true);
 
-// Samples per lifted block for a ramp: at most 10, and no more than one load segment holds.
+// Samples per lifted block for a ramp: at most 10, and no more than one load segment of
+// load_segment_N holds (0, automatic: of its largest load, 5 N; load_segment.h).
 int lift_for(double load_segment_N, double ramp_rate_N_per_s, double sample_period_s);
 
 }  // namespace buckle::simulate

@@ -23,6 +23,7 @@
 
 #include "engine/control/actuators.h"
 #include "engine/numerics/zoh_exponential.h"
+#include "engine/simulate/load_segment.h"
 #include "tests/simulate/simulate_test_support.h"
 
 namespace buckle::simulate {
@@ -60,7 +61,9 @@ ReferenceRun reference_ramp(const RampCase& c, const TruthPlant& truth, control:
   const int S = truth.lift;
   const long long samples = static_cast<long long>(std::ceil(ramp.duration_s() / T - 1e-9));
   const double block_load = ramp.ramp_rate_N_per_s * T * S;
-  const long long blocks_per_segment = std::max<long long>(1, std::llround(setup.simulation.load_segment_N / block_load));
+  const double segment_N =
+      segment_load_N(setup.simulation, ramp.ramp_rate_N_per_s, first_mode_frequency_Hz(*truth.model));
+  const long long blocks_per_segment = std::max<long long>(1, std::llround(segment_N / block_load));
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit =
       setup.simulation.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
@@ -263,9 +266,11 @@ TEST(ClosedLoop, InterpolatedFamilyAgreesWithDirectExpm) {
 TEST(ClosedLoop, SegmentAndInterpolationConvergence) {
   // With exact ZOH there is no time-step error: the step is the controller's sample period, a
   // property of the design, not of the integration. What the simulation approximates is (a) the
-  // load frozen per segment (load_segment_N, default 5 N) and (b) the interpolation of the
-  // exact maps in F (family_tolerance, default 1e-7). The usual convergence check of a time
-  // integrator, "F_max changes by less than 0.5 % when the step is halved", therefore becomes: halve the segment (5 -> 2.5 N; at
+  // load frozen per segment (load_segment_N; automatic by default, 5 N at 1000 N/s for this
+  // model, load_segment.h; the slow ramps it is made for: load_segment_test.cc) and (b) the
+  // interpolation of the exact maps in F (family_tolerance, default 1e-7). The usual
+  // convergence check of a time integrator, "F_max changes by less than 0.5 % when the step is
+  // halved", therefore becomes: halve the segment (5 -> 2.5 N; at
   // 1000 N/s a segment is a whole number of 1 N blocks, so 2.5 N is realised as 3 N, and a
   // 2 N run is added) and tighten the tolerance (1e-7 -> 1e-10), for the passive beam (F at
   // 0.5 mm) and the default controlled design (ramp F_max), 0 -> 4500 N at 1000 N/s.
@@ -673,6 +678,7 @@ TEST(ClosedLoop, PeakStackForceIsTheLargestStackForceOfTheTrace) {
   RampCase c = controlled_case();
   c.load = {0, 3000, 1000};
   c.simulation.decimation = 1;
+  c.simulation.track_stroke = true;
   const RampRun run = run_ramp(c, true);
   double peak = 0;
   for (const TraceSample& s : run.trace)
@@ -681,6 +687,13 @@ TEST(ClosedLoop, PeakStackForceIsTheLargestStackForceOfTheTrace) {
   EXPECT_GT(peak, 1.0);
   EXPECT_DOUBLE_EQ(run.result.peak_stack_force_N, peak);
   EXPECT_GT(run.result.peak_stroke_m, 0.0);
+  // Tracking the strokes changes nothing else (the lifted maps with two more output rows round
+  // differently: the same ramp to rounding), and without it there is no stroke.
+  c.simulation.track_stroke = false;
+  const RampRun untracked = run_ramp(c, true);
+  EXPECT_TRUE(std::isnan(untracked.result.peak_stroke_m));
+  EXPECT_NEAR(untracked.result.F_max_N, run.result.F_max_N, 1e-9 * run.result.F_max_N);
+  EXPECT_NEAR(untracked.result.peak_stack_force_N, run.result.peak_stack_force_N, 1e-6 * run.result.peak_stack_force_N);
   // The passive beam commands nothing.
   const RampRun passive = run_ramp(passive_case());
   EXPECT_EQ(passive.result.peak_stack_force_N, 0.0);
@@ -692,6 +705,7 @@ TEST(ClosedLoop, PeakStackForceIsTheLargestStackForceOfTheTrace) {
 TEST(ClosedLoop, StrokeLimitEndsTheRamp) {
   RampCase c = controlled_case();
   c.load = {0, 4500, 1000};
+  c.simulation.track_stroke = true;
   const RampRun free = run_ramp(c);
   ASSERT_GT(free.result.peak_stroke_m, 0.0);
   c.controller.actuator.stroke_limit_m = 0.5 * free.result.peak_stroke_m;

@@ -87,7 +87,7 @@ TEST(PlantFamily, LiftedInterpolationMatchesLiftedDirectMaps) {
     LiftedPlant interpolated;
     family.evaluate_lifted(F, interpolated);
     const DiscretePlant d = discretize_exact(paper_plane(), F, kT);
-    const LiftedPlant direct = lift_plant(d.E, d.G, paper_plane().C_out, S);
+    const LiftedPlant direct = lift_plant(d.E, d.G, paper_plane().discrete_outputs(), S);
     ASSERT_EQ(interpolated.lift, S);
     const double e_top = relative_error(interpolated.top, direct.top);
     const double e_out = relative_error(interpolated.out, direct.out);
@@ -116,7 +116,7 @@ TEST(PlantFamily, NodesAreReturnedExactly) {
     LiftedPlant block;
     family.evaluate_lifted(F, block);
     const DiscretePlant d = discretize_exact(paper_plane(), F, kT);
-    const LiftedPlant direct = lift_plant(d.E, d.G, paper_plane().C_out, S);
+    const LiftedPlant direct = lift_plant(d.E, d.G, paper_plane().discrete_outputs(), S);
     EXPECT_TRUE(block.top == direct.top) << "F = " << F;
     EXPECT_TRUE(block.out == direct.out) << "F = " << F;
     // One ulp away the barycentric formula is evaluated with F - F_j ~ 1e-13: still the node's
