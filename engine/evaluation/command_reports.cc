@@ -54,6 +54,47 @@ void add_matrices(nlohmann::json& point, const control::SchedulePoint& p, const 
   point["R"] = matrix_json(control::input_weight_matrix(c.r));
 }
 
+nlohmann::json complex_list(const std::vector<std::complex<double>>& v, double below) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& z : v)
+    if (std::abs(z) < below) a.push_back({{"re", z.real()}, {"im", z.imag()}});
+  return a;
+}
+
+// One load's margins (stability_json): RHP zeros listed up to the sample rate's 2 pi f_s
+// (the floor takes all of them).
+nlohmann::json load_margins_json(const simulate::LoadMargins& m, const StabilityReport& report) {
+  const double listed = 2 * std::numbers::pi * report.sample_rate_Hz;
+  nlohmann::json planes = nlohmann::json::array();
+  for (const simulate::PlaneMargins& p : m.planes) {
+    nlohmann::json loops = nlohmann::json::array();
+    const double tau = simulate::loop_delay_s(report.delay_samples, 1.0 / report.sample_rate_Hz);
+    for (const simulate::ChannelPolesZeros& c : p.channels)
+      loops.push_back({{"channel", simulate::to_string(c.channel)},
+                       {"rhp_poles_per_s", complex_list(c.rhp_poles, INFINITY)},
+                       {"rhp_zeros_per_s", complex_list(c.rhp_zeros, listed)},
+                       {"sensitivity_floor", simulate::sensitivity_floor(c, tau)}});
+    nlohmann::json higher = nullptr;
+    if (p.higher.mode > 0)
+      higher = {{"mode", p.higher.mode},
+                {"frequency_Hz", p.higher.frequency_Hz},
+                {"modulus", p.higher.modulus},
+                {"distance_to_unit_circle", p.higher.distance}};
+    planes.push_back({{"plane", p.plane == 0 ? "y" : "z"},
+                      {"spectral_radius", number_or_null(p.spectral_radius)},
+                      {"loops", loops},
+                      {"sensitivity_floor", p.sensitivity_floor},
+                      {"sensitivity_peak", number_or_null(p.peak.peak)},
+                      {"sensitivity_peak_frequency_Hz", number_or_null(p.peak.frequency_Hz)},
+                      {"gain_margin", {number_or_null(p.gain.lo), number_or_null(p.gain.hi)}},
+                      {"extra_delay_samples", number_or_null(p.extra_delay_samples)},
+                      {"closest_higher_mode", higher}});
+  }
+  return {{"load_N", m.load_N},
+          {"fraction_of_F_max_eigen", report.boundary.F_max_eigen_N > 0 ? m.load_N / report.boundary.F_max_eigen_N : 1.0},
+          {"planes", planes}};
+}
+
 }  // namespace
 
 ModelReport model_report(const StudyDefinition& study) {
@@ -162,6 +203,20 @@ StabilityReport stability_report(const StudyDefinition& s, const StabilityReques
     r.boundary = simulate::stability_boundary(truth, schedule.get(), in.controller, bo);
     r.F_cr_N = truth.model->F_cr_N;
     r.continuous = request.continuous;
+    r.required = s.evaluate.margins;
+    r.sample_rate_Hz = in.controller.sample_rate_Hz;
+    r.delay_samples = in.controller.computation_delay_samples;
+    if (request.margins && !request.continuous) {
+      if (schedule)
+        for (double share : {1.0, 0.9})
+          r.margins.push_back(simulate::load_margins(truth, *schedule, share * r.boundary.F_max_eigen_N));
+      if (s.evaluate.margins.enabled()) {
+        EvaluateParameters ev = s.evaluate;
+        ev.eigen_scan_step_N = request.scan_step_N;
+        ev.eigen_tolerance_N = request.tolerance_N;
+        r.robust = robust_margins(in, truth, schedule.get(), ev);
+      }
+    }
     return r;
   });
 }
@@ -186,6 +241,29 @@ nlohmann::json stability_json(const StabilityReport& report) {
     j["unstable_mode"] = nullptr;
   j["evaluations"] = b.evaluations;
   j["wall_time_s"] = b.wall_time_s;
+  if (!report.margins.empty()) {
+    nlohmann::json loads = nlohmann::json::array();
+    for (const simulate::LoadMargins& m : report.margins) loads.push_back(load_margins_json(m, report));
+    j["margins"] = loads;
+  }
+  const RobustMargins& rm = report.robust;
+  j["F_max_robust_N"] = rm.boundary ? number_or_null(rm.boundary->F_max_robust_N) : nlohmann::json(nullptr);
+  j["robust_ceiling_N"] = rm.ceiling ? number_or_null(rm.ceiling->F_N) : nlohmann::json(nullptr);
+  if (rm.boundary || rm.ceiling) {
+    const MarginParameters& q = report.required;
+    nlohmann::json r;
+    r["required"] = {{"sensitivity_peak", q.sensitivity_peak > 0 ? nlohmann::json(q.sensitivity_peak) : nlohmann::json(nullptr)},
+                     {"zeta_higher", q.zeta_higher},
+                     {"gain", q.gain}};
+    r["F_max_robust_N"] = j["F_max_robust_N"];
+    r["status"] = rm.boundary ? nlohmann::json(simulate::to_string(rm.boundary->status)) : nlohmann::json(nullptr);
+    r["failed"] = rm.boundary ? nlohmann::json(rm.boundary->failed) : nlohmann::json(nullptr);
+    r["robust_ceiling_N"] = j["robust_ceiling_N"];
+    r["ceiling_status"] = rm.ceiling ? nlohmann::json(simulate::to_string(rm.ceiling->status)) : nlohmann::json(nullptr);
+    j["robust"] = r;
+  } else {
+    j["robust"] = nullptr;
+  }
   return j;
 }
 

@@ -9,10 +9,12 @@
 // located in the study file; numerics::NumericalFailure passes through.
 
 #include <memory>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "engine/control/gain_schedule.h"
 #include "engine/evaluation/evaluate.h"
+#include "engine/evaluation/robust_margins.h"
 #include "engine/evaluation/sample_evaluation.h"
 #include "engine/model/model_summary.h"
 #include "engine/simulate/stability.h"
@@ -48,16 +50,31 @@ struct StabilityRequest {
   double tolerance_N = 0.5;
   int threads = 1;  // spectra of the scan computed at once (the result does not depend on it)
   bool continuous = false;
+  // The loop's margins (simulate/loop_margins.h) at F_max_eigen and at 0.9 F_max_eigen
+  // (discrete analysis only), and with [evaluate.margins] F_max_robust and the robust ceiling.
+  bool margins = false;
 };
 struct StabilityReport {
   double F_cr_N = NAN;
   bool continuous = false;
   simulate::StabilityBoundary boundary;
+  std::vector<simulate::LoadMargins> margins;  // at F_max_eigen, 0.9 F_max_eigen
+  MarginParameters required;                   // the study's [evaluate.margins]
+  RobustMargins robust;                        // where required.enabled()
+  double sample_rate_Hz = NAN;
+  double delay_samples = 0;                    // controller.computation_delay_samples
 };
 StabilityReport stability_report(const StudyDefinition& study, const StabilityRequest& request);
 // F_cr_N, F_max_eigen_N, F_max_eigen_over_F_cr, status, time_domain, unstable_mode {load_N,
 // plane, frequency_Hz, growth_rate_per_s, structural_mode, structural_fraction, kind} or null,
-// evaluations, wall_time_s.
+// evaluations, wall_time_s; with margins: `margins` [{load_N, fraction_of_F_max_eigen, planes
+// [{plane, spectral_radius, loops [{channel, rhp_poles_per_s, rhp_zeros_per_s [{re, im}],
+// sensitivity_floor}], sensitivity_floor, sensitivity_peak, sensitivity_peak_frequency_Hz,
+// gain_margin [lo, hi], extra_delay_samples, closest_higher_mode {mode, frequency_Hz, modulus,
+// distance_to_unit_circle}}]}], and always F_max_robust_N, robust_ceiling_N (null unless
+// [evaluate.margins] sets them) and `robust` (null, or {required {sensitivity_peak,
+// zeta_higher, gain}, F_max_robust_N, status, failed, robust_ceiling_N, ceiling_status}).
+// README, "Margins", lists them with units.
 nlohmann::json stability_json(const StabilityReport& report);
 
 // ---- buckle simulate ----

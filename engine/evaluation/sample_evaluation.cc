@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/control/controller_kinds.h"
+#include "engine/evaluation/robust_margins.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/simulate/stability.h"
 #include "engine/study/parameter_paths.h"
@@ -236,6 +237,13 @@ SampleOutcome evaluate_values(const StudyDefinition& nominal, const std::vector<
         out.unstable_growth_rate_per_s = b.mode.growth_rate_per_s;
         out.unstable_mode = b.mode.structural_mode;
       }
+    }
+    if (ev.margins.enabled()) {
+      std::optional<control::GainSchedule> own;
+      if (schedule) own.emplace(*schedule);
+      const RobustMargins r = robust_margins(in, *truth, own ? &*own : nullptr, ev);
+      if (r.boundary) out.F_max_robust_N = r.boundary->F_max_robust_N;
+      if (r.ceiling) out.robust_ceiling_N = r.ceiling->F_N;
     }
   } catch (const InvalidParameter& e) {
     out.ok = false;

@@ -71,6 +71,8 @@ struct SampleOutputs {
   double unstable_frequency_Hz = kNotEvaluated;
   double unstable_growth_rate_per_s = kNotEvaluated;
   int unstable_mode = 0;        // 1-based structural mode, 0 if none
+  double F_max_robust_N = kNotEvaluated;   // [evaluate.margins] set
+  double robust_ceiling_N = kNotEvaluated;  // [evaluate.margins] sensitivity_peak set
   double wall_time_s = kNotEvaluated;
 };
 
@@ -109,6 +111,15 @@ void visit_sample_outputs(Outputs& o, V&& v) {
            o.unstable_growth_rate_per_s);
   v.integer({"unstable_mode", "", "1-based structural mode the unstable pole belongs to (0 if none or unknown)"},
             o.unstable_mode);
+  v.number({"F_max_robust_N", "N",
+            "largest frozen load up to which the loop is stable and meets the margins of [evaluate.margins] "
+            "(NaN where none are set)"},
+           o.F_max_robust_N);
+  v.number({"robust_ceiling_N", "N",
+            "load at which the sensitivity floor of the plant's RHP poles and zeros alone reaches "
+            "evaluate.margins.sensitivity_peak: no controller with this gauge and actuator placement meets it above "
+            "(NaN where no peak is set)"},
+           o.robust_ceiling_N);
   v.number({"wall_time_s", "s", "wall-clock time spent evaluating the sample"}, o.wall_time_s);
 }
 

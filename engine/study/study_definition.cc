@@ -26,6 +26,8 @@ void StudyDefinition::validate_fields() const {
   controller.validate();
   simulation.validate();
   evaluate.validate();
+  if (!evaluate.margins.zeta_higher.empty() && model.damping.model != model::DampingModel::modal)
+    throw InvalidParameter("evaluate.margins.zeta_higher", "[...]", "needs model.damping.model = \"modal\" (zeta_higher is a modal damping ratio)");
 }
 
 void StudyDefinition::validate() const {

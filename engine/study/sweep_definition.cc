@@ -84,6 +84,37 @@ void EvaluateParameters::validate() const {
     throw InvalidParameter("evaluate.eigen_scan_step_N", format_value(eigen_scan_step_N), "must be > 0");
   if (!std::isfinite(eigen_tolerance_N) || eigen_tolerance_N <= 0)
     throw InvalidParameter("evaluate.eigen_tolerance_N", format_value(eigen_tolerance_N), "must be > 0");
+  margins.validate();
+}
+
+namespace {
+
+std::string list_text(const std::vector<double>& v) {
+  std::string t = "[";
+  for (size_t i = 0; i < v.size(); ++i) t += (i ? ", " : "") + format_value(v[i]);
+  return t + "]";
+}
+
+}  // namespace
+
+void MarginParameters::validate() const {
+  if (!std::isfinite(sensitivity_peak) || sensitivity_peak < 0 || (sensitivity_peak > 0 && sensitivity_peak <= 1))
+    throw InvalidParameter("evaluate.margins.sensitivity_peak", format_value(sensitivity_peak),
+                           "must be > 1 (no loop has a peak below 1), or 0 for none");
+  if (!zeta_higher.empty()) {
+    const std::string key = "evaluate.margins.zeta_higher", text = list_text(zeta_higher);
+    if (zeta_higher.size() != 2) throw InvalidParameter(key, text, "must be a range [lo, hi]");
+    for (double z : zeta_higher)
+      if (!std::isfinite(z) || z < 0 || z >= 1) throw InvalidParameter(key, text, "must lie in [0, 1)");
+    if (zeta_higher[0] > zeta_higher[1]) throw InvalidParameter(key, text, "lo > hi");
+  }
+  if (!gain.empty()) {
+    const std::string key = "evaluate.margins.gain", text = list_text(gain);
+    if (gain.size() != 2) throw InvalidParameter(key, text, "must be a range [lo, hi]");
+    if (gain[0] > gain[1]) throw InvalidParameter(key, text, "lo > hi");
+    if (!(std::isfinite(gain[0]) && std::isfinite(gain[1]) && gain[0] > 0 && gain[0] <= 1 && gain[1] >= 1))
+      throw InvalidParameter(key, text, "must hold the nominal gain: 0 < lo <= 1 <= hi, finite");
+  }
 }
 
 }  // namespace buckle::study

@@ -38,6 +38,7 @@
 //   passive = true     # also run the passive ramp (F_adm_passive)
 //   traces = 1         # keep load-deflection traces of this many samples
 //   trace_selection = "first"   # first (the first samples in plan order) | worst (lowest F_max)
+//   [evaluate.margins]          # MarginParameters below
 
 #include <cstddef>
 #include <optional>
@@ -106,6 +107,29 @@ const char* to_string(AppliesTo a);  // "truth" | "design" | "both", as in the s
 std::string applies_to_column(const SweepParameter& p);
 
 enum class EvaluateMode { ramp, eigen, both };
+
+// [evaluate.margins]: margins the frozen-load loop must keep (simulate/loop_margins.h). Set,
+// they add F_max_robust_N (the largest load up to which the loop is stable and meets all of
+// them) and, with a sensitivity peak, robust_ceiling_N (the load at which the sensitivity floor
+// of the plant's RHP poles and zeros alone reaches the peak) to every sample.
+//   sensitivity_peak = 4.0        # max ||S_i||_inf at the plant input; 0 = none; else > 1
+//   zeta_higher = [0.001, 0.0045] # the loop must also hold with model.damping.zeta_higher at both ends
+//   gain = [0.8, 1.25]            # ... and for every input gain in [lo, hi] (0 < lo <= 1 <= hi)
+struct MarginParameters {
+  double sensitivity_peak = 0.0;
+  std::vector<double> zeta_higher;
+  std::vector<double> gain;
+
+  bool enabled() const { return sensitivity_peak > 0 || !zeta_higher.empty() || !gain.empty(); }
+  void validate() const;
+
+  template <class V>
+  void visit(V& v) {
+    v.number("sensitivity_peak", sensitivity_peak, "1", "max sensitivity peak at the plant input, 0 = none");
+    v.number_list("zeta_higher", zeta_higher, "1", "[lo, hi]: zeta_higher range the loop must hold for");
+    v.number_list("gain", gain, "1", "[lo, hi]: input gain range the loop must hold for");
+  }
+};
 enum class TraceSelection { first, worst };
 
 struct EvaluateParameters {
@@ -115,6 +139,7 @@ struct EvaluateParameters {
   TraceSelection trace_selection = TraceSelection::first;
   double eigen_scan_step_N = 500.0;
   double eigen_tolerance_N = 0.5;
+  MarginParameters margins;
 
   void validate() const;
 
@@ -129,6 +154,7 @@ struct EvaluateParameters {
              {{"first", TraceSelection::first}, {"worst", TraceSelection::worst}}, "which samples keep traces");
     v.number("eigen_scan_step_N", eigen_scan_step_N, "N", "load step of the stability scan");
     v.number("eigen_tolerance_N", eigen_tolerance_N, "N", "width of the final bracket of F_max_eigen");
+    v.table("margins", [&](auto& s) { margins.visit(s); });
   }
 };
 

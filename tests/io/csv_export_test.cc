@@ -91,7 +91,8 @@ TEST(CsvExport, ColumnsNameParametersAndOutputsWithTheirUnits) {
       "model.support_A.k_r_y [N m]", "controller.q.q1 [1]", "simulation.ramp_rate_N_per_s [N/s]",
       "F_max_N [N]", "F_max_over_F_cr [1]", "F_max_eigen_N [N]", "F_adm_passive_N [N]", "F_cr_N [N]",
       "F_cr_reduced_N [N]", "ramp_outcome", "eigen_outcome", "unstable_frequency_Hz [Hz]",
-      "unstable_growth_rate_per_s [1/s]", "unstable_mode", "wall_time_s [s]"};
+      "unstable_growth_rate_per_s [1/s]", "unstable_mode", "F_max_robust_N [N]", "robust_ceiling_N [N]",
+      "wall_time_s [s]"};
   EXPECT_EQ(headers, expected);
   // Every per-sample output is a column, in list order, after the parameters.
   std::vector<std::string> outputs;
@@ -166,6 +167,8 @@ std::vector<std::string> expected_fields(const SampleRow& r) {
   f.push_back(csv_number(r.unstable_frequency_Hz));
   f.push_back(csv_number(r.unstable_growth_rate_per_s));
   f.push_back(std::to_string(r.unstable_mode));
+  f.push_back(csv_number(r.F_max_robust_N));
+  f.push_back(csv_number(r.robust_ceiling_N));
   f.push_back(csv_number(r.wall_time_s));
   return f;
 }

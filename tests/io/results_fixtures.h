@@ -128,6 +128,8 @@ inline SampleRow row_from(int64_t index, int64_t v) {
   r.unstable_frequency_Hz = 20 + x;
   r.unstable_growth_rate_per_s = 0.1 * x;
   r.unstable_mode = static_cast<int>(v % 4) + 1;
+  r.F_max_robust_N = v % 3 == 0 ? kNotEvaluated : 3000 + x;
+  r.robust_ceiling_N = v % 3 == 0 ? kNotEvaluated : 5100 + x;
   r.wall_time_s = 0.01 * x;
   return r;
 }
@@ -158,6 +160,8 @@ inline std::string row_inconsistency(const SampleRow& r) {
   if (!same_double(r.unstable_frequency_Hz, e.unstable_frequency_Hz)) return "unstable_frequency_Hz";
   if (!same_double(r.unstable_growth_rate_per_s, e.unstable_growth_rate_per_s)) return "unstable_growth_rate_per_s";
   if (r.unstable_mode != e.unstable_mode) return "unstable_mode";
+  if (!same_double(r.F_max_robust_N, e.F_max_robust_N)) return "F_max_robust_N";
+  if (!same_double(r.robust_ceiling_N, e.robust_ceiling_N)) return "robust_ceiling_N";
   if (!same_double(r.wall_time_s, e.wall_time_s)) return "wall_time_s";
   return "";
 }
