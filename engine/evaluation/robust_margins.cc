@@ -39,7 +39,7 @@ RobustMargins robust_margins(const EvaluationInput& in, const simulate::TruthPla
   if (m.sensitivity_peak > 0) {
     const double F_cr = truth.model->F_cr_N;
     const double tau = simulate::loop_delay_s(in.controller.computation_delay_samples, truth.step_s);
-    out.ceiling = simulate::robust_ceiling(truth, tau, m.sensitivity_peak, F_cr, kCeilingRangeOverFcr * F_cr,
+    out.ceiling = simulate::robust_ceiling(truth, tau, m.sensitivity_peak, kCeilingStartOverFcr * F_cr, kCeilingRangeOverFcr * F_cr,
                                            kCeilingStepOverFcr * F_cr, ev.eigen_tolerance_N);
   }
   return out;

@@ -133,7 +133,7 @@ Eigen::Matrix2cd input_sensitivity_direct(const LoopParts& s, double theta) {
   const cd z = std::polar(1.0, theta);
   const int n = static_cast<int>(s.E.rows());
   const Eigen::MatrixXcd R = z * Eigen::MatrixXcd::Identity(n, n) - s.E.cast<cd>();
-  const Eigen::Matrix2cd P = s.C.cast<cd>() * R.fullPivLu().solve(s.G.cast<cd>());
+  const Eigen::Matrix2cd P = s.C.cast<cd>() * R.partialPivLu().solve(s.G.cast<cd>());
   return (Eigen::Matrix2cd::Identity() - law_response(s.law, z) * P).inverse();
 }
 
@@ -215,14 +215,13 @@ GainInterval gain_margin_interval(const LoopParts& parts) {
     g = next;
   }
   g = 1.0;
-  gi.lo = 0.0;
-  while (true) {
-    const double next = g > kGainMin ? std::max(g / kGainStep, kGainMin) : 0.0;
+  gi.lo = 0.0;  // stable down to kGainMin (at g = 0 the law's integrators sit on the unit circle)
+  while (g > kGainMin) {
+    const double next = std::max(g / kGainStep, kGainMin);
     if (!stable_at_gain(parts, next)) {
       gi.lo = bisect(g, next);
       break;
     }
-    if (next == 0.0) break;
     g = next;
   }
   return gi;

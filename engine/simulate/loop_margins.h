@@ -20,9 +20,10 @@
 //
 // Gain margin: the interval [g_lo, g_hi] around 1 of input gains g (u -> g u, i.e. G -> g G)
 // for which the loop stays stable (spectral radius < 1): from g = 1 outwards in steps of 5 %
-// (down to 0.01 and then 0; up to 10) to the first unstable gain, then bisection to 1e-3
-// relative. It is the connected interval containing 1 as seen at that resolution; g_lo = 0
-// when the loop is stable down to the open loop (below F_cr), g_hi = inf when stable to 10.
+// (down to 0.01, up to 10) to the first unstable gain, then bisection to 1e-3 relative. It is
+// the connected interval containing 1 as seen at that resolution; g_lo = 0 when the loop is
+// stable down to g = 0.01 (below F_cr; at g = 0 itself the law's integrators sit on the unit
+// circle), g_hi = inf when stable up to 10.
 //
 // Extra delay tolerated: the smallest additional computation delay Delta [samples] (on top of
 // the plant's own, controller.computation_delay_samples) that makes the loop unstable, found by
@@ -30,9 +31,11 @@
 // from phase margins): Delta scanned in steps of 0.1 samples up to 4, then bisection to 0.005
 // samples; inf if stable to 4 samples, 0 if the loop is unstable without extra delay.
 //
-// Higher modes: among the loop eigenvalues whose eigenvector is dominated (modal energy, as
-// stability.h's critical mode) by a structural mode >= 3, the one with the largest |z|: the
-// uncontrolled mode closest to the unit circle, with its distance 1 - |z|.
+// Higher modes: among the complex loop eigenvalues whose eigenvector is dominated (modal energy
+// in the unloaded modes, as stability.h's critical mode) by a structural mode >= 3, the one
+// with the largest |z|: the uncontrolled mode closest to the unit circle, with its distance
+// 1 - |z|. (Real eigenvalues are left out: near 1 they are the law's integrators, whose
+// eigenvectors' small plant parts say nothing of a mode.)
 //
 // Units: F in N, T in s, frequencies in Hz, delays in samples.
 

@@ -25,6 +25,12 @@ constexpr double kCoincident = 1e-3;
 constexpr double kSeen = 1e-6;
 // Finite generalized eigenvalues: |alpha / beta| below this multiple of ||A||_1.
 constexpr double kFinite = 1e3;
+// RHP zeros below this modulus [1/s] are refined on the transfer function (refined_zero).
+constexpr double kRefineBelow = 1e5;
+// The low-frequency model of the zeros (modal_zeros) keeps the modes below this [rad/s] whose
+// residue is above kSeenResidue of the largest.
+constexpr double kKeep = 1e6;
+constexpr double kSeenResidue = 1e-9;
 
 double norm_1(const Eigen::MatrixXd& A) { return A.cwiseAbs().colwise().sum().maxCoeff(); }
 
@@ -40,6 +46,68 @@ Eigen::VectorXcd eigenvector(const Eigen::MatrixXd& M, cd lambda) {
     v.normalize();
   }
   return v;
+}
+
+// c^T (sI - A)^-1 b.
+cd transfer(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& c, cd s) {
+  const int n = static_cast<int>(A.rows());
+  const Eigen::MatrixXcd R = s * Eigen::MatrixXcd::Identity(n, n) - A.cast<cd>();
+  return c.cast<cd>().dot(R.partialPivLu().solve(b.cast<cd>()));
+}
+
+// A zero of the pencil refined by the secant method on the transfer function itself (the pencil's
+// QZ gives the structure's zeros near 1800 1/s to only ~1e-3 relative: ||A||_1 is ~1e7 there);
+// the pencil's value where the iteration leaves its neighbourhood (1 % of |z|) or does not settle.
+cd refined_zero(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, const Eigen::VectorXd& c, cd z0) {
+  const bool real = z0.imag() == 0;
+  cd x0 = z0, x1 = z0 * (1.0 + 1e-4);
+  cd g0 = transfer(A, b, c, x0), g1 = transfer(A, b, c, x1);
+  for (int k = 0; k < 30; ++k) {
+    if (g1 == g0) break;
+    cd x2 = x1 - g1 * (x1 - x0) / (g1 - g0);
+    if (real) x2 = x2.real();
+    if (!(std::abs(x2 - z0) <= 1e-2 * std::abs(z0))) return z0;
+    if (std::abs(x2 - x1) <= 1e-13 * std::abs(x2)) return x2;
+    x0 = x1;
+    g0 = g1;
+    x1 = x2;
+    g1 = transfer(A, b, c, x1);
+  }
+  return std::abs(x1 - x0) <= 1e-9 * std::abs(x1) ? x1 : z0;
+}
+
+// The zeros of the channel's low-frequency model (plant_zeros.h): the modes with |lambda| <
+// kKeep that the channel sees, G_r(s) = d + sum_i r_i / (s - lambda_i), d = G(0) + sum_i r_i /
+// lambda_i (the rest's static response, from a solve with A), zeros = eig(Lambda - 1 r^T / d).
+std::vector<cd> modal_zeros(const Eigen::MatrixXd& A, const Eigen::EigenSolver<Eigen::MatrixXd>& modes,
+                            const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+  const Eigen::VectorXcd& lambda = modes.eigenvalues();
+  const Eigen::MatrixXcd& V = modes.eigenvectors();
+  const Eigen::VectorXcd cV = V.transpose() * c.cast<cd>();                  // c^T v_i
+  const Eigen::VectorXcd Wb = V.partialPivLu().solve(b.cast<cd>());         // (V^-1 b)_i
+  std::vector<int> kept;
+  double largest = 0;
+  for (int i = 0; i < lambda.size(); ++i)
+    if (std::abs(lambda(i)) < kKeep) largest = std::max(largest, std::abs(cV(i) * Wb(i)));
+  for (int i = 0; i < lambda.size(); ++i)
+    if (std::abs(lambda(i)) < kKeep && std::abs(cV(i) * Wb(i)) > kSeenResidue * largest) kept.push_back(i);
+  const double G0 = -c.dot(A.partialPivLu().solve(b));
+  cd d = G0;
+  for (int i : kept) d += cV(i) * Wb(i) / lambda(i);
+  const int k = static_cast<int>(kept.size());
+  Eigen::MatrixXcd Z = Eigen::MatrixXcd::Zero(k, k);
+  for (int a = 0; a < k; ++a) {
+    Z(a, a) = lambda(kept[a]);
+    for (int e = 0; e < k; ++e) Z(a, e) -= cV(kept[e]) * Wb(kept[e]) / d;
+  }
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> zs(Z, false);
+  std::vector<cd> zeros;
+  for (int a = 0; a < k; ++a) {
+    cd z = zs.eigenvalues()(a);
+    if (std::abs(z.imag()) <= 1e-10 * std::abs(z)) z = z.real();  // conjugate symmetry is not enforced
+    zeros.push_back(z);
+  }
+  return zeros;
 }
 
 }  // namespace
@@ -112,9 +180,11 @@ std::vector<ChannelPolesZeros> channel_poles_zeros(const PlanarPlant& plant, dou
       if (p.imag() != 0) out[ch].rhp_poles.push_back(std::conj(p));
     }
   }
+  const Eigen::EigenSolver<Eigen::MatrixXd> modes(A, true);
   for (int ch = 0; ch < 2; ++ch) {
-    for (const cd& z : invariant_zeros(A, b[ch], c[ch])) {
+    for (cd z : modal_zeros(A, modes, b[ch], c[ch])) {
       if (!(z.real() > 0)) continue;
+      if (std::abs(z) < kRefineBelow) z = refined_zero(A, b[ch], c[ch], z);
       bool decoupling = false;
       for (const cd& p : unseen[ch])
         decoupling = decoupling || std::abs(z - p) <= kCoincident * std::abs(p) ||
