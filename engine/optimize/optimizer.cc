@@ -28,6 +28,7 @@
 #include "engine/study/parameter_paths.h"
 #include "engine/runner/progress.h"
 #include "engine/evaluation/sample_evaluation.h"
+#include "engine/evaluation/robust_margins.h"
 #include "engine/evaluation/sample_row.h"
 #include "engine/sampling/sampling.h"
 
@@ -59,6 +60,8 @@ double design_quantity(const EvaluationInput& in, OptimizeObjective objective, c
     return simulate::simulate_ramp(*truth, &controller, ramp_setup(in)).F_max_N;
   }
   control::GainSchedule own(*schedule);
+  if (objective == OptimizeObjective::robust_margins)
+    return robust_margins(in, *truth, &own, ev).boundary.value().F_max_robust_N;
   simulate::BoundaryOptions bo;
   bo.F_start_N = in.load.start_N;
   bo.F_end_N = in.load.end_N;
@@ -196,7 +199,7 @@ class DesignObjective {
 // The design as the confirmation runs it: ramp (and eigen for an eigen objective), no passive.
 StudyDefinition confirmation_study(const StudyDefinition& study, const std::vector<double>& values) {
   StudyDefinition s = with_design(study, values);
-  s.evaluate.mode = study.optimize.objective == OptimizeObjective::eigen ? EvaluateMode::both : EvaluateMode::ramp;
+  s.evaluate.mode = study.optimize.objective == OptimizeObjective::ramp ? EvaluateMode::ramp : EvaluateMode::both;
   s.evaluate.passive = false;
   return s;
 }
@@ -383,7 +386,7 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   root.study_text = study.text;
   root.study_overrides = study.overrides;
   root.seed = opt.seed;
-  root.evaluate = opt.objective == OptimizeObjective::eigen ? "eigen" : "ramp";
+  root.evaluate = opt.objective == OptimizeObjective::ramp ? "ramp" : "eigen";
   root.n_samples = layout.n_samples_in_file;
   {
     const std::filesystem::path parent = std::filesystem::path(report.output).parent_path();
@@ -525,7 +528,9 @@ OptimizeReport run_optimization(const StudyDefinition& study, const OptimizeOpti
   // completed rows of the same design are read back instead of computed again.
   const int64_t quantity_rows = 4 * threads;  // rows computed between two flushes
   auto quantity_of = [&](const io::SampleRow& row) {
-    const double v = opt.objective == OptimizeObjective::eigen ? row.F_max_eigen_N : row.F_max_N;
+    const double v = opt.objective == OptimizeObjective::eigen            ? row.F_max_eigen_N
+                     : opt.objective == OptimizeObjective::robust_margins ? row.F_max_robust_N
+                                                                          : row.F_max_N;
     return row.status == "ok" && std::isfinite(v) ? v : study.load.start_N;
   };
   auto kept_row = [&](const std::vector<double>& values, long long position, io::SampleRow& row) {

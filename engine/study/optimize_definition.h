@@ -5,7 +5,8 @@
 //   [optimize]
 //   algorithm = "LN_BOBYQA"       # any derivative-free NLopt algorithm (LN_*, GN_*), by name
 //   local_algorithm = "LN_BOBYQA" # for GN_MLSL / GN_MLSL_LDS (and AUGLAG-style wrappers)
-//   objective = "eigen"           # eigen: F_max_eigen (fast) | ramp: ramp F_max
+//   objective = "eigen"           # eigen: F_max_eigen (fast) | ramp: ramp F_max | robust_margins:
+//                                 # F_max_robust of [evaluate.margins] (which must be set)
 //   robust = "none"               # none | mean | quantile | min over an inner Monte Carlo of
 //                                 # the study's [sweep] tolerances (common random numbers)
 //   quantile = 0.05               # robust = quantile
@@ -31,7 +32,7 @@
 
 namespace buckle::study {
 
-enum class OptimizeObjective { eigen, ramp };
+enum class OptimizeObjective { eigen, ramp, robust_margins };
 enum class RobustMeasure { none, mean, quantile, min };
 
 struct OptimizeVariable {

@@ -90,7 +90,11 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
   }
   if (objective == "eigen") d.objective = OptimizeObjective::eigen;
   else if (objective == "ramp") d.objective = OptimizeObjective::ramp;
-  else r.fail(*t->get("objective"), "objective", "must be eigen or ramp");
+  else if (objective == "robust_margins") d.objective = OptimizeObjective::robust_margins;
+  else r.fail(*t->get("objective"), "objective", "must be eigen, ramp or robust_margins");
+  if (d.objective == OptimizeObjective::robust_margins && !study.evaluate.margins.enabled())
+    r.fail(*t->get("objective"), "objective",
+           "robust_margins needs [evaluate.margins] (sensitivity_peak, zeta_higher or gain) to be set");
   if (robust == "none") d.robust = RobustMeasure::none;
   else if (robust == "mean") d.robust = RobustMeasure::mean;
   else if (robust == "quantile") d.robust = RobustMeasure::quantile;
