@@ -347,10 +347,11 @@ py::dict py_design(const std::optional<Study>& s) {
   return d;
 }
 
-py::dict py_stability(const std::optional<Study>& s, const std::optional<int>& threads) {
+py::dict py_stability(const std::optional<Study>& s, const std::optional<int>& threads, bool margins) {
   const Study& st = or_default(s);
   study::StabilityRequest request;
   request.threads = thread_count(threads);
+  request.margins = margins;
   nlohmann::json j;
   {
     py::gil_scoped_release release;
@@ -584,7 +585,7 @@ PYBIND11_MODULE(buckle, m) {
   m.def("design", &py_design, py::arg("study") = py::none(),
         "buckle design --json as a dict, plus design_loads_N, gains [n, 4, 12] and poles [n, 12] as arrays");
   m.def("stability", &py_stability, py::arg("study") = py::none(), py::arg("threads") = py::none(),
-        "buckle stability --json as a dict");
+        py::arg("margins") = true, "buckle stability --json as a dict (margins=False: --no-margins)");
   m.def("simulate", &py_simulate, py::arg("study") = py::none(), py::arg("traces") = true,
         "buckle simulate --json as a dict, plus traces {controlled, passive} of arrays");
   m.def("evaluate", &py_evaluate, py::arg("study"), py::arg("samples"), py::arg("threads") = py::none(),

@@ -25,7 +25,7 @@ def main():
         for plane in ("y", "z"):
             s.set(f"controller.q.q1_{plane}", 10.0 ** x[0]).set(f"controller.q.integral_q1_{plane}", 10.0 ** x[1])
         try:
-            F = buckle.stability(s)["F_max_eigen_N"]
+            F = buckle.stability(s, margins=False)["F_max_eigen_N"]
         except buckle.ComputationError:  # a weight pair the CARE refuses
             F = 0.0
         history.append((x[0], x[1], F))
