@@ -138,12 +138,18 @@ template <class M>
 struct OutputWriter {
   M& m;
   int64_t row;
-  void number(const OutputInfo& o, double v) { m.write_double_row(sample_path(o), row, v); }
+  // An output the file's layout version does not have (added after it) is not written.
+  void number(const OutputInfo& o, double v) {
+    if (m.has_dataset(sample_path(o))) m.write_double_row(sample_path(o), row, v);
+  }
   void integer(const OutputInfo& o, int v) {
+    if (!m.has_dataset(sample_path(o))) return;
     const int32_t x = v;
     h5::write_rows(m.dataset(sample_path(o)), row, 1, H5::PredType::NATIVE_INT32, &x);
   }
-  void choice(const OutputInfo& o, const std::string& v, ChoiceValues) { m.write_string_row(sample_path(o), row, v); }
+  void choice(const OutputInfo& o, const std::string& v, ChoiceValues) {
+    if (m.has_dataset(sample_path(o))) m.write_string_row(sample_path(o), row, v);
+  }
 };
 
 // The per-sample outputs of a block of rows, read one dataset at a time (ColumnsReader, in
@@ -161,13 +167,19 @@ struct ColumnsReader {
   OutputColumns& c;
   void number(const OutputInfo& o, const double&) {
     c.numbers.emplace_back(static_cast<std::size_t>(count), std::nan(""));
+    if (!m.has_dataset(sample_path(o))) return;  // not in the file's layout version: not evaluated
     h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_DOUBLE, c.numbers.back().data());
   }
   void integer(const OutputInfo& o, const int&) {
     c.integers.emplace_back(static_cast<std::size_t>(count), 0);
+    if (!m.has_dataset(sample_path(o))) return;
     h5::read_rows(m.dataset(sample_path(o)), first, count, H5::PredType::NATIVE_INT32, c.integers.back().data());
   }
   void choice(const OutputInfo& o, const std::string&, ChoiceValues) {
+    if (!m.has_dataset(sample_path(o))) {
+      c.choices.emplace_back(static_cast<std::size_t>(count), std::string());
+      return;
+    }
     c.choices.push_back(m.read_string_rows(sample_path(o), first, count));
   }
 };
@@ -646,6 +658,14 @@ struct ResultsFile::Impl {
   void require_writable() const {
     require_open();
     if (!writable) fail(Reason::io, path, "results file '" + path + "' is open read-only");
+  }
+  // Whether the file has the dataset p (cached): a per-sample output added after the file's
+  // layout version (F_max_robust_N in a version 1 file) is absent and reads as not evaluated.
+  std::map<std::string, bool> present;
+  bool has_dataset(const std::string& p) {
+    auto it = present.find(p);
+    if (it == present.end()) it = present.emplace(p, h5::exists(file, p)).first;
+    return it->second;
   }
   const H5::DataSet& dataset(const std::string& p) {
     auto it = datasets.find(p);

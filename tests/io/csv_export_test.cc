@@ -212,7 +212,7 @@ TEST_F(CsvExportFile, AllRowsAddTheNeverCompletedOnesWithTheirFlag) {
   std::vector<std::string> pending = {"-1", "0", "0", "pending", ""};
   for (int j = 0; j < 3; ++j) pending.push_back("");
   for (int j = 0; j < 6; ++j) pending.push_back("");
-  for (const char* x : {"", "", "", "", "0", ""}) pending.push_back(x);
+  for (const char* x : {"", "", "", "", "0", "", "", ""}) pending.push_back(x);
   EXPECT_EQ(split_commas(lines[5]), pending);
   EXPECT_EQ(split_commas(lines[6]), pending);
 }

@@ -782,14 +782,12 @@ INSTANTIATE_TEST_SUITE_P(Optimizer, Objectives,
                                            ObjectiveCase{"ramp_quantile", "ramp", "quantile"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-}  // namespace
-}  // namespace buckle::study
 
 // objective = "robust_margins": the objective is F_max_robust of [evaluate.margins], as `buckle
 // run` computes it for the same design, and it needs the margins to be set.
 TEST(OptimizerInput, RobustMarginsObjectiveIsFmaxRobust) {
   const std::string text =
-      "[load]\nend_N = 3200.0\n[evaluate]\nmode = \"eigen\"\npassive = false\n[evaluate.margins]\n"
+      "[load]\nend_N = 4000.0\n[evaluate]\nmode = \"eigen\"\npassive = false\n[evaluate.margins]\n"
       "sensitivity_peak = 4.0\n[optimize]\nobjective = \"robust_margins\"\nmax_evaluations = 2\n"
       "[[optimize.variable]]\npath = \"controller.q.q1_y\"\ntie = [\"controller.q.q1_z\"]\nlow = 1e11\nhigh = 1e13\n";
   const StudyDefinition s = parse_study_text(text, "robust_margins.toml");
@@ -798,7 +796,7 @@ TEST(OptimizerInput, RobustMarginsObjectiveIsFmaxRobust) {
   const SampleOutcome o = evaluate_values(s, {}, false);
   ASSERT_TRUE(o.ok) << o.message;
   EXPECT_EQ(r.objective, o.F_max_robust_N);
-  EXPECT_LT(o.F_max_robust_N, o.F_max_eigen_N);
+  EXPECT_LT(o.F_max_robust_N, o.F_max_eigen_N);  // the peak of 4 is exceeded below the boundary
   try {
     parse_study_text("[optimize]\nobjective = \"robust_margins\"\n[[optimize.variable]]\npath = \"controller.q.q1_y\"\n"
                      "low = 1e11\nhigh = 1e13\n",
@@ -808,3 +806,6 @@ TEST(OptimizerInput, RobustMarginsObjectiveIsFmaxRobust) {
     EXPECT_EQ(e.key(), "optimize.objective");
   }
 }
+
+}  // namespace
+}  // namespace buckle::study

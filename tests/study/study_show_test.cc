@@ -67,7 +67,7 @@ TEST(StudyKeysMarkdown, OneRowPerKeyTheReaderKnows) {
   EXPECT_EQ(sorted_keys, paths);
   // In the order of the study file's tables, as buckle show prints them.
   EXPECT_EQ(keys.front(), "study.name");
-  EXPECT_EQ(keys.back(), "evaluate.eigen_tolerance_N");
+  EXPECT_EQ(keys.back(), "evaluate.margins.gain");
 }
 
 TEST(StudyKeysMarkdown, DefaultsUnitsAndEscapedChoices) {
