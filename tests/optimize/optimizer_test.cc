@@ -787,7 +787,7 @@ INSTANTIATE_TEST_SUITE_P(Optimizer, Objectives,
 // run` computes it for the same design, and it needs the margins to be set.
 TEST(OptimizerInput, RobustMarginsObjectiveIsFmaxRobust) {
   const std::string text =
-      "[load]\nend_N = 4000.0\n[evaluate]\nmode = \"eigen\"\npassive = false\n[evaluate.margins]\n"
+      "[load]\nend_N = 4000.0\n[evaluate]\nmode = \"eigen\"\npassive = false\neigen_tolerance_N = 4.0\n[evaluate.margins]\n"
       "sensitivity_peak = 4.0\n[optimize]\nobjective = \"robust_margins\"\nmax_evaluations = 2\n"
       "[[optimize.variable]]\npath = \"controller.q.q1_y\"\ntie = [\"controller.q.q1_z\"]\nlow = 1e11\nhigh = 1e13\n";
   const StudyDefinition s = parse_study_text(text, "robust_margins.toml");
