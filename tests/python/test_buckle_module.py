@@ -191,7 +191,7 @@ def test_evaluate_equals_buckle_run_bit_for_bit(mc_run):
                 assert np.array_equal(r[name], stored, equal_nan=True) or np.array_equal(r[name], stored), name
                 assert r[name].tobytes() == stored.astype(r[name].dtype).tobytes(), name
             compared += 1
-        assert compared == 11
+        assert compared == 13
         assert [x.decode() for x in s["status"][()]] == list(r["status"])
         assert [x.decode() for x in s["message"][()]] == list(r["message"])
     assert np.isfinite(r["F_max_N"]).sum() >= 5 and np.isfinite(r["F_max_eigen_N"]).sum() >= 5
