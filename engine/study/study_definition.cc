@@ -36,6 +36,8 @@ void StudyDefinition::validate_fields() const {
     throw InvalidParameter("controller.computation_delay_samples", format_value(controller.computation_delay_samples),
                            "is longer than the schedule's switching interval switch_step_N / ramp_rate_N_per_s = " +
                                format_value(interval_s * controller.sample_rate_Hz) + " samples");
+  if (!evaluate.margins.zeta_higher.empty() && model.damping.model != model::DampingModel::modal)
+    throw InvalidParameter("evaluate.margins.zeta_higher", "[...]", "needs model.damping.model = \"modal\" (zeta_higher is a modal damping ratio)");
 }
 
 void StudyDefinition::validate() const {
