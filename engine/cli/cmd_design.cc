@@ -59,6 +59,24 @@ int run_design(const DesignOptions& o) {
                 schedule->plant().F_cr_N);
     std::printf("  reduced model (basis F_b = %.0f N): F_cr,reduced %.1f N; modal filter cond(C_0 Phi) = %.4g\n",
                 first.reduced.basis_load_N, first.reduced.F_cr_reduced_N, first.modal_filter_condition);
+    if (first.lqg) {
+      const control::LqgPlaneReport& r0 = first.lqg->planes[0];
+      std::printf("  integral LQG: %d modes per plane, %d design-model states (+1 integrator) per plane\n", r0.modes,
+                  r0.model_states);
+      std::printf("  %8s %8s %5s %10s %10s %10s %10s %10s %13s\n", "F [N]", "F_b [N]", "plane", "LQR res.",
+                  "rho(LQR)", "KF res.", "rho(KF)", "rho(loop)", "K x_i->F_A");
+      for (const control::SchedulePoint& p : schedule->points())
+        for (int plane = 0; plane < 2; ++plane) {
+          const control::LqgPlaneReport& r = p.lqg->planes[plane];
+          std::printf("  %8.1f %8.1f %5s %10.2e %10.6f %10.2e %10.6f %10.6f %13.4g\n", p.load_N,
+                      p.reduced.basis_load_N, plane == 0 ? "y" : "z", r.lqr.relative_residual, r.lqr.spectral_radius,
+                      r.kalman.relative_residual, r.kalman.spectral_radius, r.loop_spectral_radius,
+                      r.K(0, r.model_states));
+        }
+      std::printf("  (DARE residuals and spectral radii of the LQR, the Kalman filter and the design model closed\n"
+                  "   by the law; --json for the gains, --json --matrices for the design model)\n");
+      return int{kSuccess};
+    }
     std::printf("  %8s %8s %10s %10s %13s %13s %13s\n", "F [N]", "F_b [N]", "F_cr,red", "CARE res.",
                 "max Re(pole)", "K q1y->F_yA", "K iq1y->F_yA");
     for (const control::SchedulePoint& p : schedule->points()) {

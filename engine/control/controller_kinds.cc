@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/control/design_failure.h"
+#include "engine/control/integral_lqg.h"
 #include "engine/control/lqr_controller.h"
 
 namespace buckle::control {
@@ -16,6 +17,7 @@ constexpr std::array kKinds = {
     ControllerKindEntry{ControllerKind::none, "none", nullptr},
     ControllerKindEntry{ControllerKind::lqr, "lqr", &design_lqr_point},
     ControllerKindEntry{ControllerKind::integral_lqr, "integral_lqr", &design_lqr_point},
+    ControllerKindEntry{ControllerKind::integral_lqg, "integral_lqg", &design_lqg_point},
 };
 
 }  // namespace
@@ -41,16 +43,17 @@ double basis_load_for(const ModalBasisParameters& basis, double F, double F_cr) 
 
 SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters& p, double F) {
   const double F_b = basis_load_for(p.modal_basis, F, plant.F_cr_N);
-  return design_point_on(reduce(plant, compute_modal_basis(plant, F_b)), p, F);
+  return design_point_on(plant, reduce(plant, compute_modal_basis(plant, F_b)), p, F);
 }
 
-SchedulePoint design_point_on(ReducedModel reduced, const ControllerParameters& p, double F) {
+SchedulePoint design_point_on(const DesignPlant& plant, ReducedModel reduced, const ControllerParameters& p,
+                              double F) {
   const ControllerKindEntry& kind = controller_kind(p.kind);
   if (!kind.design) throw std::logic_error(std::string("no controller to design for kind ") + std::string(kind.name));
   SchedulePoint s;
   s.load_N = F;
   s.reduced = std::move(reduced);
-  kind.design(s, p);
+  kind.design(s, plant, p);
   return s;
 }
 

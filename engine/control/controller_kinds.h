@@ -23,7 +23,7 @@ struct ControllerKindEntry {
   std::string_view name;
   // Fills `point` (load_N and reduced set) for `parameters`; throws DesignFailure. Null for
   // the kind that has no controller.
-  void (*design)(SchedulePoint& point, const ControllerParameters& parameters);
+  void (*design)(SchedulePoint& point, const DesignPlant& plant, const ControllerParameters& parameters);
 };
 
 const ControllerKindEntry& controller_kind(ControllerKind kind);
@@ -39,6 +39,7 @@ double basis_load_for(const ModalBasisParameters& basis, double design_load_N, d
 SchedulePoint design_point(const DesignPlant& plant, const ControllerParameters& parameters, double load_N);
 // The same on a given reduced model (which must be the one at basis_load_for(load_N)): the
 // kind's design only. Throws DesignFailure.
-SchedulePoint design_point_on(ReducedModel reduced, const ControllerParameters& parameters, double load_N);
+SchedulePoint design_point_on(const DesignPlant& plant, ReducedModel reduced, const ControllerParameters& parameters,
+                              double load_N);
 
 }  // namespace buckle::control

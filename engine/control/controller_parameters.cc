@@ -86,6 +86,15 @@ void ControllerParameters::validate() const {
   if (sensor.adc_bits < 0 || sensor.adc_bits > 32)
     throw InvalidParameter("controller.sensor.adc_bits", std::to_string(sensor.adc_bits), "must be 0 (ideal) to 32");
   positive("controller.sensor.adc_range_strain", sensor.adc_range_strain);
+  if (lqg.modes < 2 || lqg.modes > 8)
+    throw InvalidParameter("controller.lqg.modes", std::to_string(lqg.modes), "must be 2 to 8");
+  non_negative("controller.lqg.q1", lqg.q1);
+  non_negative("controller.lqg.q_higher", lqg.q_higher);
+  non_negative("controller.lqg.q1_dot", lqg.q1_dot);
+  non_negative("controller.lqg.q_higher_dot", lqg.q_higher_dot);
+  non_negative("controller.lqg.integral_q1", lqg.integral_q1);
+  positive("controller.lqg.process_noise_std", lqg.process_noise_std);
+  positive("controller.lqg.measurement_noise_std", lqg.measurement_noise_std);
 }
 
 }  // namespace buckle::control

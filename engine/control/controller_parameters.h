@@ -22,6 +22,7 @@ enum class ControllerKind {
   none,          // passive structure, u = 0
   lqr,           // LQR on the 8 modal states (eq. 14), no integral action
   integral_lqr,  // integral LQR on the 12 augmented states (eq. 19), the paper's controller
+  integral_lqg,  // Kalman current estimator + discrete integral LQR on a k-mode model (integral_lqg.h)
 };
 
 // Diagonal of Q per named state, for both planes (eq. 17 order q1y q1z q2y q2z, rates, integrals).
@@ -159,6 +160,35 @@ struct SensorParameters {
   }
 };
 
+// The integral LQG kind's design ([controller.lqg], integral_lqg.h): modes per plane in the
+// design model, the discrete LQR weights (cost per sample, sum_k x^T Q x + u^T R u with R from
+// controller.r) and the Kalman filter's noise levels. Units: q [sqrt(kg) m], q' [sqrt(kg) m/s],
+// x_i [sqrt(kg) m s], modal forces [N / sqrt(kg)], strain [-].
+struct LqgParameters {
+  int modes = 4;
+  double q1 = 1e8;            // on q_1
+  double q_higher = 0.0;      // on q_2 .. q_k
+  double q1_dot = 0.0;        // on q_1'
+  double q_higher_dot = 0.0;  // on q_2' .. q_k'
+  double integral_q1 = 1e12;  // on x_i, the integral of the measured q_1
+  double process_noise_std = 1.0;       // modal force per sample, every mode
+  double measurement_noise_std = 1e-6;  // per gauge and sample
+
+  template <class V>
+  void visit(V& v) {
+    v.integer("modes", modes, "1", "integral_lqg: modes per plane in the design model (2..8)");
+    v.number("q1", q1, "1", "integral_lqg: weight on q_1 per sample");
+    v.number("q_higher", q_higher, "1", "integral_lqg: weight on q_2..q_k per sample");
+    v.number("q1_dot", q1_dot, "1", "integral_lqg: weight on dq_1/dt per sample");
+    v.number("q_higher_dot", q_higher_dot, "1", "integral_lqg: weight on dq_2/dt..dq_k/dt per sample");
+    v.number("integral_q1", integral_q1, "1", "integral_lqg: weight on the integral of the measured q_1");
+    v.number("process_noise_std", process_noise_std, "N/kg^0.5",
+             "integral_lqg: Kalman process noise, modal force std per sample");
+    v.number("measurement_noise_std", measurement_noise_std, "1",
+             "integral_lqg: Kalman measurement noise, strain std per gauge and sample");
+  }
+};
+
 struct ControllerParameters {
   ControllerKind kind = ControllerKind::integral_lqr;
   double sample_rate_Hz = 10000.0;
@@ -174,6 +204,7 @@ struct ControllerParameters {
   ModalBasisParameters modal_basis;
   ActuatorParameters actuator;
   SensorParameters sensor;
+  LqgParameters lqg;
 
   // InvalidParameter naming the controller.* key for any inconsistent value.
   void validate() const;
@@ -182,7 +213,7 @@ struct ControllerParameters {
   void visit(V& v) {
     v.choice("kind", kind,
              {{"none", ControllerKind::none}, {"lqr", ControllerKind::lqr},
-              {"integral_lqr", ControllerKind::integral_lqr}},
+              {"integral_lqr", ControllerKind::integral_lqr}, {"integral_lqg", ControllerKind::integral_lqg}},
              "controller");
     v.number("sample_rate_Hz", sample_rate_Hz, "Hz", "controller sample rate");
     v.number("highpass_cutoff_Hz", highpass_cutoff_Hz, "Hz", "Butterworth high-pass cutoff f_c");
@@ -195,6 +226,7 @@ struct ControllerParameters {
     v.table("modal_basis", [&](auto& s) { modal_basis.visit(s); });
     v.table("actuator", [&](auto& s) { actuator.visit(s); });
     v.table("sensor", [&](auto& s) { sensor.visit(s); });
+    v.table("lqg", [&](auto& s) { lqg.visit(s); });
   }
 };
 

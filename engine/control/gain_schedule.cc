@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace buckle::control {
 
@@ -41,6 +42,10 @@ long long switch_index(double measured_load_N, double step) {
 }  // namespace
 
 ScheduledLaw GainSchedule::scheduled_law(double measured_load_N, TimeDomain domain) {
+  if (domain == TimeDomain::continuous && !points_.front().has_continuous)
+    throw DesignFailure(std::string("controller.kind = ") + std::string(kind_name(parameters_.kind)) +
+                        " has no continuous analysis form (it is designed in discrete time, with the "
+                        "computation delay and the zero-order hold): analyse it in the discrete domain");
   const double step = parameters_.schedule.switch_step_N;
   const long long index = switch_index(measured_load_N, step);
   const double F = static_cast<double>(index) * step;
@@ -85,7 +90,7 @@ ScheduledLaw GainSchedule::scheduled_law(double measured_load_N, TimeDomain doma
           return pt.reduced.basis_load_N == F_b;
         });
         it = recomputed_
-                 .emplace(index, same_basis != points_.end() ? design_point_on(same_basis->reduced, parameters_, F)
+                 .emplace(index, same_basis != points_.end() ? design_point_on(*plant_, same_basis->reduced, parameters_, F)
                                                               : design_point(*plant_, parameters_, F))
                  .first;
       }

@@ -121,7 +121,7 @@ LinearController lqr_controller(const Gain& G, const ControllerParameters& p, Ti
   return c;
 }
 
-void design_lqr_point(SchedulePoint& s, const ControllerParameters& p) {
+void design_lqr_point(SchedulePoint& s, const DesignPlant&, const ControllerParameters& p) {
   const double F = s.load_N;
   const Eigen::JacobiSVD<Matrix4> svd(s.reduced.C_strain);
   const auto& sv = svd.singularValues();

@@ -33,7 +33,7 @@ namespace buckle::control {
 // The LQR kinds' design at point.load_N on point.reduced (controller_kinds.h): modal filter
 // (refused as DesignFailure where C_0 Phi is singular), CARE (eq. 24; a failure is a
 // DesignFailure), strain-space gain, and both laws.
-void design_lqr_point(SchedulePoint& point, const ControllerParameters& parameters);
+void design_lqr_point(SchedulePoint& point, const DesignPlant& plant, const ControllerParameters& parameters);
 
 // The law of strain-space gain G [4 x 12] (u = -G [y; dy/dt; integral y]) at load F.
 LinearController lqr_controller(const Gain& G, const ControllerParameters& parameters, TimeDomain domain,

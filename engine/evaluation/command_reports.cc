@@ -54,6 +54,46 @@ void add_matrices(nlohmann::json& point, const control::SchedulePoint& p, const 
   point["R"] = matrix_json(control::input_weight_matrix(c.r));
 }
 
+// What integral_lqg designed at one point, per plane (control/integral_lqg.h); with `matrices`
+// also the discrete design model, the weights and both DARE solutions.
+nlohmann::json lqg_json(const control::LqgReport& report, bool matrices) {
+  nlohmann::json planes = nlohmann::json::array();
+  for (int p = 0; p < 2; ++p) {
+    const control::LqgPlaneReport& r = report.planes[p];
+    nlohmann::json poles = nlohmann::json::array();
+    for (int i = 0; i < r.loop_poles.size(); ++i) poles.push_back({{"re", r.loop_poles(i).real()}, {"im", r.loop_poles(i).imag()}});
+    nlohmann::json j = {{"plane", p == 0 ? "y" : "z"},
+                        {"modes", r.modes},
+                        {"model_states", r.model_states},
+                        {"lqr_dare_relative_residual", number_or_null(r.lqr.relative_residual)},
+                        {"lqr_spectral_radius", number_or_null(r.lqr.spectral_radius)},
+                        {"kalman_dare_relative_residual", number_or_null(r.kalman.relative_residual)},
+                        {"kalman_spectral_radius", number_or_null(r.kalman.spectral_radius)},
+                        {"design_loop_spectral_radius", number_or_null(r.loop_spectral_radius)},
+                        {"static_correction", matrix_json(r.static_correction)},
+                        {"integral_row", matrix_json(r.integral_row)},
+                        {"K", matrix_json(r.K)},
+                        {"L", matrix_json(r.L)},
+                        {"design_loop_poles_z", poles}};
+    if (matrices) {
+      j["Phi"] = matrix_json(r.Phi);
+      j["Gamma"] = matrix_json(r.Gamma);
+      j["Gamma_w"] = matrix_json(r.Gamma_w);
+      j["H"] = matrix_json(r.H);
+      j["Phi_aug"] = matrix_json(r.Phi_aug);
+      j["Gamma_aug"] = matrix_json(r.Gamma_aug);
+      j["Q"] = matrix_json(r.Q);
+      j["R"] = matrix_json(r.R);
+      j["W"] = matrix_json(r.W);
+      j["V"] = matrix_json(r.V);
+      j["X_lqr"] = matrix_json(r.lqr.X);
+      j["X_kalman"] = matrix_json(r.kalman.X);
+    }
+    planes.push_back(std::move(j));
+  }
+  return planes;
+}
+
 }  // namespace
 
 ModelReport model_report(const StudyDefinition& study) {
@@ -129,7 +169,15 @@ nlohmann::json design_json(const EvaluationInput& in, const control::GainSchedul
                             {"modal_filter_condition", number_or_null(p.modal_filter_condition)},
                             {"K", matrix_json(p.design.K)},
                             {"closed_loop_poles", poles}};
-    if (matrices) add_matrices(point, p, in.controller);
+    if (p.lqg) {
+      // No CARE, no 4 x 12 gain, no modal filter: the LQG report per plane instead.
+      for (const char* key : {"care_relative_residual", "care_condition_estimate", "modal_filter_condition", "K"})
+        point[key] = nullptr;
+      point["closed_loop_poles"] = nlohmann::json::array();
+      point["lqg"] = lqg_json(*p.lqg, matrices);
+    } else if (matrices) {
+      add_matrices(point, p, in.controller);
+    }
     points.push_back(std::move(point));
   }
   const control::SchedulePoint& first = schedule.points().front();

@@ -25,6 +25,13 @@ io::NominalInfo nominal_info(const StudyDefinition& study) {
         n.gain_schedule.design_loads_N.push_back(p.load_N);
         n.gain_schedule.basis_load_N.push_back(p.reduced.basis_load_N);
         std::array<double, 48> K{};
+        if (p.lqg) {
+          // integral_lqg has no 4 x 12 modal gain and no CARE: NaN (its report is buckle design's).
+          K.fill(io::kNotEvaluated);
+          n.gain_schedule.K.push_back(K);
+          n.gain_schedule.care_relative_residual.push_back(io::kNotEvaluated);
+          continue;
+        }
         for (int i = 0; i < 4; ++i)
           for (int j = 0; j < 12; ++j) K[i * 12 + j] = p.design.K(i, j);
         n.gain_schedule.K.push_back(K);
