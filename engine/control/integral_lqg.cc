@@ -239,7 +239,6 @@ void design_lqg_point(SchedulePoint& s, const DesignPlant& plant, const Controll
     Lp << r.Phi + r.Gamma * b.D * r.H, r.Gamma * b.C, b.B * r.H, b.A;
     r.loop_poles = simulate::dense_eigenvalues(Lp);  // balanced: the states span 1e-6 (q) to 1e2 (N)
     r.loop_spectral_radius = r.loop_poles.cwiseAbs().maxCoeff();
-    if (std::getenv("LQG_DEBUG")) std::fprintf(stderr, "F %g p %d rho lqr %g kf %g loop %g lqrres %g kfres %g\n", F, p, r.lqr.spectral_radius, r.kalman.spectral_radius, r.loop_spectral_radius, r.lqr.relative_residual, r.kalman.relative_residual);
     if (!(r.loop_spectral_radius < 1.0))
       throw DesignFailure("integral_lqg at F = " + std::to_string(F) + " N: the design model closed by the law is " +
                           "not stable (spectral radius " + std::to_string(r.loop_spectral_radius) + ")");

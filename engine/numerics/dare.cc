@@ -16,11 +16,12 @@
 // A x = lambda (x + G X x) says lambda is an eigenvalue of (I + G X)^-1 A = A - B K, the
 // second -Q x + X x = lambda A^T X x says X - Q = A^T X (A - B K), which is the DARE.
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
+
+#include "engine/numerics/dense_eigenvalues.h"
 
 extern "C" {
 using lapack_select3 = int (*)(const double*, const double*, const double*);
@@ -94,6 +95,31 @@ Eigen::MatrixXd newton_step(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
   return 0.5 * (Xn + Xn.transpose());
 }
 
+// Structured doubling (Chu, Fan & Lin 2005): A_0 = A, G_0 = G, H_0 = Q,
+//   W = I + G_k H_k,  A_k+1 = A_k W^-1 A_k,  G_k+1 = G_k + A_k W^-1 G_k A_k^T,
+//   H_k+1 = H_k + A_k^T H_k W^-1 A_k  ->  X,
+// converging quadratically with the rate rho(A - B K)^(2^k), so also where closed-loop
+// eigenvalues sit within 1e-6 of the unit circle (lightly damped, unweighted modes), where the
+// ordered QZ cannot tell lambda from 1 / lambda. Empty if it does not converge in 80 steps.
+Eigen::MatrixXd doubling(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& G0, const Eigen::MatrixXd& Q) {
+  const int n = static_cast<int>(A0.rows());
+  Eigen::MatrixXd A = A0, G = G0, H = Q;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  for (int k = 0; k < 80; ++k) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> W(I + G * H);
+    const Eigen::MatrixXd WA = W.solve(A), WG = W.solve(G);
+    const Eigen::MatrixXd Hn = H + A.transpose() * H * WA;
+    G = G + A * WG * A.transpose();
+    G = 0.5 * (G + G.transpose());
+    A = A * WA;
+    const double change = (Hn - H).norm();
+    H = 0.5 * (Hn + Hn.transpose());
+    if (!H.allFinite()) return {};
+    if (change <= 1e-15 * H.norm()) return H;
+  }
+  return {};
+}
+
 }  // namespace
 
 const char* to_string(DareStatus s) {
@@ -123,9 +149,16 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
     return refuse(DareStatus::invalid_input, "matrix sizes do not fit (A n x n, B n x m, Q n x n, R m x m)");
   if (!A_in.allFinite() || !B_in.allFinite() || !Q_in.allFinite() || !R_in.allFinite())
     return refuse(DareStatus::invalid_input, "a matrix has a non-finite entry");
-  const Eigen::MatrixXd A = A_in, B = B_in;
   if (!symmetric(Q_in) || !symmetric(R_in)) return refuse(DareStatus::invalid_input, "Q or R is not symmetric");
-  const Eigen::MatrixXd Q = 0.5 * (Q_in + Q_in.transpose()), R = 0.5 * (R_in + R_in.transpose());
+  const Eigen::MatrixXd R = 0.5 * (R_in + R_in.transpose());
+  // A change of state units x = D x' (D = dgebal's powers of two for A, exact): A' = D^-1 A D,
+  // B' = D^-1 B, Q' = D Q D, X = D^-1 X' D^-1. Design models whose states span 1e-6 (modal
+  // coordinates) to 1e2 (forces) need it: without it the Schur and Newton steps stall at
+  // residuals of 1e-6.
+  const Eigen::VectorXd d = simulate::balancing_scale(A_in);
+  const Eigen::MatrixXd A = d.cwiseInverse().asDiagonal() * A_in * d.asDiagonal();
+  const Eigen::MatrixXd B = d.cwiseInverse().asDiagonal() * B_in;
+  const Eigen::MatrixXd Q = d.asDiagonal() * (0.5 * (Q_in + Q_in.transpose())) * d.asDiagonal();
   const Eigen::LLT<Eigen::MatrixXd> llt(R);
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> r_eig(R, Eigen::EigenvaluesOnly);
   if (llt.info() != Eigen::Success || !(r_eig.eigenvalues().minCoeff() > m * 1e-15 * r_eig.eigenvalues().maxCoeff()))
@@ -162,10 +195,6 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
   if (info == n2 + 2 || info == n2 + 3)
     return refuse(DareStatus::ill_conditioned, "the ordered QZ could not keep the eigenvalues on their side of |z| = 1");
   if (info != 0) return refuse(DareStatus::ill_conditioned, "dgges failed (info " + std::to_string(info) + ")");
-  if (sdim != n)
-    return refuse(DareStatus::no_stable_solution,
-                  "the symplectic pencil has " + std::to_string(sdim) + " eigenvalues inside the unit circle, not " +
-                      std::to_string(n) + " (a mode on the unit circle, or an unstable mode that B cannot reach)");
 
   // X' = U2' U1'^-1 on the balanced pencil (U1' judged there: the scaling itself would make a
   // well-determined U1 look singular), then back: the right scaling acts on the rows of the
@@ -174,16 +203,31 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(U.topRows(n).transpose());
   DareResult r;
   r.u1_rcond = lu.rcond();
-  if (!(r.u1_rcond >= options.min_rcond)) {
-    r.status = DareStatus::ill_conditioned;
-    r.message = "the stable subspace's U1 is singular (rcond " + format_g(r.u1_rcond) + ")";
-    return r;
+  Eigen::MatrixXd X;
+  if (sdim == n && r.u1_rcond >= options.min_rcond) {
+    // X' = U2' U1'^-1, i.e. U1'^T X'^T = U2'^T.
+    X = lu.solve(U.bottomRows(n).transpose()).transpose();
+    for (int i = 0; i < n; ++i) X.row(i) *= rscale[n + i];
+    for (int j = 0; j < n; ++j) X.col(j) /= rscale[j];
+    X = 0.5 * (X + X.transpose());
   }
-  // X' = U2' U1'^-1, i.e. U1'^T X'^T = U2'^T.
-  Eigen::MatrixXd X = lu.solve(U.bottomRows(n).transpose()).transpose();
-  for (int i = 0; i < n; ++i) X.row(i) *= rscale[n + i];
-  for (int j = 0; j < n; ++j) X.col(j) /= rscale[j];
-  X = 0.5 * (X + X.transpose());
+  if (X.size() == 0 || !X.allFinite() || dare_relative_residual(A, B, Q, R, X) > options.max_relative_residual) {
+    // The QZ could not separate the eigenvalues near the unit circle: structured doubling.
+    Eigen::MatrixXd Y = doubling(A, G, Q);
+    if (Y.size() == 0) {
+      if (sdim != n)
+        return refuse(DareStatus::no_stable_solution,
+                      "the symplectic pencil has " + std::to_string(sdim) +
+                          " eigenvalues inside the unit circle, not " + std::to_string(n) +
+                          " (a mode on the unit circle, or an unstable mode that B cannot reach)");
+      r.status = DareStatus::ill_conditioned;
+      r.message = "the stable subspace's U1 is singular (rcond " + format_g(r.u1_rcond) +
+                  ") and structured doubling did not converge";
+      return r;
+    }
+    X = std::move(Y);
+    r.doubling = true;
+  }
   if (!X.allFinite()) {
     r.status = DareStatus::ill_conditioned;
     r.message = "X is not finite";
@@ -203,9 +247,14 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
     r.relative_residual = res;
     ++r.newton_steps;
   }
-  const Eigen::MatrixXd S = R + B.transpose() * X * B;
-  const Eigen::MatrixXd K = S.ldlt().solve(B.transpose() * X * A);
-  r.closed_loop_poles = Eigen::EigenSolver<Eigen::MatrixXd>(A - B * K, false).eigenvalues();
+  // Back to the caller's units; K and the closed loop there.
+  r.balanced_residual = r.relative_residual;
+  X = d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+  X = 0.5 * (X + X.transpose());
+  r.relative_residual = dare_relative_residual(A_in, B_in, Q_in, R, X);
+  const Eigen::MatrixXd S = R + B_in.transpose() * X * B_in;
+  const Eigen::MatrixXd K = S.ldlt().solve(B_in.transpose() * X * A_in);
+  r.closed_loop_poles = simulate::dense_eigenvalues(A_in - B_in * K);  // balanced (dgebal 'B')
   r.spectral_radius = r.closed_loop_poles.cwiseAbs().maxCoeff();
   if (!(r.relative_residual <= options.max_relative_residual)) {
     r.status = DareStatus::ill_conditioned;

@@ -20,6 +20,10 @@
 // reciprocals are infinite, beta = 0) is fine. LAPACK dggbal (scaling only) balances the pencil,
 // dgges gives its generalised real Schur form ordered with |alpha / beta| < 1 first, and from
 // the first n right Schur vectors [U1; U2] (back-scaled) X = U2 U1^-1, symmetrised.
+// Where the QZ cannot separate the eigenvalues (closed-loop eigenvalues within ~1e-6 of the
+// unit circle: lightly damped modes that Q does not weight, as in integral_lqg's design models,
+// make the count of inside eigenvalues wrong or U1 singular), structured doubling (Chu, Fan &
+// Lin 2005) solves the same equation instead (DareResult::doubling).
 // Accepted (status ok) only if exactly n eigenvalues are inside the unit circle, U1 is
 // invertible, X is finite, the relative residual (below) is <= max_relative_residual and
 // every eigenvalue of A - B K, computed afresh, has modulus < 1. Where the Schur solution's
@@ -47,7 +51,9 @@ struct DareResult {
   // ||A^T X A - X - A^T X B (R + B^T X B)^-1 B^T X A + Q||_F divided by
   // ||Q||_F + ||X||_F + ||A^T X A||_F + ||A^T X B (R + B^T X B)^-1 B^T X A||_F.
   double relative_residual = std::numeric_limits<double>::quiet_NaN();
+  double balanced_residual = std::numeric_limits<double>::quiet_NaN();  // the same in the balanced units
   double u1_rcond = std::numeric_limits<double>::quiet_NaN();  // reciprocal condition of U1 (balanced)
+  bool doubling = false;  // X came from structured doubling (the QZ could not separate |z| = 1)
   int newton_steps = 0;  // Newton (Hewer) refinement steps kept (0..2)
   double spectral_radius = std::numeric_limits<double>::quiet_NaN();  // of A - B K
   Eigen::VectorXcd closed_loop_poles;  // eig(A - B K)
