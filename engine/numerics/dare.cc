@@ -192,9 +192,11 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
   std::vector<double> work(lwork);
   dgges_("N", "V", "S", inside_unit_circle, &n2, L.data(), &n2, M.data(), &n2, &sdim, ar.data(), ai.data(),
          be.data(), VSL.data(), &n2, VSR.data(), &n2, work.data(), &lwork, bwork.data(), &info);
-  if (info == n2 + 2 || info == n2 + 3)
-    return refuse(DareStatus::ill_conditioned, "the ordered QZ could not keep the eigenvalues on their side of |z| = 1");
-  if (info != 0) return refuse(DareStatus::ill_conditioned, "dgges failed (info " + std::to_string(info) + ")");
+  // info n2 + 2 / n2 + 3: the reordering could not keep the eigenvalues on their side of
+  // |z| = 1 (eigenvalues within rounding of the circle); doubling below takes over.
+  const bool reordered = info == 0;
+  if (info != 0 && info != n2 + 2 && info != n2 + 3)
+    return refuse(DareStatus::ill_conditioned, "dgges failed (info " + std::to_string(info) + ")");
 
   // X' = U2' U1'^-1 on the balanced pencil (U1' judged there: the scaling itself would make a
   // well-determined U1 look singular), then back: the right scaling acts on the rows of the
@@ -204,7 +206,7 @@ DareResult solve_dare(const Eigen::Ref<const Eigen::MatrixXd>& A_in, const Eigen
   DareResult r;
   r.u1_rcond = lu.rcond();
   Eigen::MatrixXd X;
-  if (sdim == n && r.u1_rcond >= options.min_rcond) {
+  if (reordered && sdim == n && r.u1_rcond >= options.min_rcond) {
     // X' = U2' U1'^-1, i.e. U1'^T X'^T = U2'^T.
     X = lu.solve(U.bottomRows(n).transpose()).transpose();
     for (int i = 0; i < n; ++i) X.row(i) *= rscale[n + i];

@@ -72,3 +72,28 @@ TEST(StabilityCli, ZeroThreadsIsBadInput) {
 
 }  // namespace
 }  // namespace buckle
+
+namespace buckle {
+namespace {
+
+// studies/lqg_delay.toml (integral LQG, one-sample delay, zeta_higher 0.2 %): the realistic
+// loop holds the beam at least to 1.5 F_cr, and the paper's default controller in the same
+// loop does not reach F_cr (README, "A controller for the realistic loop").
+TEST(StabilityCli, LqgDelayStudyHoldsBeyondOnePointFiveFcr) {
+  const std::string study = test::shell_quoted(test::source_dir() + "/studies/lqg_delay.toml");
+  const test::CommandResult r =
+      test::run_command(test::shell_quoted(test::buckle_binary()) + " stability " + study + " --json", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j.at("status"), "found");
+  EXPECT_GE(j.at("F_max_eigen_over_F_cr").get<double>(), 1.5);
+  const test::CommandResult paper = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " stability " + study +
+          " --json --set controller.kind=integral_lqr --set load.end_N=5000",
+      false);
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  EXPECT_LT(nlohmann::json::parse(paper.output).at("F_max_eigen_over_F_cr").get<double>(), 1.0);
+}
+
+}  // namespace
+}  // namespace buckle
