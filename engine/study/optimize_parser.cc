@@ -14,6 +14,7 @@ namespace {
 
 bool default_log(const std::string& path) {
   return path.rfind("controller.q.", 0) == 0 || path.rfind("controller.r.", 0) == 0 ||
+         path.rfind("controller.lqg.", 0) == 0 ||
          (path.size() > 3 && path.compare(path.size() - 3, 3, "_Hz") == 0);
 }
 
@@ -151,6 +152,9 @@ OptimizeDefinition parse_optimize(const toml::node* node, StudyDefinition& study
     if (!design_key(v.path))
       vr.fail(*vt->get("path"), "path",
               "is a property of the structure or the test, not of the design; optimise controller.* keys");
+    if (fields.count(v.path) && fields.at(v.path).is_integer)
+      vr.fail(*vt->get("path"), "path",
+              "is an integer key; NLopt varies keys continuously: compare its values with a grid sweep");
     used.insert(v.path);
     if (const toml::node* tie = vr.take("tie")) {
       const toml::array* ta = tie->as_array();
