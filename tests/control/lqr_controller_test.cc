@@ -182,11 +182,12 @@ TEST(ControllerKinds, RegistryNamesEveryKind) {
   KindChoices choices;
   ControllerParameters parameters;
   parameters.visit(choices);
-  ASSERT_EQ(choices.kinds.size(), 3u);
+  ASSERT_EQ(choices.kinds.size(), 4u);
   for (const auto& [name, kind] : choices.kinds) EXPECT_EQ(kind_name(kind), name);
   EXPECT_EQ(kind_name(ControllerKind::none), "none");
   EXPECT_EQ(kind_name(ControllerKind::lqr), "lqr");
   EXPECT_EQ(kind_name(ControllerKind::integral_lqr), "integral_lqr");
+  EXPECT_EQ(kind_name(ControllerKind::integral_lqg), "integral_lqg");
   ControllerParameters p;
   EXPECT_TRUE(has_controller(p));
   p.kind = ControllerKind::lqr;
