@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "engine/study/study_file_error.h"
@@ -12,10 +13,16 @@
 namespace buckle::study {
 namespace {
 
+std::string number(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
+}
+
 std::string study(const std::string& path, double low, double high) {
   return "[controller]\nkind = \"integral_lqg\"\n[optimize]\nalgorithm = \"LN_BOBYQA\"\nmax_evaluations = 3\n"
-         "[[optimize.variable]]\npath = \"" + path + "\"\nlow = " + std::to_string(low) + "\nhigh = " +
-         std::to_string(high) + "\n";
+         "[[optimize.variable]]\npath = \"" + path + "\"\nlow = " + number(low) + "\nhigh = " +
+         number(high) + "\n";
 }
 
 TEST(OptimizeLqgVariables, WeightsAndNoiseAreLogScaledDesignVariables) {

@@ -77,7 +77,7 @@ TEST(StudyOverrides, ErrorsNameTheOverride) {
       {{"model.support_A.k_r_yy=5"}, "--set model.support_A.k_r_yy=5: model.support_A.k_r_yy = 5: unknown key (did you mean 'k_r_y'?)"},
       {{"model.nodes=1.5"}, "--set model.nodes=1.5: model.nodes = 1.5: must be an integer"},
       {{"controller.kind=lqrr"},
-       "--set controller.kind=lqrr: controller.kind = \"lqrr\": must be one of: none, lqr, integral_lqr (did you mean 'lqr'?)"},
+       "--set controller.kind=lqrr: controller.kind = \"lqrr\": must be one of: none, lqr, integral_lqr, integral_lqg (did you mean 'lqr'?)"},
       {{"model.support_A=3"}, "--set model.support_A=3: model.support_A = 3: must be a table"},
       {{"model.nodes.x=3"}, "--set model.nodes.x=3: model.nodes: is a value in the study, not a table"},
       {{"sweep.parameter.values=[1]"},
