@@ -9,7 +9,6 @@
 #include <string>
 
 #include "engine/control/anti_aliasing_filter.h"
-#include "engine/control/controller_kinds.h"
 #include "engine/control/design_failure.h"
 #include "engine/model/invalid_parameter.h"
 #include "engine/model/modal_analysis.h"
@@ -193,7 +192,7 @@ std::string dare_failure(const char* what, int p, double F, const numerics::Dare
 
 void design_lqg_point(SchedulePoint& s, const DesignPlant& plant, const ControllerParameters& c) {
   const double F = s.load_N;
-  const double F_b = basis_load_for(c.modal_basis, F, plant.F_cr_N);
+  const double F_b = s.reduced.basis_load_N;  // basis_load_for(controller.modal_basis, F) (controller_kinds.h)
   const double T = 1.0 / c.sample_rate_Hz;
   const LqgParameters& g = c.lqg;
   LqgReport report;

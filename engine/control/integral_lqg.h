@@ -58,7 +58,8 @@
 
 namespace buckle::control {
 
-// The kind's design at point.load_N (controller_kinds.h): fills point.lqg, point.discrete.
+// The kind's design at point.load_N on the basis load point.reduced.basis_load_N
+// (controller_kinds.h sets both): fills point.lqg, point.discrete.
 // Throws InvalidParameter (controller.lqg.modes beyond what the plane's model has) or
 // DesignFailure (a DARE without a stabilising solution, a singular 2-mode modal filter).
 void design_lqg_point(SchedulePoint& point, const DesignPlant& plant, const ControllerParameters& parameters);
