@@ -606,7 +606,7 @@ TEST(RunCli, MergingVersion1ShardsGivesACurrentFile) {
 
 // ---- the example studies ----------------------------------------------------------------------
 
-const char* const kExampleStudies[] = {"correlated_supports_mc", "imperfection_grid", "imperfection_mc",
+const char* const kExampleStudies[] = {"beyond_paper", "correlated_supports_mc", "imperfection_grid", "imperfection_mc",
                                        "lqg_delay",              "morris_screening",       "optimize_q",        "optimize_q_robust",
                                        "paper_baseline",         "qr_weights_grid",   "robust_vs_fc",
                                        "sobol_tolerances",       "stiffness_tolerance_mc"};
@@ -948,7 +948,7 @@ TEST_P(ExampleStudy, RunsScaledDownAndPassesCheckResults) {
   // Studies without a sweep (the paper's case; the nominal optimisation run as a study) have
   // one sample, whatever --samples says.
   const bool single = std::string(GetParam()) == "paper_baseline" || std::string(GetParam()) == "optimize_q" ||
-                      std::string(GetParam()) == "lqg_delay";
+                      std::string(GetParam()) == "lqg_delay" || std::string(GetParam()) == "beyond_paper";
   EXPECT_EQ(rows, single ? 1 : 2);
   for (long long p = 0; p < rows; ++p) EXPECT_EQ(f.read_row(p).status, "ok") << f.read_row(p).message;
   if (std::string(GetParam()) == "paper_baseline") {

@@ -124,5 +124,25 @@ TEST(StabilityCli, LqgDelayStudyHoldsBeyondOnePointFiveFcr) {
   EXPECT_LT(nlohmann::json::parse(paper.output).at("F_max_eigen_over_F_cr").get<double>(), 1.0);
 }
 
+// studies/beyond_paper.toml: the same design with gauge noise, a 16-bit ADC and stack force
+// and stroke limits: the frozen-load boundary and the ramp (which sees the noise and the limits)
+// both hold the beam beyond 1.5 F_cr, and the stacks stay within their limits.
+TEST(StabilityCli, BeyondPaperStudyHoldsTheNoisyLimitedLoopBeyondOnePointFiveFcr) {
+  const std::string study = test::shell_quoted(test::source_dir() + "/studies/beyond_paper.toml");
+  const test::CommandResult eigen = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " stability " + study + " --json --no-margins", false);
+  ASSERT_EQ(eigen.exit_code, 0) << eigen.output;
+  EXPECT_GE(nlohmann::json::parse(eigen.output).at("F_max_eigen_over_F_cr").get<double>(), 1.5);
+  const test::CommandResult ramp = test::run_command(
+      test::shell_quoted(test::buckle_binary()) + " simulate " + study + " --json --no-timing", false);
+  ASSERT_EQ(ramp.exit_code, 0) << ramp.output;
+  const nlohmann::json j = nlohmann::json::parse(ramp.output);
+  const nlohmann::json& o = j.contains("outputs") ? j.at("outputs") : j;
+  EXPECT_EQ(o.at("ramp_outcome"), "deflection_limit_reached");
+  EXPECT_GE(o.at("F_max_N").get<double>(), 1.5 * o.at("F_cr_N").get<double>());
+  EXPECT_LE(o.at("peak_stack_force_N").get<double>(), 500.0);
+  EXPECT_LE(o.at("peak_stroke_m").get<double>(), 3e-5);
+}
+
 }  // namespace
 }  // namespace buckle
