@@ -191,14 +191,14 @@ def test_evaluate_equals_buckle_run_bit_for_bit(mc_run):
                 assert np.array_equal(r[name], stored, equal_nan=True) or np.array_equal(r[name], stored), name
                 assert r[name].tobytes() == stored.astype(r[name].dtype).tobytes(), name
             compared += 1
-        assert compared == 13
+        assert compared == 15  # every per-sample output (io/sample_outputs.h) but wall_time_s
         assert [x.decode() for x in s["status"][()]] == list(r["status"])
         assert [x.decode() for x in s["message"][()]] == list(r["message"])
     assert np.isfinite(r["F_max_N"]).sum() >= 5 and np.isfinite(r["F_max_eigen_N"]).sum() >= 5
     one = buckle.evaluate(study, params[3])  # one row as a 1-D array, all cores
     for name in one:
         if name != "wall_time_s":
-            assert one[name][0] == r[name][3] or (name.endswith("_N") and math.isnan(r[name][3])), name
+            assert one[name][0] == r[name][3] or (isinstance(r[name][3], float) and math.isnan(r[name][3]) and math.isnan(one[name][0])), name
 
 
 def test_evaluate_is_independent_of_threads():
