@@ -23,7 +23,9 @@
 // the stroke likewise).
 //
 // The controller reads y_k through the ADC (control/gauge_readout.h: noise, quantisation;
-// the identity by default); the failure test and the trace use the strains themselves.
+// the identity by default); the failure test and the trace use the strains themselves. Its
+// start state is that of the noise-free start measurement (the beam at rest since t = -inf,
+// where the noise averages out).
 //
 // Memory: O(1) in the ramp length; traces are streamed to an optional sink, decimated.
 
