@@ -32,7 +32,7 @@ struct SimulationParameters {
   FailureCriterion criterion = FailureCriterion::deflection;
   double family_tolerance = 1e-7;   // relative accuracy of the interpolated [E G]
   // The ramp tracks the stacks' strokes (peak_stroke_m): two more outputs per plane in the lifted
-  // maps (the extension ends' displacements), ~10 % of a ramp's time. A stroke limit
+  // maps (the extension ends' displacements), 13-17 % of a ramp's time (README). A stroke limit
   // (controller.actuator.stroke_limit_m > 0) implies it.
   bool track_stroke = false;
 
