@@ -5,6 +5,7 @@
 #include <functional>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 #include "engine/control/actuators.h"
 #include "engine/control/gauge_readout.h"
@@ -121,6 +122,9 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   // Outputs per sample and plane: gauges, midspan, and where strokes are tracked the extension ends.
   const int q = truth.planes[0].outputs;
   const bool strokes = q == PlanarPlant::kOutputs;
+  if (setup.actuator.stroke_limit_m > 0 && !strokes)
+    throw std::invalid_argument("simulate_ramps: a stroke limit needs a truth plant that tracks the strokes "
+                                "(LoopHardware::strokes)");
   using Outputs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, PlanarPlant::kOutputs, 1>;
   Outputs o0[2];
   for (int p = 0; p < 2; ++p) {

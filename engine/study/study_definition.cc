@@ -1,6 +1,6 @@
 #include "engine/study/study_definition.h"
 
-#include "engine/control/controller_kinds.h"
+#include "engine/control/controller_parameters.h"
 #include "engine/model/invalid_parameter.h"
 
 namespace buckle::study {
@@ -32,7 +32,7 @@ void StudyDefinition::validate_fields() const {
   // with a law two switches old.
   const double delay_s = controller.computation_delay_samples / controller.sample_rate_Hz;
   const double interval_s = controller.schedule.switch_step_N / load.ramp_rate_N_per_s;
-  if (control::has_controller(controller) && delay_s > interval_s)
+  if (controller.kind != control::ControllerKind::none && delay_s > interval_s)
     throw InvalidParameter("controller.computation_delay_samples", format_value(controller.computation_delay_samples),
                            "is longer than the schedule's switching interval switch_step_N / ramp_rate_N_per_s = " +
                                format_value(interval_s * controller.sample_rate_Hz) + " samples");
