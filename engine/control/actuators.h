@@ -19,12 +19,19 @@
 
 namespace buckle::control {
 
+// The stack directions E = [e_1 e_2 e_3] (2 x 3); the overloads taking E let a loop that
+// distributes forces every sample compute it once.
+using StackDirections = Eigen::Matrix<double, 2, 3>;
+StackDirections stack_directions(double first_stack_angle_deg);
+
 Eigen::Vector3d stack_forces(const Eigen::Vector2d& support_force, double first_stack_angle_deg);
+Eigen::Vector3d stack_forces(const Eigen::Vector2d& support_force, const StackDirections& E);
 Eigen::Vector2d support_force(const Eigen::Vector3d& stack_forces, double first_stack_angle_deg);
 
 // The stacks' elongations e_i . r for a displacement r = (v, w) of the extension end they push [m]
 // (a stack between the fixed support frame and the extension end; positive = extended).
 Eigen::Vector3d stack_strokes(const Eigen::Vector2d& displacement_m, double first_stack_angle_deg);
+Eigen::Vector3d stack_strokes(const Eigen::Vector2d& displacement_m, const StackDirections& E);
 
 // The demanded support force limited to what stacks of limit L can deliver, same direction.
 // limit <= 0 means unlimited.

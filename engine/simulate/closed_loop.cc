@@ -116,6 +116,7 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
   const double segment_load = block_load * static_cast<double>(blocks_per_segment);
   const double limit = sim.criterion == FailureCriterion::deflection ? setup.admissible_deflection_m : 1.0;
   const double stroke_limit = setup.actuator.stroke_limit_m;
+  const control::StackDirections stacks = control::stack_directions(setup.actuator.first_stack_angle_deg);
 
   int n[2];
   Eigen::VectorXd x0[2];
@@ -173,10 +174,10 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
       const double v = o[0](2), wc = o[1](2);
       const double d = std::hypot(v, wc);
       const double stroke =
-          strokes ? std::max(control::stack_strokes(Eigen::Vector2d(o[0](3), o[1](3)), setup.actuator.first_stack_angle_deg)
+          strokes ? std::max(control::stack_strokes(Eigen::Vector2d(o[0](3), o[1](3)), stacks)
                                  .cwiseAbs()
                                  .maxCoeff(),
-                             control::stack_strokes(Eigen::Vector2d(o[0](4), o[1](4)), setup.actuator.first_stack_angle_deg)
+                             control::stack_strokes(Eigen::Vector2d(o[0](4), o[1](4)), stacks)
                                  .cwiseAbs()
                                  .maxCoeff())
                   : 0.0;
@@ -229,8 +230,8 @@ std::vector<RampResult> simulate_ramps(const TruthPlant& truth, const std::vecto
         if (controller)
           r.peak_stack_force_N = std::max(
               {r.peak_stack_force_N,
-               control::stack_forces(s.u.head<2>(), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff(),
-               control::stack_forces(s.u.tail<2>(), setup.actuator.first_stack_angle_deg).cwiseAbs().maxCoeff()});
+               control::stack_forces(s.u.head<2>(), stacks).cwiseAbs().maxCoeff(),
+               control::stack_forces(s.u.tail<2>(), stacks).cwiseAbs().maxCoeff()});
         if (k % sim.decimation == 0) emit();
         for (int p = 0; p < 2; ++p) s.z[p].segment<3>(n[p] + 3 * i) << s.u(p), s.u(p + 2), f_imp[p];
         s.previous_d = d;
